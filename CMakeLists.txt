@@ -1,0 +1,97 @@
+cmake_minimum_required(VERSION 3.22)
+project(uneven VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # A default, not a forced value: -DCMAKE_BUILD_TYPE=... always wins.
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(UNEVEN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(UNEVEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Warnings live on an interface target so that nothing overwrites CMAKE_CXX_FLAGS.
+add_library(uneven_warnings INTERFACE)
+target_compile_options(uneven_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(UNEVEN_SANITIZE)
+  target_compile_options(uneven_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                   -fno-sanitize-recover=undefined)
+  target_link_options(uneven_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# --- Third-party packages (Debian 12). See README "Dependencies" and ../shared/STACK.md. ---
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenMP)  # before PCL: PCL prepends its own FindOpenMP
+# PCL drags in VTK (and with it MPI) unless told not to; we only need common/io/filters.
+foreach(pkg VTK OpenNI OpenNI2 Pcap libusb ENSENSO davidSDK DSSDK RSSDK RSSDK2)
+  set(CMAKE_DISABLE_FIND_PACKAGE_${pkg} ON)
+endforeach()
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters)
+find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+find_library(XXHASH_LIBRARY xxhash REQUIRED)
+
+# --- Version and git commit, baked in at configure time. ---
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE UNEVEN_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT UNEVEN_GIT_COMMIT)
+  set(UNEVEN_GIT_COMMIT "unknown")
+endif()
+configure_file(src/core/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
+
+# --- One library per module; dependencies point one way (README "Architecture"). ---
+add_library(uneven_core
+  src/core/log.cpp
+  src/core/progress.cpp
+  src/core/hash.cpp
+  src/core/text.cpp
+  ${CMAKE_BINARY_DIR}/generated/version.cpp)
+target_include_directories(uneven_core PUBLIC include)
+target_link_libraries(uneven_core PUBLIC Eigen3::Eigen PRIVATE uneven_warnings spdlog::spdlog
+                      ${XXHASH_LIBRARY})
+target_include_directories(uneven_core PRIVATE ${XXHASH_INCLUDE_DIR})
+
+add_library(uneven_config
+  src/config/config.cpp
+  src/config/yaml_loader.cpp
+  src/config/scenario.cpp
+  src/config/pairs_csv.cpp)
+target_link_libraries(uneven_config PUBLIC uneven_core PRIVATE uneven_warnings yaml-cpp)
+
+add_library(uneven_terrain
+  src/terrain/cloud_io.cpp
+  src/terrain/preprocess.cpp
+  src/terrain/scene_generator.cpp)
+target_link_libraries(uneven_terrain PUBLIC uneven_core uneven_config
+                      PRIVATE uneven_warnings pcl_common pcl_io pcl_filters)
+target_include_directories(uneven_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(uneven_terrain PRIVATE ${PCL_DEFINITIONS})
+
+add_library(uneven_mapping
+  src/mapping/point_index.cpp
+  src/mapping/plane_fit.cpp
+  src/mapping/pose_map.cpp
+  src/mapping/builder.cpp
+  src/mapping/cache.cpp
+  src/mapping/query.cpp
+  src/mapping/components.cpp)
+target_link_libraries(uneven_mapping PUBLIC uneven_core uneven_config uneven_terrain
+                      PRIVATE uneven_warnings TBB::tbb)
+target_include_directories(uneven_mapping PRIVATE ${XXHASH_INCLUDE_DIR})
+
+add_executable(uneven src/cli/main.cpp src/cli/commands.cpp)
+target_link_libraries(uneven PRIVATE uneven_mapping uneven_terrain uneven_config uneven_core
+                      uneven_warnings CLI11::CLI11 Threads::Threads)
+set_target_properties(uneven PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(UNEVEN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,35 @@
+# uneven default configuration: every parameter of every stage that is built, with its meaning,
+# unit and default. The built-in defaults equal this file (a test keeps them equal); pass another
+# base with --config, override single keys with --set section.key=value.
+# Same limits as configs/reference.yaml (the paper authors' settings), with the documented fixes:
+# a periodic yaw ring, unknown ground treated as occupied, at least 3 points per plane fit.
+
+vehicle:
+  wheelbase_m: 0.26            # rear to front axle [m]
+  max_steer_rad: 0.5           # steering angle limit |delta| [rad]; min turning radius L/tan = 0.476 m
+  max_steer_rate_radps: 1.5    # steering rate limit [rad/s] (simulator)
+  steer_lag_s: 0.05            # first-order steering lag time constant [s] (simulator)
+
+limits:                        # one source of truth: traversability, planner and simulator
+  v_max_mps: 0.5               # body-frame speed limit [m/s]
+  a_lon_mps2: 5                # longitudinal acceleration limit, gravity included [m/s^2]
+  a_lat_mps2: 10               # lateral acceleration limit, gravity included [m/s^2]
+  c_min: 0.8                   # minimum cos(inclination) = z of the body normal [-]
+  sigma_max: 0.05              # maximum surface variation, on the mapping.sigma_scale scale [-]
+
+mapping:
+  bounds: [-5, 5, -5, 5]       # grid area [x_min, x_max, y_min, y_max] [m]; whole cells
+  xy_resolution: 0.05          # grid cell edge [m]
+  yaw_cells: 63                # periodic yaw ring of N cells, resolution 2 pi / N [rad]
+  yaw_layout: periodic         # periodic | reference (the authors' 64 cells of 0.1 rad over 2 pi + 0.05)
+  ellipsoid: [0.2, 0.1, 0.1]   # plane-fit ellipsoid semi-axes along x_b, y_b, z_b [m]
+  iterations: 2                # plane-fit refinements per cell [-]
+  forward_offset_m: 0.12       # query point shift from the rear axle along the heading [m]
+  sigma_scale: 3               # sigma = scale * l0 / (l0 + l1 + l2); 3 maps it onto [0, 1] [-]
+  min_points: 3                # fewer points in the ellipsoid = unknown ground [-]
+  unknown_policy: occupied     # free | occupied: traversability of unknown ground
+  crop_box: [-10000, 10000, -10000, 10000, -10000, 10000]  # keep points inside [x0,x1,y0,y1,z0,z1] [m]
+  voxel_leaf_m: 0.01           # voxel-grid leaf (centroids); 0 disables the filter [m]
+
+bench:
+  jobs: 0                      # worker threads for mapping and batches; 0 = all cores [-]

@@ -1,0 +1,76 @@
+#pragma once
+/// The resolved configuration of every stage: one struct per section of configs/default.yaml.
+///
+/// The member defaults here are the documented defaults; configs/default.yaml states the same values
+/// with comments (a test keeps the two equal). Stages take their section by const reference.
+/// Units are SI and radians throughout.
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace uneven::config {
+
+/// Car-like robot geometry (bicycle model at the rear axle).
+struct VehicleConfig {
+  double wheelbase_m = 0.26;            ///< rear to front axle [m]
+  double max_steer_rad = 0.5;           ///< |delta| limit [rad]
+  double max_steer_rate_radps = 1.5;    ///< |d delta / dt| limit [rad/s]
+  double steer_lag_s = 0.05;            ///< first-order steering lag time constant [s]
+};
+
+/// Limits shared by traversability, front end, back end and simulator (one source of truth).
+struct LimitsConfig {
+  double v_max_mps = 0.5;    ///< body-frame speed limit [m/s]
+  double a_lon_mps2 = 5.0;   ///< longitudinal acceleration limit, gravity included [m/s^2]
+  double a_lat_mps2 = 10.0;  ///< lateral acceleration limit, gravity included [m/s^2]
+  double c_min = 0.8;        ///< minimum cos(inclination): z component of the body normal [-]
+  double sigma_max = 0.05;   ///< maximum surface variation on the sigma_scale scale [-]
+};
+
+enum class YawLayout { kPeriodic, kReference };
+enum class UnknownPolicy { kFree, kOccupied };
+
+/// Terrain pose mapping construction (DESIGN.md section 2.1) and cloud preprocessing.
+struct MappingConfig {
+  std::array<double, 4> bounds{-5.0, 5.0, -5.0, 5.0};  ///< [x_min, x_max, y_min, y_max] [m]
+  double xy_resolution = 0.05;                         ///< grid cell edge [m]
+  int yaw_cells = 63;                                  ///< periodic ring size; resolution 2 pi / N
+  YawLayout yaw_layout = YawLayout::kPeriodic;         ///< kReference: 64 cells of 0.1 rad
+  std::array<double, 3> ellipsoid{0.2, 0.1, 0.1};      ///< semi-axes in the body frame [m]
+  int iterations = 2;                                  ///< plane-fit refinements per cell
+  double forward_offset_m = 0.12;                      ///< query shift along the heading [m]
+  double sigma_scale = 3.0;                            ///< sigma = scale * l0 / (l0 + l1 + l2)
+  int min_points = 3;                                  ///< fewer points in the ellipsoid = unknown
+  UnknownPolicy unknown_policy = UnknownPolicy::kOccupied;  ///< traversability of unknown cells
+  /// Points outside are dropped before mapping: [x_min, x_max, y_min, y_max, z_min, z_max] [m].
+  std::array<double, 6> crop_box{-1e4, 1e4, -1e4, 1e4, -1e4, 1e4};
+  double voxel_leaf_m = 0.01;  ///< voxel-grid leaf (centroids); 0 disables the filter [m]
+};
+
+/// Batch settings.
+struct BenchConfig {
+  int jobs = 0;  ///< worker threads; 0 = all cores
+};
+
+struct Config {
+  VehicleConfig vehicle;
+  LimitsConfig limits;
+  MappingConfig mapping;
+  BenchConfig bench;
+  /// Where each key was last set ("file:line" or "--set"), for error messages. Not a parameter.
+  std::map<std::string, std::string> sources;
+};
+
+/// Number of yaw cells of the layout in force.
+int yaw_cell_count(const MappingConfig& m);
+/// Yaw cell width [rad].
+double yaw_resolution(const MappingConfig& m);
+/// Yaw of the lower edge of cell 0 [rad].
+double yaw_origin(const MappingConfig& m);
+
+/// Throws InputError naming the key, its value, where it was set and the valid range when a
+/// value is out of range or two values contradict each other.
+void validate(const Config& c);
+
+}  // namespace uneven::config

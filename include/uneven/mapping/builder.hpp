@@ -1,0 +1,22 @@
+#pragma once
+/// Construction of the pose map from a preprocessed cloud, in parallel over grid columns.
+#include <vector>
+
+#include "uneven/config/config.hpp"
+#include "uneven/core/types.hpp"
+#include "uneven/mapping/pose_map.hpp"
+
+namespace uneven::mapping {
+
+struct BuildStats {
+  double seconds = 0.0;
+  int threads = 1;
+};
+
+/// Builds every cell of the grid of `m` (DESIGN.md 2.1). `jobs` = 0 uses all cores. The result
+/// does not depend on `jobs` (cells are independent and computed by the same code).
+/// Shows a progress bar on a terminal when `progress` is set.
+PoseMap build_pose_map(const std::vector<Point3>& points, const config::MappingConfig& m, int jobs,
+                       bool progress, BuildStats* stats = nullptr);
+
+}  // namespace uneven::mapping

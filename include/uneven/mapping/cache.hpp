@@ -1,0 +1,77 @@
+#pragma once
+/// The binary mapping cache: versioned, identified by its inputs, checksummed, written atomically.
+///
+/// Layout (little-endian): "UNEVMAP\0", u32 format version, u32 header length, header text
+/// ("key=value" lines naming every input), u64 XXH3 of the header, zero padding to a 64-byte
+/// boundary, the cells (16 bytes each, yaw fastest), one flag byte per cell, u64 XXH3 of cells
+/// and flags. A valid cache is memory-mapped and used in place.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "uneven/config/config.hpp"
+#include "uneven/mapping/pose_map.hpp"
+#include "uneven/terrain/cloud.hpp"
+
+namespace uneven::mapping {
+
+constexpr std::uint32_t kCacheFormatVersion = 1;
+
+/// Everything a cache's values depend on, as named text fields.
+struct CacheIdentity {
+  std::vector<std::pair<std::string, std::string>> fields;
+  std::uint64_t hash() const;
+  std::string text() const;
+};
+
+/// Identity of the map built from `points` (already preprocessed) with `m`.
+CacheIdentity make_identity(const std::vector<Point3>& points, const config::Config& c);
+
+enum class CacheStatus { kValid, kMissing, kStale, kCorrupt, kVersion };
+
+struct CacheRead {
+  CacheStatus status = CacheStatus::kMissing;
+  std::string message;  ///< why it is not valid (names the file and what differs)
+  PoseMap map;
+};
+
+/// Reads and validates a cache against the expected identity. Never throws for a bad cache:
+/// the status says what is wrong.
+CacheRead read_cache(const std::string& path, const CacheIdentity& expected);
+
+/// Writes to a temporary file in the same folder, then renames it into place, so readers and
+/// concurrent writers never see a half-written cache. Throws RunError on I/O failure.
+void write_cache(const std::string& path, const PoseMap& map, const CacheIdentity& identity);
+
+/// `${XDG_CACHE_HOME:-$HOME/.cache}/uneven/<identity hash>.map`.
+std::string default_cache_path(const CacheIdentity& identity);
+
+struct ObtainOptions {
+  std::string cache_path;   ///< empty: default_cache_path
+  bool rebuild = false;     ///< build even when a valid cache exists
+  bool no_rebuild = false;  ///< an absent, stale or corrupt cache is an InputError
+  int jobs = 0;             ///< construction threads, 0 = all cores
+  bool progress = true;
+};
+
+struct ObtainReport {
+  bool built = false;
+  std::string cache_path;
+  std::string identity;       ///< hex identity hash
+  std::string terrain_format;
+  std::size_t points_in_file = 0, points_used = 0, dropped_nonfinite = 0;
+  double cloud_seconds = 0.0;  ///< load, preprocess and hash
+  double load_seconds = 0.0;   ///< cache validation and load (when loaded)
+  double build_seconds = 0.0;
+  double write_seconds = 0.0;
+  int threads = 1;
+};
+
+/// Loads the terrain, then loads the matching cache or builds (and writes) the map. A stale or
+/// corrupt cache is rebuilt with a warning naming what differs; with `no_rebuild` it throws
+/// InputError instead.
+PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
+                   const ObtainOptions& options, ObtainReport* report = nullptr);
+
+}  // namespace uneven::mapping

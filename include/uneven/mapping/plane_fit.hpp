@@ -1,0 +1,50 @@
+#pragma once
+/// Iterative ellipsoid plane fitting at one pose (DESIGN.md section 2.1, Algorithm 1).
+#include <cstdint>
+#include <vector>
+
+#include "uneven/config/config.hpp"
+#include "uneven/core/types.hpp"
+
+namespace uneven::mapping {
+
+class PointIndex;
+
+/// Result of fitting the terrain under one pose.
+struct PlaneFit {
+  double z = 0.0;      ///< mean height of the points of the last ellipsoid [m]
+  double sigma = 0.0;  ///< sigma_scale * l0 / (l0 + l1 + l2); 1 for a degenerate (1-point) fit
+  double a = 0.0, b = 0.0, c = 1.0;  ///< unit body normal, c >= 0
+  int points = 0;      ///< points in the last ellipsoid
+  bool unknown = false;  ///< too few points: values are the flat default at the query height
+};
+
+/// Reusable scratch space, one per thread, so fitting allocates nothing per cell.
+struct FitWorkspace {
+  std::vector<float> dx, dy, dz;  ///< candidate points relative to the column centre
+  std::vector<float> mask;
+  double cx = 0.0, cy = 0.0;      ///< column centre the candidates are relative to
+};
+
+/// Fits with the parameters of `m`. Thread-safe with one workspace per thread.
+class PlaneFitter {
+ public:
+  PlaneFitter(const PointIndex& index, const config::MappingConfig& m);
+
+  /// Loads into `ws` every point that any ellipsoid of a pose at (x, y) can reach (any yaw).
+  void gather_column(double x, double y, FitWorkspace& ws) const;
+  /// Fits at (x, y, yaw) using the column gathered for this (x, y).
+  PlaneFit fit(double x, double y, double yaw, FitWorkspace& ws) const;
+  /// Convenience: gather and fit at one pose.
+  PlaneFit fit_pose(double x, double y, double yaw) const;
+
+  /// Radius around the column centre that contains every ellipsoid of any yaw [m].
+  double column_radius() const { return column_radius_; }
+
+ private:
+  const PointIndex& index_;
+  config::MappingConfig m_;
+  double column_radius_;
+};
+
+}  // namespace uneven::mapping

@@ -1,0 +1,79 @@
+#pragma once
+/// Queries of the pose map: interpolated values with exact gradients, and traversability.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "uneven/config/config.hpp"
+#include "uneven/core/types.hpp"
+#include "uneven/mapping/pose_map.hpp"
+
+namespace uneven::mapping {
+
+/// Terrain under a pose and the terrain factors of DESIGN.md 2.2, each with its gradient with
+/// respect to (x [m], y [m], yaw [rad]). Angles: phi_* between a body axis and its horizontal
+/// heading, vphi_* the elevation of a body axis above the horizontal plane, xi the inclination.
+struct TerrainSample {
+  double z = 0.0, sigma = 0.0;      ///< height [m], roughness [-]
+  double a = 0.0, b = 0.0, c = 1.0;  ///< unit body normal z_b
+  double cos_phi_x = 1.0, cos_phi_y = 1.0;
+  double sin_vphi_x = 0.0, sin_vphi_y = 0.0;
+  double cos_xi = 1.0;  ///< = c
+  Eigen::Vector3d d_z = Eigen::Vector3d::Zero(), d_sigma = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d_a = Eigen::Vector3d::Zero(), d_b = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d_c = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d_cos_phi_x = Eigen::Vector3d::Zero(), d_cos_phi_y = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d_sin_vphi_x = Eigen::Vector3d::Zero(), d_sin_vphi_y = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d_cos_xi = Eigen::Vector3d::Zero();
+};
+
+/// Read-only view of a pose map with the traversability of the configured limits.
+/// Thread-safe for concurrent queries.
+class TerrainMap {
+ public:
+  TerrainMap(PoseMap map, const config::LimitsConfig& limits, config::UnknownPolicy unknown);
+
+  const PoseMap& pose_map() const { return map_; }
+  const GridSpec& spec() const { return map_.spec(); }
+
+  /// True when (x, y) lies inside the grid bounds.
+  bool in_bounds(double x, double y) const { return map_.spec().contains(x, y); }
+
+  /// Trilinear interpolation of (z, sigma, a, b) over (x, y, yaw), yaw wrapped on the periodic
+  /// ring (clamped in the reference layout), then the derived factors; no allocation. Near the
+  /// border (within half a cell) values are held constant outward. Returns false, leaving `out`
+  /// untouched, when (x, y) is off the map or not finite.
+  bool sample(double x, double y, double yaw, TerrainSample& out) const;
+
+  /// Traversability of the cell containing the pose (yaw-aware): c >= c_min, sigma <= sigma_max,
+  /// and known ground unless mapping.unknown_policy is free. False off the map.
+  bool traversable(double x, double y, double yaw) const;
+  /// The authors' front-end rule: (x, y) is blocked when any yaw of its column is blocked.
+  bool traversable_any_yaw(double x, double y) const;
+  bool cell_traversable(int ix, int iy, int k) const {
+    return occupancy_[static_cast<std::size_t>(map_.spec().index(ix, iy, k))] == 0;
+  }
+  bool column_traversable(int ix, int iy) const {
+    return column_blocked_[static_cast<std::size_t>(ix) * map_.spec().ny + iy] == 0;
+  }
+  bool cell_unknown(int ix, int iy, int k) const { return map_.flag(ix, iy, k) & kUnknown; }
+
+  struct Fractions {
+    double free = 0.0, occupied = 0.0, unknown = 0.0;  ///< over all cells
+    double free_columns = 0.0;  ///< xy cells free at every yaw
+  };
+  Fractions fractions() const;
+
+ private:
+  PoseMap map_;
+  config::LimitsConfig limits_;
+  config::UnknownPolicy unknown_;
+  std::vector<std::uint8_t> occupancy_;      // per cell, 1 = blocked
+  std::vector<std::uint8_t> column_blocked_;  // per (ix, iy)
+};
+
+/// Derived factors from (a, b) and their gradients at heading `yaw` (DESIGN.md 2.2), with the
+/// square roots and divisions guarded. Exposed for tests and for the simulator.
+void terrain_factors(double yaw, TerrainSample& s);
+
+}  // namespace uneven::mapping

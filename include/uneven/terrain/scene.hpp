@@ -1,0 +1,45 @@
+#pragma once
+/// Deterministic synthetic terrains for tests, examples and benchmarks (`uneven scene generate`).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "uneven/terrain/cloud.hpp"
+
+namespace uneven::terrain {
+
+enum class SceneKind { kHills, kCrater, kRamps, kRough, kPlane };
+
+struct SceneOptions {
+  SceneKind kind = SceneKind::kHills;
+  std::uint64_t seed = 1;
+  double size_m = 10.5;     ///< edge of the square, centred at the origin [m]
+  double density = 400.0;   ///< points per square metre [1/m^2]
+  double tilt_rad = 0.0;    ///< plane: slope angle about the y axis (z rises with x) [rad]
+};
+
+/// Parses "hills", "crater", ...; throws InputError listing the kinds.
+SceneKind parse_scene_kind(const std::string& name);
+const char* scene_kind_name(SceneKind kind);
+std::vector<std::string> scene_kind_names();
+
+/// The surface of a scene: height at (x, y) [m]. Noise-free (the `rough` kind adds per-point
+/// gravel noise only when sampling). The same options always give the same surface.
+class SceneSurface {
+ public:
+  explicit SceneSurface(const SceneOptions& options);
+  double height(double x, double y) const;
+  /// Amplitude of per-point gravel noise at (x, y) [m] (non-zero only for `rough`).
+  double gravel(double x, double y) const;
+
+ private:
+  struct Bump { double x, y, h, w; };
+  SceneOptions options_;
+  std::vector<Bump> bumps_;
+};
+
+/// Samples the surface on a jittered grid of the requested density. Throws InputError on a
+/// non-positive size or density, or more than 5e7 points.
+Cloud generate_scene(const SceneOptions& options);
+
+}  // namespace uneven::terrain

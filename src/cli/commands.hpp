@@ -1,0 +1,38 @@
+#pragma once
+// The subcommands, free of argument parsing: main.cpp parses with CLI11 and calls these.
+#include <string>
+#include <vector>
+
+namespace uneven::cli {
+
+/// Options every command accepts.
+struct CommonOptions {
+  std::string config_file;        ///< --config; empty = built-in defaults (configs/default.yaml)
+  std::vector<std::string> sets;  ///< --set KEY=VALUE, in order
+};
+
+struct MapOptions {
+  std::string terrain;  ///< cloud (.pcd/.ply) or scenario (.yaml)
+  std::string cache;
+  bool rebuild = false, no_rebuild = false;
+  int jobs = -1;  ///< -1: bench.jobs from the configuration
+  std::string query, out;
+  std::string export_ply;
+  double yaw = 0.0;
+};
+
+struct SceneOptions {
+  std::string kind = "hills";
+  unsigned long long seed = 1;
+  double size_m = 10.5, density = 400.0, tilt_rad = 0.0;
+  std::string out;
+  bool ascii = false;
+};
+
+/// Each returns the process exit status (0 ok, 1 run failed, 2 input error) or throws
+/// InputError / RunError, which main maps to 2 / 1.
+int run_map(const CommonOptions& common, const MapOptions& options);
+int run_scene_generate(const CommonOptions& common, const SceneOptions& options);
+int run_not_built(const std::string& command, const std::string& issue);
+
+}  // namespace uneven::cli

@@ -1,0 +1,147 @@
+// uneven: command-line entry point. Parses arguments (CLI11) and calls the commands; maps
+// errors to exit statuses: 0 success, 1 a check or run failed, 2 usage or input error.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "commands.hpp"
+#include "uneven/core/error.hpp"
+#include "uneven/core/log.hpp"
+#include "uneven/core/version.hpp"
+
+namespace {
+
+struct Verbosity {
+  bool quiet = false, verbose = false;
+};
+
+/// Adds the options every command accepts.
+void add_common(CLI::App* app, uneven::cli::CommonOptions& common, Verbosity& v) {
+  app->add_option("--config", common.config_file,
+                  "Base configuration file (default: the built-in defaults, identical to "
+                  "configs/default.yaml)");
+  app->add_option("--set", common.sets, "Override a configuration key: KEY=VALUE (repeatable)")
+      ->take_all()
+      ->allow_extra_args(false);
+  app->add_flag("--quiet", v.quiet, "Only print errors");
+  app->add_flag("--verbose", v.verbose, "Print debug messages");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"uneven: trajectory planning and benchmarking for car-like robots on uneven terrain"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version",
+                       std::string("uneven ") + uneven::version() + " (commit " +
+                           uneven::git_commit() + ")");
+  uneven::cli::CommonOptions common;
+  Verbosity verbosity;
+
+  // map
+  uneven::cli::MapOptions map_opt;
+  auto* map = app.add_subcommand("map", "Build or load the terrain pose mapping (cached)");
+  add_common(map, common, verbosity);
+  map->add_option("--terrain", map_opt.terrain, "Terrain cloud (.pcd/.ply) or scenario (.yaml)")
+      ->required();
+  map->add_option("--cache", map_opt.cache,
+                  "Cache file (default: ${XDG_CACHE_HOME:-~/.cache}/uneven/<identity>.map)");
+  map->add_flag("--rebuild", map_opt.rebuild, "Build even when a valid cache exists");
+  map->add_flag("--no-rebuild", map_opt.no_rebuild,
+                "Fail (exit 2) instead of building when the cache is absent, stale or corrupt");
+  map->add_option("--jobs", map_opt.jobs, "Construction threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
+  map->add_option("--query", map_opt.query, "Poses to evaluate: CSV with columns x,y,yaw");
+  map->add_option("--out", map_opt.out,
+                  "Values of --query: x,y,yaw,z,zb_x,zb_y,zb_z,sigma,traversable,in_map");
+  map->add_option("--export-ply", map_opt.export_ply,
+                  "Write the map at --yaw as a PLY cloud (z, normal, sigma, traversable per cell)");
+  map->add_option("--yaw", map_opt.yaw, "Yaw for --export-ply [rad] (default 0)");
+
+  // scene generate
+  uneven::cli::SceneOptions scene_opt;
+  auto* scene = app.add_subcommand("scene", "Synthetic terrains");
+  scene->require_subcommand(1);
+  auto* generate = scene->add_subcommand("generate", "Write a deterministic synthetic terrain cloud");
+  add_common(generate, common, verbosity);
+  generate->add_option("--kind", scene_opt.kind, "hills | crater | ramps | rough | plane")
+      ->capture_default_str();
+  generate->add_option("--seed", scene_opt.seed, "Random seed")->capture_default_str();
+  generate->add_option("--size", scene_opt.size_m, "Edge of the square terrain [m]")
+      ->capture_default_str();
+  generate->add_option("--density", scene_opt.density, "Points per square metre")
+      ->capture_default_str();
+  generate->add_option("--tilt", scene_opt.tilt_rad, "Plane slope about the y axis [rad]")
+      ->capture_default_str();
+  generate->add_option("--out", scene_opt.out, "Output file: .pcd or .ply")->required();
+  generate->add_flag("--ascii", scene_opt.ascii, "Write ASCII instead of binary");
+
+  // Commands whose stages are not built yet: the surface exists so scripts can be written.
+  std::string scenario, out_dir, start, goal, thresholds, trajectory, shard, ompl_log;
+  std::vector<std::string> merge_dirs;
+  int pair = -1, jobs = 0;
+  bool resume = false, save_traj = false, plots = false;
+  auto* plan = app.add_subcommand("plan", "Plan one start-goal pair of a scenario (not built yet)");
+  add_common(plan, common, verbosity);
+  plan->add_option("scenario", scenario, "Scenario YAML")->required();
+  plan->add_option("--pair", pair, "Pair index of the scenario");
+  plan->add_option("--start", start, "X,Y,YAW");
+  plan->add_option("--goal", goal, "X,Y,YAW");
+  plan->add_option("--out", out_dir, "Output folder");
+  auto* bench = app.add_subcommand("bench", "Run a scenario's pairs and write metrics (not built yet)");
+  add_common(bench, common, verbosity);
+  bench->add_option("scenario", scenario, "Scenario YAML (default: scenes/default.yaml)");
+  bench->add_option("--out", out_dir, "Results folder");
+  bench->add_option("--jobs", jobs, "Parallel pairs");
+  bench->add_flag("--resume", resume, "Skip pairs already in --out");
+  bench->add_option("--shard", shard, "K/N: run pairs with pair_id mod N == K-1");
+  bench->add_flag("--save-trajectories", save_traj, "Write each trajectory");
+  bench->add_flag("--plots", plots, "Make figures");
+  bench->add_option("--ompl-log", ompl_log, "Write an OMPL benchmark log");
+  auto* check = app.add_subcommand("check", "Gate a results folder on thresholds (not built yet)");
+  add_common(check, common, verbosity);
+  check->add_option("results", out_dir, "Results folder or summary CSV")->required();
+  check->add_option("--thresholds", thresholds, "Thresholds YAML");
+  auto* merge = app.add_subcommand("merge", "Merge shard folders (not built yet)");
+  add_common(merge, common, verbosity);
+  merge->add_option("dirs", merge_dirs, "Shard folders")->required();
+  merge->add_option("--out", out_dir, "Merged folder");
+  auto* track = app.add_subcommand("track", "Track a trajectory in the simulator (not built yet)");
+  add_common(track, common, verbosity);
+  track->add_option("scenario", scenario, "Scenario YAML")->required();
+  track->add_option("--trajectory", trajectory, "Trajectory CSV (t,x,y,yaw at least)")->required();
+  track->add_option("--out", out_dir, "Output folder");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  if (verbosity.quiet && verbosity.verbose) {
+    std::fprintf(stderr, "error: --quiet and --verbose exclude each other\n");
+    return 2;
+  }
+  uneven::log::set_level(verbosity.quiet     ? uneven::log::Level::kError
+                         : verbosity.verbose ? uneven::log::Level::kDebug
+                                             : uneven::log::Level::kInfo);
+  try {
+    if (map->parsed()) return uneven::cli::run_map(common, map_opt);
+    if (generate->parsed()) return uneven::cli::run_scene_generate(common, scene_opt);
+    if (plan->parsed()) return uneven::cli::run_not_built("plan", "#5");
+    if (bench->parsed()) return uneven::cli::run_not_built("bench", "#7");
+    if (check->parsed()) return uneven::cli::run_not_built("check", "#7");
+    if (merge->parsed()) return uneven::cli::run_not_built("merge", "#7");
+    if (track->parsed()) return uneven::cli::run_not_built("track", "#6");
+  } catch (const uneven::InputError& e) {
+    uneven::log::error(e.what());
+    return 2;
+  } catch (const uneven::RunError& e) {
+    uneven::log::error(e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    uneven::log::error(std::string("internal error: ") + e.what());
+    return 1;
+  }
+  return 2;
+}

@@ -1,0 +1,106 @@
+#include "uneven/config/config.hpp"
+
+#include <cmath>
+
+#include "uneven/core/error.hpp"
+#include "uneven/core/text.hpp"
+#include "uneven/core/types.hpp"
+
+namespace uneven::config {
+
+int yaw_cell_count(const MappingConfig& m) {
+  return m.yaw_layout == YawLayout::kReference ? 64 : m.yaw_cells;
+}
+
+double yaw_resolution(const MappingConfig& m) {
+  return m.yaw_layout == YawLayout::kReference ? 0.1 : kTwoPi / m.yaw_cells;
+}
+
+double yaw_origin(const MappingConfig& m) {
+  // The authors' 64 cells of 0.1 rad start half a cell below -pi (DESIGN.md 2.1).
+  return m.yaw_layout == YawLayout::kReference ? -(kPi + 0.025) : -kPi;
+}
+
+namespace {
+
+std::string origin_of(const Config& c, const std::string& key) {
+  const auto it = c.sources.find(key);
+  return it == c.sources.end() ? "default" : it->second;
+}
+
+[[noreturn]] void fail(const Config& c, const std::string& key, const std::string& value,
+                       const std::string& expected) {
+  throw InputError(origin_of(c, key) + ": " + key + " = " + value + ": expected " + expected);
+}
+
+void require_positive(const Config& c, const std::string& key, double v) {
+  if (!(v > 0.0)) fail(c, key, format_double(v), "a value > 0");
+}
+
+}  // namespace
+
+void validate(const Config& c) {
+  const auto& v = c.vehicle;
+  require_positive(c, "vehicle.wheelbase_m", v.wheelbase_m);
+  if (!(v.max_steer_rad > 0.0 && v.max_steer_rad < kPi / 2))
+    fail(c, "vehicle.max_steer_rad", format_double(v.max_steer_rad), "a value in (0, pi/2)");
+  require_positive(c, "vehicle.max_steer_rate_radps", v.max_steer_rate_radps);
+  if (!(v.steer_lag_s >= 0.0))
+    fail(c, "vehicle.steer_lag_s", format_double(v.steer_lag_s), "a value >= 0");
+
+  const auto& l = c.limits;
+  require_positive(c, "limits.v_max_mps", l.v_max_mps);
+  require_positive(c, "limits.a_lon_mps2", l.a_lon_mps2);
+  require_positive(c, "limits.a_lat_mps2", l.a_lat_mps2);
+  if (!(l.c_min > 0.0 && l.c_min <= 1.0))
+    fail(c, "limits.c_min", format_double(l.c_min), "a value in (0, 1]");
+  require_positive(c, "limits.sigma_max", l.sigma_max);
+
+  const auto& m = c.mapping;
+  require_positive(c, "mapping.xy_resolution", m.xy_resolution);
+  const auto& b = m.bounds;
+  const std::string bounds_text = "[" + format_double(b[0]) + ", " + format_double(b[1]) + ", " +
+                                  format_double(b[2]) + ", " + format_double(b[3]) + "]";
+  if (!(b[1] > b[0] && b[3] > b[2]))
+    fail(c, "mapping.bounds", bounds_text, "x_min < x_max and y_min < y_max (an area > 0)");
+  for (int axis = 0; axis < 2; ++axis) {
+    const double cells = (b[2 * axis + 1] - b[2 * axis]) / m.xy_resolution;
+    if (std::abs(cells - std::round(cells)) > 1e-6 * std::max(1.0, cells))
+      fail(c, "mapping.bounds", bounds_text,
+           "extents that are whole multiples of mapping.xy_resolution (" +
+               format_double(m.xy_resolution) + ")");
+    if (cells > 20000.0)
+      fail(c, "mapping.bounds", bounds_text,
+           "at most 20000 cells per axis at mapping.xy_resolution " + format_double(m.xy_resolution));
+  }
+  if (m.yaw_layout == YawLayout::kPeriodic && !(m.yaw_cells >= 4 && m.yaw_cells <= 1024))
+    fail(c, "mapping.yaw_cells", std::to_string(m.yaw_cells),
+         "an integer in [4, 1024] (the periodic ring has resolution 2 pi / yaw_cells)");
+  for (int i = 0; i < 3; ++i)
+    if (!(m.ellipsoid[i] > 0.0))
+      fail(c, "mapping.ellipsoid", format_double(m.ellipsoid[i]) + " (axis " + std::to_string(i) + ")",
+           "semi-axes > 0 [m]");
+  if (!(m.iterations >= 1 && m.iterations <= 20))
+    fail(c, "mapping.iterations", std::to_string(m.iterations), "an integer in [1, 20]");
+  if (!(m.forward_offset_m >= 0.0))
+    fail(c, "mapping.forward_offset_m", format_double(m.forward_offset_m), "a value >= 0");
+  require_positive(c, "mapping.sigma_scale", m.sigma_scale);
+  if (!(m.min_points >= 1))
+    fail(c, "mapping.min_points", std::to_string(m.min_points), "an integer >= 1");
+  const auto& cb = m.crop_box;
+  if (!(cb[1] > cb[0] && cb[3] > cb[2] && cb[5] > cb[4]))
+    fail(c, "mapping.crop_box", "[" + format_double(cb[0]) + ", ...]",
+         "[x_min, x_max, y_min, y_max, z_min, z_max] with each min < max");
+  if (!(m.voxel_leaf_m >= 0.0))
+    fail(c, "mapping.voxel_leaf_m", format_double(m.voxel_leaf_m), "a value >= 0 (0 disables)");
+  const double cells = (b[1] - b[0]) / m.xy_resolution * (b[3] - b[2]) / m.xy_resolution *
+                       yaw_cell_count(m);
+  if (cells > 4e8)
+    fail(c, "mapping.xy_resolution", format_double(m.xy_resolution),
+         "a grid of at most 4e8 cells (this one has " + format_double(cells) + ")");
+
+  if (!(c.bench.jobs >= 0))
+    fail(c, "bench.jobs", std::to_string(c.bench.jobs), "an integer >= 0 (0 = all cores)");
+}
+
+}  // namespace uneven::config

@@ -1,0 +1,161 @@
+#include "uneven/config/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include "uneven/config/loader.hpp"
+#include "uneven/core/error.hpp"
+#include "uneven/core/text.hpp"
+#include "yaml_internal.hpp"
+
+namespace fs = std::filesystem;
+
+namespace uneven::config {
+
+using detail::as_double;
+using detail::as_int;
+using detail::as_string;
+using detail::where;
+
+bool is_yaml_path(const std::string& path) {
+  const std::string ext = fs::path(path).extension().string();
+  return ext == ".yaml" || ext == ".yml";
+}
+
+Config load_config(const std::string& explicit_config, const std::vector<std::string>& sets) {
+  Config c;
+  if (!explicit_config.empty()) apply_file(c, explicit_config);
+  for (const auto& s : sets) apply_set(c, s);
+  validate(c);
+  return c;
+}
+
+namespace {
+
+std::string resolve(const fs::path& dir, const std::string& p) {
+  fs::path q(p);
+  if (q.is_relative()) q = dir / q;
+  return q.lexically_normal().string();
+}
+
+Pose2 read_pose(const YAML::Node& n, const std::string& file, const std::string& key) {
+  if (!n.IsSequence() || n.size() != 3)
+    throw InputError(where(file, n) + ": " + key + ": expected [x, y, yaw]");
+  return {as_double(n[0], file, key + ".x"), as_double(n[1], file, key + ".y"),
+          as_double(n[2], file, key + ".yaw")};
+}
+
+PairSource read_pairs(const YAML::Node& n, const std::string& file, const fs::path& dir) {
+  PairSource ps;
+  if (!n.IsMap() || n.size() != 1)
+    throw InputError(where(file, n) +
+                     ": pairs: expected exactly one of list, file or random (a mapping)");
+  detail::reject_duplicate_keys(n, file, "pairs");
+  const auto kv = *n.begin();
+  const std::string kind = kv.first.Scalar();
+  const YAML::Node& v = kv.second;
+  if (kind == "list") {
+    ps.kind = PairSource::Kind::kList;
+    if (!v.IsSequence() || v.size() == 0)
+      throw InputError(where(file, v) + ": pairs.list: expected a non-empty list of {start, goal}");
+    for (size_t i = 0; i < v.size(); ++i) {
+      const std::string key = "pairs.list[" + std::to_string(i) + "]";
+      const YAML::Node& e = v[i];
+      if (!e.IsMap()) throw InputError(where(file, e) + ": " + key + ": expected {start, goal}");
+      detail::reject_duplicate_keys(e, file, key);
+      for (const auto& f : e) {
+        const std::string k = f.first.Scalar();
+        if (k != "start" && k != "goal")
+          throw InputError(where(file, f.first) + ": unknown key '" + key + "." + k +
+                           "' (expected start, goal)");
+      }
+      if (!e["start"] || !e["goal"])
+        throw InputError(where(file, e) + ": " + key + ": needs both start and goal");
+      PosePair p;
+      p.id = static_cast<int>(i);
+      p.start = read_pose(e["start"], file, key + ".start");
+      p.goal = read_pose(e["goal"], file, key + ".goal");
+      ps.list.push_back(p);
+    }
+  } else if (kind == "file") {
+    ps.kind = PairSource::Kind::kFile;
+    ps.file = resolve(dir, expand_env(as_string(v, file, "pairs.file"), where(file, v)));
+    ps.list = read_pairs_csv(ps.file);
+  } else if (kind == "random") {
+    ps.kind = PairSource::Kind::kRandom;
+    if (!v.IsMap()) throw InputError(where(file, v) + ": pairs.random: expected {count, seed, min_distance_m}");
+    detail::reject_duplicate_keys(v, file, "pairs.random");
+    bool have_count = false;
+    for (const auto& f : v) {
+      const std::string k = f.first.Scalar();
+      const std::string key = "pairs.random." + k;
+      if (k == "count") {
+        const long long c = as_int(f.second, file, key);
+        if (c < 1 || c > 1000000)
+          throw InputError(where(file, f.second) + ": " + key + ": expected an integer in [1, 1000000]");
+        ps.count = static_cast<int>(c);
+        have_count = true;
+      } else if (k == "seed") {
+        const long long s = as_int(f.second, file, key);
+        if (s < 0) throw InputError(where(file, f.second) + ": " + key + ": expected an integer >= 0");
+        ps.seed = static_cast<std::uint64_t>(s);
+      } else if (k == "min_distance_m") {
+        ps.min_distance_m = as_double(f.second, file, key);
+        if (ps.min_distance_m < 0.0)
+          throw InputError(where(file, f.second) + ": " + key + ": expected a value >= 0");
+      } else {
+        throw InputError(where(file, f.first) + ": unknown key '" + key +
+                         "' (expected count, seed, min_distance_m)");
+      }
+    }
+    if (!have_count) throw InputError(where(file, v) + ": pairs.random: missing key 'count'");
+  } else {
+    throw InputError(where(file, kv.first) + ": unknown key 'pairs." + kind +
+                     "' (expected list, file or random)");
+  }
+  return ps;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const std::string& explicit_config,
+                       const std::vector<std::string>& sets) {
+  const YAML::Node root = detail::load_yaml_file(path);
+  if (!root.IsMap()) throw InputError(path + ": expected a scenario mapping (name, terrain, ...)");
+  detail::reject_duplicate_keys(root, path, "");
+  const fs::path dir = fs::path(path).parent_path();
+
+  Scenario sc;
+  sc.path = path;
+  sc.name = fs::path(path).stem().string();
+  std::string scenario_base;
+  for (const auto& kv : root) {
+    const std::string k = kv.first.Scalar();
+    if (k == "name") {
+      sc.name = as_string(kv.second, path, "name");
+    } else if (k == "terrain") {
+      sc.terrain = resolve(dir, expand_env(as_string(kv.second, path, "terrain"), where(path, kv.second)));
+    } else if (k == "config") {
+      scenario_base = resolve(dir, as_string(kv.second, path, "config"));
+    } else if (k == "pairs") {
+      sc.pairs = read_pairs(kv.second, path, dir);
+    } else if (!detail::is_section(k)) {
+      throw InputError(where(path, kv.first) + ": unknown key '" + k +
+                       "' (expected name, terrain, config, pairs, or a section: vehicle, limits, "
+                       "mapping, bench)");
+    }
+  }
+  if (sc.terrain.empty()) throw InputError(path + ": missing key 'terrain' (the cloud file)");
+
+  sc.base_config = !explicit_config.empty() ? explicit_config : scenario_base;
+  if (!sc.base_config.empty()) apply_file(sc.config, sc.base_config);
+  for (const auto& kv : root) {
+    const std::string k = kv.first.Scalar();
+    if (detail::is_section(k)) detail::apply_section(sc.config, k, kv.second, path);
+  }
+  for (const auto& s : sets) apply_set(sc.config, s);
+  validate(sc.config);
+  return sc;
+}
+
+}  // namespace uneven::config

@@ -1,0 +1,299 @@
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "uneven/config/loader.hpp"
+#include "uneven/core/error.hpp"
+#include "uneven/core/text.hpp"
+#include "yaml_internal.hpp"
+
+namespace uneven::config {
+namespace detail {
+
+std::string where(const std::string& file, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  if (m.line < 0) return file;
+  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+YAML::Node load_yaml_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open YAML file");
+  try {
+    YAML::Node root = YAML::Load(in);
+    return root;
+  } catch (const YAML::ParserException& e) {
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": invalid YAML: " + e.msg);
+  }
+}
+
+void reject_duplicate_keys(const YAML::Node& map, const std::string& file,
+                           const std::string& path) {
+  std::set<std::string> seen;
+  for (const auto& kv : map) {
+    const std::string k = kv.first.Scalar();
+    if (!seen.insert(k).second)
+      throw InputError(where(file, kv.first) + ": duplicate key '" + (path.empty() ? "" : path + ".") +
+                       k + "'");
+  }
+}
+
+static std::string describe(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+double as_double(const YAML::Node& node, const std::string& file, const std::string& key) {
+  if (node.IsScalar()) {
+    if (auto v = parse_double(node.Scalar())) {
+      if (std::isfinite(*v)) return *v;
+    }
+  }
+  throw InputError(where(file, node) + ": " + key + ": expected a finite number, got " +
+                   describe(node));
+}
+
+long long as_int(const YAML::Node& node, const std::string& file, const std::string& key) {
+  if (node.IsScalar()) {
+    if (auto v = parse_int(node.Scalar())) return *v;
+  }
+  throw InputError(where(file, node) + ": " + key + ": expected an integer, got " +
+                   describe(node));
+}
+
+std::string as_string(const YAML::Node& node, const std::string& file, const std::string& key) {
+  if (node.IsScalar()) return node.Scalar();
+  throw InputError(where(file, node) + ": " + key + ": expected a string, got " + describe(node));
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::as_double;
+using detail::as_int;
+using detail::where;
+
+/// One configuration key: how to read it from YAML and how to print it.
+struct Param {
+  std::string key;  // "section.name"
+  std::function<void(Config&, const YAML::Node&, const std::string& file)> set;
+  std::function<std::string(const Config&)> get;
+};
+
+template <typename Access>
+Param make_double(std::string key, Access access) {
+  Param p{key, nullptr, nullptr};
+  p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
+    access(c) = as_double(n, file, key);
+  };
+  p.get = [access](const Config& c) { return format_double(access(const_cast<Config&>(c))); };
+  return p;
+}
+
+template <typename Access>
+Param make_int(std::string key, Access access) {
+  Param p{key, nullptr, nullptr};
+  p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
+    const long long v = as_int(n, file, key);
+    if (v < -2147483647LL || v > 2147483647LL)
+      throw InputError(where(file, n) + ": " + key + ": integer out of range");
+    access(c) = static_cast<int>(v);
+  };
+  p.get = [access](const Config& c) { return std::to_string(access(const_cast<Config&>(c))); };
+  return p;
+}
+
+template <size_t N, typename Access>
+Param make_array(std::string key, Access access) {
+  Param p{key, nullptr, nullptr};
+  p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
+    if (!n.IsSequence() || n.size() != N)
+      throw InputError(where(file, n) + ": " + key + ": expected a list of " + std::to_string(N) +
+                       " numbers");
+    std::array<double, N> v{};
+    for (size_t i = 0; i < N; ++i) v[i] = as_double(n[i], file, key + "[" + std::to_string(i) + "]");
+    access(c) = v;
+  };
+  p.get = [access](const Config& c) {
+    const auto& v = access(const_cast<Config&>(c));
+    std::string s = "[";
+    for (size_t i = 0; i < N; ++i) s += (i ? ", " : "") + format_double(v[i]);
+    return s + "]";
+  };
+  return p;
+}
+
+template <typename E, typename Access>
+Param make_enum(std::string key, Access access, std::vector<std::pair<std::string, E>> names) {
+  Param p{key, nullptr, nullptr};
+  p.set = [key, access, names](Config& c, const YAML::Node& n, const std::string& file) {
+    const std::string s = detail::as_string(n, file, key);
+    for (const auto& [name, value] : names) {
+      if (name == s) {
+        access(c) = value;
+        return;
+      }
+    }
+    std::string allowed;
+    for (const auto& [name, value] : names) allowed += (allowed.empty() ? "" : " | ") + name;
+    throw InputError(where(file, n) + ": " + key + ": expected one of " + allowed + ", got '" + s +
+                     "'");
+  };
+  p.get = [access, names](const Config& c) {
+    const E v = access(const_cast<Config&>(c));
+    for (const auto& [name, value] : names)
+      if (value == v) return name;
+    return std::string("?");
+  };
+  return p;
+}
+
+#define UNEVEN_FIELD(path) [](Config & c) -> auto& { return c.path; }
+
+const std::vector<Param>& schema() {
+  static const std::vector<Param> params = {
+      make_double("vehicle.wheelbase_m", UNEVEN_FIELD(vehicle.wheelbase_m)),
+      make_double("vehicle.max_steer_rad", UNEVEN_FIELD(vehicle.max_steer_rad)),
+      make_double("vehicle.max_steer_rate_radps", UNEVEN_FIELD(vehicle.max_steer_rate_radps)),
+      make_double("vehicle.steer_lag_s", UNEVEN_FIELD(vehicle.steer_lag_s)),
+      make_double("limits.v_max_mps", UNEVEN_FIELD(limits.v_max_mps)),
+      make_double("limits.a_lon_mps2", UNEVEN_FIELD(limits.a_lon_mps2)),
+      make_double("limits.a_lat_mps2", UNEVEN_FIELD(limits.a_lat_mps2)),
+      make_double("limits.c_min", UNEVEN_FIELD(limits.c_min)),
+      make_double("limits.sigma_max", UNEVEN_FIELD(limits.sigma_max)),
+      make_array<4>("mapping.bounds", UNEVEN_FIELD(mapping.bounds)),
+      make_double("mapping.xy_resolution", UNEVEN_FIELD(mapping.xy_resolution)),
+      make_int("mapping.yaw_cells", UNEVEN_FIELD(mapping.yaw_cells)),
+      make_enum<YawLayout>("mapping.yaw_layout", UNEVEN_FIELD(mapping.yaw_layout),
+                           {{"periodic", YawLayout::kPeriodic},
+                            {"reference", YawLayout::kReference}}),
+      make_array<3>("mapping.ellipsoid", UNEVEN_FIELD(mapping.ellipsoid)),
+      make_int("mapping.iterations", UNEVEN_FIELD(mapping.iterations)),
+      make_double("mapping.forward_offset_m", UNEVEN_FIELD(mapping.forward_offset_m)),
+      make_double("mapping.sigma_scale", UNEVEN_FIELD(mapping.sigma_scale)),
+      make_int("mapping.min_points", UNEVEN_FIELD(mapping.min_points)),
+      make_enum<UnknownPolicy>("mapping.unknown_policy", UNEVEN_FIELD(mapping.unknown_policy),
+                               {{"free", UnknownPolicy::kFree},
+                                {"occupied", UnknownPolicy::kOccupied}}),
+      make_array<6>("mapping.crop_box", UNEVEN_FIELD(mapping.crop_box)),
+      make_double("mapping.voxel_leaf_m", UNEVEN_FIELD(mapping.voxel_leaf_m)),
+      make_int("bench.jobs", UNEVEN_FIELD(bench.jobs)),
+  };
+  return params;
+}
+
+#undef UNEVEN_FIELD
+
+const Param* find_param(const std::string& key) {
+  for (const auto& p : schema())
+    if (p.key == key) return &p;
+  return nullptr;
+}
+
+std::string section_of(const std::string& key) { return key.substr(0, key.find('.')); }
+
+std::string known_keys_of(const std::string& section) {
+  std::string s;
+  for (const auto& p : schema())
+    if (section_of(p.key) == section) s += (s.empty() ? "" : ", ") + p.key.substr(section.size() + 1);
+  return s;
+}
+
+}  // namespace
+
+namespace detail {
+
+bool is_section(const std::string& name) {
+  for (const auto& p : schema())
+    if (section_of(p.key) == name) return true;
+  return false;
+}
+
+void apply_section(Config& config, const std::string& section, const YAML::Node& node,
+                   const std::string& file) {
+  if (!node.IsMap())
+    throw InputError(where(file, node) + ": " + section + ": expected a mapping of keys");
+  reject_duplicate_keys(node, file, section);
+  for (const auto& kv : node) {
+    const std::string key = section + "." + kv.first.Scalar();
+    const Param* p = find_param(key);
+    if (!p)
+      throw InputError(where(file, kv.first) + ": unknown key '" + key + "' (known keys in " +
+                       section + ": " + known_keys_of(section) + ")");
+    p->set(config, kv.second, file);
+    config.sources[key] = where(file, kv.second);
+  }
+}
+
+}  // namespace detail
+
+void apply_file(Config& config, const std::string& path) {
+  const YAML::Node root = detail::load_yaml_file(path);
+  if (root.IsNull()) return;  // an empty file overrides nothing
+  if (!root.IsMap()) throw InputError(where(path, root) + ": expected a mapping of sections");
+  detail::reject_duplicate_keys(root, path, "");
+  for (const auto& kv : root) {
+    const std::string section = kv.first.Scalar();
+    if (!detail::is_section(section))
+      throw InputError(where(path, kv.first) + ": unknown section '" + section +
+                       "' (expected vehicle, limits, mapping or bench)");
+    detail::apply_section(config, section, kv.second, path);
+  }
+}
+
+void apply_set(Config& config, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set '" + assignment + "': expected KEY=VALUE, e.g. mapping.xy_resolution=0.1");
+  const std::string key = trim(assignment.substr(0, eq));
+  const std::string value = assignment.substr(eq + 1);
+  const Param* p = find_param(key);
+  if (!p) {
+    std::string hint;
+    if (detail::is_section(section_of(key)))
+      hint = " (known keys in " + section_of(key) + ": " + known_keys_of(section_of(key)) + ")";
+    throw InputError("--set " + key + ": unknown key" + hint);
+  }
+  YAML::Node node;
+  try {
+    node = YAML::Load(value);
+  } catch (const YAML::ParserException& e) {
+    throw InputError("--set " + key + ": value '" + value + "' is not valid YAML: " + e.msg);
+  }
+  p->set(config, node, "--set");
+  config.sources[key] = "--set";
+}
+
+std::string to_yaml(const Config& config) {
+  std::ostringstream out;
+  std::string section;
+  for (const auto& p : schema()) {
+    const std::string s = section_of(p.key);
+    if (s != section) {
+      out << s << ":\n";
+      section = s;
+    }
+    out << "  " << p.key.substr(s.size() + 1) << ": " << p.get(config) << "\n";
+  }
+  return out.str();
+}
+
+std::vector<std::string> parameter_keys() {
+  std::vector<std::string> keys;
+  for (const auto& p : schema()) keys.push_back(p.key);
+  return keys;
+}
+
+std::string value_text(const Config& config, const std::string& key) {
+  const Param* p = find_param(key);
+  if (!p) throw InputError("unknown configuration key '" + key + "'");
+  return p->get(config);
+}
+
+}  // namespace uneven::config

@@ -1,0 +1,58 @@
+#include "uneven/mapping/builder.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <memory>
+
+#include "uneven/core/progress.hpp"
+#include "uneven/mapping/plane_fit.hpp"
+#include "uneven/mapping/point_index.hpp"
+
+namespace uneven::mapping {
+
+PoseMap build_pose_map(const std::vector<Point3>& points, const config::MappingConfig& m, int jobs,
+                       bool progress, BuildStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const GridSpec spec = GridSpec::from_config(m);
+  PoseMap map(spec);
+  // Buckets of about half the ellipsoid's long axis keep the column gather tight.
+  const PointIndex index(points, std::max(0.05, 0.5 * m.ellipsoid[0]));
+  const PlaneFitter fitter(index, m);
+
+  const int threads = jobs > 0 ? jobs : tbb::info::default_concurrency();
+  std::unique_ptr<Progress> bar;
+  if (progress) bar = std::make_unique<Progress>("mapping", spec.nx);
+  tbb::enumerable_thread_specific<FitWorkspace> workspaces;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(0, spec.nx, [&](int ix) {
+      FitWorkspace& ws = workspaces.local();
+      const double x = spec.x_center(ix);
+      for (int iy = 0; iy < spec.ny; ++iy) {
+        const double y = spec.y_center(iy);
+        fitter.gather_column(x, y, ws);
+        for (int k = 0; k < spec.nyaw; ++k) {
+          const PlaneFit f = fitter.fit(x, y, spec.yaw_center(k), ws);
+          const std::int64_t i = spec.index(ix, iy, k);
+          map.cells()[i] = {static_cast<float>(f.z), static_cast<float>(f.sigma),
+                            static_cast<float>(f.a), static_cast<float>(f.b)};
+          map.flags()[i] = f.unknown ? kUnknown : kFitted;
+        }
+      }
+      if (bar) bar->advance();
+    });
+  });
+  if (bar) bar->finish();
+  if (stats) {
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats->threads = threads;
+  }
+  return map;
+}
+
+}  // namespace uneven::mapping

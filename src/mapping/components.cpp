@@ -1,0 +1,110 @@
+#include "uneven/mapping/components.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "uneven/core/error.hpp"
+#include "uneven/core/random.hpp"
+#include "uneven/core/text.hpp"
+
+namespace uneven::mapping {
+
+std::vector<std::int64_t> largest_free_component(const TerrainMap& map) {
+  const GridSpec& g = map.spec();
+  const std::int64_t n = static_cast<std::int64_t>(g.nx) * g.ny;
+  std::vector<std::int32_t> label(static_cast<std::size_t>(n), -1);
+  std::vector<std::int64_t> best, current, stack;
+  std::int32_t next = 0;
+  for (std::int64_t s = 0; s < n; ++s) {
+    if (label[s] >= 0 || !map.column_traversable(static_cast<int>(s / g.ny), static_cast<int>(s % g.ny)))
+      continue;
+    current.clear();
+    stack.assign(1, s);
+    label[s] = next;
+    while (!stack.empty()) {
+      const std::int64_t c = stack.back();
+      stack.pop_back();
+      current.push_back(c);
+      const int ix = static_cast<int>(c / g.ny), iy = static_cast<int>(c % g.ny);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int jx = ix + dx, jy = iy + dy;
+          if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 || jx >= g.nx || jy >= g.ny) continue;
+          const std::int64_t k = static_cast<std::int64_t>(jx) * g.ny + jy;
+          if (label[k] >= 0 || !map.column_traversable(jx, jy)) continue;
+          label[k] = next;
+          stack.push_back(k);
+        }
+    }
+    ++next;
+    if (current.size() > best.size()) best = current;
+  }
+  std::sort(best.begin(), best.end());
+  return best;
+}
+
+std::vector<PosePair> draw_random_pairs(const TerrainMap& map, int count, std::uint64_t seed,
+                                        double min_distance_m, const std::string& source) {
+  const std::vector<std::int64_t> comp = largest_free_component(map);
+  if (comp.empty())
+    throw InputError(source + ": pairs.random: no xy cell is traversable at every yaw; "
+                     "expected some free ground (check limits.c_min, limits.sigma_max and "
+                     "mapping.unknown_policy)");
+  const GridSpec& g = map.spec();
+  Rng rng(seed);
+  auto pose_at = [&](std::int64_t col) {
+    return Pose2{g.x_center(static_cast<int>(col / g.ny)), g.y_center(static_cast<int>(col % g.ny)),
+                 rng.uniform(-kPi, kPi)};
+  };
+  std::vector<PosePair> pairs;
+  const long long max_tries = 1000LL * count + 10000;
+  long long tries = 0;
+  while (static_cast<int>(pairs.size()) < count) {
+    if (++tries > max_tries)
+      throw InputError(source + ": pairs.random: could not draw " + std::to_string(count) +
+                       " pairs at least " + format_double(min_distance_m) +
+                       " m apart in the largest traversable region (" +
+                       std::to_string(comp.size()) + " cells); expected a smaller min_distance_m");
+    PosePair p;
+    p.start = pose_at(comp[rng.index(comp.size())]);
+    p.goal = pose_at(comp[rng.index(comp.size())]);
+    if (std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y) < min_distance_m) continue;
+    if (min_distance_m <= 0.0 && p.goal.x == p.start.x && p.goal.y == p.start.y &&
+        p.goal.yaw == p.start.yaw)
+      continue;
+    p.id = static_cast<int>(pairs.size());
+    pairs.push_back(p);
+  }
+  return pairs;
+}
+
+void export_ply(const TerrainMap& map, double yaw, const std::string& path) {
+  const GridSpec& g = map.spec();
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) throw RunError(path + ": cannot create file: " + std::strerror(errno));
+  const long long n = static_cast<long long>(g.nx) * g.ny;
+  std::fprintf(f,
+               "ply\nformat binary_little_endian 1.0\ncomment uneven pose map at yaw %.6f rad\n"
+               "element vertex %lld\nproperty float x\nproperty float y\nproperty float z\n"
+               "property float nx\nproperty float ny\nproperty float nz\nproperty float sigma\n"
+               "property uchar traversable\nproperty uchar unknown\nend_header\n",
+               yaw, n);
+  const int k = g.yaw_cell(yaw);
+  bool ok = true;
+  for (int ix = 0; ix < g.nx && ok; ++ix)
+    for (int iy = 0; iy < g.ny && ok; ++iy) {
+      const CellValue& c = map.pose_map().at(ix, iy, k);
+      const float nz = static_cast<float>(std::sqrt(std::max(0.0, 1.0 - double(c.a) * c.a - double(c.b) * c.b)));
+      const float v[7] = {static_cast<float>(g.x_center(ix)), static_cast<float>(g.y_center(iy)),
+                          c.z, c.a, c.b, nz, c.sigma};
+      const unsigned char flags[2] = {static_cast<unsigned char>(map.cell_traversable(ix, iy, k)),
+                                      static_cast<unsigned char>(map.cell_unknown(ix, iy, k))};
+      ok = std::fwrite(v, sizeof v, 1, f) == 1 && std::fwrite(flags, 2, 1, f) == 1;
+    }
+  ok = std::fclose(f) == 0 && ok;
+  if (!ok) throw RunError(path + ": write failed: " + std::strerror(errno));
+}
+
+}  // namespace uneven::mapping

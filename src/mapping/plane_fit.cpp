@@ -1,0 +1,161 @@
+#include "uneven/mapping/plane_fit.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "uneven/mapping/point_index.hpp"
+
+namespace uneven::mapping {
+
+PlaneFitter::PlaneFitter(const PointIndex& index, const config::MappingConfig& m)
+    : index_(index), m_(m) {
+  const double e_max = std::max({m.ellipsoid[0], m.ellipsoid[1], m.ellipsoid[2]});
+  // The query point moves at most forward_offset from the column centre, and the ellipsoid lies
+  // inside the sphere of radius e_max around it.
+  column_radius_ = m.forward_offset_m + e_max + 1e-4;
+}
+
+void PlaneFitter::gather_column(double x, double y, FitWorkspace& ws) const {
+  ws.dx.clear();
+  ws.dy.clear();
+  ws.dz.clear();
+  ws.cx = x;
+  ws.cy = y;
+  const double r2 = column_radius_ * column_radius_;
+  const auto& pts = index_.points();
+  index_.for_each_near(x, y, column_radius_, [&](std::size_t i) {
+    const double dx = pts[i].x - x, dy = pts[i].y - y;
+    if (dx * dx + dy * dy > r2) return;
+    ws.dx.push_back(static_cast<float>(dx));
+    ws.dy.push_back(static_cast<float>(dy));
+    ws.dz.push_back(pts[i].z);
+  });
+  ws.mask.resize(ws.dx.size());
+}
+
+namespace {
+
+/// Body frame from the normal and the heading (DESIGN.md 2): y_b = normalize(z_b x x_yaw),
+/// x_b = y_b x z_b. A normal parallel to the heading (only after a degenerate fit) falls back to
+/// the horizontal lateral axis instead of dividing by zero.
+void body_frame(const Eigen::Vector3d& zb, double yaw, Eigen::Vector3d& xb, Eigen::Vector3d& yb) {
+  const Eigen::Vector3d xyaw(std::cos(yaw), std::sin(yaw), 0.0);
+  yb = zb.cross(xyaw);
+  const double n = yb.norm();
+  yb = n > 1e-12 ? Eigen::Vector3d(yb / n) : Eigen::Vector3d(-xyaw.y(), xyaw.x(), 0.0);
+  xb = yb.cross(zb);
+}
+
+}  // namespace
+
+PlaneFit PlaneFitter::fit(double x, double y, double yaw, FitWorkspace& ws) const {
+  const auto& pts = index_.points();
+  const std::size_t n_cand = ws.dx.size();
+  const float inv_ex = static_cast<float>(1.0 / m_.ellipsoid[0]);
+  const float inv_ey = static_cast<float>(1.0 / m_.ellipsoid[1]);
+  const float inv_ez = static_cast<float>(1.0 / m_.ellipsoid[2]);
+
+  PlaneFit fit;
+  Eigen::Vector3d zb(0.0, 0.0, 1.0);
+  double z = 0.0;
+  for (int it = 0; it < m_.iterations; ++it) {
+    Eigen::Vector3d xb, yb;
+    body_frame(zb, yaw, xb, yb);
+    // The forward shift uses x_b's horizontal components as they are (not renormalised), as the
+    // authors do: on a slope it is shorter than forward_offset.
+    const double px = x + xb.x() * m_.forward_offset_m;
+    const double py = y + xb.y() * m_.forward_offset_m;
+    if (it == 0) z = pts[index_.nearest_xy(px, py)].z;
+    const double pz = z;
+
+    // Ellipsoid membership in body coordinates, strict < 1, over the column's candidates.
+    const float qx = static_cast<float>(px - ws.cx), qy = static_cast<float>(py - ws.cy),
+                qz = static_cast<float>(pz);
+    const float r00 = static_cast<float>(xb.x()) * inv_ex, r01 = static_cast<float>(xb.y()) * inv_ex,
+                r02 = static_cast<float>(xb.z()) * inv_ex;
+    const float r10 = static_cast<float>(yb.x()) * inv_ey, r11 = static_cast<float>(yb.y()) * inv_ey,
+                r12 = static_cast<float>(yb.z()) * inv_ey;
+    const float r20 = static_cast<float>(zb.x()) * inv_ez, r21 = static_cast<float>(zb.y()) * inv_ez,
+                r22 = static_cast<float>(zb.z()) * inv_ez;
+    const float* __restrict dxs = ws.dx.data();
+    const float* __restrict dys = ws.dy.data();
+    const float* __restrict dzs = ws.dz.data();
+    float* __restrict mask = ws.mask.data();
+    for (std::size_t j = 0; j < n_cand; ++j) {
+      const float dx = dxs[j] - qx, dy = dys[j] - qy, dz = dzs[j] - qz;
+      const float u = r00 * dx + r01 * dy + r02 * dz;
+      const float v = r10 * dx + r11 * dy + r12 * dz;
+      const float w = r20 * dx + r21 * dy + r22 * dz;
+      mask[j] = (u * u + v * v + w * w < 1.0f) ? 1.0f : 0.0f;
+    }
+    // Moments relative to the query point, in double (offsets are below a metre, so the
+    // one-pass covariance loses nothing that matters).
+    double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+    for (std::size_t j = 0; j < n_cand; ++j) {
+      const double mk = mask[j];
+      const double dx = (static_cast<double>(dxs[j]) - qx) * mk;
+      const double dy = (static_cast<double>(dys[j]) - qy) * mk;
+      const double dz = (static_cast<double>(dzs[j]) - qz) * mk;
+      n += mk;
+      sx += dx; sy += dy; sz += dz;
+      sxx += dx * dx; sxy += dx * dy; sxz += dx * dz;
+      syy += dy * dy; syz += dy * dz; szz += dz * dz;
+    }
+    const int count = static_cast<int>(n + 0.5);
+    fit.points = count;
+    if (count == 0) {
+      // Empty ellipsoid: flat, smooth, at the query height (the authors' rule); unknown ground.
+      fit = PlaneFit{pz, 0.0, 0.0, 0.0, 1.0, 0, true};
+    } else if (count < m_.min_points) {
+      fit = PlaneFit{pz + sz / n, 0.0, 0.0, 0.0, 1.0, count, true};
+    } else {
+      const double mx = sx / n, my = sy / n, mz = sz / n;
+      Eigen::Matrix3d cov;
+      cov(0, 0) = sxx / n - mx * mx;
+      cov(1, 1) = syy / n - my * my;
+      cov(2, 2) = szz / n - mz * mz;
+      cov(0, 1) = cov(1, 0) = sxy / n - mx * my;
+      cov(0, 2) = cov(2, 0) = sxz / n - mx * mz;
+      cov(1, 2) = cov(2, 1) = syz / n - my * mz;
+      const double trace = cov.trace();
+      fit.z = pz + mz;
+      fit.points = count;
+      fit.unknown = false;
+      if (!(trace > 1e-14)) {
+        // All points coincide (one point): no plane. The authors' code gets NaN here and stores
+        // sigma 1 with a horizontal normal, i.e. an occupied cell.
+        fit.sigma = 1.0;
+        fit.a = 1.0;
+        fit.b = 0.0;
+        fit.c = 0.0;
+      } else {
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+        es.computeDirect(cov);
+        const Eigen::Vector3d lambda = es.eigenvalues().cwiseMax(0.0);
+        Eigen::Vector3d normal = es.eigenvectors().col(0).normalized();
+        if (normal.z() < 0.0) normal = -normal;
+        fit.a = normal.x();
+        fit.b = normal.y();
+        fit.c = normal.z();
+        fit.sigma = std::min(1.0, m_.sigma_scale * lambda(0) / lambda.sum());
+        // Collinear points fix no plane; with min_points >= 3 (a plane needs three points in
+        // general position) such a fit counts as too few points.
+        if (m_.min_points >= 3 && lambda(1) <= 1e-9 * trace) {
+          fit = PlaneFit{pz + mz, 0.0, 0.0, 0.0, 1.0, count, true};
+        }
+      }
+    }
+    zb = Eigen::Vector3d(fit.a, fit.b, fit.c);
+    z = fit.z;
+  }
+  return fit;
+}
+
+PlaneFit PlaneFitter::fit_pose(double x, double y, double yaw) const {
+  FitWorkspace ws;
+  gather_column(x, y, ws);
+  return fit(x, y, yaw, ws);
+}
+
+}  // namespace uneven::mapping

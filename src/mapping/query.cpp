@@ -1,0 +1,169 @@
+#include "uneven/mapping/query.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uneven::mapping {
+
+TerrainMap::TerrainMap(PoseMap map, const config::LimitsConfig& limits,
+                       config::UnknownPolicy unknown)
+    : map_(std::move(map)), limits_(limits), unknown_(unknown) {
+  const GridSpec& g = map_.spec();
+  const std::size_t n = static_cast<std::size_t>(g.cell_count());
+  occupancy_.assign(n, 0);
+  column_blocked_.assign(static_cast<std::size_t>(g.nx) * g.ny, 0);
+  const double c_min2 = limits_.c_min * limits_.c_min;
+  for (std::size_t i = 0; i < n; ++i) {
+    const CellValue& v = map_.cells()[i];
+    const double c2 = 1.0 - double(v.a) * v.a - double(v.b) * v.b;  // c >= c_min <=> c^2 >= c_min^2
+    bool blocked = c2 < c_min2 || v.sigma > limits_.sigma_max;
+    if ((map_.flags()[i] & kUnknown) && unknown_ == config::UnknownPolicy::kOccupied) blocked = true;
+    occupancy_[i] = blocked ? 1 : 0;
+    if (blocked) column_blocked_[i / static_cast<std::size_t>(g.nyaw)] = 1;
+  }
+}
+
+TerrainMap::Fractions TerrainMap::fractions() const {
+  Fractions f;
+  const std::size_t n = occupancy_.size();
+  std::size_t occupied = 0, unknown = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    occupied += occupancy_[i];
+    unknown += (map_.flags()[i] & kUnknown) ? 1 : 0;
+  }
+  std::size_t free_cols = 0;
+  for (auto b : column_blocked_) free_cols += b == 0;
+  f.occupied = double(occupied) / double(n);
+  f.free = 1.0 - f.occupied;
+  f.unknown = double(unknown) / double(n);
+  f.free_columns = double(free_cols) / double(column_blocked_.size());
+  return f;
+}
+
+bool TerrainMap::traversable(double x, double y, double yaw) const {
+  const GridSpec& g = map_.spec();
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
+    return false;
+  const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
+  const int iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
+  return cell_traversable(ix, iy, g.yaw_cell(yaw));
+}
+
+bool TerrainMap::traversable_any_yaw(double x, double y) const {
+  const GridSpec& g = map_.spec();
+  if (!std::isfinite(x) || !std::isfinite(y) || !g.contains(x, y)) return false;
+  const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
+  const int iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
+  return column_traversable(ix, iy);
+}
+
+namespace {
+
+/// Interpolation position along one axis of cell centres: lower index, fraction, and d(frac)/d(q).
+struct Axis {
+  int i0, i1;
+  double f, df;
+};
+
+/// Non-periodic axis: constant outside the outermost centres (zero derivative there).
+Axis clamp_axis(double q, double origin, double res, int n) {
+  const double u = (q - origin) / res - 0.5;
+  if (n == 1 || u <= 0.0) return {0, 0, 0.0, 0.0};
+  if (u >= n - 1) return {n - 1, n - 1, 0.0, 0.0};
+  const int i0 = static_cast<int>(std::floor(u));
+  return {i0, i0 + 1, u - i0, 1.0 / res};
+}
+
+Axis ring_axis(double yaw, double origin, double res, int n) {
+  double u = (yaw - origin) / res - 0.5;
+  u = std::fmod(u, static_cast<double>(n));
+  if (u < 0.0) u += n;
+  int i0 = static_cast<int>(std::floor(u));
+  if (i0 >= n) i0 = n - 1;  // fmod rounding at the top
+  return {i0, (i0 + 1) % n, u - i0, 1.0 / res};
+}
+
+}  // namespace
+
+bool TerrainMap::sample(double x, double y, double yaw, TerrainSample& s) const {
+  const GridSpec& g = map_.spec();
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
+    return false;
+  const Axis ax = clamp_axis(x, g.x_min, g.xy_resolution, g.nx);
+  const Axis ay = clamp_axis(y, g.y_min, g.xy_resolution, g.ny);
+  Axis at;
+  if (g.yaw_periodic) {
+    at = ring_axis(yaw, g.yaw_min, g.yaw_resolution, g.nyaw);
+  } else {
+    at = clamp_axis(wrap_angle(yaw), g.yaw_min, g.yaw_resolution, g.nyaw);
+  }
+  // Corner values of the four channels.
+  double v[4] = {0, 0, 0, 0}, dvx[4] = {0, 0, 0, 0}, dvy[4] = {0, 0, 0, 0}, dvt[4] = {0, 0, 0, 0};
+  const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
+  const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
+  const double sx[2] = {-ax.df, ax.df}, sy[2] = {-ay.df, ay.df}, st[2] = {-at.df, at.df};
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) {
+        const CellValue& c = map_.at(xs[i], ys[j], ts[k]);
+        const double ch[4] = {c.z, c.sigma, c.a, c.b};
+        const double w = wx[i] * wy[j] * wt[k];
+        const double gx = sx[i] * wy[j] * wt[k], gy = wx[i] * sy[j] * wt[k],
+                     gt = wx[i] * wy[j] * st[k];
+        for (int q = 0; q < 4; ++q) {
+          v[q] += w * ch[q];
+          dvx[q] += gx * ch[q];
+          dvy[q] += gy * ch[q];
+          dvt[q] += gt * ch[q];
+        }
+      }
+  s.z = v[0];
+  s.sigma = v[1];
+  s.a = v[2];
+  s.b = v[3];
+  s.d_z = {dvx[0], dvy[0], dvt[0]};
+  s.d_sigma = {dvx[1], dvy[1], dvt[1]};
+  s.d_a = {dvx[2], dvy[2], dvt[2]};
+  s.d_b = {dvx[3], dvy[3], dvt[3]};
+  terrain_factors(yaw, s);
+  return true;
+}
+
+void terrain_factors(double yaw, TerrainSample& s) {
+  // Floors keep every square root and division finite even for a vertical normal; the
+  // traversability limit (c_min) is far above them.
+  constexpr double kMinC2 = 1e-8;
+  const double ct = std::cos(yaw), st = std::sin(yaw);
+  const double ab2 = s.a * s.a + s.b * s.b;
+  double c2 = 1.0 - ab2;
+  Eigen::Vector3d d_c2 = -2.0 * (s.a * s.d_a + s.b * s.d_b);
+  if (c2 < kMinC2) {
+    c2 = kMinC2;
+    d_c2.setZero();
+  }
+  s.c = std::sqrt(c2);
+  s.d_c = d_c2 / (2.0 * s.c);
+  // t = a cos(yaw) + b sin(yaw), s' = a sin(yaw) - b cos(yaw); both depend on yaw explicitly.
+  const double t = s.a * ct + s.b * st;
+  const double sv = s.a * st - s.b * ct;
+  const Eigen::Vector3d d_t = s.d_a * ct + s.d_b * st + Eigen::Vector3d(0.0, 0.0, -sv);
+  const Eigen::Vector3d d_sv = s.d_a * st - s.d_b * ct + Eigen::Vector3d(0.0, 0.0, t);
+  // 1 - t^2 = c^2 + s'^2 >= c^2 > 0.
+  const double q2 = std::max(1.0 - t * t, kMinC2);
+  const Eigen::Vector3d d_q2 = (1.0 - t * t) > kMinC2 ? Eigen::Vector3d(-2.0 * t * d_t)
+                                                       : Eigen::Vector3d::Zero();
+  const double q = std::sqrt(q2);
+  const Eigen::Vector3d d_q = d_q2 / (2.0 * q);
+  s.cos_phi_x = q;
+  s.d_cos_phi_x = d_q;
+  s.cos_phi_y = s.c / q;
+  s.d_cos_phi_y = (s.d_c * q - s.c * d_q) / q2;
+  s.sin_vphi_x = -t * s.c / q;
+  s.d_sin_vphi_x = -((d_t * s.c + t * s.d_c) * q - t * s.c * d_q) / q2;
+  s.sin_vphi_y = sv / q;
+  s.d_sin_vphi_y = (d_sv * q - sv * d_q) / q2;
+  s.cos_xi = s.c;
+  s.d_cos_xi = s.d_c;
+}
+
+}  // namespace uneven::mapping

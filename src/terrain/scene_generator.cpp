@@ -1,0 +1,161 @@
+#include <algorithm>
+#include <cmath>
+
+#include "uneven/core/error.hpp"
+#include "uneven/core/random.hpp"
+#include "uneven/core/text.hpp"
+#include "uneven/terrain/scene.hpp"
+
+namespace uneven::terrain {
+
+namespace {
+const std::pair<const char*, SceneKind> kKinds[] = {{"hills", SceneKind::kHills},
+                                                    {"crater", SceneKind::kCrater},
+                                                    {"ramps", SceneKind::kRamps},
+                                                    {"rough", SceneKind::kRough},
+                                                    {"plane", SceneKind::kPlane}};
+
+double smoothstep(double e0, double e1, double x) {
+  const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
+}
+}  // namespace
+
+SceneKind parse_scene_kind(const std::string& name) {
+  for (const auto& [n, k] : kKinds)
+    if (name == n) return k;
+  throw InputError("--kind " + name + ": expected one of hills, crater, ramps, rough, plane");
+}
+
+const char* scene_kind_name(SceneKind kind) {
+  for (const auto& [n, k] : kKinds)
+    if (kind == k) return n;
+  return "?";
+}
+
+std::vector<std::string> scene_kind_names() {
+  std::vector<std::string> v;
+  for (const auto& [n, k] : kKinds) v.push_back(n);
+  return v;
+}
+
+SceneSurface::SceneSurface(const SceneOptions& o) : options_(o) {
+  Rng rng(o.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(o.kind));
+  const double half = 0.5 * o.size_m;
+  switch (o.kind) {
+    case SceneKind::kHills: {
+      // Gaussian hills; the steepest slope of one is 0.61 h / w, so the taller narrow ones exceed
+      // the default 36.9 degree limit (c_min 0.8) on their flanks while most ground stays
+      // traversable but tilted.
+      const int n = 6 + static_cast<int>(o.size_m * o.size_m / 12.0);
+      for (int i = 0; i < n; ++i)
+        bumps_.push_back({rng.uniform(-half, half), rng.uniform(-half, half), rng.uniform(0.2, 0.9),
+                          rng.uniform(0.5, 1.3)});
+      break;
+    }
+    case SceneKind::kRough: {
+      // Gravel patches: centres and radii.
+      const int n = 4 + static_cast<int>(o.size_m * o.size_m / 10.0);
+      for (int i = 0; i < n; ++i)
+        bumps_.push_back({rng.uniform(-half, half), rng.uniform(-half, half), rng.uniform(0.015, 0.04),
+                          rng.uniform(0.3, 0.8)});
+      break;
+    }
+    case SceneKind::kRamps: {
+      // Ramps (slope along x or y) and steps, placed on a coarse lattice so they do not overlap.
+      for (double cx = -half + 1.5; cx < half - 1.0; cx += 3.0)
+        for (double cy = -half + 1.5; cy < half - 1.0; cy += 3.0)
+          bumps_.push_back({cx + rng.uniform(-0.3, 0.3), cy + rng.uniform(-0.3, 0.3),
+                            rng.uniform(0.15, 0.35), std::floor(rng.uniform(0.0, 4.0))});
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+double SceneSurface::height(double x, double y) const {
+  switch (options_.kind) {
+    case SceneKind::kPlane:
+      return std::tan(options_.tilt_rad) * x;
+    case SceneKind::kHills: {
+      double z = 0.05 * std::sin(0.7 * x) * std::cos(0.5 * y);
+      for (const auto& b : bumps_) {
+        const double d2 = (x - b.x) * (x - b.x) + (y - b.y) * (y - b.y);
+        z += b.h * std::exp(-d2 / (2.0 * b.w * b.w));
+      }
+      return z;
+    }
+    case SceneKind::kCrater: {
+      // A bowl of radius R with a raised rim, on gently undulating ground.
+      const double r = std::hypot(x, y);
+      const double R = 0.3 * options_.size_m;
+      const double rim = 0.35 * std::exp(-std::pow((r - R) / (0.12 * options_.size_m), 2.0));
+      const double bowl = r < R ? -0.5 * (1.0 - (r / R) * (r / R)) : 0.0;
+      return rim + bowl + 0.03 * std::sin(0.9 * x + 0.4 * y);
+    }
+    case SceneKind::kRamps: {
+      double z = 0.0;
+      for (const auto& b : bumps_) {
+        const double u = x - b.x, v = y - b.y;
+        const int type = static_cast<int>(b.w);  // 0,1 ramps along x / y; 2,3 steps along x / y
+        const double along = (type % 2 == 0) ? u : v, across = (type % 2 == 0) ? v : u;
+        if (std::abs(across) > 0.8) continue;
+        if (type < 2) {
+          // 1.2 m long incline up to a 0.6 m plateau, then down again.
+          z += b.h * smoothstep(-1.2, -0.3, along) * (1.0 - smoothstep(0.3, 1.2, along));
+        } else {
+          // A sharp step: a 2 cm transition, steep enough to be untraversable.
+          z += 0.5 * b.h * smoothstep(-0.01, 0.01, along) * (1.0 - smoothstep(0.6, 0.62, along));
+        }
+      }
+      return z;
+    }
+    case SceneKind::kRough:
+      return 0.08 * std::sin(0.5 * x) * std::sin(0.4 * y);
+  }
+  return 0.0;
+}
+
+double SceneSurface::gravel(double x, double y) const {
+  if (options_.kind != SceneKind::kRough) return 0.0;
+  double a = 0.0;
+  for (const auto& b : bumps_) {
+    const double d = std::hypot(x - b.x, y - b.y);
+    if (d < b.w) a = std::max(a, b.h);
+  }
+  return a;
+}
+
+Cloud generate_scene(const SceneOptions& o) {
+  if (!(o.size_m > 0.0) || !std::isfinite(o.size_m))
+    throw InputError("--size " + format_double(o.size_m) + ": expected a size > 0 [m]");
+  if (!(o.density > 0.0) || !std::isfinite(o.density))
+    throw InputError("--density " + format_double(o.density) + ": expected points per m^2 > 0");
+  if (!(std::abs(o.tilt_rad) < 1.4))
+    throw InputError("--tilt " + format_double(o.tilt_rad) + ": expected |tilt| < 1.4 rad");
+  const double spacing = 1.0 / std::sqrt(o.density);
+  const long long per_side = static_cast<long long>(std::ceil(o.size_m / spacing));
+  if (per_side * per_side > 50000000LL)
+    throw InputError("--size/--density: " + std::to_string(per_side * per_side) +
+                     " points requested; expected at most 5e7");
+  const double cell = o.size_m / static_cast<double>(per_side);
+  const double x0 = -0.5 * o.size_m;
+  SceneSurface surface(o);
+  Rng rng(o.seed);
+  Cloud cloud;
+  cloud.points.reserve(static_cast<size_t>(per_side * per_side));
+  for (long long i = 0; i < per_side; ++i) {
+    for (long long j = 0; j < per_side; ++j) {
+      const double x = x0 + (static_cast<double>(i) + rng.uniform()) * cell;
+      const double y = x0 + (static_cast<double>(j) + rng.uniform()) * cell;
+      double z = surface.height(x, y);
+      const double g = surface.gravel(x, y);
+      if (g > 0.0) z += g * (2.0 * rng.uniform() - 1.0);
+      cloud.points.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)});
+    }
+  }
+  return cloud;
+}
+
+}  // namespace uneven::terrain

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared data (../shared) for conformance tests; CONTRACT.md section 1.
+set(UNEVEN_SHARED_DIR_DEFAULT "${CMAKE_SOURCE_DIR}/../shared")
+
+function(uneven_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE uneven_mapping uneven_terrain uneven_config uneven_core
+                        uneven_warnings GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    UNEVEN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    UNEVEN_SHARED_DIR_DEFAULT="${UNEVEN_SHARED_DIR_DEFAULT}"
+    UNEVEN_BINARY="$<TARGET_FILE:uneven>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${name}")
+endfunction()
+
+uneven_test(test_core core/test_text.cpp)
+uneven_test(test_config config/test_config.cpp)
+uneven_test(test_terrain terrain/test_cloud_io.cpp terrain/test_scene.cpp)
+uneven_test(test_mapping mapping/test_plane_fit.cpp mapping/test_query.cpp mapping/test_cache.cpp
+            mapping/test_conformance.cpp)
+uneven_test(test_cli cli/test_cli.cpp)
+add_dependencies(test_cli uneven)

@@ -1,0 +1,110 @@
+// End-to-end tests of the uneven binary: exit statuses, messages and files.
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace uneven {
+namespace {
+
+using test::run_uneven;
+using test::TempDir;
+
+const char* kSmallMap = "--set 'mapping.bounds=[-1, 1, -1, 1]' --set mapping.yaw_cells=8";
+
+TEST(Cli, VersionAndHelp) {
+  auto r = run_uneven("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("uneven 0."), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("commit"), std::string::npos);
+  for (const char* cmd : {"map", "plan", "bench", "check", "merge", "track", "scene generate"}) {
+    r = run_uneven(std::string(cmd) + " --help");
+    EXPECT_EQ(r.status, 0) << cmd;
+    EXPECT_NE(r.out.find("--config"), std::string::npos) << cmd;
+  }
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run_uneven("").status, 2);
+  EXPECT_EQ(run_uneven("frobnicate").status, 2);
+  EXPECT_EQ(run_uneven("map").status, 2);  // --terrain is required
+  EXPECT_EQ(run_uneven("map --terrain x.pcd --jobs -3").status, 2);
+}
+
+TEST(Cli, UnbuiltCommandsSaySoAndExitTwo) {
+  TempDir t;
+  test::write_text(t.file("s.yaml"), "terrain: t.pcd\n");
+  for (const std::string& cmd : {"plan " + t.file("s.yaml"), std::string("bench"), "check " + t.path(),
+                                "merge " + t.path(), "track --trajectory x.csv " + t.file("s.yaml")}) {
+    const auto r = run_uneven(cmd);
+    EXPECT_EQ(r.status, 2) << cmd;
+    EXPECT_NE(r.err.find("not built yet"), std::string::npos) << cmd << ": " << r.err;
+  }
+}
+
+TEST(Cli, SceneThenMapThenQueryAndExport) {
+  TempDir t;
+  auto r = run_uneven("scene generate --kind hills --seed 3 --size 2.5 --density 900 --out " +
+                      t.file("h.pcd"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string cache = t.file("h.map");
+  r = run_uneven("map --terrain " + t.file("h.pcd") + " " + kSmallMap + " --cache " + cache);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("40 x 40 x 8 = 12800 cells"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("built"), std::string::npos) << r.out;
+  r = run_uneven("map --terrain " + t.file("h.pcd") + " " + kSmallMap + " --cache " + cache);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("loaded"), std::string::npos) << r.out;
+
+  test::write_text(t.file("q.csv"), "x,y,yaw\n0.1,0.2,0.3\n5,5,0\n");
+  r = run_uneven("map --terrain " + t.file("h.pcd") + " " + kSmallMap + " --cache " + cache +
+                 " --query " + t.file("q.csv") + " --out " + t.file("v.csv") + " --export-ply " +
+                 t.file("m.ply") + " --yaw 0.5");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string values = test::read_text(t.file("v.csv"));
+  EXPECT_EQ(values.rfind("x,y,yaw,z,zb_x,zb_y,zb_z,sigma,traversable,in_map\n", 0), 0u) << values;
+  EXPECT_NE(values.find("\n5,5,0,,,,,,0,0\n"), std::string::npos) << values;
+  EXPECT_NE(r.err.find("outside the map"), std::string::npos) << r.err;
+  const std::string ply = test::read_text(t.file("m.ply"));
+  EXPECT_EQ(ply.rfind("ply\nformat binary_little_endian", 0), 0u);
+  EXPECT_NE(ply.find("element vertex 1600"), std::string::npos);
+}
+
+TEST(Cli, StaleCacheWarnsAndRebuildsOrRefuses) {
+  TempDir t;
+  ASSERT_EQ(run_uneven("scene generate --kind plane --size 2.5 --density 400 --out " + t.file("p.pcd")).status, 0);
+  const std::string base = "map --terrain " + t.file("p.pcd") + " " + kSmallMap + " --cache " + t.file("p.map");
+  ASSERT_EQ(run_uneven(base).status, 0);
+  auto r = run_uneven(base + " --set mapping.iterations=3 --no-rebuild");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("mapping.iterations was 2, now 3"), std::string::npos) << r.err;
+  r = run_uneven(base + " --set mapping.iterations=3");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("rebuilding"), std::string::npos) << r.err;
+  // A corrupted cache is rebuilt, not used.
+  std::string bytes = test::read_text(t.file("p.map"));
+  bytes[bytes.size() - 100] ^= 1;
+  test::write_text(t.file("p.map"), bytes);
+  r = run_uneven(base + " --set mapping.iterations=3");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.err.find("checksum"), std::string::npos) << r.err;
+}
+
+TEST(Cli, BadInputExitsTwoWithAMessage) {
+  TempDir t;
+  auto r = run_uneven("map --terrain " + t.file("none.pcd"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("none.pcd: terrain file not found"), std::string::npos) << r.err;
+  test::write_text(t.file("s.yaml"), "terrain: t.pcd\nmapping:\n  ellipsoid: [0.2, -0.1, 0.1]\n");
+  r = run_uneven("map --terrain " + t.file("s.yaml"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("mapping.ellipsoid"), std::string::npos) << r.err;
+  r = run_uneven("map --terrain x.pcd --set limits.nope=1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("unknown key"), std::string::npos) << r.err;
+  r = run_uneven("scene generate --kind moon --out " + t.file("m.pcd"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("hills, crater"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace uneven

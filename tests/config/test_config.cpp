@@ -1,0 +1,175 @@
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+#include "uneven/config/loader.hpp"
+#include "uneven/config/scenario.hpp"
+#include "uneven/core/error.hpp"
+
+namespace uneven::config {
+namespace {
+
+using test::TempDir;
+using test::write_text;
+
+/// Expects an InputError whose message contains every fragment.
+template <typename F>
+void expect_input_error(F&& f, std::initializer_list<std::string> fragments) {
+  try {
+    f();
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    for (const auto& frag : fragments) EXPECT_NE(msg.find(frag), std::string::npos) << msg;
+  }
+}
+
+TEST(Config, DefaultYamlEqualsBuiltInDefaults) {
+  Config from_file;
+  apply_file(from_file, test::source_dir() + "/configs/default.yaml");
+  EXPECT_EQ(to_yaml(from_file), to_yaml(Config{}));
+  // Every schema key is spelled out in default.yaml.
+  EXPECT_EQ(from_file.sources.size(), parameter_keys().size());
+}
+
+TEST(Config, ReferenceProfileHasTheAuthorsSettings) {
+  Config c;
+  apply_file(c, test::source_dir() + "/configs/reference.yaml");
+  validate(c);
+  EXPECT_EQ(c.mapping.yaw_layout, YawLayout::kReference);
+  EXPECT_EQ(c.mapping.unknown_policy, UnknownPolicy::kFree);
+  EXPECT_EQ(c.mapping.min_points, 1);
+  EXPECT_EQ(yaw_cell_count(c.mapping), 64);
+  EXPECT_DOUBLE_EQ(c.mapping.crop_box[4], -0.01);
+}
+
+TEST(Config, UnknownKeyNamesFileLineAndKey) {
+  TempDir t;
+  write_text(t.file("c.yaml"), "mapping:\n  xy_resolution: 0.1\n  xy_resolutoin: 0.1\n");
+  Config c;
+  expect_input_error([&] { apply_file(c, t.file("c.yaml")); },
+                     {t.file("c.yaml") + ":3:", "unknown key 'mapping.xy_resolutoin'", "xy_resolution"});
+}
+
+TEST(Config, WrongTypeNamesFileLineAndKey) {
+  TempDir t;
+  write_text(t.file("c.yaml"), "limits:\n  v_max_mps: fast\n");
+  Config c;
+  expect_input_error([&] { apply_file(c, t.file("c.yaml")); },
+                     {":2:", "limits.v_max_mps", "expected a finite number", "'fast'"});
+  write_text(t.file("d.yaml"), "mapping:\n  bounds: [1, 2, 3]\n");
+  expect_input_error([&] { apply_file(c, t.file("d.yaml")); },
+                     {":2:", "mapping.bounds", "list of 4 numbers"});
+  write_text(t.file("e.yaml"), "mapping:\n  yaw_cells: 6.5\n");
+  expect_input_error([&] { apply_file(c, t.file("e.yaml")); }, {"mapping.yaw_cells", "integer"});
+  write_text(t.file("f.yaml"), "mapping:\n  unknown_policy: maybe\n");
+  expect_input_error([&] { apply_file(c, t.file("f.yaml")); }, {"free | occupied", "'maybe'"});
+}
+
+TEST(Config, DuplicateKeysAreRejected) {
+  TempDir t;
+  write_text(t.file("c.yaml"), "limits:\n  c_min: 0.8\n  c_min: 0.9\n");
+  Config c;
+  expect_input_error([&] { apply_file(c, t.file("c.yaml")); }, {":3:", "duplicate key 'limits.c_min'"});
+}
+
+TEST(Config, SyntaxErrorAndMissingFile) {
+  TempDir t;
+  write_text(t.file("c.yaml"), "limits: [1, 2\n");
+  Config c;
+  expect_input_error([&] { apply_file(c, t.file("c.yaml")); }, {t.file("c.yaml"), "invalid YAML"});
+  expect_input_error([&] { apply_file(c, t.file("none.yaml")); }, {"none.yaml", "cannot open"});
+}
+
+TEST(Config, SetOverridesAndIsStrict) {
+  Config c;
+  apply_set(c, "mapping.xy_resolution=0.1");
+  apply_set(c, "mapping.bounds=[-2, 2, -3, 3]");
+  apply_set(c, "mapping.yaw_layout=reference");
+  EXPECT_DOUBLE_EQ(c.mapping.xy_resolution, 0.1);
+  EXPECT_DOUBLE_EQ(c.mapping.bounds[3], 3.0);
+  EXPECT_EQ(c.mapping.yaw_layout, YawLayout::kReference);
+  EXPECT_EQ(c.sources.at("mapping.xy_resolution"), "--set");
+  expect_input_error([&] { apply_set(c, "mapping.nope=1"); }, {"--set mapping.nope", "unknown key"});
+  expect_input_error([&] { apply_set(c, "limits.c_min=abc"); }, {"limits.c_min", "finite number"});
+  expect_input_error([&] { apply_set(c, "no_equals"); }, {"KEY=VALUE"});
+}
+
+TEST(Config, ValidationRejectsBadValues) {
+  auto bad = [](const std::string& set, std::initializer_list<std::string> frags) {
+    expect_input_error([&] { load_config("", {set}); }, frags);
+  };
+  bad("mapping.xy_resolution=-0.05", {"mapping.xy_resolution", "> 0", "--set"});
+  bad("mapping.xy_resolution=0", {"mapping.xy_resolution", "> 0"});
+  bad("mapping.bounds=[1, 1, 0, 2]", {"mapping.bounds", "area > 0"});
+  bad("mapping.bounds=[0, 1.03, 0, 1]", {"mapping.bounds", "whole multiples"});
+  bad("mapping.ellipsoid=[0.2, 0, 0.1]", {"mapping.ellipsoid", "semi-axes > 0"});
+  bad("mapping.yaw_cells=2", {"mapping.yaw_cells", "[4, 1024]"});
+  bad("limits.c_min=1.5", {"limits.c_min", "(0, 1]"});
+  bad("mapping.min_points=0", {"mapping.min_points"});
+  EXPECT_NO_THROW(load_config("", {}));
+}
+
+TEST(Scenario, ResolvesPathsAndAppliesOverridesInOrder) {
+  TempDir t;
+  write_text(t.file("base.yaml"), "mapping:\n  xy_resolution: 0.1\n  iterations: 3\n");
+  write_text(t.file("s.yaml"),
+             "name: demo\nterrain: clouds/t.pcd\nconfig: base.yaml\nmapping:\n  iterations: 4\n"
+             "pairs:\n  list:\n    - {start: [0, 0, 0], goal: [1, 1, 0.5]}\n"
+             "    - {start: [1, 0, 0], goal: [2, 1, 0]}\n");
+  const Scenario s = load_scenario(t.file("s.yaml"), "", {"mapping.iterations=5"});
+  EXPECT_EQ(s.name, "demo");
+  EXPECT_EQ(s.terrain, t.path() + "/clouds/t.pcd");
+  EXPECT_DOUBLE_EQ(s.config.mapping.xy_resolution, 0.1);  // from the base
+  EXPECT_EQ(s.config.mapping.iterations, 5);              // --set wins over the scenario
+  ASSERT_EQ(s.pairs.list.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.pairs.list[0].goal.yaw, 0.5);
+  EXPECT_EQ(s.pairs.list[1].id, 1);
+}
+
+TEST(Scenario, PairsFromCsvAndRandom) {
+  TempDir t;
+  write_text(t.file("p.csv"), "sx,sy,syaw,gx,gy,gyaw\n0,0,0,1,1,1\n-1,-1,0,2,2,0\n");
+  write_text(t.file("s.yaml"), "terrain: t.pcd\npairs:\n  file: p.csv\n");
+  const Scenario s = load_scenario(t.file("s.yaml"), "", {});
+  ASSERT_EQ(s.pairs.list.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.pairs.list[1].goal.x, 2.0);
+  write_text(t.file("r.yaml"), "terrain: t.pcd\npairs:\n  random: {count: 10, seed: 3, min_distance_m: 2}\n");
+  const Scenario r = load_scenario(t.file("r.yaml"), "", {});
+  EXPECT_EQ(r.pairs.kind, PairSource::Kind::kRandom);
+  EXPECT_EQ(r.pairs.count, 10);
+  EXPECT_EQ(r.pairs.seed, 3u);
+}
+
+TEST(Scenario, StrictErrors) {
+  TempDir t;
+  write_text(t.file("a.yaml"), "terrain: t.pcd\nplanner: fast\n");
+  expect_input_error([&] { load_scenario(t.file("a.yaml"), "", {}); }, {":2:", "unknown key 'planner'"});
+  write_text(t.file("b.yaml"), "name: x\n");
+  expect_input_error([&] { load_scenario(t.file("b.yaml"), "", {}); }, {"missing key 'terrain'"});
+  write_text(t.file("c.yaml"), "terrain: t.pcd\npairs:\n  random: {seed: 1}\n");
+  expect_input_error([&] { load_scenario(t.file("c.yaml"), "", {}); }, {"missing key 'count'"});
+  write_text(t.file("d.yaml"), "terrain: t.pcd\npairs:\n  list:\n    - {start: [0, 0], goal: [1, 1, 0]}\n");
+  expect_input_error([&] { load_scenario(t.file("d.yaml"), "", {}); }, {":4:", "pairs.list[0].start", "[x, y, yaw]"});
+  write_text(t.file("e.yaml"), "terrain: t.pcd\nmapping:\n  voxel_leaf_m: -1\n");
+  expect_input_error([&] { load_scenario(t.file("e.yaml"), "", {}); }, {t.file("e.yaml") + ":3:", "mapping.voxel_leaf_m"});
+}
+
+TEST(PairsCsv, RejectsMissingColumnsAndBadValues) {
+  expect_input_error([] { parse_pairs_csv("sx,sy,syaw,gx,gy\n1,2,3,4,5\n", "p.csv"); },
+                     {"p.csv:1", "missing column 'gyaw'"});
+  expect_input_error([] { parse_pairs_csv("sx,sy,syaw,gx,gy,gyaw\n1,2,x,4,5,6\n", "p.csv"); },
+                     {"p.csv:2", "column 'syaw'", "'x'"});
+  expect_input_error([] { parse_pairs_csv("sx,sy,syaw,gx,gy,gyaw\n1,2,nan,4,5,6\n", "p.csv"); },
+                     {"p.csv:2", "finite"});
+  expect_input_error([] { parse_pairs_csv("sx,sy,syaw,gx,gy,gyaw\n1,2,3\n", "p.csv"); },
+                     {"p.csv:2", "expected 6 fields"});
+  expect_input_error([] { parse_pairs_csv("", "p.csv"); }, {"p.csv", "empty"});
+  const auto p = parse_pairs_csv("gyaw,gy,gx,pair_id,sx,sy,syaw\n1,2,3,7,4,5,6\n", "p.csv");
+  ASSERT_EQ(p.size(), 1u);
+  EXPECT_EQ(p[0].id, 7);
+  EXPECT_DOUBLE_EQ(p[0].goal.x, 3.0);
+  EXPECT_DOUBLE_EQ(p[0].start.yaw, 6.0);
+}
+
+}  // namespace
+}  // namespace uneven::config

@@ -1,0 +1,198 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "map_fixtures.hpp"
+#include "uneven/core/error.hpp"
+#include "uneven/mapping/components.hpp"
+
+namespace uneven::mapping {
+namespace {
+
+/// Every channel of a sample, in a fixed order, with its gradient.
+std::vector<std::pair<double, Eigen::Vector3d>> channels(const TerrainSample& s) {
+  return {{s.z, s.d_z},
+          {s.sigma, s.d_sigma},
+          {s.a, s.d_a},
+          {s.b, s.d_b},
+          {s.c, s.d_c},
+          {s.cos_phi_x, s.d_cos_phi_x},
+          {s.cos_phi_y, s.d_cos_phi_y},
+          {s.sin_vphi_x, s.d_sin_vphi_x},
+          {s.sin_vphi_y, s.d_sin_vphi_y},
+          {s.cos_xi, s.d_cos_xi}};
+}
+
+/// Central differences of every channel against the analytic gradient at one pose.
+void check_gradient(const TerrainMap& map, double x, double y, double yaw) {
+  TerrainSample s;
+  ASSERT_TRUE(map.sample(x, y, yaw, s));
+  const auto analytic = channels(s);
+  const double h = 1e-6;
+  for (int axis = 0; axis < 3; ++axis) {
+    double p[3] = {x, y, yaw}, m[3] = {x, y, yaw};
+    p[axis] += h;
+    m[axis] -= h;
+    TerrainSample sp, sm;
+    ASSERT_TRUE(map.sample(p[0], p[1], p[2], sp));
+    ASSERT_TRUE(map.sample(m[0], m[1], m[2], sm));
+    const auto cp = channels(sp), cm = channels(sm);
+    for (size_t c = 0; c < analytic.size(); ++c) {
+      const double fd = (cp[c].first - cm[c].first) / (2 * h);
+      const double an = analytic[c].second[axis];
+      EXPECT_NEAR(an, fd, 1e-5 * std::max(1.0, std::abs(fd)))
+          << "channel " << c << " axis " << axis << " at (" << x << ", " << y << ", " << yaw << ")";
+    }
+  }
+}
+
+class QueryTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { map_ = new TerrainMap(test::hills_map()); }
+  static void TearDownTestSuite() { delete map_; }
+  static TerrainMap* map_;
+};
+TerrainMap* QueryTest::map_ = nullptr;
+
+TEST_F(QueryTest, GradientsMatchFiniteDifferencesAtRandomPoses) {
+  Rng rng(11);
+  for (int i = 0; i < 200; ++i)
+    check_gradient(*map_, rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9), rng.uniform(-kPi, kPi));
+}
+
+TEST_F(QueryTest, GradientsAtCellBordersAndTheYawWrap) {
+  const GridSpec& g = map_->spec();
+  // Cell borders lie midway between the interpolation knots (cell centres).
+  for (int i = 5; i < 35; i += 7) {
+    const double xb = g.x_min + i * g.xy_resolution;
+    const double yb = g.y_min + (i + 3) * g.xy_resolution;
+    check_gradient(*map_, xb, 0.13, 0.4);
+    check_gradient(*map_, -0.21, yb, -1.1);
+    check_gradient(*map_, xb, yb, g.yaw_min + 3 * g.yaw_resolution);  // a yaw cell border
+  }
+  // The ring seam lies between the last and the first yaw cell, around +-pi.
+  for (double yaw : {kPi - 1e-3, -kPi + 1e-3, kPi, -kPi, 3 * kPi + 0.01})
+    check_gradient(*map_, 0.31, -0.27, yaw);
+}
+
+TEST_F(QueryTest, YawWrapsPeriodically) {
+  TerrainSample a, b;
+  ASSERT_TRUE(map_->sample(0.2, 0.3, 0.5, a));
+  ASSERT_TRUE(map_->sample(0.2, 0.3, 0.5 + 4 * kPi, b));
+  EXPECT_NEAR(a.z, b.z, 1e-9);
+  EXPECT_NEAR(a.a, b.a, 1e-9);
+  ASSERT_TRUE(map_->sample(0.2, 0.3, kPi - 1e-9, a));
+  ASSERT_TRUE(map_->sample(0.2, 0.3, -kPi + 1e-9, b));
+  EXPECT_NEAR(a.z, b.z, 1e-6);  // continuous across the seam
+}
+
+TEST_F(QueryTest, CellCentresReturnStoredValues) {
+  const GridSpec& g = map_->spec();
+  for (int ix : {3, 17, 30})
+    for (int k : {0, 5, 15}) {
+      TerrainSample s;
+      ASSERT_TRUE(map_->sample(g.x_center(ix), g.y_center(ix), g.yaw_center(k), s));
+      const CellValue& c = map_->pose_map().at(ix, ix, k);
+      EXPECT_NEAR(s.z, c.z, 1e-6);
+      EXPECT_NEAR(s.a, c.a, 1e-6);
+      EXPECT_NEAR(s.sigma, c.sigma, 1e-6);
+    }
+}
+
+TEST_F(QueryTest, FactorsMatchTheBodyFrame) {
+  Rng rng(5);
+  for (int i = 0; i < 50; ++i) {
+    TerrainSample s;
+    const double yaw = rng.uniform(-kPi, kPi);
+    ASSERT_TRUE(map_->sample(rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9), yaw, s));
+    const Eigen::Vector3d zb(s.a, s.b, s.c);
+    const Eigen::Vector3d xyaw(std::cos(yaw), std::sin(yaw), 0), yyaw(-std::sin(yaw), std::cos(yaw), 0);
+    const Eigen::Vector3d yb = zb.cross(xyaw).normalized();
+    const Eigen::Vector3d xb = yb.cross(zb);
+    EXPECT_NEAR(s.cos_phi_x, xb.dot(xyaw), 1e-9);
+    EXPECT_NEAR(s.cos_phi_y, yb.dot(yyaw), 1e-9);
+    EXPECT_NEAR(s.sin_vphi_x, xb.z(), 1e-9);
+    EXPECT_NEAR(s.sin_vphi_y, yb.z(), 1e-9);
+    EXPECT_NEAR(s.cos_xi, zb.z(), 1e-12);
+  }
+}
+
+TEST_F(QueryTest, OffMapAndNonFiniteQueriesAreReported) {
+  TerrainSample s;
+  s.z = 123.0;
+  EXPECT_FALSE(map_->sample(1.2, 0.0, 0.0, s));
+  EXPECT_FALSE(map_->sample(0.0, -1.01, 0.0, s));
+  EXPECT_FALSE(map_->sample(std::nan(""), 0.0, 0.0, s));
+  EXPECT_FALSE(map_->sample(0.0, 0.0, INFINITY, s));
+  EXPECT_EQ(s.z, 123.0);
+  EXPECT_FALSE(map_->traversable(5.0, 0.0, 0.0));
+  EXPECT_FALSE(map_->traversable_any_yaw(0.0, 5.0));
+}
+
+TEST(Factors, VerticalNormalStaysFinite) {
+  TerrainSample s;
+  s.a = 1.0;
+  s.b = 0.0;
+  s.d_a = Eigen::Vector3d(1, 0, 0);
+  for (double yaw : {0.0, 1.0, kPi / 2}) {
+    terrain_factors(yaw, s);
+    for (const auto& [v, g] : channels(s)) {
+      EXPECT_TRUE(std::isfinite(v));
+      EXPECT_TRUE(g.allFinite());
+    }
+  }
+}
+
+TEST(Traversability, SteepAndRoughCellsAreBlocked) {
+  // A plane steeper than acos(c_min) = 36.9 degrees on the left half, level on the right.
+  const auto pts = test::sample_surface([](double x, double) { return x < 0 ? -0.9 * x : 0.0; }, 1.5, 0.02);
+  auto m = test::small_grid();
+  const TerrainMap map(build_pose_map(pts, m, 0, false), config::LimitsConfig{}, m.unknown_policy);
+  EXPECT_FALSE(map.traversable(-0.6, 0.0, 0.0));   // 42 degrees
+  EXPECT_TRUE(map.traversable(0.6, 0.0, 1.0));
+  EXPECT_FALSE(map.traversable_any_yaw(-0.6, 0.3));
+  const auto comp = largest_free_component(map);
+  EXPECT_GT(comp.size(), 300u);
+  for (auto col : comp) EXPECT_GT(map.spec().x_center(static_cast<int>(col / map.spec().ny)), -0.2);
+}
+
+TEST(Traversability, UnknownPolicy) {
+  // Points only on the right half: the left half is unknown ground.
+  auto pts = test::sample_surface([](double, double) { return 0.0; }, 1.2, 0.02);
+  std::vector<Point3> right;
+  for (const auto& p : pts)
+    if (p.x > 0) right.push_back(p);
+  auto m = test::small_grid();
+  m.unknown_policy = config::UnknownPolicy::kOccupied;
+  const TerrainMap occ(build_pose_map(right, m, 0, false), config::LimitsConfig{}, m.unknown_policy);
+  const TerrainMap fre(build_pose_map(right, m, 0, false), config::LimitsConfig{},
+                       config::UnknownPolicy::kFree);
+  EXPECT_FALSE(occ.traversable(-0.7, 0.0, 0.0));
+  EXPECT_TRUE(fre.traversable(-0.7, 0.0, 0.0));
+  EXPECT_TRUE(occ.traversable(0.7, 0.0, 0.0));
+  EXPECT_GT(occ.fractions().unknown, 0.3);
+}
+
+TEST(RandomPairs, DeterministicAndInsideTheComponent) {
+  const TerrainMap map = test::hills_map();
+  const auto a = draw_random_pairs(map, 20, 4, 0.8, "test");
+  const auto b = draw_random_pairs(map, 20, 4, 0.8, "test");
+  const auto c = draw_random_pairs(map, 20, 5, 0.8, "test");
+  ASSERT_EQ(a.size(), 20u);
+  bool differs = false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].start.x, b[i].start.x);
+    EXPECT_EQ(a[i].goal.yaw, b[i].goal.yaw);
+    differs |= a[i].start.x != c[i].start.x;
+    EXPECT_GE(std::hypot(a[i].goal.x - a[i].start.x, a[i].goal.y - a[i].start.y), 0.8);
+    EXPECT_TRUE(map.traversable_any_yaw(a[i].start.x, a[i].start.y));
+    EXPECT_TRUE(map.traversable_any_yaw(a[i].goal.x, a[i].goal.y));
+    EXPECT_GE(a[i].start.yaw, -kPi);
+    EXPECT_LT(a[i].start.yaw, kPi);
+  }
+  EXPECT_TRUE(differs);
+  EXPECT_THROW(draw_random_pairs(map, 5, 1, 50.0, "test"), InputError);
+}
+
+}  // namespace
+}  // namespace uneven::mapping
