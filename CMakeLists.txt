@@ -35,6 +35,10 @@ foreach(pkg VTK OpenNI OpenNI2 Pcap libusb ENSENSO davidSDK DSSDK RSSDK RSSDK2)
   set(CMAKE_DISABLE_FIND_PACKAGE_${pkg} ON)
 endforeach()
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters)
+# OMPL 1.5's CMake package has no imported target and hard-codes Boost paths: use the library
+# and headers directly (../shared/STACK.md).
+find_package(ompl REQUIRED)
+find_library(OMPL_LIBRARY ompl REQUIRED)
 find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 find_library(XXHASH_LIBRARY xxhash REQUIRED)
 
@@ -52,6 +56,7 @@ add_library(uneven_core
   src/core/progress.cpp
   src/core/hash.cpp
   src/core/text.cpp
+  src/core/path.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(uneven_core PUBLIC include)
 target_link_libraries(uneven_core PUBLIC Eigen3::Eigen PRIVATE uneven_warnings spdlog::spdlog
@@ -86,8 +91,19 @@ target_link_libraries(uneven_mapping PUBLIC uneven_core uneven_config uneven_ter
                       PRIVATE uneven_warnings TBB::tbb)
 target_include_directories(uneven_mapping PRIVATE ${XXHASH_INCLUDE_DIR})
 
+add_library(uneven_frontend
+  src/frontend/validity.cpp
+  src/frontend/dubins.cpp
+  src/frontend/ompl_planner.cpp
+  src/frontend/hybrid_astar.cpp
+  src/frontend/initial_guess.cpp
+  src/frontend/factory.cpp)
+target_link_libraries(uneven_frontend PUBLIC uneven_mapping uneven_core uneven_config
+                      PRIVATE uneven_warnings ${OMPL_LIBRARY})
+target_include_directories(uneven_frontend SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+
 add_executable(uneven src/cli/main.cpp src/cli/commands.cpp)
-target_link_libraries(uneven PRIVATE uneven_mapping uneven_terrain uneven_config uneven_core
+target_link_libraries(uneven PRIVATE uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
                       uneven_warnings CLI11::CLI11 Threads::Threads)
 set_target_properties(uneven PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
@@ -95,3 +111,8 @@ if(UNEVEN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Benchmarks, run on demand (scripts/), not part of the test suite.
+add_executable(bench_frontend tests/bench/bench_frontend.cpp)
+target_link_libraries(bench_frontend PRIVATE uneven_frontend uneven_mapping uneven_config uneven_core
+                      uneven_warnings)

@@ -31,5 +31,33 @@ mapping:
   crop_box: [-10000, 10000, -10000, 10000, -10000, 10000]  # keep points inside [x0,x1,y0,y1,z0,z1] [m]
   voxel_leaf_m: 0.01           # voxel-grid leaf (centroids); 0 disables the filter [m]
 
+frontend:                      # the initial path (DESIGN.md section 3)
+  planner: rrtstar             # rrtstar | informed_rrtstar | bitstar (OMPL, Dubins curves) | hybrid_astar
+  occupancy: yaw_aware         # yaw_aware: check the cell of each pose | any_yaw: the authors' xy rule
+  seed: 1                      # combined with the pair id: each pair has its own RNG stream [-]
+  max_iterations: 20000        # sampling planners: iterations before giving up (no_path) [-]
+  refine_iterations: 50        # sampling planners: further iterations after the first solution [-]
+  time_limit_s: 1.0            # safety net per query; exceeding it is a timeout [s]
+  range_m: 5.0                 # sampling planners: longest tree edge [m]; long edges reach the exact goal pose
+  goal_bias: 0.1               # sampling planners: probability of sampling the goal [-]
+  rewire_factor: 0.3           # RRT*: scales the number of neighbours considered for rewiring [-]
+  check_step_cells: 0.25       # motion validity step, in grid cells (0.25 x 0.05 m = 1.25 cm) [-]
+  simplify: true               # deterministic greedy shortcutting of the found path
+  hybrid_heading_bins: 72      # hybrid A*: closed-set heading bins over 2 pi (authors: 2) [-]
+  hybrid_cell_m: 0.1           # hybrid A*: closed-set xy cell [m]
+  hybrid_step_m: 0.15          # hybrid A*: arc length of one motion primitive [m]
+  hybrid_steer_samples: 5      # hybrid A*: steering angles spread over [-max, max], odd [-]
+  hybrid_shot_distance_m: 2.0  # hybrid A*: try an analytic Dubins shot to the goal within this [m]
+  hybrid_max_expansions: 200000  # hybrid A*: node expansions before giving up (no_path) [-]
+  hybrid_steer_weight: 0.5     # hybrid A*: extra cost per metre and radian of steering [1/rad]
+  hybrid_sigma_weight: 10      # hybrid A*: extra cost per metre and unit of sigma [-]
+
+backend:                       # trajectory optimisation (DESIGN.md section 4)
+  piece_length_m: 0.3          # arc length of one x-y quintic piece of the initial guess [m]
+  yaw_pieces_per_piece: 2      # yaw pieces per x-y piece (Omega = 2 M) [-]
+  mean_speed_mps: 0.5          # initial total time = time_factor * length / mean_speed [m/s]
+  time_factor: 1.2             # see mean_speed_mps [-]
+  boundary_speed_mps: 0.05     # start and goal speed along the heading [m/s]
+
 bench:
   jobs: 0                      # worker threads for mapping and batches; 0 = all cores [-]

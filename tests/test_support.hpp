@@ -9,6 +9,13 @@
 #include <random>
 #include <string>
 
+#include "uneven/core/status.hpp"
+
+namespace uneven {
+/// Readable statuses in test failure messages.
+inline void PrintTo(PlanStatus s, std::ostream* os) { *os << status_name(s); }
+}  // namespace uneven
+
 namespace uneven::test {
 
 /// A fresh folder under the system temp dir, removed at destruction.

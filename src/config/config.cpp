@@ -99,6 +99,46 @@ void validate(const Config& c) {
     fail(c, "mapping.xy_resolution", format_double(m.xy_resolution),
          "a grid of at most 4e8 cells (this one has " + format_double(cells) + ")");
 
+  const auto& f = c.frontend;
+  if (!(f.max_iterations >= 1))
+    fail(c, "frontend.max_iterations", std::to_string(f.max_iterations), "an integer >= 1");
+  if (!(f.refine_iterations >= 0))
+    fail(c, "frontend.refine_iterations", std::to_string(f.refine_iterations), "an integer >= 0");
+  require_positive(c, "frontend.time_limit_s", f.time_limit_s);
+  require_positive(c, "frontend.range_m", f.range_m);
+  if (!(f.goal_bias >= 0.0 && f.goal_bias <= 1.0))
+    fail(c, "frontend.goal_bias", format_double(f.goal_bias), "a probability in [0, 1]");
+  if (!(f.rewire_factor > 0.0 && f.rewire_factor <= 10.0))
+    fail(c, "frontend.rewire_factor", format_double(f.rewire_factor), "a value in (0, 10]");
+  if (!(f.check_step_cells > 0.0 && f.check_step_cells <= 1.0))
+    fail(c, "frontend.check_step_cells", format_double(f.check_step_cells),
+         "a value in (0, 1] (at most one grid cell per check)");
+  if (!(f.hybrid_heading_bins >= 8 && f.hybrid_heading_bins <= 1024))
+    fail(c, "frontend.hybrid_heading_bins", std::to_string(f.hybrid_heading_bins), "an integer in [8, 1024]");
+  require_positive(c, "frontend.hybrid_cell_m", f.hybrid_cell_m);
+  require_positive(c, "frontend.hybrid_step_m", f.hybrid_step_m);
+  if (!(f.hybrid_steer_samples >= 3 && f.hybrid_steer_samples % 2 == 1 && f.hybrid_steer_samples <= 31))
+    fail(c, "frontend.hybrid_steer_samples", std::to_string(f.hybrid_steer_samples),
+         "an odd integer in [3, 31] (straight ahead is always one of them)");
+  if (!(f.hybrid_shot_distance_m >= 0.0))
+    fail(c, "frontend.hybrid_shot_distance_m", format_double(f.hybrid_shot_distance_m), "a value >= 0");
+  if (!(f.hybrid_max_expansions >= 1))
+    fail(c, "frontend.hybrid_max_expansions", std::to_string(f.hybrid_max_expansions), "an integer >= 1");
+  if (!(f.hybrid_steer_weight >= 0.0))
+    fail(c, "frontend.hybrid_steer_weight", format_double(f.hybrid_steer_weight), "a value >= 0");
+  if (!(f.hybrid_sigma_weight >= 0.0))
+    fail(c, "frontend.hybrid_sigma_weight", format_double(f.hybrid_sigma_weight), "a value >= 0");
+
+  const auto& be = c.backend;
+  require_positive(c, "backend.piece_length_m", be.piece_length_m);
+  if (!(be.yaw_pieces_per_piece >= 1 && be.yaw_pieces_per_piece <= 8))
+    fail(c, "backend.yaw_pieces_per_piece", std::to_string(be.yaw_pieces_per_piece), "an integer in [1, 8]");
+  require_positive(c, "backend.mean_speed_mps", be.mean_speed_mps);
+  require_positive(c, "backend.time_factor", be.time_factor);
+  if (!(be.boundary_speed_mps >= 0.0 && be.boundary_speed_mps <= c.limits.v_max_mps))
+    fail(c, "backend.boundary_speed_mps", format_double(be.boundary_speed_mps),
+         "a value in [0, limits.v_max_mps]");
+
   if (!(c.bench.jobs >= 0))
     fail(c, "bench.jobs", std::to_string(c.bench.jobs), "an integer >= 0 (0 = all cores)");
 }

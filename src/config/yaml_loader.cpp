@@ -109,6 +109,34 @@ Param make_int(std::string key, Access access) {
   return p;
 }
 
+template <typename Access>
+Param make_bool(std::string key, Access access) {
+  Param p{key, nullptr, nullptr};
+  p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
+    const std::string v = n.IsScalar() ? n.Scalar() : "";
+    if (v == "true") access(c) = true;
+    else if (v == "false") access(c) = false;
+    else throw InputError(where(file, n) + ": " + key + ": expected true or false, got " +
+                          (n.IsScalar() ? "'" + v + "'" : std::string("a non-scalar")));
+  };
+  p.get = [access](const Config& c) {
+    return std::string(access(const_cast<Config&>(c)) ? "true" : "false");
+  };
+  return p;
+}
+
+template <typename Access>
+Param make_seed(std::string key, Access access) {
+  Param p{key, nullptr, nullptr};
+  p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
+    const long long v = as_int(n, file, key);
+    if (v < 0) throw InputError(where(file, n) + ": " + key + ": expected an integer >= 0");
+    access(c) = static_cast<std::uint64_t>(v);
+  };
+  p.get = [access](const Config& c) { return std::to_string(access(const_cast<Config&>(c))); };
+  return p;
+}
+
 template <size_t N, typename Access>
 Param make_array(std::string key, Access access) {
   Param p{key, nullptr, nullptr};
@@ -183,6 +211,36 @@ const std::vector<Param>& schema() {
                                 {"occupied", UnknownPolicy::kOccupied}}),
       make_array<6>("mapping.crop_box", UNEVEN_FIELD(mapping.crop_box)),
       make_double("mapping.voxel_leaf_m", UNEVEN_FIELD(mapping.voxel_leaf_m)),
+      make_enum<FrontEndKind>("frontend.planner", UNEVEN_FIELD(frontend.planner),
+                              {{"rrtstar", FrontEndKind::kRrtStar},
+                               {"informed_rrtstar", FrontEndKind::kInformedRrtStar},
+                               {"bitstar", FrontEndKind::kBitStar},
+                               {"hybrid_astar", FrontEndKind::kHybridAStar}}),
+      make_enum<OccupancyRule>("frontend.occupancy", UNEVEN_FIELD(frontend.occupancy),
+                               {{"yaw_aware", OccupancyRule::kYawAware},
+                                {"any_yaw", OccupancyRule::kAnyYaw}}),
+      make_seed("frontend.seed", UNEVEN_FIELD(frontend.seed)),
+      make_int("frontend.max_iterations", UNEVEN_FIELD(frontend.max_iterations)),
+      make_int("frontend.refine_iterations", UNEVEN_FIELD(frontend.refine_iterations)),
+      make_double("frontend.time_limit_s", UNEVEN_FIELD(frontend.time_limit_s)),
+      make_double("frontend.range_m", UNEVEN_FIELD(frontend.range_m)),
+      make_double("frontend.goal_bias", UNEVEN_FIELD(frontend.goal_bias)),
+      make_double("frontend.rewire_factor", UNEVEN_FIELD(frontend.rewire_factor)),
+      make_double("frontend.check_step_cells", UNEVEN_FIELD(frontend.check_step_cells)),
+      make_bool("frontend.simplify", UNEVEN_FIELD(frontend.simplify)),
+      make_int("frontend.hybrid_heading_bins", UNEVEN_FIELD(frontend.hybrid_heading_bins)),
+      make_double("frontend.hybrid_cell_m", UNEVEN_FIELD(frontend.hybrid_cell_m)),
+      make_double("frontend.hybrid_step_m", UNEVEN_FIELD(frontend.hybrid_step_m)),
+      make_int("frontend.hybrid_steer_samples", UNEVEN_FIELD(frontend.hybrid_steer_samples)),
+      make_double("frontend.hybrid_shot_distance_m", UNEVEN_FIELD(frontend.hybrid_shot_distance_m)),
+      make_int("frontend.hybrid_max_expansions", UNEVEN_FIELD(frontend.hybrid_max_expansions)),
+      make_double("frontend.hybrid_steer_weight", UNEVEN_FIELD(frontend.hybrid_steer_weight)),
+      make_double("frontend.hybrid_sigma_weight", UNEVEN_FIELD(frontend.hybrid_sigma_weight)),
+      make_double("backend.piece_length_m", UNEVEN_FIELD(backend.piece_length_m)),
+      make_int("backend.yaw_pieces_per_piece", UNEVEN_FIELD(backend.yaw_pieces_per_piece)),
+      make_double("backend.mean_speed_mps", UNEVEN_FIELD(backend.mean_speed_mps)),
+      make_double("backend.time_factor", UNEVEN_FIELD(backend.time_factor)),
+      make_double("backend.boundary_speed_mps", UNEVEN_FIELD(backend.boundary_speed_mps)),
       make_int("bench.jobs", UNEVEN_FIELD(bench.jobs)),
   };
   return params;
@@ -242,7 +300,7 @@ void apply_file(Config& config, const std::string& path) {
     const std::string section = kv.first.Scalar();
     if (!detail::is_section(section))
       throw InputError(where(path, kv.first) + ": unknown section '" + section +
-                       "' (expected vehicle, limits, mapping or bench)");
+                       "' (expected vehicle, limits, mapping, frontend, backend or bench)");
     detail::apply_section(config, section, kv.second, path);
   }
 }

@@ -5,6 +5,7 @@
 /// with comments (a test keeps the two equal). Stages take their section by const reference.
 /// Units are SI and radians throughout.
 #include <array>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -48,6 +49,42 @@ struct MappingConfig {
   double voxel_leaf_m = 0.01;  ///< voxel-grid leaf (centroids); 0 disables the filter [m]
 };
 
+enum class FrontEndKind { kRrtStar, kInformedRrtStar, kBitStar, kHybridAStar };
+enum class OccupancyRule { kYawAware, kAnyYaw };
+
+/// Front end: the initial path (DESIGN.md section 3). Budgets that decide results are counts;
+/// the time limit is a safety net that yields a `timeout` outcome.
+struct FrontendConfig {
+  FrontEndKind planner = FrontEndKind::kRrtStar;
+  OccupancyRule occupancy = OccupancyRule::kYawAware;  ///< kAnyYaw: the authors' rule
+  std::uint64_t seed = 1;            ///< combined with the pair id: one RNG stream per pair
+  int max_iterations = 20000;        ///< sampling planners: iterations before "no path"
+  int refine_iterations = 50;        ///< sampling planners: iterations after the first solution
+  double time_limit_s = 1.0;         ///< safety net per query [s]
+  double range_m = 5.0;              ///< sampling planners: longest tree edge [m]
+  double goal_bias = 0.1;            ///< sampling planners: probability of sampling the goal
+  double rewire_factor = 0.3;        ///< RRT*: scales the number of neighbours rewired
+  double check_step_cells = 0.25;    ///< motion check step, in mapping.xy_resolution cells
+  bool simplify = true;              ///< greedy shortcutting of the path (deterministic)
+  int hybrid_heading_bins = 72;      ///< hybrid A*: closed-set heading bins over 2 pi
+  double hybrid_cell_m = 0.1;        ///< hybrid A*: closed-set xy cell [m]
+  double hybrid_step_m = 0.15;       ///< hybrid A*: primitive arc length [m]
+  int hybrid_steer_samples = 5;      ///< hybrid A*: steering angles in [-max, max] (odd)
+  double hybrid_shot_distance_m = 2.0;  ///< hybrid A*: try the Dubins shot within this [m]
+  int hybrid_max_expansions = 200000;   ///< hybrid A*: node expansions before "no path"
+  double hybrid_steer_weight = 0.5;  ///< hybrid A*: cost per metre per radian of steering
+  double hybrid_sigma_weight = 10.0; ///< hybrid A*: cost per metre per unit of sigma
+};
+
+/// Back end. The initial-guess keys shape the trajectory the optimiser starts from.
+struct BackendConfig {
+  double piece_length_m = 0.3;       ///< arc length of one x-y polynomial piece [m]
+  int yaw_pieces_per_piece = 2;      ///< yaw pieces per x-y piece (Omega = this * M)
+  double mean_speed_mps = 0.5;       ///< initial time T0 = time_factor * length / mean_speed
+  double time_factor = 1.2;          ///< see mean_speed_mps [-]
+  double boundary_speed_mps = 0.05;  ///< speed at start and goal, along the heading [m/s]
+};
+
 /// Batch settings.
 struct BenchConfig {
   int jobs = 0;  ///< worker threads; 0 = all cores
@@ -57,6 +94,8 @@ struct Config {
   VehicleConfig vehicle;
   LimitsConfig limits;
   MappingConfig mapping;
+  FrontendConfig frontend;
+  BackendConfig backend;
   BenchConfig bench;
   /// Where each key was last set ("file:line" or "--set"), for error messages. Not a parameter.
   std::map<std::string, std::string> sources;

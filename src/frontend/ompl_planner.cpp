@@ -1,0 +1,506 @@
+// OMPL front ends: RRT*, informed RRT* and BIT* on the Dubins state space, with validity from
+// the pose map. Every OMPL type stays in this file.
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/datastructures/NearestNeighbors.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <mutex>
+#include <queue>
+#include <unordered_map>
+
+#include "ompl_planner.hpp"
+#include "uneven/core/log.hpp"
+#include "uneven/frontend/dubins.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace uneven::frontend {
+namespace {
+
+/// OMPL's console output goes into the project's log: its information and warnings (e.g. the
+/// expected note that Dubins distances are asymmetric) at debug level, its errors as warnings.
+class LogBridge : public ompl::msg::OutputHandler {
+ public:
+  void log(const std::string& text, ompl::msg::LogLevel level, const char* filename,
+           int line) override {
+    (void)filename;
+    (void)line;
+    if (level >= ompl::msg::LOG_ERROR) {
+      uneven::log::warn("ompl: " + text);
+    } else {
+      uneven::log::debug("ompl: " + text);
+    }
+  }
+};
+
+void install_log_bridge() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    static LogBridge bridge;
+    ompl::msg::useOutputHandler(&bridge);
+    ompl::msg::setLogLevel(ompl::msg::LOG_DEBUG);
+  });
+}
+
+/// Uniform SE(2) sampling from an RNG seeded per query, so results do not depend on the order in
+/// which threads create OMPL objects (CONTRACT.md section 9).
+class SeededSe2Sampler : public ob::StateSampler {
+ public:
+  SeededSe2Sampler(const ob::StateSpace* space, std::uint32_t seed) : ob::StateSampler(space) {
+    rng_.setLocalSeed(seed);
+    const auto* se2 = space->as<ob::SE2StateSpace>();
+    bounds_ = se2->getBounds();
+  }
+  void sampleUniform(ob::State* state) override {
+    auto* s = state->as<ob::SE2StateSpace::StateType>();
+    s->setXY(rng_.uniformReal(bounds_.low[0], bounds_.high[0]),
+             rng_.uniformReal(bounds_.low[1], bounds_.high[1]));
+    s->setYaw(rng_.uniformReal(-kPi, kPi));
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    auto* s = state->as<ob::SE2StateSpace::StateType>();
+    const auto* n = near->as<ob::SE2StateSpace::StateType>();
+    s->setXY(clampx(n->getX() + rng_.uniformReal(-distance, distance), 0),
+             clampx(n->getY() + rng_.uniformReal(-distance, distance), 1));
+    s->setYaw(wrap_angle(n->getYaw() + rng_.uniformReal(-distance, distance)));
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double sd) override {
+    auto* s = state->as<ob::SE2StateSpace::StateType>();
+    const auto* m = mean->as<ob::SE2StateSpace::StateType>();
+    s->setXY(clampx(rng_.gaussian(m->getX(), sd), 0), clampx(rng_.gaussian(m->getY(), sd), 1));
+    s->setYaw(wrap_angle(rng_.gaussian(m->getYaw(), sd)));
+  }
+
+ private:
+  double clampx(double v, int axis) const {
+    return std::min(std::max(v, bounds_.low[axis]), bounds_.high[axis]);
+  }
+  ob::RealVectorBounds bounds_{2};
+};
+
+Pose2 pose_of(const ob::State* st) {
+  const auto* s = st->as<ob::SE2StateSpace::StateType>();
+  return {s->getX(), s->getY(), s->getYaw()};
+}
+
+void set_pose(ob::State* st, const Pose2& p) {
+  auto* s = st->as<ob::SE2StateSpace::StateType>();
+  s->setXY(p.x, p.y);
+  s->setYaw(p.yaw);
+}
+
+/// SE(2) with Dubins distances and interpolation along Dubins curves (our DubinsPath).
+class DubinsSpace : public ob::SE2StateSpace {
+ public:
+  explicit DubinsSpace(double radius) : radius_(radius) { setName("UnevenDubins" + getName()); }
+  double distance(const ob::State* a, const ob::State* b) const override {
+    return DubinsPath(pose_of(a), pose_of(b), radius_).length();
+  }
+  void interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const override {
+    const DubinsPath path(pose_of(from), pose_of(to), radius_);
+    set_pose(state, path.at(t * path.length()));
+  }
+  bool isMetricSpace() const override { return false; }
+  bool hasSymmetricDistance() const override { return false; }
+  bool hasSymmetricInterpolate() const override { return false; }
+  void sanityChecks() const override {
+    const int flags = ~(STATESPACE_INTERPOLATION | STATESPACE_TRIANGLE_INEQUALITY |
+                        STATESPACE_DISTANCE_BOUND | STATESPACE_DISTANCE_SYMMETRIC);
+    StateSpace::sanityChecks(std::numeric_limits<double>::epsilon(),
+                             std::numeric_limits<float>::epsilon(), flags);
+  }
+  double radius() const { return radius_; }
+
+ private:
+  double radius_;
+};
+
+/// Checks a motion along its Dubins curve: samples at most `step` apart, and every cell the curve
+/// can touch between consecutive samples (PoseChecker::segment_valid), end state included.
+class DubinsValidator : public ob::MotionValidator {
+ public:
+  DubinsValidator(const ob::SpaceInformationPtr& si, const PoseChecker& checker, double radius, double step)
+      : ob::MotionValidator(si), checker_(checker), radius_(radius), step_(step),
+        pad_(segment_pad(step, 1.0 / radius)) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    std::pair<ob::State*, double> unused{nullptr, 0.0};
+    return check(s1, s2, unused);
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    return check(s1, s2, last_valid);
+  }
+
+ private:
+  bool check(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const {
+    const DubinsPath path(pose_of(s1), pose_of(s2), radius_);
+    const double len = path.length();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / step_)));
+    Pose2 prev = pose_of(s1);
+    bool ok = true;
+    int i = 1;
+    for (; i <= n; ++i) {
+      const Pose2 cur = i == n ? pose_of(s2) : path.at(len * i / n);
+      if (!checker_.segment_valid(prev, cur, pad_.xy, pad_.yaw)) {
+        ok = false;
+        break;
+      }
+      prev = cur;
+    }
+    if (!ok && last_valid.first) {
+      const double t = static_cast<double>(i - 1) / n;
+      set_pose(last_valid.first, path.at(len * t));
+      last_valid.second = t;
+    }
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  const PoseChecker& checker_;
+  double radius_, step_;
+  SegmentPad pad_;
+};
+
+/// Exact nearest neighbours under the Dubins distance: elements are bucketed by (x, y), and
+/// since a Dubins path is never shorter than the straight line, rings of buckets are searched
+/// outward until the next ring is farther (in the plane) than the k-th best Dubins distance.
+/// Each distance is computed once per query (OMPL's linear structure re-computes them inside a
+/// sort), and ties keep insertion order, so results are deterministic.
+template <typename T>
+class XyGridNN : public ompl::NearestNeighbors<T> {
+ public:
+  using XyFn = std::function<std::pair<double, double>(const T&)>;
+  XyGridNN(XyFn xy, double cell) : xy_(std::move(xy)), cell_(cell) {}
+  bool reportsSortedResults() const override { return true; }
+  void clear() override {
+    cells_.clear();
+    all_.clear();
+    seq_ = 0;
+    have_ = false;
+  }
+  void add(const T& d) override {
+    const auto [cx, cy] = cell_of(d);
+    cells_[key(cx, cy)].push_back({d, seq_++});
+    all_.push_back(d);
+    if (!have_) {
+      lo_x_ = hi_x_ = cx;
+      lo_y_ = hi_y_ = cy;
+      have_ = true;
+    }
+    lo_x_ = std::min(lo_x_, cx);
+    hi_x_ = std::max(hi_x_, cx);
+    lo_y_ = std::min(lo_y_, cy);
+    hi_y_ = std::max(hi_y_, cy);
+  }
+  bool remove(const T& d) override {
+    const auto [cx, cy] = cell_of(d);
+    auto it = cells_.find(key(cx, cy));
+    if (it == cells_.end()) return false;
+    auto& v = it->second;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i].value == d) {
+        v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
+        all_.erase(std::find(all_.begin(), all_.end(), d));
+        return true;
+      }
+    return false;
+  }
+  T nearest(const T& q) const override {
+    std::vector<T> v;
+    nearestK(q, 1, v);
+    if (v.empty()) throw ompl::Exception("XyGridNN: no elements");
+    return v.front();
+  }
+  void nearestK(const T& q, std::size_t k, std::vector<T>& nbh) const override {
+    search(q, k, std::numeric_limits<double>::infinity(), nbh);
+  }
+  void nearestR(const T& q, double radius, std::vector<T>& nbh) const override {
+    search(q, std::numeric_limits<std::size_t>::max(), radius, nbh);
+  }
+  std::size_t size() const override { return all_.size(); }
+  void list(std::vector<T>& data) const override { data = all_; }
+
+ private:
+  struct Item {
+    T value;
+    std::size_t seq;
+  };
+  struct Hit {
+    double d;
+    std::size_t seq;
+    T value;
+    bool operator<(const Hit& o) const { return d < o.d || (d == o.d && seq < o.seq); }
+  };
+  std::pair<int, int> cell_of(const T& d) const {
+    const auto [x, y] = xy_(d);
+    return {static_cast<int>(std::floor(x / cell_)), static_cast<int>(std::floor(y / cell_))};
+  }
+  static std::int64_t key(int cx, int cy) {
+    return (static_cast<std::int64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
+  }
+  void search(const T& q, std::size_t k, double radius, std::vector<T>& out) const {
+    out.clear();
+    if (all_.empty() || k == 0) return;
+    const auto [qx, qy] = cell_of(q);
+    const int max_ring = std::max({qx - lo_x_, hi_x_ - qx, qy - lo_y_, hi_y_ - qy, 0});
+    std::priority_queue<Hit> best;  // max-heap of the k best so far
+    auto consider = [&](int cx, int cy) {
+      const auto it = cells_.find(key(cx, cy));
+      if (it == cells_.end()) return;
+      for (const Item& item : it->second) {
+        const double d = this->distFun_(item.value, q);
+        if (d > radius) continue;
+        const Hit h{d, item.seq, item.value};
+        if (best.size() < k) {
+          best.push(h);
+        } else if (h < best.top()) {
+          best.pop();
+          best.push(h);
+        }
+      }
+    };
+    for (int r = 0; r <= max_ring; ++r) {
+      // Every point of ring r is at least (r - 1) cells away in the plane.
+      const double lower = std::max(0, r - 1) * cell_;
+      if (lower > radius) break;
+      if (best.size() == k && lower > best.top().d) break;
+      if (r == 0) {
+        consider(qx, qy);
+        continue;
+      }
+      for (int dx = -r; dx <= r; ++dx) {
+        consider(qx + dx, qy - r);
+        consider(qx + dx, qy + r);
+      }
+      for (int dy = -r + 1; dy <= r - 1; ++dy) {
+        consider(qx - r, qy + dy);
+        consider(qx + r, qy + dy);
+      }
+    }
+    std::vector<Hit> hits;
+    hits.reserve(best.size());
+    while (!best.empty()) {
+      hits.push_back(best.top());
+      best.pop();
+    }
+    for (auto it = hits.rbegin(); it != hits.rend(); ++it) out.push_back(it->value);
+  }
+
+  XyFn xy_;
+  double cell_;
+  std::unordered_map<std::int64_t, std::vector<Item>> cells_;
+  std::vector<T> all_;
+  std::size_t seq_ = 0;
+  bool have_ = false;
+  int lo_x_ = 0, hi_x_ = 0, lo_y_ = 0, hi_y_ = 0;
+};
+
+constexpr double kNnCellM = 0.5;
+
+/// RRT* and informed RRT* whose own RNG (goal biasing) is seeded per query.
+/// They also use the grid nearest-neighbour structure.
+template <typename Base>
+class Seeded : public Base {
+ public:
+  Seeded(const ob::SpaceInformationPtr& si, std::uint32_t seed) : Base(si) { this->rng_.setLocalSeed(seed); }
+  void setup() override {
+    Base::setup();
+    using M = typename Base::Motion;
+    auto nn = std::make_shared<XyGridNN<M*>>(
+        [](M* const& m) {
+          const auto* s = m->state->template as<ob::SE2StateSpace::StateType>();
+          return std::make_pair(s->getX(), s->getY());
+        },
+        kNnCellM);
+    nn->setDistanceFunction([this](const M* a, const M* b) { return this->distanceFunction(a, b); });
+    this->nn_ = nn;
+  }
+};
+
+std::uint32_t stream_seed(std::uint64_t seed, std::uint64_t salt) {
+  // splitmix64 finaliser: nearby seeds give unrelated streams.
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (salt + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return static_cast<std::uint32_t>(z & 0xffffffffu) | 1u;
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+OmplFrontEnd::OmplFrontEnd(const config::Config& config, const mapping::TerrainMap& map)
+    : config_(config), map_(map), checker_(map, config.frontend.occupancy),
+      radius_m_(turning_radius(config.vehicle)),
+      step_m_(config.frontend.check_step_cells * map.spec().xy_resolution) {
+  install_log_bridge();
+}
+
+const char* OmplFrontEnd::name() const {
+  switch (config_.frontend.planner) {
+    case config::FrontEndKind::kInformedRrtStar: return "informed_rrtstar";
+    case config::FrontEndKind::kBitStar: return "bitstar";
+    default: return "rrtstar";
+  }
+}
+
+FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::uint64_t seed) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  FrontEndResult result = check_endpoints(checker_, start, goal);
+  if (result.status != PlanStatus::kOk) return result;
+  const auto& fc = config_.frontend;
+  const mapping::GridSpec& g = map_.spec();
+
+  auto space = std::make_shared<DubinsSpace>(radius_m_);
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0, g.x_min);
+  bounds.setHigh(0, g.x_max());
+  bounds.setLow(1, g.y_min);
+  bounds.setHigh(1, g.y_max());
+  space->setBounds(bounds);
+  const std::uint32_t sampler_seed = stream_seed(seed, 1);
+  space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) {
+    return std::make_shared<SeededSe2Sampler>(s, sampler_seed);
+  });
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  const PoseChecker& checker = checker_;
+  si->setStateValidityChecker([&checker](const ob::State* st) {
+    const auto* s = st->as<ob::SE2StateSpace::StateType>();
+    return checker.valid(s->getX(), s->getY(), s->getYaw());
+  });
+  // Motions are checked every step_m_ along the Dubins curve (a fraction of a grid cell).
+  si->setMotionValidator(std::make_shared<DubinsValidator>(si, checker_, radius_m_, step_m_));
+  si->setStateValidityCheckingResolution(step_m_ / space->getMaximumExtent());
+  si->setup();
+
+  ob::ScopedState<ob::SE2StateSpace> s(space), gl(space);
+  s->setXY(start.x, start.y);
+  s->setYaw(wrap_angle(start.yaw));
+  gl->setXY(goal.x, goal.y);
+  gl->setYaw(wrap_angle(goal.yaw));
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  // A tiny threshold: a solution ends exactly at the goal state (sampled by goal biasing).
+  pdef->setStartAndGoalStates(s, gl, 1e-9);
+  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+
+  ob::PlannerPtr planner;
+  std::function<bool()> has_solution;  // RRT* and BIT* report solutions to pdef only at the end
+  const std::uint32_t planner_seed = stream_seed(seed, 2);
+  switch (fc.planner) {
+    case config::FrontEndKind::kInformedRrtStar: {
+      auto p = std::make_shared<Seeded<og::InformedRRTstar>>(si, planner_seed);
+      p->setRange(fc.range_m);
+      p->setGoalBias(fc.goal_bias);
+      p->setRewireFactor(fc.rewire_factor);
+      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
+      planner = p;
+      break;
+    }
+    case config::FrontEndKind::kBitStar: {
+      auto p = std::make_shared<og::BITstar>(si, "kBITstar");
+      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
+      planner = p;
+      break;
+    }
+    default: {
+      auto p = std::make_shared<Seeded<og::RRTstar>>(si, planner_seed);
+      p->setRange(fc.range_m);
+      p->setGoalBias(fc.goal_bias);
+      p->setRewireFactor(fc.rewire_factor);
+      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
+      planner = p;
+      break;
+    }
+  }
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  // Iteration budgets decide the result; the wall clock is only a safety net.
+  long long iterations = 0, first_iteration = -1;
+  double first_ms = 0.0;
+  bool timed_out = false;
+  const double limit_ms = fc.time_limit_s * 1000.0;
+  ob::PlannerTerminationCondition ptc([&] {
+    ++iterations;
+    if (first_iteration < 0 && has_solution()) {
+      first_iteration = iterations;
+      first_ms = ms_since(t0);
+    }
+    if (first_iteration >= 0 && iterations - first_iteration >= fc.refine_iterations) return true;
+    if (iterations >= fc.max_iterations) return true;
+    if ((iterations & 63) == 0 && ms_since(t0) > limit_ms) {
+      timed_out = true;
+      return true;
+    }
+    return false;
+  });
+  const ob::PlannerStatus ps = planner->solve(ptc);
+  result.iterations = iterations;
+  result.first_solution_ms = first_ms;
+  if (ps != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
+    result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
+    result.message = std::string(name()) + ": no path after " + std::to_string(iterations) +
+                     " iterations" + (timed_out ? " (time limit " + std::to_string(fc.time_limit_s) + " s)" : "");
+    result.time_ms = ms_since(t0);
+    return result;
+  }
+  auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
+  std::vector<const ob::State*> states(solution->getStates().begin(), solution->getStates().end());
+  if (fc.simplify) {
+    // Greedy shortcutting: from each kept state, jump to the farthest state the Dubins curve
+    // reaches validly. Deterministic, and never longer (a Dubins curve is the shortest).
+    std::vector<const ob::State*> kept{states.front()};
+    std::size_t i = 0;
+    while (i + 1 < states.size()) {
+      std::size_t j = states.size() - 1;
+      while (j > i + 1 && !si->checkMotion(states[i], states[j])) --j;
+      kept.push_back(states[j]);
+      i = j;
+    }
+    states = kept;
+  }
+  // Densify along the curves, ending exactly at the goal.
+  ob::State* tmp = space->allocState();
+  Path path;
+  auto push = [&path](const ob::State* st) {
+    const auto* q = st->as<ob::SE2StateSpace::StateType>();
+    path.push_back({q->getX(), q->getY(), q->getYaw()});
+  };
+  double length = 0.0;
+  push(states.front());
+  for (std::size_t k = 0; k + 1 < states.size(); ++k) {
+    const double d = space->distance(states[k], states[k + 1]);
+    length += d;
+    const int n = std::max(1, static_cast<int>(std::ceil(d / step_m_)));
+    for (int m = 1; m < n; ++m) {
+      space->interpolate(states[k], states[k + 1], static_cast<double>(m) / n, tmp);
+      push(tmp);
+    }
+    push(states[k + 1]);
+  }
+  space->freeState(tmp);
+  path.front() = {start.x, start.y, wrap_angle(start.yaw)};
+  path.back() = {goal.x, goal.y, wrap_angle(goal.yaw)};
+  result.status = PlanStatus::kOk;
+  result.path = std::move(path);
+  result.length_m = length;
+  result.time_ms = ms_since(t0);
+  return result;
+}
+
+}  // namespace uneven::frontend

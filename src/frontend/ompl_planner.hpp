@@ -1,0 +1,21 @@
+#pragma once
+// Private to the front-end module: the OMPL-backed front end (its header drags in no OMPL).
+#include "uneven/frontend/front_end.hpp"
+
+namespace uneven::frontend {
+
+class OmplFrontEnd : public FrontEnd {
+ public:
+  OmplFrontEnd(const config::Config& config, const mapping::TerrainMap& map);
+  FrontEndResult plan(const Pose2& start, const Pose2& goal, std::uint64_t seed) const override;
+  const char* name() const override;
+
+ private:
+  config::Config config_;
+  const mapping::TerrainMap& map_;
+  PoseChecker checker_;
+  double radius_m_;
+  double step_m_;
+};
+
+}  // namespace uneven::frontend

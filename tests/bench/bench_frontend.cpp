@@ -1,0 +1,115 @@
+// Front-end benchmark (issue 4): success rate, time and path length of each front end on a
+// scenario's random pairs (whose starts and goals lie in the largest traversable region).
+// Usage: bench_frontend SCENARIO.yaml [--pairs N] [--planners a,b,...] [--set KEY=VALUE]...
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "uneven/config/loader.hpp"
+#include "uneven/config/scenario.hpp"
+#include "uneven/core/error.hpp"
+#include "uneven/core/log.hpp"
+#include "uneven/core/text.hpp"
+#include "uneven/frontend/front_end.hpp"
+#include "uneven/mapping/cache.hpp"
+#include "uneven/mapping/components.hpp"
+
+using namespace uneven;
+
+namespace {
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / v.size();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s SCENARIO.yaml [--pairs N] [--planners a,b] [--set K=V]...\n", argv[0]);
+    return 2;
+  }
+  std::string scenario = argv[1];
+  int pairs_override = -1;
+  std::vector<std::string> planners = {"rrtstar", "informed_rrtstar", "bitstar", "hybrid_astar"};
+  std::vector<std::string> sets;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc) pairs_override = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--planners") && i + 1 < argc) planners = split(argv[++i], ',');
+    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) sets.push_back(argv[++i]);
+    else { std::fprintf(stderr, "unknown argument %s\n", argv[i]); return 2; }
+  }
+  log::set_level(log::Level::kWarn);
+  try {
+    const config::Scenario sc = config::load_scenario(scenario, "", sets);
+    mapping::ObtainOptions oo;
+    oo.progress = false;
+    mapping::TerrainMap map(mapping::obtain_map(sc.terrain, sc.config, oo), sc.config.limits,
+                            sc.config.mapping.unknown_policy);
+    const int count = pairs_override > 0 ? pairs_override : std::max(1, sc.pairs.count);
+    const auto pairs = sc.pairs.kind == config::PairSource::Kind::kRandom
+                           ? mapping::draw_random_pairs(map, count, sc.pairs.seed, sc.pairs.min_distance_m, scenario)
+                           : sc.pairs.list;
+    std::printf("scenario %s: %zu pairs\n", sc.name.c_str(), pairs.size());
+    std::printf("%-17s %8s %10s %10s %10s %10s %10s %8s\n", "front end", "success", "mean ms",
+                "median ms", "p95 ms", "first ms", "length m", "invalid");
+    for (const auto& name : planners) {
+      config::Config cfg = sc.config;
+      config::apply_set(cfg, "frontend.planner=" + name);
+      const auto fe = frontend::make_front_end(cfg, map);
+      const frontend::PoseChecker checker(map, cfg.frontend.occupancy);
+      std::vector<double> times, firsts, lengths;
+      int ok = 0, invalid = 0, border_failures = 0, border_pairs = 0;
+      // A forward-only car cannot turn around within 2 turning radii of the map border: count
+      // the pairs whose start or goal lies there, and the failures among them.
+      const double clearance = 2.0 * frontend::turning_radius(cfg.vehicle);
+      const auto& gs = map.spec();
+      auto near_border = [&](const Pose2& q) {
+        return q.x - gs.x_min < clearance || gs.x_max() - q.x < clearance || q.y - gs.y_min < clearance ||
+               gs.y_max() - q.y < clearance;
+      };
+      std::string failures;
+      for (const auto& p : pairs) {
+        const bool border = near_border(p.start) || near_border(p.goal);
+        border_pairs += border;
+        const auto r = fe->plan(p.start, p.goal, cfg.frontend.seed * 1000003ULL + static_cast<std::uint64_t>(p.id));
+        if (r.status == PlanStatus::kOk) {
+          ++ok;
+          times.push_back(r.time_ms);
+          firsts.push_back(r.first_solution_ms);
+          lengths.push_back(r.length_m);
+          if (frontend::first_invalid_pose(checker, r.path, 0.005) >= 0) ++invalid;
+        } else {
+          border_failures += border;
+          if (failures.size() < 1600) {
+            char poses[160];
+            std::snprintf(poses, sizeof poses, " [(%.2f, %.2f, %.2f) -> (%.2f, %.2f, %.2f)]%s", p.start.x,
+                          p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw, border ? " near the border" : "");
+            failures += "  pair " + std::to_string(p.id) + ": " + status_name(r.status) + " " + r.message + poses + "\n";
+          }
+        }
+      }
+      const int interior = static_cast<int>(pairs.size()) - border_pairs;
+      const int interior_failures = static_cast<int>(pairs.size()) - ok - border_failures;
+      std::printf("%-17s %7.1f%% %10.2f %10.2f %10.2f %10.2f %10.2f %8d   interior pairs %d: %.1f%%\n",
+                  name.c_str(), 100.0 * ok / pairs.size(), mean(times), percentile(times, 0.5),
+                  percentile(times, 0.95), percentile(firsts, 0.5), mean(lengths), invalid, interior,
+                  interior > 0 ? 100.0 * (interior - interior_failures) / interior : 0.0);
+      std::fputs(failures.c_str(), stdout);
+    }
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,222 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../mapping/map_fixtures.hpp"
+#include "test_support.hpp"
+#include "uneven/frontend/front_end.hpp"
+#include "uneven/frontend/initial_guess.hpp"
+
+namespace uneven::frontend {
+namespace {
+
+/// A 5 x 5 m map with a steep hill in the middle (its flanks exceed c_min) and, for the
+/// unreachable case, a steep circular ridge around (1.5, 1.5).
+mapping::TerrainMap obstacle_map(bool ring) {
+  auto f = [ring](double x, double y) {
+    const double r = std::hypot(x, y);
+    double z = 1.5 * std::exp(-r * r / (2 * 0.35 * 0.35));
+    if (ring) {
+      const double rr = std::hypot(x - 1.5, y - 1.5);
+      z += 0.8 * std::exp(-std::pow((rr - 0.6) / 0.12, 2));
+    }
+    return z;
+  };
+  const auto pts = test::sample_surface(f, 2.7, 0.02);
+  config::MappingConfig m;
+  m.bounds = {-2.5, 2.5, -2.5, 2.5};
+  m.yaw_cells = 32;
+  return mapping::TerrainMap(mapping::build_pose_map(pts, m, 0, false), config::LimitsConfig{},
+                             m.unknown_policy);
+}
+
+config::Config planner_config(config::FrontEndKind kind) {
+  config::Config c;
+  c.mapping.bounds = {-2.5, 2.5, -2.5, 2.5};
+  c.frontend.planner = kind;
+  c.frontend.max_iterations = 20000;
+  return c;
+}
+
+class FrontEndTest : public ::testing::TestWithParam<config::FrontEndKind> {
+ protected:
+  static void SetUpTestSuite() {
+    open_ = new mapping::TerrainMap(obstacle_map(false));
+    ring_ = new mapping::TerrainMap(obstacle_map(true));
+  }
+  static void TearDownTestSuite() {
+    delete open_;
+    delete ring_;
+  }
+  static mapping::TerrainMap* open_;
+  static mapping::TerrainMap* ring_;
+};
+mapping::TerrainMap* FrontEndTest::open_ = nullptr;
+mapping::TerrainMap* FrontEndTest::ring_ = nullptr;
+
+TEST_P(FrontEndTest, FindsAValidPathAroundTheHill) {
+  const auto cfg = planner_config(GetParam());
+  const auto fe = make_front_end(cfg, *open_);
+  const PoseChecker checker(*open_, cfg.frontend.occupancy);
+  ASSERT_FALSE(checker.valid(0.35, 0.0, 0.0)) << "the hill flank must be an obstacle";
+  const Pose2 start{-2.0, -0.1, 0.0}, goal{2.0, 0.2, 0.3};
+  const FrontEndResult r = fe->plan(start, goal, 7);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
+  ASSERT_GE(r.path.size(), 10u);
+  EXPECT_DOUBLE_EQ(r.path.front().x, start.x);
+  EXPECT_DOUBLE_EQ(r.path.back().x, goal.x);
+  EXPECT_DOUBLE_EQ(r.path.back().y, goal.y);
+  EXPECT_DOUBLE_EQ(r.path.back().yaw, goal.yaw);
+  // Re-checked densely (5 mm, a tenth of a cell) against the map: every pose is traversable.
+  EXPECT_EQ(first_invalid_pose(checker, r.path, 0.005), -1);
+  EXPECT_GT(r.length_m, 4.0);
+  EXPECT_NEAR(r.length_m, path_length(r.path), 0.02 * r.length_m);
+  // Forward driving within the turning radius: |d yaw / d s| <= 1 / R (with sampling slack).
+  const double kappa_max = 1.0 / turning_radius(cfg.vehicle);
+  for (std::size_t i = 1; i < r.path.size(); ++i) {
+    const double ds = std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
+    if (ds < 1e-4) continue;
+    EXPECT_LE(std::abs(wrap_angle(r.path[i].yaw - r.path[i - 1].yaw)) / ds, kappa_max * 1.05 + 1e-3);
+    // Heading agrees with the direction of travel (no reversing).
+    const double dir = std::atan2(r.path[i].y - r.path[i - 1].y, r.path[i].x - r.path[i - 1].x);
+    EXPECT_LT(std::abs(wrap_angle(dir - r.path[i].yaw)), 0.2);
+  }
+}
+
+TEST_P(FrontEndTest, InvalidEndpointsAreStatuses) {
+  const auto fe = make_front_end(planner_config(GetParam()), *open_);
+  FrontEndResult r = fe->plan({-9.0, 0.0, 0.0}, {2.0, 0.0, 0.0}, 1);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidStart);
+  EXPECT_NE(r.message.find("outside the map"), std::string::npos) << r.message;
+  r = fe->plan({-2.0, 0.0, 0.0}, {0.35, 0.0, 0.0}, 1);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidGoal);
+  EXPECT_NE(r.message.find("non-traversable"), std::string::npos) << r.message;
+  r = fe->plan({-2.0, 0.0, 0.0}, {-2.0, 0.0, 0.0}, 1);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidGoal);
+  r = fe->plan({-2.0, 0.0, std::nan("")}, {2.0, 0.0, 0.0}, 1);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidStart);
+}
+
+TEST_P(FrontEndTest, UnreachableGoalIsNoPath) {
+  auto cfg = planner_config(GetParam());
+  // The iteration budget decides; the clock is only a safety net (generous for loaded CI machines).
+  cfg.frontend.max_iterations = 1000;
+  cfg.frontend.hybrid_max_expansions = 20000;
+  cfg.frontend.time_limit_s = 60.0;
+  const auto fe = make_front_end(cfg, *ring_);
+  const FrontEndResult r = fe->plan({-2.0, -2.0, 0.0}, {1.5, 1.5, 0.0}, 3);
+  EXPECT_EQ(r.status, PlanStatus::kNoPath) << r.message;
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_GT(r.iterations, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllFrontEnds, FrontEndTest,
+                         ::testing::Values(config::FrontEndKind::kRrtStar,
+                                           config::FrontEndKind::kInformedRrtStar,
+                                           config::FrontEndKind::kBitStar,
+                                           config::FrontEndKind::kHybridAStar),
+                         [](const auto& param_info) {
+                           switch (param_info.param) {
+                             case config::FrontEndKind::kRrtStar: return std::string("rrtstar");
+                             case config::FrontEndKind::kInformedRrtStar: return std::string("informed_rrtstar");
+                             case config::FrontEndKind::kBitStar: return std::string("bitstar");
+                             default: return std::string("hybrid_astar");
+                           }
+                         });
+
+TEST(FrontEndSeeds, SameSeedSamePathDifferentSeedDifferentPath) {
+  const mapping::TerrainMap map = obstacle_map(false);
+  const auto fe = make_front_end(planner_config(config::FrontEndKind::kRrtStar), map);
+  const Pose2 start{-2.0, -0.1, 0.0}, goal{2.0, 0.2, 0.3};
+  const auto a = fe->plan(start, goal, 11), b = fe->plan(start, goal, 11), c = fe->plan(start, goal, 12);
+  ASSERT_EQ(a.status, PlanStatus::kOk);
+  ASSERT_EQ(c.status, PlanStatus::kOk);
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (std::size_t i = 0; i < a.path.size(); ++i) {
+    EXPECT_EQ(a.path[i].x, b.path[i].x);
+    EXPECT_EQ(a.path[i].yaw, b.path[i].yaw);
+  }
+  EXPECT_EQ(a.iterations, b.iterations);
+  bool differs = a.path.size() != c.path.size();
+  for (std::size_t i = 0; !differs && i < a.path.size(); ++i) differs = a.path[i].x != c.path[i].x;
+  EXPECT_TRUE(differs);
+}
+
+TEST(InitialGuess, WaypointsByArcLengthAndUnwrappedYaw) {
+  // A straight 3 m path heading just below pi, whose wrapped yaw alternates sign.
+  Path path;
+  for (int i = 0; i <= 300; ++i) {
+    const double yaw = (i % 2 == 0) ? kPi - 1e-3 : -kPi + 1e-3;
+    path.push_back({-0.01 * i, 0.0, yaw});
+  }
+  config::BackendConfig be;
+  const InitialGuess g = make_initial_guess(path, be);
+  EXPECT_EQ(g.xy_pieces(), 10);
+  EXPECT_EQ(g.yaw_pieces(), 20);
+  EXPECT_NEAR(g.length_m, 3.0, 1e-9);
+  EXPECT_NEAR(g.total_time_s, 1.2 * 3.0 / 0.5, 1e-9);
+  for (int i = 0; i <= 10; ++i) EXPECT_NEAR(g.xy[i].x(), -0.3 * i, 1e-9);
+  for (double y : g.yaw) EXPECT_NEAR(y, kPi - 1e-3, 2.1e-3);  // unwrapped: no 2 pi jumps
+  EXPECT_NEAR(g.start_velocity.x(), -0.05, 1e-4);
+  EXPECT_NEAR(g.goal_velocity.norm(), 0.05, 1e-12);
+}
+
+}  // namespace
+}  // namespace uneven::frontend
+
+// OMPL's own Dubins space as the oracle for ours (same definition of the shortest path).
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
+
+#include "uneven/core/random.hpp"
+#include "uneven/frontend/dubins.hpp"
+
+namespace uneven::frontend {
+namespace {
+
+TEST(Dubins, LengthsMatchOmplAndEndpointsAreExact) {
+  const double radius = 0.476;
+  auto space = std::make_shared<ompl::base::DubinsStateSpace>(radius);
+  ompl::base::ScopedState<ompl::base::SE2StateSpace> a(space), b(space);
+  Rng rng(2024);
+  for (int i = 0; i < 20000; ++i) {
+    const Pose2 p{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-kPi, kPi)};
+    Pose2 q{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-kPi, kPi)};
+    if (i % 4 == 0) q = {p.x + rng.uniform(-0.3, 0.3), p.y + rng.uniform(-0.3, 0.3), q.yaw};  // close poses
+    a->setXY(p.x, p.y);
+    a->setYaw(p.yaw);
+    b->setXY(q.x, q.y);
+    b->setYaw(q.yaw);
+    const DubinsPath path(p, q, radius);
+    ASSERT_NEAR(path.length(), space->distance(a.get(), b.get()), 1e-6) << i;
+    const Pose2 end = path.at(path.length());
+    ASSERT_NEAR(end.x, q.x, 1e-9) << i;
+    ASSERT_NEAR(end.y, q.y, 1e-9) << i;
+    ASSERT_NEAR(std::cos(end.yaw), std::cos(q.yaw), 1e-9) << i;
+    ASSERT_NEAR(std::sin(end.yaw), std::sin(q.yaw), 1e-9) << i;
+    ASSERT_GE(path.length(), std::hypot(q.x - p.x, q.y - p.y) - 1e-12);
+  }
+}
+
+TEST(Dubins, KnownCases) {
+  // Straight ahead: the length is the distance.
+  EXPECT_NEAR(dubins_length({0, 0, 0}, {2, 0, 0}, 1.0), 2.0, 1e-12);
+  // A U-turn to the parallel lane 2R to the left: a half circle.
+  EXPECT_NEAR(dubins_length({0, 0, 0}, {0, 2, kPi}, 1.0), kPi, 1e-9);
+  // The same pose: zero.
+  EXPECT_NEAR(dubins_length({1, 1, 0.3}, {1, 1, 0.3}, 0.5), 0.0, 1e-12);
+  // The curvature never exceeds 1 / R along a sampled path.
+  const DubinsPath p({0, 0, 0}, {0.3, -0.2, 2.5}, 0.5);
+  Pose2 prev = p.at(0.0);
+  for (int i = 1; i <= 1000; ++i) {
+    const Pose2 cur = p.at(p.length() * i / 1000);
+    const double ds = std::hypot(cur.x - prev.x, cur.y - prev.y);
+    if (ds > 1e-9) {
+      EXPECT_LE(std::abs(wrap_angle(cur.yaw - prev.yaw)) / ds, 2.0 + 1e-3);
+    }
+    prev = cur;
+  }
+}
+
+}  // namespace
+}  // namespace uneven::frontend
