@@ -57,6 +57,7 @@ add_library(uneven_core
   src/core/hash.cpp
   src/core/text.cpp
   src/core/path.cpp
+  src/core/trajectory.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(uneven_core PUBLIC include)
 target_link_libraries(uneven_core PUBLIC Eigen3::Eigen PRIVATE uneven_warnings spdlog::spdlog
@@ -102,8 +103,20 @@ target_link_libraries(uneven_frontend PUBLIC uneven_mapping uneven_core uneven_c
                       PRIVATE uneven_warnings ${OMPL_LIBRARY})
 target_include_directories(uneven_frontend SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 
+find_package(NLopt REQUIRED)
+add_library(uneven_backend
+  src/backend/minco.cpp
+  src/backend/problem.cpp
+  src/backend/assess.cpp
+  src/backend/optimizer.cpp)
+target_link_libraries(uneven_backend PUBLIC uneven_mapping uneven_core uneven_config
+                      PRIVATE uneven_warnings NLopt::nlopt)
+
+add_library(uneven_planner src/planner/plan_pair.cpp)
+target_link_libraries(uneven_planner PUBLIC uneven_frontend uneven_backend PRIVATE uneven_warnings)
+
 add_executable(uneven src/cli/main.cpp src/cli/commands.cpp)
-target_link_libraries(uneven PRIVATE uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
+target_link_libraries(uneven PRIVATE uneven_planner uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
                       uneven_warnings CLI11::CLI11 Threads::Threads)
 set_target_properties(uneven PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
@@ -114,5 +127,9 @@ endif()
 
 # Benchmarks, run on demand (scripts/), not part of the test suite.
 add_executable(bench_frontend tests/bench/bench_frontend.cpp)
-target_link_libraries(bench_frontend PRIVATE uneven_frontend uneven_mapping uneven_config uneven_core
+target_link_libraries(bench_frontend PRIVATE uneven_backend uneven_frontend uneven_mapping uneven_config uneven_core
+                      uneven_warnings)
+
+add_executable(bench_planner tests/bench/bench_planner.cpp)
+target_link_libraries(bench_planner PRIVATE uneven_planner uneven_mapping uneven_config uneven_core
                       uneven_warnings)

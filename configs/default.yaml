@@ -58,6 +58,25 @@ backend:                       # trajectory optimisation (DESIGN.md section 4)
   mean_speed_mps: 0.5          # initial total time = time_factor * length / mean_speed [m/s]
   time_factor: 1.2             # see mean_speed_mps [-]
   boundary_speed_mps: 0.05     # start and goal speed along the heading [m/s]
+  driver: phr                  # phr: PHR outer loop around NLopt L-BFGS | auglag: NLopt AUGLAG + L-BFGS
+  terrain_model: full          # full: terrain-coupled dynamics | flat: as if level (traversability kept)
+  roughness_cost: sigma        # sigma (paper) | sigma_squared (authors' code)
+  samples_per_piece: 16        # constraint samples K per x-y piece (K + 1 points) [-]
+  weight_jerk: 1               # weight of the jerk energy [-]
+  weight_roughness: 10         # rho_ter: weight of the roughness integral [1/s]
+  weight_time: 500             # rho_T: weight of the total time [1/s]
+  curvature_delta: 0.0025      # delta in (w^2 - kmax^2 v^2) / (kmax^2 (v^2 + delta)) <= 0 [m^2/s^2]
+  constraint_tolerance: 0.001  # converged when every normalised constraint residual is below [-]
+  phr_rho_init: 100            # PHR: initial penalty (authors: 1) [-]
+  phr_rho_growth: 2            # PHR: penalty factor per outer iteration [-]
+  phr_rho_max: 10000           # PHR: penalty cap (authors: 1000) [-]
+  max_outer_iterations: 10     # PHR: outer iterations [-]
+  inner_max_evaluations: 300   # PHR: L-BFGS evaluations per outer iteration [-]
+  lbfgs_memory: 16             # L-BFGS stored corrections [-]
+  inner_ftol_rel: 1.0e-6       # PHR: L-BFGS stops when the objective changes by less than this, relatively [-]
+  auglag_max_evaluations: 3000 # AUGLAG: total evaluations [-]
+  dense_refinements: 1         # re-solve with twice the samples when a limit is exceeded between them [-]
+  time_limit_s: 2.0            # safety net per query; exceeding it is a timeout [s]
 
 bench:
   jobs: 0                      # worker threads for mapping and batches; 0 = all cores [-]

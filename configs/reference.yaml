@@ -25,3 +25,15 @@ mapping:
   unknown_policy: free         # empty ellipsoids count as flat free ground
   crop_box: [-10, 10, -10, 10, -0.01, 5]  # hard-coded in their code
   voxel_leaf_m: 0.01
+
+backend:
+  roughness_cost: sigma_squared  # their code integrates sigma^2 (the paper writes sigma)
+  weight_roughness: 10
+  weight_time: 500
+  samples_per_piece: 16
+  piece_length_m: 0.3
+  yaw_pieces_per_piece: 2
+  mean_speed_mps: 0.5
+  time_factor: 1.2
+  phr_rho_init: 1               # their PHR schedule: rho 1, x2, capped at 1000
+  phr_rho_max: 1000

@@ -6,7 +6,7 @@ set(UNEVEN_SHARED_DIR_DEFAULT "${CMAKE_SOURCE_DIR}/../shared")
 
 function(uneven_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
+  target_link_libraries(${name} PRIVATE uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
                         uneven_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
@@ -24,5 +24,7 @@ uneven_test(test_mapping mapping/test_plane_fit.cpp mapping/test_query.cpp mappi
 uneven_test(test_frontend frontend/test_frontend.cpp)
 target_include_directories(test_frontend SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(test_frontend PRIVATE ${OMPL_LIBRARY})
+uneven_test(test_backend backend/test_minco.cpp backend/test_problem.cpp backend/test_optimizer.cpp)
+target_include_directories(test_backend PRIVATE ${CMAKE_SOURCE_DIR}/src/backend)
 uneven_test(test_cli cli/test_cli.cpp)
 add_dependencies(test_cli uneven)

@@ -13,7 +13,12 @@
 #include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/components.hpp"
 #include "uneven/mapping/query.hpp"
+#include "uneven/planner/plan_pair.hpp"
 #include "uneven/terrain/scene.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
 
 namespace uneven::cli {
 namespace {
@@ -145,6 +150,153 @@ int run_scene_generate(const CommonOptions&, const SceneOptions& o) {
   std::printf("scene        %s, seed %llu, %.2f x %.2f m, %zu points -> %s\n", o.kind.c_str(),
               o.seed, o.size_m, o.size_m, cloud.points.size(), o.out.c_str());
   return 0;
+}
+
+namespace {
+
+/// "X,Y,YAW" with three finite numbers.
+Pose2 parse_pose(const std::string& text, const std::string& flag) {
+  const auto parts = split(text, ',');
+  if (parts.size() != 3)
+    throw InputError(flag + " '" + text + "': expected X,Y,YAW (three numbers, metres and radians)");
+  double v[3];
+  for (int i = 0; i < 3; ++i) {
+    const auto d = parse_double(parts[static_cast<std::size_t>(i)]);
+    if (!d || !std::isfinite(*d))
+      throw InputError(flag + " '" + text + "': '" + trim(parts[static_cast<std::size_t>(i)]) +
+                       "' is not a finite number");
+    v[i] = *d;
+  }
+  return {v[0], v[1], v[2]};
+}
+
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+std::ofstream open_out(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw RunError(path + ": cannot create file");
+  return out;
+}
+
+void close_out(std::ofstream& out, const std::string& path) {
+  out.flush();
+  if (!out) throw RunError(path + ": write failed (disk full?)");
+}
+
+}  // namespace
+
+int run_plan(const CommonOptions& common, const PlanOptions& o) {
+  const bool explicit_pose = !o.start.empty() || !o.goal.empty();
+  if (explicit_pose && (o.start.empty() || o.goal.empty()))
+    throw InputError("uneven plan: --start and --goal go together");
+  if (explicit_pose && o.pair >= 0) throw InputError("uneven plan: give --pair or --start/--goal, not both");
+  const config::Scenario sc = config::load_scenario(o.scenario, common.config_file, common.sets);
+  PosePair pair;
+  if (explicit_pose) {
+    pair.start = parse_pose(o.start, "--start");
+    pair.goal = parse_pose(o.goal, "--goal");
+    if (std::hypot(pair.goal.x - pair.start.x, pair.goal.y - pair.start.y) < 1e-9 &&
+        std::abs(wrap_angle(pair.goal.yaw - pair.start.yaw)) < 1e-9)
+      throw InputError("uneven plan: --start equals --goal");
+    const auto& b = sc.config.mapping.bounds;
+    for (const auto& [name, p] : {std::pair<const char*, Pose2>{"--start", pair.start}, {"--goal", pair.goal}})
+      if (p.x < b[0] || p.x > b[1] || p.y < b[2] || p.y > b[3])
+        throw InputError(std::string("uneven plan: ") + name + " (" + format_double(p.x) + ", " +
+                         format_double(p.y) + ") is outside the map [" + format_double(b[0]) + ", " +
+                         format_double(b[1]) + "] x [" + format_double(b[2]) + ", " + format_double(b[3]) + "]");
+  }
+  mapping::ObtainOptions oo;
+  oo.jobs = sc.config.bench.jobs;
+  mapping::PoseMap pm = mapping::obtain_map(sc.terrain, sc.config, oo);
+  const mapping::TerrainMap map(std::move(pm), sc.config.limits, sc.config.mapping.unknown_policy);
+  if (!explicit_pose) {
+    std::vector<PosePair> pairs = sc.pairs.list;
+    if (sc.pairs.kind == config::PairSource::Kind::kRandom)
+      pairs = mapping::draw_random_pairs(map, sc.pairs.count, sc.pairs.seed, sc.pairs.min_distance_m, sc.path);
+    if (pairs.empty()) throw InputError(sc.path + ": the scenario has no pairs; give --start and --goal");
+    const int want = o.pair >= 0 ? o.pair : 0;
+    const auto it = std::find_if(pairs.begin(), pairs.end(), [want](const PosePair& p) { return p.id == want; });
+    if (it == pairs.end())
+      throw InputError("uneven plan: --pair " + std::to_string(want) + ": the scenario has pairs 0.." +
+                       std::to_string(pairs.back().id));
+    pair = *it;
+  }
+  const auto fe = frontend::make_front_end(sc.config, map);
+  const planner::PairPlan r = planner::plan_pair(*fe, map, sc.config, pair, planner::pair_seed(sc.config, pair.id));
+
+  const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-plan-" + timestamp() : o.out;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw RunError(dir + ": cannot create the output folder: " + ec.message());
+  {
+    const std::string path = dir + "/config.yaml";
+    auto out = open_out(path);
+    out << config::to_yaml(sc.config);
+    close_out(out, path);
+  }
+  if (r.front.status == PlanStatus::kOk) {
+    const std::string path = dir + "/path.csv";
+    auto out = open_out(path);
+    out << "x,y,yaw\n";
+    char buf[128];
+    for (const auto& p : r.front.path) {
+      std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f\n", p.x, p.y, p.yaw);
+      out << buf;
+    }
+    close_out(out, path);
+  }
+  const auto& a = r.back.assessment;
+  if (r.back.has_trajectory) {
+    const std::string path = dir + "/trajectory.csv";
+    auto out = open_out(path);
+    out << "t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n";
+    char buf[256];
+    for (const auto& d : backend::dense_samples(r.back.trajectory, map)) {
+      std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", d.t, d.x,
+                    d.y, d.z, d.yaw, d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
+      out << buf;
+    }
+    close_out(out, path);
+  }
+  {
+    const std::string path = dir + "/metrics.csv";
+    auto out = open_out(path);
+    out << "pair_id,sx,sy,syaw,gx,gy,gyaw,status,front_end_ms,back_end_ms,plan_ms,length_m,duration_s,"
+           "kappa_mean,kappa_max,max_vx,max_ax,max_ay,min_cos_xi,max_sigma,max_rel_violation,"
+           "nonholonomic_max_mps,solver_iterations,solver_evaluations,message\n";
+    char buf[640];
+    std::string msg = r.message;
+    std::replace(msg.begin(), msg.end(), ',', ';');
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    const bool t = r.back.has_trajectory;
+    auto num = [t](double v) { return t ? format_double(v) : std::string(); };
+    std::snprintf(buf, sizeof buf, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%.3f,%.3f,%.3f,", pair.id, pair.start.x,
+                  pair.start.y, pair.start.yaw, pair.goal.x, pair.goal.y, pair.goal.yaw, status_name(r.status),
+                  r.front_end_ms, r.back_end_ms, r.plan_ms);
+    out << buf << num(a.length_m) << "," << num(a.duration_s) << "," << num(a.kappa_mean) << ","
+        << num(a.kappa_max) << "," << num(a.max_vx) << "," << num(a.max_ax) << "," << num(a.max_ay) << ","
+        << num(a.min_cos_xi) << "," << num(a.max_sigma) << "," << num(a.max_rel_violation()) << ","
+        << num(a.nonholonomic_max_mps) << "," << (t ? std::to_string(r.back.outer_iterations) : "") << ","
+        << (t ? std::to_string(r.back.evaluations) : "") << "," << msg << "\n";
+    close_out(out, path);
+  }
+  std::printf("pair         %d: (%.3f, %.3f, %.3f) -> (%.3f, %.3f, %.3f)\n", pair.id, pair.start.x,
+              pair.start.y, pair.start.yaw, pair.goal.x, pair.goal.y, pair.goal.yaw);
+  std::printf("status       %s: %s\n", status_name(r.status), r.message.c_str());
+  std::printf("time         front end %.1f ms, back end %.1f ms, total %.1f ms\n", r.front_end_ms,
+              r.back_end_ms, r.plan_ms);
+  if (r.back.has_trajectory)
+    std::printf("trajectory   %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m, worst violation %.4f\n",
+                a.length_m, a.duration_s, a.max_vx, a.kappa_mean, a.max_rel_violation());
+  std::printf("written      %s/{metrics.csv,trajectory.csv,path.csv,config.yaml}\n", dir.c_str());
+  return r.status == PlanStatus::kOk ? 0 : 1;
 }
 
 int run_not_built(const std::string& command, const std::string& issue) {

@@ -76,18 +76,20 @@ int main(int argc, char** argv) {
   generate->add_option("--out", scene_opt.out, "Output file: .pcd or .ply")->required();
   generate->add_flag("--ascii", scene_opt.ascii, "Write ASCII instead of binary");
 
-  // Commands whose stages are not built yet: the surface exists so scripts can be written.
-  std::string scenario, out_dir, start, goal, thresholds, trajectory, shard, ompl_log;
-  std::vector<std::string> merge_dirs;
-  int pair = -1, jobs = 0;
-  bool resume = false, save_traj = false, plots = false;
-  auto* plan = app.add_subcommand("plan", "Plan one start-goal pair of a scenario (not built yet)");
+  uneven::cli::PlanOptions plan_opt;
+  auto* plan = app.add_subcommand("plan", "Plan one start-goal pair: front end, then back end");
   add_common(plan, common, verbosity);
-  plan->add_option("scenario", scenario, "Scenario YAML")->required();
-  plan->add_option("--pair", pair, "Pair index of the scenario");
-  plan->add_option("--start", start, "X,Y,YAW");
-  plan->add_option("--goal", goal, "X,Y,YAW");
-  plan->add_option("--out", out_dir, "Output folder");
+  plan->add_option("scenario", plan_opt.scenario, "Scenario YAML")->required();
+  plan->add_option("--pair", plan_opt.pair, "Pair id of the scenario (default 0)")->check(CLI::NonNegativeNumber);
+  plan->add_option("--start", plan_opt.start, "Start pose X,Y,YAW [m, m, rad]");
+  plan->add_option("--goal", plan_opt.goal, "Goal pose X,Y,YAW [m, m, rad]");
+  plan->add_option("--out", plan_opt.out, "Output folder (default results/runs/<scenario>-plan-<time>)");
+
+  // Commands whose stages are not built yet: the surface exists so scripts can be written.
+  std::string scenario, out_dir, thresholds, trajectory, shard, ompl_log;
+  std::vector<std::string> merge_dirs;
+  int jobs = 0;
+  bool resume = false, save_traj = false, plots = false;
   auto* bench = app.add_subcommand("bench", "Run a scenario's pairs and write metrics (not built yet)");
   add_common(bench, common, verbosity);
   bench->add_option("scenario", scenario, "Scenario YAML (default: scenes/default.yaml)");
@@ -128,7 +130,7 @@ int main(int argc, char** argv) {
   try {
     if (map->parsed()) return uneven::cli::run_map(common, map_opt);
     if (generate->parsed()) return uneven::cli::run_scene_generate(common, scene_opt);
-    if (plan->parsed()) return uneven::cli::run_not_built("plan", "#5");
+    if (plan->parsed()) return uneven::cli::run_plan(common, plan_opt);
     if (bench->parsed()) return uneven::cli::run_not_built("bench", "#7");
     if (check->parsed()) return uneven::cli::run_not_built("check", "#7");
     if (merge->parsed()) return uneven::cli::run_not_built("merge", "#7");

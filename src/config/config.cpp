@@ -139,6 +139,32 @@ void validate(const Config& c) {
     fail(c, "backend.boundary_speed_mps", format_double(be.boundary_speed_mps),
          "a value in [0, limits.v_max_mps]");
 
+  if (!(be.samples_per_piece >= 2 && be.samples_per_piece <= 128))
+    fail(c, "backend.samples_per_piece", std::to_string(be.samples_per_piece), "an integer in [2, 128]");
+  for (const auto& [key, weight] : {std::pair<const char*, double>{"backend.weight_jerk", be.weight_jerk},
+                               {"backend.weight_roughness", be.weight_roughness},
+                               {"backend.weight_time", be.weight_time}})
+    if (!(weight >= 0.0)) fail(c, key, format_double(weight), "a weight >= 0");
+  require_positive(c, "backend.curvature_delta", be.curvature_delta);
+  require_positive(c, "backend.constraint_tolerance", be.constraint_tolerance);
+  require_positive(c, "backend.phr_rho_init", be.phr_rho_init);
+  if (!(be.phr_rho_growth >= 1.0))
+    fail(c, "backend.phr_rho_growth", format_double(be.phr_rho_growth), "a factor >= 1");
+  if (!(be.phr_rho_max >= be.phr_rho_init))
+    fail(c, "backend.phr_rho_max", format_double(be.phr_rho_max), "a value >= backend.phr_rho_init");
+  if (!(be.max_outer_iterations >= 1))
+    fail(c, "backend.max_outer_iterations", std::to_string(be.max_outer_iterations), "an integer >= 1");
+  if (!(be.inner_max_evaluations >= 1))
+    fail(c, "backend.inner_max_evaluations", std::to_string(be.inner_max_evaluations), "an integer >= 1");
+  if (!(be.lbfgs_memory >= 1 && be.lbfgs_memory <= 1024))
+    fail(c, "backend.lbfgs_memory", std::to_string(be.lbfgs_memory), "an integer in [1, 1024]");
+  require_positive(c, "backend.inner_ftol_rel", be.inner_ftol_rel);
+  if (!(be.auglag_max_evaluations >= 1))
+    fail(c, "backend.auglag_max_evaluations", std::to_string(be.auglag_max_evaluations), "an integer >= 1");
+  if (!(be.dense_refinements >= 0 && be.dense_refinements <= 3))
+    fail(c, "backend.dense_refinements", std::to_string(be.dense_refinements), "an integer in [0, 3]");
+  require_positive(c, "backend.time_limit_s", be.time_limit_s);
+
   if (!(c.bench.jobs >= 0))
     fail(c, "bench.jobs", std::to_string(c.bench.jobs), "an integer >= 0 (0 = all cores)");
 }

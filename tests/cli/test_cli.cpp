@@ -1,6 +1,8 @@
 // End-to-end tests of the uneven binary: exit statuses, messages and files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "test_support.hpp"
 
 namespace uneven {
@@ -33,7 +35,7 @@ TEST(Cli, UsageErrorsExitTwo) {
 TEST(Cli, UnbuiltCommandsSaySoAndExitTwo) {
   TempDir t;
   test::write_text(t.file("s.yaml"), "terrain: t.pcd\n");
-  for (const std::string& cmd : {"plan " + t.file("s.yaml"), std::string("bench"), "check " + t.path(),
+  for (const std::string& cmd : {std::string("bench"), "check " + t.path(),
                                 "merge " + t.path(), "track --trajectory x.csv " + t.file("s.yaml")}) {
     const auto r = run_uneven(cmd);
     EXPECT_EQ(r.status, 2) << cmd;
@@ -104,6 +106,63 @@ TEST(Cli, BadInputExitsTwoWithAMessage) {
   r = run_uneven("scene generate --kind moon --out " + t.file("m.pcd"));
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("hills, crater"), std::string::npos) << r.err;
+}
+
+/// A small scenario: a 4 x 4 m plane tilted by 0.1 rad with a steep hill at (1, 1).
+std::string small_scenario(const TempDir& t) {
+  const std::string cloud = t.file("p.pcd");
+  if (run_uneven("scene generate --kind plane --tilt 0.1 --size 4.6 --density 400 --out " + cloud).status != 0)
+    return "";
+  test::write_text(t.file("s.yaml"),
+                   "name: small\nterrain: p.pcd\nmapping:\n  bounds: [-2, 2, -2, 2]\n  yaw_cells: 32\n"
+                   "pairs:\n  list:\n    - {start: [-1.5, -1.0, 0.2], goal: [1.5, 0.5, 0.3]}\n");
+  return t.file("s.yaml");
+}
+
+TEST(Cli, PlanWritesTrajectoryAndMetrics) {
+  TempDir t;
+  const std::string sc = small_scenario(t);
+  ASSERT_FALSE(sc.empty());
+  auto r = run_uneven("plan " + sc + " --pair 0 --out " + t.file("out"));
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("status       ok"), std::string::npos) << r.out;
+  const std::string traj = test::read_text(t.file("out/trajectory.csv"));
+  EXPECT_EQ(traj.rfind("t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n", 0), 0u);
+  EXPECT_GT(std::count(traj.begin(), traj.end(), '\n'), 100);
+  const std::string metrics = test::read_text(t.file("out/metrics.csv"));
+  EXPECT_NE(metrics.find("\n0,-1.500000,-1.000000,0.200000,1.500000,0.500000,0.300000,ok,"), std::string::npos)
+      << metrics;
+  // Explicit poses.
+  r = run_uneven("plan " + sc + " --start=-1.5,0,0 --goal=1.5,0.2,0 --out " + t.file("out2"));
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+}
+
+TEST(Cli, PlanInputErrorsAndOutcomes) {
+  TempDir t;
+  const std::string sc = small_scenario(t);
+  ASSERT_FALSE(sc.empty());
+  auto r = run_uneven("plan " + sc + " --start=-9,0,0 --goal=1,0,0 --out " + t.file("o"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--start (-9, 0) is outside the map"), std::string::npos) << r.err;
+  r = run_uneven("plan " + sc + " --start=0,0,0 --goal=0,0,0 --out " + t.file("o"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("equals"), std::string::npos) << r.err;
+  r = run_uneven("plan " + sc + " --start=0,0 --goal=1,0,0 --out " + t.file("o"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("expected X,Y,YAW"), std::string::npos) << r.err;
+  r = run_uneven("plan " + sc + " --start=0,nan,0 --goal=1,0,0 --out " + t.file("o"));
+  EXPECT_EQ(r.status, 2);
+  r = run_uneven("plan " + sc + " --pair 5 --out " + t.file("o"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--pair 5"), std::string::npos) << r.err;
+  // A goal facing the map border 5 cm from it cannot be reached driving forward: a planning
+  // outcome (exit 1, a status row), not an input error.
+  r = run_uneven("plan " + sc + " --start=-1,0,0 --goal=1.95,0,3.14159 --out " + t.file("o3"));
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  const std::string metrics = test::read_text(t.file("o3/metrics.csv"));
+  EXPECT_TRUE(metrics.find(",no_path,") != std::string::npos || metrics.find(",invalid_goal,") != std::string::npos ||
+              metrics.find(",timeout,") != std::string::npos)
+      << metrics;
 }
 
 }  // namespace

@@ -76,13 +76,37 @@ struct FrontendConfig {
   double hybrid_sigma_weight = 10.0; ///< hybrid A*: cost per metre per unit of sigma
 };
 
-/// Back end. The initial-guess keys shape the trajectory the optimiser starts from.
+enum class BackendDriver { kPhr, kAuglag };
+enum class TerrainModel { kFull, kFlat };
+enum class RoughnessCost { kSigma, kSigmaSquared };
+
+/// Back end: MINCO trajectory optimisation (DESIGN.md section 4). The first keys shape the
+/// initial guess.
 struct BackendConfig {
   double piece_length_m = 0.3;       ///< arc length of one x-y polynomial piece [m]
   int yaw_pieces_per_piece = 2;      ///< yaw pieces per x-y piece (Omega = this * M)
   double mean_speed_mps = 0.5;       ///< initial time T0 = time_factor * length / mean_speed
   double time_factor = 1.2;          ///< see mean_speed_mps [-]
   double boundary_speed_mps = 0.05;  ///< speed at start and goal, along the heading [m/s]
+  BackendDriver driver = BackendDriver::kPhr;
+  TerrainModel terrain_model = TerrainModel::kFull;  ///< kFlat: dynamics as on level ground
+  RoughnessCost roughness_cost = RoughnessCost::kSigma;
+  int samples_per_piece = 16;        ///< constraint samples K per x-y piece (K + 1 points)
+  double weight_jerk = 1.0;          ///< weight of the jerk energy
+  double weight_roughness = 10.0;    ///< rho_ter: weight of the roughness integral
+  double weight_time = 500.0;        ///< rho_T: weight of the total time [1/s]
+  double curvature_delta = 0.0025;   ///< delta in (w^2 - kmax^2 v^2) / (kmax^2 (v^2 + delta)) [m^2/s^2]
+  double constraint_tolerance = 1e-3;  ///< converged when every normalised residual is below
+  double phr_rho_init = 100.0;       ///< PHR: initial penalty
+  double phr_rho_growth = 2.0;       ///< PHR: penalty factor per outer iteration
+  double phr_rho_max = 10000.0;       ///< PHR: penalty cap
+  int max_outer_iterations = 10;     ///< PHR outer iterations
+  int inner_max_evaluations = 300;   ///< L-BFGS evaluations per outer iteration (PHR)
+  int lbfgs_memory = 16;             ///< L-BFGS stored corrections
+  double inner_ftol_rel = 1e-6;      ///< PHR: L-BFGS stops when the relative change of the objective is below
+  int auglag_max_evaluations = 3000; ///< AUGLAG: total evaluations
+  int dense_refinements = 1;         ///< re-solves with twice the samples after a dense violation
+  double time_limit_s = 2.0;         ///< safety net per query [s]
 };
 
 /// Batch settings.

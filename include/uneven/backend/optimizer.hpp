@@ -1,0 +1,36 @@
+#pragma once
+/// Back end: MINCO trajectory optimisation on the terrain with an NLopt-based augmented
+/// Lagrangian (DESIGN.md section 4). NLopt stays inside this module's .cpp files.
+#include <string>
+
+#include "uneven/backend/assess.hpp"
+#include "uneven/config/config.hpp"
+#include "uneven/core/path.hpp"
+#include "uneven/core/status.hpp"
+#include "uneven/core/trajectory.hpp"
+#include "uneven/mapping/query.hpp"
+
+namespace uneven::backend {
+
+struct BackendResult {
+  /// kOk: converged (every normalised residual below backend.constraint_tolerance) and within
+  /// 2 % of every limit on dense resampling. kNotConverged: the residual stayed above the
+  /// tolerance although the dense check passes. kInfeasible: limits violated by more than 2 %.
+  /// kTimeout: backend.time_limit_s reached. kError: the solver failed (message says how).
+  PlanStatus status = PlanStatus::kError;
+  std::string message;
+  bool has_trajectory = false;  ///< the best accepted iterate (also for kNotConverged, kInfeasible)
+  Trajectory trajectory;
+  Assessment assessment;        ///< dense resampling of `trajectory`
+  int outer_iterations = 0;     ///< PHR outer iterations (AUGLAG: 1)
+  int evaluations = 0;          ///< objective evaluations
+  double time_ms = 0.0;
+  double residual = 0.0;        ///< final normalised constraint residual at the samples
+  double cost_jerk = 0.0, cost_roughness = 0.0, total_time_s = 0.0;
+};
+
+/// Optimises from the initial guess with backend.driver. Never throws for algorithm outcomes.
+BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
+                       const config::Config& config);
+
+}  // namespace uneven::backend

@@ -1,0 +1,28 @@
+#pragma once
+/// Piecewise-polynomial trajectories: the value type the back end returns and the simulator and
+/// metrics consume.
+#include <Eigen/Core>
+#include <vector>
+
+namespace uneven {
+
+/// N quintic pieces in D channels: piece i is sum_k C(6 i + k, d) t^k for t in [0, T_i].
+struct PiecewiseQuintic {
+  Eigen::VectorXd durations;  ///< T_i [s]
+  Eigen::MatrixXd coeffs;     ///< 6 N x D, ascending powers
+
+  int pieces() const { return static_cast<int>(durations.size()); }
+  int channels() const { return static_cast<int>(coeffs.cols()); }
+  double total_duration() const { return durations.sum(); }
+  /// Derivative `order` (0..5) at global time t (clamped to [0, total]), per channel.
+  Eigen::VectorXd eval(double t, int order) const;
+};
+
+/// A planar trajectory: x, y as one piecewise quintic, yaw as another (its own pieces).
+struct Trajectory {
+  PiecewiseQuintic xy;   ///< 2 channels [m]
+  PiecewiseQuintic yaw;  ///< 1 channel [rad], unwrapped
+  double duration() const { return xy.total_duration(); }
+};
+
+}  // namespace uneven

@@ -1,0 +1,28 @@
+#pragma once
+/// One start-goal query through the whole planner: front end, initial guess, back end.
+#include <cstdint>
+
+#include "uneven/backend/optimizer.hpp"
+#include "uneven/config/config.hpp"
+#include "uneven/frontend/front_end.hpp"
+
+namespace uneven::planner {
+
+struct PairPlan {
+  PlanStatus status = PlanStatus::kError;  ///< the first stage that failed, else the back end's
+  std::string message;
+  frontend::FrontEndResult front;
+  backend::BackendResult back;
+  double front_end_ms = 0.0, back_end_ms = 0.0;
+  double plan_ms = 0.0;  ///< front end + initial guess + back end (CONTRACT.md section 8)
+};
+
+/// Plans `pair` with the front end `fe` (made for `map` and `config`). `seed` picks the front
+/// end's RNG stream. Never throws for planning outcomes.
+PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
+                   const config::Config& config, const PosePair& pair, std::uint64_t seed);
+
+/// The per-pair seed of a run: mixes the configured seed and the pair id.
+std::uint64_t pair_seed(const config::Config& config, int pair_id);
+
+}  // namespace uneven::planner

@@ -1,0 +1,100 @@
+#include "uneven/backend/assess.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace uneven::backend {
+
+double Assessment::max_rel_violation() const {
+  return std::max({viol_speed, viol_lon, viol_lat, viol_curvature, viol_attitude, viol_roughness,
+                   left_map ? 1.0 : 0.0});
+}
+
+std::string Assessment::violated() const {
+  std::string s;
+  char buf[64];
+  const std::pair<const char*, double> items[] = {{"speed", viol_speed},       {"longitudinal", viol_lon},
+                                                  {"lateral", viol_lat},       {"curvature", viol_curvature},
+                                                  {"attitude", viol_attitude}, {"roughness", viol_roughness}};
+  for (const auto& [name, v] : items)
+    if (v > 0.0) {
+      std::snprintf(buf, sizeof buf, "%s%s %.3g", s.empty() ? "" : ", ", name, v);
+      s += buf;
+    }
+  if (left_map) s += std::string(s.empty() ? "" : ", ") + "leaves the map";
+  return s.empty() ? "none" : s;
+}
+
+std::vector<DenseSample> dense_samples(const Trajectory& tr, const mapping::TerrainMap& map, double dt) {
+  constexpr double kGravity = 9.81;
+  const double total = tr.duration();
+  const int n = std::max(1, static_cast<int>(std::ceil(total / dt - 1e-9)));
+  std::vector<DenseSample> out;
+  out.reserve(static_cast<std::size_t>(n) + 1);
+  for (int i = 0; i <= n; ++i) {
+    const double t = std::min(total, i * dt);
+    const Eigen::VectorXd p = tr.xy.eval(t, 0), v = tr.xy.eval(t, 1), acc = tr.xy.eval(t, 2);
+    const double th = tr.yaw.eval(t, 0)[0], om = tr.yaw.eval(t, 1)[0];
+    const double ct = std::cos(th), st = std::sin(th);
+    DenseSample d{t, p[0], p[1], 0.0, wrap_angle(th), 0, 0, 0, 0, 1.0, 0.0, v[0] * st - v[1] * ct, false};
+    mapping::TerrainSample ts;
+    if (map.sample(p[0], p[1], th, ts)) {
+      d.on_map = true;
+      d.z = ts.z;
+      d.vx = std::hypot(v[0], v[1]) / ts.cos_phi_x;
+      const double at = acc[0] * ct + acc[1] * st, an = -acc[0] * st + acc[1] * ct;
+      d.ax = at / ts.cos_phi_x + kGravity * ts.sin_vphi_x;
+      d.ay = an / ts.cos_phi_y + kGravity * ts.sin_vphi_y;
+      d.kappa = d.vx > 0.05 ? (om / ts.cos_xi) / d.vx : 0.0;
+      d.cos_xi = ts.cos_xi;
+      d.sigma = ts.sigma;
+    }
+    out.push_back(d);
+  }
+  return out;
+}
+
+Assessment assess(const Trajectory& tr, const mapping::TerrainMap& map, const config::Config& cfg,
+                  double dt) {
+  Assessment a;
+  const auto& lim = cfg.limits;
+  const double kappa_max = std::tan(cfg.vehicle.max_steer_rad) / cfg.vehicle.wheelbase_m;
+  a.duration_s = tr.duration();
+  double kappa_sum = 0.0;
+  int kappa_count = 0;
+  const auto samples = dense_samples(tr, map, dt);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const DenseSample& d = samples[i];
+    if (i > 0) a.length_m += std::hypot(d.x - samples[i - 1].x, d.y - samples[i - 1].y);
+    a.nonholonomic_max_mps = std::max(a.nonholonomic_max_mps, std::abs(d.nonholonomic));
+    if (!d.on_map) {
+      a.left_map = true;
+      continue;
+    }
+    a.max_vx = std::max(a.max_vx, d.vx);
+    a.max_ax = std::max(a.max_ax, std::abs(d.ax));
+    a.max_ay = std::max(a.max_ay, std::abs(d.ay));
+    a.min_cos_xi = std::min(a.min_cos_xi, d.cos_xi);
+    a.max_sigma = std::max(a.max_sigma, d.sigma);
+    a.viol_speed = std::max(a.viol_speed, d.vx / lim.v_max_mps - 1.0);
+    a.viol_lon = std::max(a.viol_lon, std::abs(d.ax) / lim.a_lon_mps2 - 1.0);
+    a.viol_lat = std::max(a.viol_lat, std::abs(d.ay) / lim.a_lat_mps2 - 1.0);
+    a.viol_attitude = std::max(a.viol_attitude, (lim.c_min - d.cos_xi) / lim.c_min);
+    a.viol_roughness = std::max(a.viol_roughness, d.sigma / lim.sigma_max - 1.0);
+    if (d.vx > 0.05) {
+      const double kappa = std::abs(d.kappa);
+      kappa_sum += kappa;
+      ++kappa_count;
+      a.kappa_max = std::max(a.kappa_max, kappa);
+      a.viol_curvature = std::max(a.viol_curvature, kappa / kappa_max - 1.0);
+    }
+  }
+  a.kappa_mean = kappa_count > 0 ? kappa_sum / kappa_count : 0.0;
+  for (double* v : {&a.viol_speed, &a.viol_lon, &a.viol_lat, &a.viol_curvature, &a.viol_attitude,
+                    &a.viol_roughness})
+    *v = std::max(0.0, *v);
+  return a;
+}
+
+}  // namespace uneven::backend

@@ -1,0 +1,284 @@
+// The two augmented-Lagrangian drivers around NLopt (NLopt stays in this file).
+#include "uneven/backend/optimizer.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "problem.hpp"
+
+namespace uneven::backend {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Shared by the NLopt callbacks: exceptions and non-finite values never cross into NLopt
+/// (its C++ wrapper would lose the message); they are recorded and the solver is stopped.
+struct Context {
+  TrajectoryProblem* problem = nullptr;
+  const Penalty* penalty = nullptr;
+  nlopt::opt* opt = nullptr;
+  int evaluations = 0;
+  std::string error;
+  // AUGLAG: the Jacobians of the last x, shared by the equality and inequality callbacks.
+  std::vector<double> last_x, h, h_jac, g, g_jac;
+};
+
+bool all_finite(const double* v, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+
+double objective(unsigned n, const double* x, double* grad, void* data) {
+  auto& ctx = *static_cast<Context*>(data);
+  ++ctx.evaluations;
+  try {
+    const double f = ctx.problem->evaluate(x, grad, ctx.penalty);
+    if (!std::isfinite(f) || (grad && !all_finite(grad, n))) {
+      ctx.error = "non-finite objective or gradient";
+      ctx.opt->force_stop();
+      return HUGE_VAL;
+    }
+    return f;
+  } catch (const std::exception& e) {
+    ctx.error = e.what();
+    ctx.opt->force_stop();
+    return HUGE_VAL;
+  }
+}
+
+void refresh_jacobians(Context& ctx, unsigned n, const double* x) {
+  if (ctx.last_x.size() == n && std::memcmp(ctx.last_x.data(), x, n * sizeof(double)) == 0) return;
+  ctx.problem->constraint_jacobians(x, ctx.h, ctx.h_jac, ctx.g, ctx.g_jac);
+  ctx.last_x.assign(x, x + n);
+}
+
+/// AUGLAG's constraints: NLopt refuses more equalities than variables, so the non-holonomic
+/// equality of each sample becomes the pair h <= 0, -h <= 0 after the inequalities.
+void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+  auto& ctx = *static_cast<Context*>(data);
+  try {
+    refresh_jacobians(ctx, n, x);
+    const std::size_t ng = ctx.g.size(), nh = ctx.h.size();
+    if (m != ng + 2 * nh) throw std::logic_error("constraint count mismatch");
+    std::copy(ctx.g.begin(), ctx.g.end(), result);
+    for (std::size_t i = 0; i < nh; ++i) {
+      result[ng + i] = ctx.h[i];
+      result[ng + nh + i] = -ctx.h[i];
+    }
+    if (grad) {
+      std::copy(ctx.g_jac.begin(), ctx.g_jac.end(), grad);
+      double* hp = grad + ng * n;
+      double* hm = grad + (ng + nh) * n;
+      for (std::size_t i = 0; i < nh * n; ++i) {
+        hp[i] = ctx.h_jac[i];
+        hm[i] = -ctx.h_jac[i];
+      }
+    }
+  } catch (const std::exception& e) {
+    ctx.error = e.what();
+    ctx.opt->force_stop();
+  }
+}
+
+/// max(|h|_inf, |max(g, -mu / rho)|_inf): the PHR convergence measure (mu = 0: plain violation).
+double residual(const TrajectoryProblem& p, const Penalty* pen) {
+  double r = 0.0;
+  for (double h : p.equality_values()) r = std::max(r, std::abs(h));
+  const auto& g = p.inequality_values();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double floor = pen ? -pen->mu[i] / pen->rho : -HUGE_VAL;
+    r = std::max(r, std::abs(std::max(g[i], floor)));
+  }
+  return r;
+}
+
+/// Runs one NLopt solve; returns false and sets `error` on a failure other than the benign
+/// "roundoff limited" (x then holds the best point found).
+bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& error, bool& timed_out) {
+  double f = 0.0;
+  try {
+    const nlopt::result r = opt.optimize(x, f);
+    if (r == nlopt::MAXTIME_REACHED) timed_out = true;
+  } catch (const nlopt::roundoff_limited&) {
+  } catch (const nlopt::forced_stop&) {
+    error = ctx.error.empty() ? "solver stopped" : ctx.error;
+    return false;
+  } catch (const std::exception& e) {
+    error = std::string("nlopt: ") + e.what();
+    return false;
+  }
+  if (!ctx.error.empty()) {
+    error = ctx.error;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
+/// One solve from x (updated in place) with the configuration's sample count.
+BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
+                    const config::Config& config, std::vector<double>& x, double time_limit_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto& be = config.backend;
+  BackendResult result;
+  TrajectoryProblem problem(guess, map, config);
+  const unsigned n = static_cast<unsigned>(problem.dim());
+  if (x.empty()) x.assign(problem.initial_point().data(), problem.initial_point().data() + n);
+  try {
+    problem.set_scale_from(x.data());
+  } catch (const std::exception& e) {
+    result.message = std::string("evaluating the initial guess failed: ") + e.what();
+    return result;
+  }
+  const double limit_s = time_limit_s;
+  auto remaining = [&] { return std::max(1e-3, limit_s - ms_since(t0) / 1000.0); };
+  Context ctx;
+  ctx.problem = &problem;
+  std::string error;
+  bool timed_out = false;
+  bool converged = false;
+  double res = 0.0;
+
+  if (be.driver == config::BackendDriver::kPhr) {
+    // PHR: rho <- min(growth rho, rho_max), lambda <- lambda + rho h, mu <- max(0, mu + rho g).
+    Penalty pen;
+    pen.rho = be.phr_rho_init;
+    pen.lambda.assign(static_cast<std::size_t>(problem.samples()), 0.0);
+    pen.mu.assign(static_cast<std::size_t>(problem.samples()) * kIneqCount, 0.0);
+    ctx.penalty = &pen;
+    for (int outer = 0; outer < be.max_outer_iterations; ++outer) {
+      nlopt::opt opt(nlopt::LD_LBFGS, n);
+      ctx.opt = &opt;
+      opt.set_vector_storage(static_cast<unsigned>(be.lbfgs_memory));
+      opt.set_min_objective(objective, &ctx);
+      opt.set_maxeval(be.inner_max_evaluations);
+      opt.set_ftol_rel(be.inner_ftol_rel);
+      opt.set_maxtime(remaining());
+      result.outer_iterations = outer + 1;
+      if (!run(opt, x, ctx, error, timed_out)) break;
+      problem.evaluate(x.data(), nullptr, &pen);
+      res = residual(problem, &pen);
+      if (res < be.constraint_tolerance) {
+        converged = true;
+        break;
+      }
+      if (timed_out || ms_since(t0) > limit_s * 1000.0) {
+        timed_out = true;
+        break;
+      }
+      const auto& h = problem.equality_values();
+      const auto& g = problem.inequality_values();
+      for (std::size_t i = 0; i < h.size(); ++i) pen.lambda[i] += pen.rho * h[i];
+      for (std::size_t i = 0; i < g.size(); ++i) pen.mu[i] = std::max(0.0, pen.mu[i] + pen.rho * g[i]);
+      pen.rho = std::min(pen.rho * be.phr_rho_growth, be.phr_rho_max);
+    }
+  } else {
+    // NLopt's AUGLAG (Birgin-Martinez PHR) with L-BFGS inside and vector constraints.
+    try {
+      nlopt::opt local(nlopt::LD_LBFGS, n);
+      local.set_vector_storage(static_cast<unsigned>(be.lbfgs_memory));
+      local.set_ftol_rel(1e-10);
+      local.set_xtol_rel(1e-10);
+      local.set_maxeval(be.inner_max_evaluations);
+      nlopt::opt opt(nlopt::AUGLAG, n);
+      ctx.opt = &opt;
+      opt.set_local_optimizer(local);
+      opt.set_min_objective(objective, &ctx);
+      const unsigned ns = static_cast<unsigned>(problem.samples());
+      const unsigned m = ns * kIneqCount + 2 * ns;
+      opt.add_inequality_mconstraint(constraints, &ctx, std::vector<double>(m, be.constraint_tolerance));
+      opt.set_maxeval(be.auglag_max_evaluations);
+      opt.set_ftol_rel(1e-10);
+      opt.set_xtol_rel(1e-10);
+      opt.set_maxtime(remaining());
+      result.outer_iterations = 1;
+      if (run(opt, x, ctx, error, timed_out)) {
+        problem.evaluate(x.data(), nullptr, nullptr);
+        res = residual(problem, nullptr);
+        converged = res < be.constraint_tolerance;
+      }
+    } catch (const std::exception& e) {
+      error = std::string("nlopt setup: ") + e.what();
+    }
+  }
+  result.evaluations = ctx.evaluations;
+  result.residual = res;
+  if (!error.empty()) {
+    result.status = PlanStatus::kError;
+    result.message = error;
+    result.time_ms = ms_since(t0);
+    return result;
+  }
+  // The returned trajectory is the final accepted iterate, re-checked densely.
+  problem.evaluate(x.data(), nullptr, nullptr);
+  result.cost_jerk = problem.cost_terms().jerk;
+  result.cost_roughness = problem.cost_terms().roughness;
+  result.total_time_s = problem.cost_terms().time;
+  result.trajectory = problem.trajectory(x.data());
+  result.has_trajectory = true;
+  result.assessment = assess(result.trajectory, map, config);
+  const double viol = result.assessment.max_rel_violation();
+  result.time_ms = ms_since(t0);
+  char buf[200];
+  if (timed_out && !converged) {
+    result.status = PlanStatus::kTimeout;
+    std::snprintf(buf, sizeof buf, "time limit %.3g s reached (residual %.3g)", limit_s, res);
+  } else if (viol > 0.02) {
+    result.status = PlanStatus::kInfeasible;
+    std::snprintf(buf, sizeof buf, "limits violated on dense resampling: %s (residual %.3g)",
+                  result.assessment.violated().c_str(), res);
+  } else if (!converged) {
+    result.status = PlanStatus::kNotConverged;
+    std::snprintf(buf, sizeof buf, "residual %.3g above tolerance %.3g after %d outer iterations", res,
+                  be.constraint_tolerance, result.outer_iterations);
+  } else {
+    result.status = PlanStatus::kOk;
+    std::snprintf(buf, sizeof buf, "converged (residual %.3g, worst dense violation %.3g)", res, viol);
+  }
+  result.message = buf;
+  return result;
+}
+
+}  // namespace
+
+BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
+                       const config::Config& config) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (guess.xy_pieces() < 1 || guess.yaw_pieces() < 1 || !(guess.total_time_s > 0.0)) {
+    BackendResult r;
+    r.message = "initial guess has no pieces or no duration";
+    return r;
+  }
+  // A limit can be exceeded between the constraint samples (the terrain varies at the grid's
+  // scale). Then the solve continues from its result with twice the samples: the decision
+  // vector does not depend on the sample count.
+  config::Config cfg = config;
+  std::vector<double> x;
+  BackendResult r;
+  int evaluations = 0, outer = 0;
+  for (int round = 0; round <= config.backend.dense_refinements; ++round) {
+    const double left = config.backend.time_limit_s - ms_since(t0) / 1000.0;
+    if (round > 0 && left <= 0.0) break;
+    r = solve(guess, map, cfg, x, std::max(1e-3, left));
+    evaluations += r.evaluations;
+    outer += r.outer_iterations;
+    if (r.status != PlanStatus::kInfeasible) break;
+    cfg.backend.samples_per_piece = std::min(128, 2 * cfg.backend.samples_per_piece);
+  }
+  r.evaluations = evaluations;
+  r.outer_iterations = outer;
+  r.time_ms = ms_since(t0);
+  return r;
+}
+
+}  // namespace uneven::backend

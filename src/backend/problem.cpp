@@ -1,0 +1,421 @@
+#include "problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uneven::backend {
+
+namespace {
+constexpr double kGravity = 9.81;
+constexpr double kSpeedEps = 1e-6;  // keeps d|v|/dv finite at rest [m^2/s^2]
+
+/// Powers of t and the rows of the derivative basis at t (value, 1st, 2nd, 3rd).
+struct Basis {
+  double b[4][6];
+  explicit Basis(double t) {
+    double p[6] = {1, t, t * t, t * t * t, t * t * t * t, t * t * t * t * t};
+    for (int k = 0; k < 6; ++k) {
+      b[0][k] = p[k];
+      b[1][k] = k >= 1 ? k * p[k - 1] : 0.0;
+      b[2][k] = k >= 2 ? k * (k - 1) * p[k - 2] : 0.0;
+      b[3][k] = k >= 3 ? k * (k - 1) * (k - 2) * p[k - 3] : 0.0;
+    }
+  }
+};
+}  // namespace
+
+double time_from_tau(double tau) {
+  return tau > 0.0 ? (0.5 * tau + 1.0) * tau + 1.0 : 1.0 / ((0.5 * tau - 1.0) * tau + 1.0);
+}
+
+double dtime_dtau(double tau) {
+  if (tau > 0.0) return tau + 1.0;
+  const double den = (0.5 * tau - 1.0) * tau + 1.0;
+  return (1.0 - tau) / (den * den);
+}
+
+double tau_from_time(double t) {
+  return t > 1.0 ? std::sqrt(2.0 * t - 1.0) - 1.0 : 1.0 - std::sqrt(2.0 / t - 1.0);
+}
+
+TrajectoryProblem::TrajectoryProblem(const InitialGuess& guess, const mapping::TerrainMap& map,
+                                     const config::Config& config)
+    : map_(map), cfg_(config) {
+  m_ = guess.xy_pieces();
+  omega_ = guess.yaw_pieces();
+  k_ = cfg_.backend.samples_per_piece;
+  dim_ = 2 * (m_ - 1) + (omega_ - 1) + 1;
+  samples_ = m_ * (k_ + 1);
+  kappa_max_ = std::tan(cfg_.vehicle.max_steer_rad) / cfg_.vehicle.wheelbase_m;
+
+  Eigen::MatrixXd head_xy(3, 2), tail_xy(3, 2), head_yaw(3, 1), tail_yaw(3, 1);
+  head_xy << guess.xy.front().transpose(), guess.start_velocity.transpose(), 0.0, 0.0;
+  tail_xy << guess.xy.back().transpose(), guess.goal_velocity.transpose(), 0.0, 0.0;
+  head_yaw << guess.yaw.front(), 0.0, 0.0;
+  tail_yaw << guess.yaw.back(), 0.0, 0.0;
+  xy_.set_conditions(head_xy, tail_xy, m_);
+  yaw_.set_conditions(head_yaw, tail_yaw, omega_);
+
+  x0_.resize(dim_);
+  int p = 0;
+  for (int i = 1; i < m_; ++i) {
+    x0_[p++] = guess.xy[static_cast<std::size_t>(i)].x();
+    x0_[p++] = guess.xy[static_cast<std::size_t>(i)].y();
+  }
+  for (int i = 1; i < omega_; ++i) x0_[p++] = guess.yaw[static_cast<std::size_t>(i)];
+  x0_[p] = tau_from_time(guess.total_time_s);
+
+  q_xy_.resize(2, m_ - 1);
+  q_yaw_.resize(1, omega_ - 1);
+  t_xy_.resize(m_);
+  t_yaw_.resize(omega_);
+  gd_c_xy_.resize(6 * m_, 2);
+  gd_c_yaw_.resize(6 * omega_, 1);
+  gd_t_xy_.resize(m_);
+  gd_t_yaw_.resize(omega_);
+  h_.assign(static_cast<std::size_t>(samples_), 0.0);
+  g_.assign(static_cast<std::size_t>(samples_) * kIneqCount, 0.0);
+}
+
+void TrajectoryProblem::set_parameters(const double* x) {
+  int p = 0;
+  for (int i = 0; i < m_ - 1; ++i) {
+    q_xy_(0, i) = x[p++];
+    q_xy_(1, i) = x[p++];
+  }
+  for (int i = 0; i < omega_ - 1; ++i) q_yaw_(0, i) = x[p++];
+  ts_ = time_from_tau(x[p]);
+  t_xy_.setConstant(ts_ / m_);
+  t_yaw_.setConstant(ts_ / omega_);
+  xy_.set_parameters(q_xy_, t_xy_);
+  yaw_.set_parameters(q_yaw_, t_yaw_);
+}
+
+void TrajectoryProblem::yaw_location(int i, int j, int& k, double& frac) const {
+  // Global time / yaw piece duration = (i + j / K) * Omega / M, exactly as a rational number.
+  const long long num = static_cast<long long>(i * k_ + j) * omega_;
+  const long long den = static_cast<long long>(m_) * k_;
+  k = static_cast<int>(num / den);
+  frac = static_cast<double>(num - static_cast<long long>(k) * den) / static_cast<double>(den);
+  if (k >= omega_) {
+    k = omega_ - 1;
+    frac = 1.0;
+  }
+}
+
+void TrajectoryProblem::forward(const SampleIn& in, SampleOut& out, SampleCache& c) const {
+  const auto& lim = cfg_.limits;
+  const bool flat = cfg_.backend.terrain_model == config::TerrainModel::kFlat;
+  const mapping::GridSpec& gs = map_.spec();
+  // Terrain at the pose, clamped into the map; leaving the map is its own constraint.
+  const double eps = 1e-9;
+  const double xc = std::clamp(in.x, gs.x_min + eps, gs.x_max() - eps);
+  const double yc = std::clamp(in.y, gs.y_min + eps, gs.y_max() - eps);
+  mapping::TerrainSample& ts = c.ts;
+  map_.sample(xc, yc, in.th, ts);
+  c.x_in = xc == in.x;
+  c.y_in = yc == in.y;
+
+  const double cpx = flat ? 1.0 : ts.cos_phi_x, cpy = flat ? 1.0 : ts.cos_phi_y;
+  const double svx = flat ? 0.0 : ts.sin_vphi_x, svy = flat ? 0.0 : ts.sin_vphi_y;
+  const double cxd = flat ? 1.0 : ts.cos_xi;  // in the dynamics
+  const double cxt = ts.cos_xi;               // traversability is always the terrain's
+  const double ct = std::cos(in.th), st = std::sin(in.th);
+  const double sp = std::sqrt(in.vx * in.vx + in.vy * in.vy + kSpeedEps);
+  const double vxb = sp / cpx;
+  const double at = in.ax * ct + in.ay * st, an = -in.ax * st + in.ay * ct;
+  const double A = at / cpx + kGravity * svx, B = an / cpy + kGravity * svy;
+  const double W = in.om / cxd;
+  // Curvature |W| <= kappa_max v_x as (W^2 - kappa_max^2 v_x^2) / (kappa_max^2 (v_x^2 + delta)):
+  // exact wherever v_x^2 >> delta, smooth at rest (where it forbids turning), and its tolerance is
+  // not amplified at low speed as in kappa^2 = W^2 / (v_x^2 + delta).
+  const double den = vxb * vxb + cfg_.backend.curvature_delta;
+  const double vm2 = lim.v_max_mps * lim.v_max_mps, al2 = lim.a_lon_mps2 * lim.a_lon_mps2,
+               at2 = lim.a_lat_mps2 * lim.a_lat_mps2, km2 = kappa_max_ * kappa_max_;
+  out.h = (in.vx * st - in.vy * ct) / lim.v_max_mps;
+  out.g[kSpeed] = vxb * vxb / vm2 - 1.0;
+  out.g[kLonAcc] = A * A / al2 - 1.0;
+  out.g[kLatAcc] = B * B / at2 - 1.0;
+  out.g[kCurvature] = (W * W - km2 * vxb * vxb) / (km2 * den);
+  out.g[kAttitude] = (lim.c_min - cxt) / lim.c_min;
+  out.g[kRoughness] = ts.sigma / lim.sigma_max - 1.0;
+  const double ox[4] = {gs.x_min - in.x, in.x - gs.x_max(), gs.y_min - in.y, in.y - gs.y_max()};
+  const int ob = static_cast<int>(std::max_element(ox, ox + 4) - ox);
+  out.g[kBounds] = ox[ob] / gs.xy_resolution;
+  out.sigma = ts.sigma;
+  c.out_axis = ob;
+  c.cpx = cpx; c.cpy = cpy; c.svx = svx; c.svy = svy; c.cxd = cxd; c.ct = ct; c.st = st;
+  c.sp = sp; c.vxb = vxb; c.at = at; c.an = an; c.A = A; c.B = B; c.W = W; c.den = den;
+}
+
+void TrajectoryProblem::backward(const SampleIn& in, const SampleOut& out, const SampleCache& c,
+                                 double w_h, const double* w_g, double w_sigma, SampleGrad& gr) const {
+  const auto& lim = cfg_.limits;
+  const bool flat = cfg_.backend.terrain_model == config::TerrainModel::kFlat;
+  const mapping::GridSpec& gs = map_.spec();
+  const mapping::TerrainSample& ts = c.ts;
+  const double cpx = c.cpx, cpy = c.cpy, cxd = c.cxd, ct = c.ct, st = c.st, sp = c.sp, vxb = c.vxb,
+               at = c.at, an = c.an, A = c.A, B = c.B, W = c.W, den = c.den;
+  const double vm2 = lim.v_max_mps * lim.v_max_mps, al2 = lim.a_lon_mps2 * lim.a_lon_mps2,
+               at2 = lim.a_lat_mps2 * lim.a_lat_mps2, km2 = kappa_max_ * kappa_max_;
+  // Reverse mode through the quantities of forward().
+  // d g4 / d vxb with g4 = (W^2 - km2 v^2) / (km2 (v^2 + delta)).
+  const double g4 = out.g[kCurvature];
+  const double d_vxb = w_g[kSpeed] * 2.0 * vxb / vm2 + w_g[kCurvature] * (-2.0 * vxb / den - g4 * 2.0 * vxb / den);
+  const double d_A = w_g[kLonAcc] * 2.0 * A / al2, d_B = w_g[kLatAcc] * 2.0 * B / at2;
+  const double d_W = w_g[kCurvature] * 2.0 * W / den / km2;
+  const double phi_prime =
+      cfg_.backend.roughness_cost == config::RoughnessCost::kSigmaSquared ? 2.0 * ts.sigma : 1.0;
+  const double d_sig = w_g[kRoughness] / lim.sigma_max + w_sigma * phi_prime;
+  const double d_cxt = -w_g[kAttitude] / lim.c_min;
+  const double d_at = d_A / cpx, d_an = d_B / cpy;
+  const double d_cpx = -d_A * at / (cpx * cpx) - d_vxb * sp / (cpx * cpx);
+  const double d_cpy = -d_B * an / (cpy * cpy);
+  const double d_svx = d_A * kGravity, d_svy = d_B * kGravity;
+  const double d_sp = d_vxb / cpx;
+  const double d_cxd = -d_W * in.om / (cxd * cxd);
+  gr.om = d_W / cxd;
+  gr.vx = d_sp * in.vx / sp + w_h * st / lim.v_max_mps;
+  gr.vy = d_sp * in.vy / sp - w_h * ct / lim.v_max_mps;
+  gr.ax = d_at * ct - d_an * st;
+  gr.ay = d_at * st + d_an * ct;
+  gr.th = d_at * an - d_an * at + w_h * (in.vx * ct + in.vy * st) / lim.v_max_mps;
+  Eigen::Vector3d d_pose = d_cxt * ts.d_cos_xi + d_sig * ts.d_sigma;
+  if (!flat)
+    d_pose += d_cpx * ts.d_cos_phi_x + d_cpy * ts.d_cos_phi_y + d_svx * ts.d_sin_vphi_x +
+              d_svy * ts.d_sin_vphi_y + d_cxd * ts.d_cos_xi;
+  gr.x = c.x_in ? d_pose.x() : 0.0;
+  gr.y = c.y_in ? d_pose.y() : 0.0;
+  const int ob = c.out_axis;
+  gr.th += d_pose.z();
+  const double wb = w_g[kBounds] / gs.xy_resolution;
+  if (ob == 0) gr.x -= wb;
+  if (ob == 1) gr.x += wb;
+  if (ob == 2) gr.y -= wb;
+  if (ob == 3) gr.y += wb;
+}
+
+double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty* pen) {
+  set_parameters(x);
+  const auto& be = cfg_.backend;
+  const double w_jerk = be.weight_jerk * f_scale_, w_rough = be.weight_roughness * f_scale_,
+               w_time = be.weight_time * f_scale_;
+  gd_c_xy_.setZero();
+  gd_c_yaw_.setZero();
+  gd_t_xy_.setZero();
+  gd_t_yaw_.setZero();
+  terms_.jerk = xy_.jerk_energy(w_jerk, gd_c_xy_, gd_t_xy_) + yaw_.jerk_energy(w_jerk, gd_c_yaw_, gd_t_yaw_);
+  terms_.time = ts_;
+  terms_.roughness = 0.0;
+  double penalty = 0.0, gd_ts = 0.0;
+  const double h_step = ts_ / m_ / k_;  // sample spacing [s]
+  const double t_yaw = ts_ / omega_;
+  const bool squared = be.roughness_cost == config::RoughnessCost::kSigmaSquared;
+  const Eigen::MatrixXd& cxy = xy_.coeffs();
+  const Eigen::MatrixXd& cyaw = yaw_.coeffs();
+  for (int i = 0; i < m_; ++i) {
+    for (int j = 0; j <= k_; ++j) {
+      const int s = i * (k_ + 1) + j;
+      const Basis bx(j * h_step);
+      double p[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};  // pos, vel, acc, jerk
+      for (int order = 0; order < 4; ++order)
+        for (int k = 0; k < 6; ++k) {
+          p[order][0] += bx.b[order][k] * cxy(6 * i + k, 0);
+          p[order][1] += bx.b[order][k] * cxy(6 * i + k, 1);
+        }
+      int yk;
+      double frac;
+      yaw_location(i, j, yk, frac);
+      const Basis by(frac * t_yaw);
+      double th[3] = {0, 0, 0};  // yaw, rate, acceleration
+      for (int order = 0; order < 3; ++order)
+        for (int k = 0; k < 6; ++k) th[order] += by.b[order][k] * cyaw(6 * yk + k, 0);
+      const SampleIn in{p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1], th[0], th[1]};
+      SampleOut out;
+      const double trap = (j == 0 || j == k_) ? 0.5 : 1.0;
+      // Multiplier-weighted constraint gradient (PHR): w = rho c + multiplier, clipped for
+      // inequalities.
+      double w_h = 0.0, w_g[kIneqCount];
+      SampleCache cache;
+      forward(in, out, cache);
+      h_[static_cast<std::size_t>(s)] = out.h;
+      for (int q = 0; q < kIneqCount; ++q) g_[static_cast<std::size_t>(s) * kIneqCount + q] = out.g[q];
+      const double phi = squared ? out.sigma * out.sigma : out.sigma;
+      terms_.roughness += trap * h_step * phi;
+      if (pen) {
+        const double lam = pen->lambda[static_cast<std::size_t>(s)];
+        penalty += 0.5 * pen->rho * (out.h + lam / pen->rho) * (out.h + lam / pen->rho);
+        w_h = pen->rho * out.h + lam;
+        for (int q = 0; q < kIneqCount; ++q) {
+          const double mu = pen->mu[static_cast<std::size_t>(s) * kIneqCount + q];
+          const double v = std::max(0.0, out.g[q] + mu / pen->rho);
+          penalty += 0.5 * pen->rho * v * v;
+          w_g[q] = pen->rho * v;
+        }
+      } else {
+        for (double& w : w_g) w = 0.0;
+      }
+      if (!grad) continue;
+      SampleGrad gr;
+      backward(in, out, cache, w_h, w_g, w_rough * trap * h_step, gr);
+      const double gpos[2] = {gr.x, gr.y}, gvel[2] = {gr.vx, gr.vy}, gacc[2] = {gr.ax, gr.ay};
+      for (int k = 0; k < 6; ++k)
+        for (int d = 0; d < 2; ++d)
+          gd_c_xy_(6 * i + k, d) += gpos[d] * bx.b[0][k] + gvel[d] * bx.b[1][k] + gacc[d] * bx.b[2][k];
+      for (int k = 0; k < 6; ++k) gd_c_yaw_(6 * yk + k, 0) += gr.th * by.b[0][k] + gr.om * by.b[1][k];
+      // Local times scale with T_s: t = j T_s / (M K) on x-y, frac T_s / Omega on yaw.
+      const double dt_xy = static_cast<double>(j) / (m_ * k_), dt_yaw = frac / omega_;
+      double dts = 0.0;
+      for (int d = 0; d < 2; ++d) dts += gpos[d] * p[1][d] + gvel[d] * p[2][d] + gacc[d] * p[3][d];
+      gd_ts += dts * dt_xy + (gr.th * th[1] + gr.om * th[2]) * dt_yaw;
+      gd_ts += w_rough * trap * phi / (m_ * k_);  // the quadrature weight grows with T_s
+    }
+  }
+  const double f = w_jerk * terms_.jerk + w_rough * terms_.roughness + w_time * ts_;
+  if (grad) {
+    xy_.propagate(gd_c_xy_, gd_t_xy_, gd_q_xy_);
+    yaw_.propagate(gd_c_yaw_, gd_t_yaw_, gd_q_yaw_);
+    gd_ts += gd_t_xy_.sum() / m_ + gd_t_yaw_.sum() / omega_ + w_time;
+    int p = 0;
+    for (int i = 0; i < m_ - 1; ++i) {
+      grad[p++] = gd_q_xy_(0, i);
+      grad[p++] = gd_q_xy_(1, i);
+    }
+    for (int i = 0; i < omega_ - 1; ++i) grad[p++] = gd_q_yaw_(0, i);
+    grad[p] = gd_ts * dtime_dtau(x[p]);
+  }
+  return f + penalty;
+}
+
+void TrajectoryProblem::set_scale_from(const double* x) {
+  f_scale_ = 1.0;
+  std::vector<double> g(static_cast<std::size_t>(dim_));
+  evaluate(x, g.data(), nullptr);
+  double norm = 0.0;
+  for (double v : g) norm = std::max(norm, std::abs(v));
+  f_scale_ = 1.0 / std::max(1.0, norm);
+}
+
+Trajectory TrajectoryProblem::trajectory(const double* x) {
+  set_parameters(x);
+  Trajectory t;
+  t.xy.durations = xy_.durations();
+  t.xy.coeffs = xy_.coeffs();
+  t.yaw.durations = yaw_.durations();
+  t.yaw.coeffs = yaw_.coeffs();
+  return t;
+}
+
+void TrajectoryProblem::constraint_jacobians(const double* x, std::vector<double>& h,
+                                             std::vector<double>& h_jac, std::vector<double>& g,
+                                             std::vector<double>& g_jac) {
+  // Forward sensitivities: d(coefficients)/dx by one banded solve per decision variable, then
+  // each sample's local partials chained through them. NLopt's vector constraints need this
+  // dense m x n Jacobian (../shared/STACK.md).
+  set_parameters(x);
+  const int n = dim_, nxy = 2 * (m_ - 1), nyaw = omega_ - 1;
+  h.assign(static_cast<std::size_t>(samples_), 0.0);
+  g.assign(static_cast<std::size_t>(samples_) * kIneqCount, 0.0);
+  h_jac.assign(static_cast<std::size_t>(samples_) * n, 0.0);
+  g_jac.assign(static_cast<std::size_t>(samples_) * kIneqCount * n, 0.0);
+  // dC_xy/dq: waypoint i moves both channels alike (channel d only for its own coordinate).
+  std::vector<Eigen::MatrixXd> s_xy(static_cast<std::size_t>(m_ - 1)), s_yaw(static_cast<std::size_t>(omega_ - 1));
+  for (int i = 0; i < m_ - 1; ++i) s_xy[static_cast<std::size_t>(i)] = xy_.waypoint_sensitivity(i);
+  for (int i = 0; i < omega_ - 1; ++i) s_yaw[static_cast<std::size_t>(i)] = yaw_.waypoint_sensitivity(i);
+  const double dts = dtime_dtau(x[n - 1]);
+  const Eigen::MatrixXd st_xy = xy_.uniform_time_sensitivity() * dts;
+  const Eigen::MatrixXd st_yaw = yaw_.uniform_time_sensitivity() * dts;
+  const double h_step = ts_ / m_ / k_, t_yaw = ts_ / omega_;
+  const Eigen::MatrixXd& cxy = xy_.coeffs();
+  const Eigen::MatrixXd& cyaw = yaw_.coeffs();
+  double unit[kIneqCount];
+  for (int i = 0; i < m_; ++i) {
+    for (int j = 0; j <= k_; ++j) {
+      const int s = i * (k_ + 1) + j;
+      const Basis bx(j * h_step);
+      double p[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+      for (int order = 0; order < 4; ++order)
+        for (int k = 0; k < 6; ++k)
+          for (int d = 0; d < 2; ++d) p[order][d] += bx.b[order][k] * cxy(6 * i + k, d);
+      int yk;
+      double frac;
+      yaw_location(i, j, yk, frac);
+      const Basis by(frac * t_yaw);
+      double th[3] = {0, 0, 0};
+      for (int order = 0; order < 3; ++order)
+        for (int k = 0; k < 6; ++k) th[order] += by.b[order][k] * cyaw(6 * yk + k, 0);
+      const SampleIn in{p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1], th[0], th[1]};
+      SampleOut out;
+      SampleCache cache;
+      forward(in, out, cache);
+      // Local partials of each constraint (q = -1: the equality).
+      SampleGrad local[kIneqCount + 1];
+      for (int q = -1; q < kIneqCount; ++q) {
+        for (double& u : unit) u = 0.0;
+        if (q >= 0) unit[q] = 1.0;
+        backward(in, out, cache, q < 0 ? 1.0 : 0.0, unit, 0.0, local[q + 1]);
+      }
+      h[static_cast<std::size_t>(s)] = out.h;
+      for (int q = 0; q < kIneqCount; ++q) g[static_cast<std::size_t>(s) * kIneqCount + q] = out.g[q];
+      auto row = [&](int q) {
+        return q < 0 ? &h_jac[static_cast<std::size_t>(s) * n]
+                     : &g_jac[(static_cast<std::size_t>(s) * kIneqCount + q) * n];
+      };
+      // x-y waypoints.
+      for (int w = 0; w < m_ - 1; ++w) {
+        const Eigen::MatrixXd& sc = s_xy[static_cast<std::size_t>(w)];
+        double dpos = 0, dvel = 0, dacc = 0;
+        for (int k = 0; k < 6; ++k) {
+          const double v = sc(6 * i + k, 0);
+          dpos += bx.b[0][k] * v;
+          dvel += bx.b[1][k] * v;
+          dacc += bx.b[2][k] * v;
+        }
+        for (int q = -1; q < kIneqCount; ++q) {
+          const SampleGrad& lg = local[q + 1];
+          row(q)[2 * w] += lg.x * dpos + lg.vx * dvel + lg.ax * dacc;
+          row(q)[2 * w + 1] += lg.y * dpos + lg.vy * dvel + lg.ay * dacc;
+        }
+      }
+      // Yaw waypoints.
+      for (int w = 0; w < omega_ - 1; ++w) {
+        const Eigen::MatrixXd& sc = s_yaw[static_cast<std::size_t>(w)];
+        double dth = 0, dom = 0;
+        for (int k = 0; k < 6; ++k) {
+          dth += by.b[0][k] * sc(6 * yk + k, 0);
+          dom += by.b[1][k] * sc(6 * yk + k, 0);
+        }
+        for (int q = -1; q < kIneqCount; ++q) {
+          const SampleGrad& lg = local[q + 1];
+          row(q)[nxy + w] += lg.th * dth + lg.om * dom;
+        }
+      }
+      // tau: coefficients move with T_s, and so do the samples' local times.
+      double dpos[2] = {0, 0}, dvel[2] = {0, 0}, dacc[2] = {0, 0}, dth = 0, dom = 0;
+      const double lt_xy = static_cast<double>(j) / (m_ * k_) * dts, lt_yaw = frac / omega_ * dts;
+      for (int d = 0; d < 2; ++d) {
+        for (int k = 0; k < 6; ++k) {
+          dpos[d] += bx.b[0][k] * st_xy(6 * i + k, d);
+          dvel[d] += bx.b[1][k] * st_xy(6 * i + k, d);
+          dacc[d] += bx.b[2][k] * st_xy(6 * i + k, d);
+        }
+        dpos[d] += p[1][d] * lt_xy;
+        dvel[d] += p[2][d] * lt_xy;
+        dacc[d] += p[3][d] * lt_xy;
+      }
+      for (int k = 0; k < 6; ++k) {
+        dth += by.b[0][k] * st_yaw(6 * yk + k, 0);
+        dom += by.b[1][k] * st_yaw(6 * yk + k, 0);
+      }
+      dth += th[1] * lt_yaw;
+      dom += th[2] * lt_yaw;
+      for (int q = -1; q < kIneqCount; ++q) {
+        const SampleGrad& lg = local[q + 1];
+        row(q)[nxy + nyaw] += lg.x * dpos[0] + lg.y * dpos[1] + lg.vx * dvel[0] + lg.vy * dvel[1] +
+                              lg.ax * dacc[0] + lg.ay * dacc[1] + lg.th * dth + lg.om * dom;
+      }
+    }
+  }
+}
+
+}  // namespace uneven::backend

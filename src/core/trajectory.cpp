@@ -1,0 +1,28 @@
+#include "uneven/core/trajectory.hpp"
+
+#include <algorithm>
+
+namespace uneven {
+
+Eigen::VectorXd PiecewiseQuintic::eval(double t, int order) const {
+  const int n = pieces();
+  int i = 0;
+  double tau = std::max(0.0, t);
+  while (i < n - 1 && tau > durations[i]) {
+    tau -= durations[i];
+    ++i;
+  }
+  tau = std::min(tau, durations[i]);
+  // d^order/dt^order of t^k = k! / (k - order)! t^(k - order).
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(coeffs.cols());
+  for (int k = order; k < 6; ++k) {
+    double f = 1.0;
+    for (int m = 0; m < order; ++m) f *= (k - m);
+    double p = 1.0;
+    for (int m = 0; m < k - order; ++m) p *= tau;
+    out += f * p * coeffs.row(6 * i + k).transpose();
+  }
+  return out;
+}
+
+}  // namespace uneven

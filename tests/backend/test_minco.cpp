@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include "uneven/backend/minco.hpp"
+#include "uneven/core/random.hpp"
+#include "uneven/core/trajectory.hpp"
+
+namespace uneven::backend {
+namespace {
+
+struct MincoCase {
+  Minco minco;
+  Eigen::MatrixXd head, tail, inner;
+  Eigen::VectorXd t;
+};
+
+MincoCase make_setup(int pieces, int dims, std::uint64_t seed) {
+  Rng rng(seed);
+  MincoCase s;
+  s.head = Eigen::MatrixXd(3, dims);
+  s.tail = Eigen::MatrixXd(3, dims);
+  s.inner = Eigen::MatrixXd(dims, pieces - 1);
+  s.t = Eigen::VectorXd(pieces);
+  for (int d = 0; d < dims; ++d) {
+    for (int r = 0; r < 3; ++r) {
+      s.head(r, d) = rng.uniform(-1, 1);
+      s.tail(r, d) = rng.uniform(-1, 1);
+    }
+    for (int i = 0; i < pieces - 1; ++i) s.inner(d, i) = rng.uniform(-2, 2);
+  }
+  for (int i = 0; i < pieces; ++i) s.t[i] = rng.uniform(0.3, 1.5);
+  s.minco.set_conditions(s.head, s.tail, pieces);
+  s.minco.set_parameters(s.inner, s.t);
+  return s;
+}
+
+PiecewiseQuintic as_poly(const Minco& m) { return {m.durations(), m.coeffs()}; }
+
+TEST(Minco, InterpolatesWithC4JoinsAndBoundaryConditions) {
+  const MincoCase s = make_setup(7, 2, 1);
+  const PiecewiseQuintic p = as_poly(s.minco);
+  for (int order = 0; order < 3; ++order) {
+    EXPECT_LT((p.eval(0.0, order) - s.head.row(order).transpose()).norm(), 1e-9) << order;
+    EXPECT_LT((p.eval(p.total_duration(), order) - s.tail.row(order).transpose()).norm(), 1e-8) << order;
+  }
+  double t = 0.0;
+  for (int i = 0; i < 6; ++i) {
+    t += s.t[i];
+    EXPECT_LT((p.eval(t, 0) - s.inner.col(i)).norm(), 1e-9);
+    for (int order = 0; order <= 4; ++order) {
+      const double e = 1e-7;
+      // Left and right limits agree at the join.
+      EXPECT_NEAR((p.eval(t - e, order) - p.eval(t + e, order)).norm(), 0.0, 1e-4 * (1 + order * order))
+          << "join " << i << " order " << order;
+    }
+  }
+}
+
+/// A cost on the coefficients with a known gradient: jerk energy plus sum of w . c.
+double cost(const MincoCase& base, const Eigen::MatrixXd& inner, const Eigen::VectorXd& t,
+            const Eigen::MatrixXd& w, Eigen::MatrixXd* gd_inner, Eigen::VectorXd* gd_t) {
+  Minco m = base.minco;
+  m.set_parameters(inner, t);
+  Eigen::MatrixXd gd_c = Eigen::MatrixXd::Zero(m.coeffs().rows(), m.coeffs().cols());
+  Eigen::VectorXd gt = Eigen::VectorXd::Zero(t.size());
+  const double e = m.jerk_energy(0.7, gd_c, gt);
+  const double lin = (w.array() * m.coeffs().array()).sum();
+  if (gd_inner) {
+    gd_c += w;
+    m.propagate(gd_c, gt, *gd_inner);
+    *gd_t = gt;
+  }
+  return 0.7 * e + lin;
+}
+
+TEST(Minco, GradientsMatchFiniteDifferences) {
+  const MincoCase s = make_setup(6, 2, 3);
+  Rng rng(9);
+  Eigen::MatrixXd w(s.minco.coeffs().rows(), 2);
+  for (int i = 0; i < w.rows(); ++i)
+    for (int d = 0; d < 2; ++d) w(i, d) = rng.uniform(-1, 1);
+  Eigen::MatrixXd gq;
+  Eigen::VectorXd gt;
+  cost(s, s.inner, s.t, w, &gq, &gt);
+  const double h = 1e-6;
+  for (int d = 0; d < 2; ++d)
+    for (int i = 0; i < s.inner.cols(); ++i) {
+      Eigen::MatrixXd p = s.inner, m = s.inner;
+      p(d, i) += h;
+      m(d, i) -= h;
+      const double fd = (cost(s, p, s.t, w, nullptr, nullptr) - cost(s, m, s.t, w, nullptr, nullptr)) / (2 * h);
+      EXPECT_NEAR(gq(d, i), fd, 1e-5 * std::max(1.0, std::abs(fd)));
+    }
+  for (int i = 0; i < s.t.size(); ++i) {
+    Eigen::VectorXd p = s.t, m = s.t;
+    p[i] += h;
+    m[i] -= h;
+    const double fd = (cost(s, s.inner, p, w, nullptr, nullptr) - cost(s, s.inner, m, w, nullptr, nullptr)) / (2 * h);
+    EXPECT_NEAR(gt[i], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "duration " << i;
+  }
+}
+
+TEST(Minco, SensitivitiesMatchFiniteDifferences) {
+  MincoCase s = make_setup(5, 1, 4);
+  const double h = 1e-6;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::MatrixXd sens = s.minco.waypoint_sensitivity(i);
+    Minco p = s.minco, m = s.minco;
+    Eigen::MatrixXd ip = s.inner, im = s.inner;
+    ip(0, i) += h;
+    im(0, i) -= h;
+    p.set_parameters(ip, s.t);
+    m.set_parameters(im, s.t);
+    EXPECT_LT(((p.coeffs() - m.coeffs()) / (2 * h) - sens).norm(), 1e-5);
+  }
+  const Eigen::VectorXd uniform = Eigen::VectorXd::Constant(5, 0.8);
+  s.minco.set_parameters(s.inner, uniform);
+  const Eigen::MatrixXd st = s.minco.uniform_time_sensitivity();
+  Minco p = s.minco, m = s.minco;
+  p.set_parameters(s.inner, Eigen::VectorXd::Constant(5, (4.0 + h) / 5));
+  m.set_parameters(s.inner, Eigen::VectorXd::Constant(5, (4.0 - h) / 5));
+  EXPECT_LT(((p.coeffs() - m.coeffs()) / (2 * h) - st).norm(), 1e-4 * std::max(1.0, st.norm()));
+}
+
+TEST(Minco, StraightLineHasZeroJerkOnlyWhenConsistent) {
+  // Waypoints on a line traversed at constant speed with matching boundary velocity: the
+  // minimum-jerk curve is the line itself, so the jerk energy vanishes.
+  Minco m;
+  Eigen::MatrixXd head(3, 1), tail(3, 1), inner(1, 3);
+  head << 0, 1, 0;
+  tail << 4, 1, 0;
+  inner << 1, 2, 3;
+  m.set_conditions(head, tail, 4);
+  m.set_parameters(inner, Eigen::VectorXd::Constant(4, 1.0));
+  Eigen::MatrixXd gd_c = Eigen::MatrixXd::Zero(24, 1);
+  Eigen::VectorXd gd_t = Eigen::VectorXd::Zero(4);
+  EXPECT_NEAR(m.jerk_energy(1.0, gd_c, gd_t), 0.0, 1e-18);
+}
+
+}  // namespace
+}  // namespace uneven::backend

@@ -1,0 +1,125 @@
+#include <gtest/gtest.h>
+
+#include "backend_fixtures.hpp"
+#include "problem.hpp"
+
+namespace uneven::backend {
+namespace {
+
+class ProblemTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { map_ = new mapping::TerrainMap(test::hills_map()); }
+  static void TearDownTestSuite() { delete map_; }
+  static mapping::TerrainMap* map_;
+};
+mapping::TerrainMap* ProblemTest::map_ = nullptr;
+
+std::vector<double> perturbed(const TrajectoryProblem& p, Rng& rng, double scale) {
+  std::vector<double> x(p.initial_point().data(), p.initial_point().data() + p.dim());
+  for (auto& v : x) v += rng.uniform(-scale, scale);
+  return x;
+}
+
+/// Central differences of the augmented objective against its gradient.
+void check_gradient(TrajectoryProblem& p, const std::vector<double>& x, const Penalty* pen) {
+  std::vector<double> g(x.size());
+  p.evaluate(x.data(), g.data(), pen);
+  const double h = 1e-6;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::vector<double> xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    const double fd = (p.evaluate(xp.data(), nullptr, pen) - p.evaluate(xm.data(), nullptr, pen)) / (2 * h);
+    EXPECT_NEAR(g[i], fd, 1e-4 * std::max(1.0, std::abs(fd))) << "variable " << i << " of " << x.size();
+  }
+}
+
+TEST_F(ProblemTest, TimeMapIsC1AndInvertible) {
+  for (double t : {0.2, 0.9, 1.0, 1.7, 25.0}) EXPECT_NEAR(time_from_tau(tau_from_time(t)), t, 1e-12);
+  for (double tau : {-2.0, -1e-3, 0.0, 1e-3, 3.0}) {
+    const double h = 1e-6;
+    EXPECT_NEAR(dtime_dtau(tau), (time_from_tau(tau + h) - time_from_tau(tau - h)) / (2 * h), 1e-6);
+  }
+}
+
+TEST_F(ProblemTest, ObjectiveGradientMatchesFiniteDifferences) {
+  for (const auto model : {config::TerrainModel::kFull, config::TerrainModel::kFlat}) {
+    for (const auto rough : {config::RoughnessCost::kSigma, config::RoughnessCost::kSigmaSquared}) {
+      config::Config cfg;
+      cfg.backend.terrain_model = model;
+      cfg.backend.roughness_cost = rough;
+      cfg.backend.samples_per_piece = 6;
+      const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
+      TrajectoryProblem p(guess, *map_, cfg);
+      Rng rng(7);
+      check_gradient(p, perturbed(p, rng, 0.02), nullptr);
+    }
+  }
+}
+
+TEST_F(ProblemTest, AugmentedLagrangianGradientIncludingSwitchPoints) {
+  config::Config cfg;
+  cfg.backend.samples_per_piece = 6;
+  // Tight limits so that many constraints are active.
+  cfg.limits.v_max_mps = 0.15;
+  cfg.limits.a_lat_mps2 = 0.3;
+  const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
+  TrajectoryProblem p(guess, *map_, cfg);
+  Rng rng(8);
+  const auto x = perturbed(p, rng, 0.02);
+  Penalty pen;
+  pen.rho = 3.0;
+  pen.lambda.assign(static_cast<std::size_t>(p.samples()), 0.0);
+  pen.mu.assign(static_cast<std::size_t>(p.samples()) * kIneqCount, 0.0);
+  for (auto& l : pen.lambda) l = rng.uniform(-1, 1);
+  p.evaluate(x.data(), nullptr, &pen);
+  // Put some inequalities exactly at the penalty's switch point g + mu / rho = 0 (kink of
+  // max(0, .)^2, which is C^1 there), others on either side.
+  const auto g = p.inequality_values();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const int mode = static_cast<int>(i % 3);
+    pen.mu[i] = mode == 0 ? -pen.rho * g[i] : mode == 1 ? rng.uniform(0, 2) : 0.0;
+  }
+  int active = 0;
+  for (double v : g) active += v > 0.0;
+  EXPECT_GT(active, 0);
+  check_gradient(p, x, &pen);
+}
+
+TEST_F(ProblemTest, ConstraintJacobiansMatchFiniteDifferences) {
+  config::Config cfg;
+  cfg.backend.samples_per_piece = 4;
+  const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
+  TrajectoryProblem p(guess, *map_, cfg);
+  Rng rng(5);
+  const auto x = perturbed(p, rng, 0.02);
+  std::vector<double> h, hj, g, gj;
+  p.constraint_jacobians(x.data(), h, hj, g, gj);
+  const int n = p.dim();
+  const double step = 1e-6;
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> xp = x, xm = x;
+    xp[static_cast<std::size_t>(i)] += step;
+    xm[static_cast<std::size_t>(i)] -= step;
+    p.evaluate(xp.data(), nullptr, nullptr);
+    const auto hp = p.equality_values();
+    const auto gp = p.inequality_values();
+    p.evaluate(xm.data(), nullptr, nullptr);
+    const auto hm = p.equality_values();
+    const auto gm = p.inequality_values();
+    for (std::size_t s = 0; s < hp.size(); ++s) {
+      const double fd = (hp[s] - hm[s]) / (2 * step);
+      ASSERT_NEAR(hj[s * n + i], fd, 1e-4 * std::max(1.0, std::abs(fd))) << "h " << s << " x " << i;
+    }
+    for (std::size_t s = 0; s < gp.size(); ++s) {
+      if (s % kIneqCount == kBounds) continue;  // piecewise linear; checked by value below
+      const double fd = (gp[s] - gm[s]) / (2 * step);
+      ASSERT_NEAR(gj[s * n + i], fd, 1e-4 * std::max(1.0, std::abs(fd))) << "g " << s << " x " << i;
+    }
+  }
+  p.evaluate(x.data(), nullptr, nullptr);
+  for (std::size_t s = 0; s < g.size(); ++s) EXPECT_DOUBLE_EQ(g[s], p.inequality_values()[s]);
+}
+
+}  // namespace
+}  // namespace uneven::backend

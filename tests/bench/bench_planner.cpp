@@ -1,0 +1,107 @@
+// Planner benchmark (issue 5): front end + back end on a scenario's random pairs, summarised as
+// success, timings (mean, median, p95; front/back), mean |kappa| and the worst dense violation.
+// Usage: bench_planner SCENARIO.yaml [--pairs N] [--set KEY=VALUE]... [--csv FILE]
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "uneven/config/loader.hpp"
+#include "uneven/config/scenario.hpp"
+#include "uneven/core/error.hpp"
+#include "uneven/core/log.hpp"
+#include "uneven/mapping/cache.hpp"
+#include "uneven/mapping/components.hpp"
+#include "uneven/planner/plan_pair.hpp"
+
+using namespace uneven;
+
+namespace {
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / v.size();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s SCENARIO.yaml [--pairs N] [--set K=V]... [--csv FILE]\n", argv[0]);
+    return 2;
+  }
+  const std::string scenario = argv[1];
+  int pairs_override = -1;
+  std::vector<std::string> sets;
+  std::string csv;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc) pairs_override = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) sets.push_back(argv[++i]);
+    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
+    else { std::fprintf(stderr, "unknown argument %s\n", argv[i]); return 2; }
+  }
+  log::set_level(log::Level::kWarn);
+  try {
+    const config::Scenario sc = config::load_scenario(scenario, "", sets);
+    mapping::ObtainOptions oo;
+    oo.progress = false;
+    const mapping::TerrainMap map(mapping::obtain_map(sc.terrain, sc.config, oo), sc.config.limits,
+                                  sc.config.mapping.unknown_policy);
+    const int count = pairs_override > 0 ? pairs_override : std::max(1, sc.pairs.count);
+    const auto pairs = sc.pairs.kind == config::PairSource::Kind::kRandom
+                           ? mapping::draw_random_pairs(map, count, sc.pairs.seed, sc.pairs.min_distance_m, scenario)
+                           : sc.pairs.list;
+    const auto fe = frontend::make_front_end(sc.config, map);
+    std::ofstream out;
+    if (!csv.empty()) {
+      out.open(csv);
+      out << "pair_id,status,front_end_ms,back_end_ms,plan_ms,kappa_mean,max_rel_violation,evaluations,outer,message\n";
+    }
+    std::map<std::string, int> counts;
+    std::vector<double> plan, front, back, kappa, viol;
+    int path_found = 0;
+    for (const auto& p : pairs) {
+      const planner::PairPlan r = planner::plan_pair(*fe, map, sc.config, p, planner::pair_seed(sc.config, p.id));
+      ++counts[status_name(r.status)];
+      if (r.front.status == PlanStatus::kOk) ++path_found;
+      if (r.status == PlanStatus::kOk) {
+        plan.push_back(r.plan_ms);
+        front.push_back(r.front_end_ms);
+        back.push_back(r.back_end_ms);
+        kappa.push_back(r.back.assessment.kappa_mean);
+      }
+      if (r.back.has_trajectory) viol.push_back(r.back.assessment.max_rel_violation());
+      if (out) {
+        std::string msg = r.message;
+        std::replace(msg.begin(), msg.end(), ',', ';');
+        out << p.id << "," << status_name(r.status) << "," << r.front_end_ms << "," << r.back_end_ms << ","
+            << r.plan_ms << "," << r.back.assessment.kappa_mean << "," << r.back.assessment.max_rel_violation()
+            << "," << r.back.evaluations << "," << r.back.outer_iterations << "," << msg << "\n";
+      }
+    }
+    const double n = static_cast<double>(pairs.size());
+    std::printf("%s: %zu pairs, path found %d; statuses:", sc.name.c_str(), pairs.size(), path_found);
+    for (const auto& [k, v] : counts) std::printf(" %s %d", k.c_str(), v);
+    std::printf("\n  success %.1f%% of pairs, %.1f%% of pairs with a path\n", 100.0 * counts["ok"] / n,
+                path_found ? 100.0 * counts["ok"] / path_found : 0.0);
+    std::printf("  plan ms    mean %.1f  median %.1f  p95 %.1f\n", mean(plan), percentile(plan, 0.5), percentile(plan, 0.95));
+    std::printf("  front ms   mean %.1f  median %.1f  p95 %.1f\n", mean(front), percentile(front, 0.5), percentile(front, 0.95));
+    std::printf("  back ms    mean %.1f  median %.1f  p95 %.1f\n", mean(back), percentile(back, 0.5), percentile(back, 0.95));
+    std::printf("  kappa_mean %.3f 1/m   worst dense violation (trajectories returned) %.4f\n", mean(kappa),
+                viol.empty() ? 0.0 : *std::max_element(viol.begin(), viol.end()));
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
