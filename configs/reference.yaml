@@ -35,5 +35,3 @@ backend:
   yaw_pieces_per_piece: 2
   mean_speed_mps: 0.5
   time_factor: 1.2
-  phr_rho_init: 1               # their PHR schedule: rho 1, x2, capped at 1000
-  phr_rho_max: 1000

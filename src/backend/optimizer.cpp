@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "problem.hpp"
+#include "uneven/core/log.hpp"
 
 namespace uneven::backend {
 namespace {
@@ -110,9 +112,20 @@ bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& err
   } catch (const nlopt::forced_stop&) {
     error = ctx.error.empty() ? "solver stopped" : ctx.error;
     return false;
-  } catch (const std::exception& e) {
-    error = std::string("nlopt: ") + e.what();
+  } catch (const std::invalid_argument& e) {
+    error = std::string("nlopt: invalid argument: ") + e.what();
     return false;
+  } catch (const std::bad_alloc&) {
+    error = "nlopt: out of memory";
+    return false;
+  } catch (const std::runtime_error& e) {
+    // NLOPT_FAILURE, typically L-BFGS's line search giving up: x holds the best point found, and
+    // the outer loop (or the final checks) decide what it is worth.
+    if (!ctx.error.empty()) {
+      error = ctx.error;
+      return false;
+    }
+    log::debug(std::string("nlopt: ") + e.what() + "; continuing from the best point");
   }
   if (!ctx.error.empty()) {
     error = ctx.error;
@@ -168,6 +181,20 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
       if (!run(opt, x, ctx, error, timed_out)) break;
       problem.evaluate(x.data(), nullptr, &pen);
       res = residual(problem, &pen);
+      if (log::level() <= log::Level::kDebug) {
+        double hmax = 0.0, gmax[kIneqCount] = {0, 0, 0, 0, 0, 0, 0};
+        for (double h : problem.equality_values()) hmax = std::max(hmax, std::abs(h));
+        const auto& gv = problem.inequality_values();
+        for (std::size_t i = 0; i < gv.size(); ++i)
+          gmax[i % kIneqCount] = std::max(gmax[i % kIneqCount], std::max(gv[i], -pen.mu[i] / pen.rho));
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "phr outer %d: rho %.3g, evaluations %d, residual %.3g (h %.2g; g speed %.2g lon %.2g "
+                      "lat %.2g curv %.2g att %.2g rough %.2g map %.2g), T %.3f s",
+                      outer, pen.rho, ctx.evaluations, res, hmax, gmax[0], gmax[1], gmax[2], gmax[3], gmax[4],
+                      gmax[5], gmax[6], problem.cost_terms().time);
+        log::debug(line);
+      }
       if (res < be.constraint_tolerance) {
         converged = true;
         break;

@@ -132,7 +132,8 @@ void TrajectoryProblem::forward(const SampleIn& in, SampleOut& out, SampleCache&
   const double den = vxb * vxb + cfg_.backend.curvature_delta;
   const double vm2 = lim.v_max_mps * lim.v_max_mps, al2 = lim.a_lon_mps2 * lim.a_lon_mps2,
                at2 = lim.a_lat_mps2 * lim.a_lat_mps2, km2 = kappa_max_ * kappa_max_;
-  out.h = (in.vx * st - in.vy * ct) / lim.v_max_mps;
+  // The non-holonomic residual in m/s, as the authors measure it (1e-3 m/s of side slip).
+  out.h = in.vx * st - in.vy * ct;
   out.g[kSpeed] = vxb * vxb / vm2 - 1.0;
   out.g[kLonAcc] = A * A / al2 - 1.0;
   out.g[kLatAcc] = B * B / at2 - 1.0;
@@ -175,11 +176,11 @@ void TrajectoryProblem::backward(const SampleIn& in, const SampleOut& out, const
   const double d_sp = d_vxb / cpx;
   const double d_cxd = -d_W * in.om / (cxd * cxd);
   gr.om = d_W / cxd;
-  gr.vx = d_sp * in.vx / sp + w_h * st / lim.v_max_mps;
-  gr.vy = d_sp * in.vy / sp - w_h * ct / lim.v_max_mps;
+  gr.vx = d_sp * in.vx / sp + w_h * st;
+  gr.vy = d_sp * in.vy / sp - w_h * ct;
   gr.ax = d_at * ct - d_an * st;
   gr.ay = d_at * st + d_an * ct;
-  gr.th = d_at * an - d_an * at + w_h * (in.vx * ct + in.vy * st) / lim.v_max_mps;
+  gr.th = d_at * an - d_an * at + w_h * (in.vx * ct + in.vy * st);
   Eigen::Vector3d d_pose = d_cxt * ts.d_cos_xi + d_sig * ts.d_sigma;
   if (!flat)
     d_pose += d_cpx * ts.d_cos_phi_x + d_cpy * ts.d_cos_phi_y + d_svx * ts.d_sin_vphi_x +

@@ -12,8 +12,8 @@
 
 namespace uneven::backend {
 
-/// Constraints per sample: one equality (non-holonomic) and these inequalities, all normalised
-/// (dimensionless, <= 0 when met).
+/// Constraints per sample: one equality (non-holonomic side slip x' sin(yaw) - y' cos(yaw), in
+/// m/s) and these inequalities, normalised (dimensionless, <= 0 when met).
 enum Ineq { kSpeed, kLonAcc, kLatAcc, kCurvature, kAttitude, kRoughness, kBounds, kIneqCount };
 
 /// The C^2 map from the unconstrained tau to a duration T > 0 (DESIGN.md section 4).

@@ -113,6 +113,9 @@ void validate(const Config& c) {
   if (!(f.check_step_cells > 0.0 && f.check_step_cells <= 1.0))
     fail(c, "frontend.check_step_cells", format_double(f.check_step_cells),
          "a value in (0, 1] (at most one grid cell per check)");
+  if (!(f.turning_radius_factor >= 1.0 && f.turning_radius_factor <= 5.0))
+    fail(c, "frontend.turning_radius_factor", format_double(f.turning_radius_factor),
+         "a factor in [1, 5] (the front end may not turn tighter than the vehicle)");
   if (!(f.hybrid_heading_bins >= 8 && f.hybrid_heading_bins <= 1024))
     fail(c, "frontend.hybrid_heading_bins", std::to_string(f.hybrid_heading_bins), "an integer in [8, 1024]");
   require_positive(c, "frontend.hybrid_cell_m", f.hybrid_cell_m);

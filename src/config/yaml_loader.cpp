@@ -227,6 +227,7 @@ const std::vector<Param>& schema() {
       make_double("frontend.goal_bias", UNEVEN_FIELD(frontend.goal_bias)),
       make_double("frontend.rewire_factor", UNEVEN_FIELD(frontend.rewire_factor)),
       make_double("frontend.check_step_cells", UNEVEN_FIELD(frontend.check_step_cells)),
+      make_double("frontend.turning_radius_factor", UNEVEN_FIELD(frontend.turning_radius_factor)),
       make_bool("frontend.simplify", UNEVEN_FIELD(frontend.simplify)),
       make_int("frontend.hybrid_heading_bins", UNEVEN_FIELD(frontend.hybrid_heading_bins)),
       make_double("frontend.hybrid_cell_m", UNEVEN_FIELD(frontend.hybrid_cell_m)),

@@ -44,7 +44,7 @@ Pose2 drive(const Pose2& p, double kappa, double s) {
 
 HybridAStar::HybridAStar(const config::Config& config, const mapping::TerrainMap& map)
     : config_(config), map_(map), checker_(map, config.frontend.occupancy),
-      radius_m_(turning_radius(config.vehicle)),
+      radius_m_(turning_radius(config.vehicle) * config.frontend.turning_radius_factor),
       step_m_(config.frontend.check_step_cells * map.spec().xy_resolution) {}
 
 FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uint64_t) const {

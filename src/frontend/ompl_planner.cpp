@@ -248,7 +248,8 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     return {static_cast<int>(std::floor(x / cell_)), static_cast<int>(std::floor(y / cell_))};
   }
   static std::int64_t key(int cx, int cy) {
-    return (static_cast<std::int64_t>(cx) << 32) ^ static_cast<std::uint32_t>(cy);
+    return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |
+                                     static_cast<std::uint32_t>(cy));
   }
   void search(const T& q, std::size_t k, double radius, std::vector<T>& out) const {
     out.clear();
@@ -346,7 +347,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 OmplFrontEnd::OmplFrontEnd(const config::Config& config, const mapping::TerrainMap& map)
     : config_(config), map_(map), checker_(map, config.frontend.occupancy),
-      radius_m_(turning_radius(config.vehicle)),
+      radius_m_(turning_radius(config.vehicle) * config.frontend.turning_radius_factor),
       step_m_(config.frontend.check_step_cells * map.spec().xy_resolution) {
   install_log_bridge();
 }

@@ -65,6 +65,7 @@ struct FrontendConfig {
   double goal_bias = 0.1;            ///< sampling planners: probability of sampling the goal
   double rewire_factor = 0.3;        ///< RRT*: scales the number of neighbours rewired
   double check_step_cells = 0.25;    ///< motion check step, in mapping.xy_resolution cells
+  double turning_radius_factor = 1.2;  ///< front-end turning radius / the vehicle's minimum: room for a smooth trajectory to follow a Dubins path
   bool simplify = true;              ///< greedy shortcutting of the path (deterministic)
   int hybrid_heading_bins = 72;      ///< hybrid A*: closed-set heading bins over 2 pi
   double hybrid_cell_m = 0.1;        ///< hybrid A*: closed-set xy cell [m]
@@ -97,11 +98,11 @@ struct BackendConfig {
   double weight_time = 500.0;        ///< rho_T: weight of the total time [1/s]
   double curvature_delta = 0.0025;   ///< delta in (w^2 - kmax^2 v^2) / (kmax^2 (v^2 + delta)) [m^2/s^2]
   double constraint_tolerance = 1e-3;  ///< converged when every normalised residual is below
-  double phr_rho_init = 100.0;       ///< PHR: initial penalty
+  double phr_rho_init = 1000.0;       ///< PHR: initial penalty
   double phr_rho_growth = 2.0;       ///< PHR: penalty factor per outer iteration
   double phr_rho_max = 10000.0;       ///< PHR: penalty cap
-  int max_outer_iterations = 10;     ///< PHR outer iterations
-  int inner_max_evaluations = 300;   ///< L-BFGS evaluations per outer iteration (PHR)
+  int max_outer_iterations = 20;     ///< PHR outer iterations
+  int inner_max_evaluations = 100;   ///< L-BFGS evaluations per outer iteration (PHR)
   int lbfgs_memory = 16;             ///< L-BFGS stored corrections
   double inner_ftol_rel = 1e-6;      ///< PHR: L-BFGS stops when the relative change of the objective is below
   int auglag_max_evaluations = 3000; ///< AUGLAG: total evaluations

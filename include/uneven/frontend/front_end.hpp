@@ -38,15 +38,17 @@ class FrontEnd {
 class PoseChecker {
  public:
   PoseChecker(const mapping::TerrainMap& map, config::OccupancyRule rule) : map_(map), rule_(rule) {}
-  /// The cell containing the pose is traversable.
+  /// The cell containing the pose is traversable, and so are the interpolated values the back
+  /// end constrains (so a path the front end accepts is one the back end can keep).
   bool valid(double x, double y, double yaw) const {
-    return rule_ == config::OccupancyRule::kYawAware ? map_.traversable(x, y, yaw)
-                                                     : map_.traversable_any_yaw(x, y);
+    if (rule_ == config::OccupancyRule::kAnyYaw) return map_.traversable_any_yaw(x, y);
+    return map_.traversable(x, y, yaw) && map_.interpolated_traversable(x, y, yaw);
   }
   /// Every cell that the curve between two nearby samples a and b can touch is traversable:
   /// the cells meeting the (x, y, yaw) box spanned by a and b, widened by `pad_xy` [m] and
   /// `pad_yaw` [rad] for the curve's bulge between them. Checking consecutive samples this way
-  /// leaves no gap (a corner of a blocked cell cannot slip between two point checks).
+  /// leaves no gap (a corner of a blocked cell cannot slip between two point checks). The
+  /// interpolated values are checked at b.
   bool segment_valid(const Pose2& a, const Pose2& b, double pad_xy, double pad_yaw) const;
   const mapping::TerrainMap& map() const { return map_; }
 

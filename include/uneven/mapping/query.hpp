@@ -45,6 +45,11 @@ class TerrainMap {
   /// untouched, when (x, y) is off the map or not finite.
   bool sample(double x, double y, double yaw, TerrainSample& out) const;
 
+  /// The back end's traversability constraints on the interpolated values at the pose:
+  /// sigma <= sigma_max and c >= c_min (only the channels they need; no gradients). False off
+  /// the map.
+  bool interpolated_traversable(double x, double y, double yaw) const;
+
   /// Traversability of the cell containing the pose (yaw-aware): c >= c_min, sigma <= sigma_max,
   /// and known ground unless mapping.unknown_policy is free. False off the map.
   bool traversable(double x, double y, double yaw) const;

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Back-end benchmark (issue 5): front end + back end on the shared scenes' random pairs, for both
+# solver drivers and both terrain models. Prints one block per configuration.
+# Usage: scripts/bench_planner.sh [PAIRS] [AUGLAG_PAIRS]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+pairs=${1:-200}
+auglag_pairs=${2:-50}
+for scene in mountain desert; do
+  for model in full flat; do
+    echo "### $scene, driver phr, terrain_model $model ($pairs pairs)"
+    "$root/build/bench_planner" "$root/scenes/$scene.yaml" --pairs "$pairs" --set "backend.terrain_model=$model"
+    echo "### $scene, driver auglag, terrain_model $model ($auglag_pairs pairs)"
+    "$root/build/bench_planner" "$root/scenes/$scene.yaml" --pairs "$auglag_pairs" --set backend.driver=auglag \
+      --set "backend.terrain_model=$model"
+  done
+done
