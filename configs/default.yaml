@@ -35,9 +35,9 @@ frontend:                      # the initial path (DESIGN.md section 3)
   planner: rrtstar             # rrtstar | informed_rrtstar | bitstar (OMPL, Dubins curves) | hybrid_astar
   occupancy: yaw_aware         # yaw_aware: check the cell of each pose | any_yaw: the authors' xy rule
   seed: 1                      # combined with the pair id: each pair has its own RNG stream [-]
-  max_iterations: 20000        # sampling planners: iterations before giving up (no_path) [-]
+  max_iterations: 5000         # sampling planners: iterations before giving up (no_path) [-]
   refine_iterations: 50        # sampling planners: further iterations after the first solution [-]
-  time_limit_s: 1.0            # safety net per query; exceeding it is a timeout [s]
+  time_limit_s: 10.0           # safety net per query (the iteration budgets decide); a timeout [s]
   range_m: 5.0                 # sampling planners: longest tree edge [m]; long edges reach the exact goal pose
   goal_bias: 0.1               # sampling planners: probability of sampling the goal [-]
   rewire_factor: 0.3           # RRT*: scales the number of neighbours considered for rewiring [-]

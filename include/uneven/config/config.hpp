@@ -58,9 +58,9 @@ struct FrontendConfig {
   FrontEndKind planner = FrontEndKind::kRrtStar;
   OccupancyRule occupancy = OccupancyRule::kYawAware;  ///< kAnyYaw: the authors' rule
   std::uint64_t seed = 1;            ///< combined with the pair id: one RNG stream per pair
-  int max_iterations = 20000;        ///< sampling planners: iterations before "no path"
+  int max_iterations = 5000;         ///< sampling planners: iterations before "no path"
   int refine_iterations = 50;        ///< sampling planners: iterations after the first solution
-  double time_limit_s = 1.0;         ///< safety net per query [s]
+  double time_limit_s = 10.0;        ///< safety net per query [s]
   double range_m = 5.0;              ///< sampling planners: longest tree edge [m]
   double goal_bias = 0.1;            ///< sampling planners: probability of sampling the goal
   double rewire_factor = 0.3;        ///< RRT*: scales the number of neighbours rewired
