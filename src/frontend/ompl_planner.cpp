@@ -402,31 +402,21 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   ob::PlannerPtr planner;
   std::function<bool()> has_solution;  // RRT* and BIT* report solutions to pdef only at the end
   const std::uint32_t planner_seed = stream_seed(seed, 2);
-  switch (fc.planner) {
-    case config::FrontEndKind::kInformedRrtStar: {
-      auto p = std::make_shared<Seeded<og::InformedRRTstar>>(si, planner_seed);
-      p->setRange(fc.range_m);
-      p->setGoalBias(fc.goal_bias);
-      p->setRewireFactor(fc.rewire_factor);
-      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
-      planner = p;
-      break;
-    }
-    case config::FrontEndKind::kBitStar: {
-      auto p = std::make_shared<og::BITstar>(si, "kBITstar");
-      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
-      planner = p;
-      break;
-    }
-    default: {
-      auto p = std::make_shared<Seeded<og::RRTstar>>(si, planner_seed);
-      p->setRange(fc.range_m);
-      p->setGoalBias(fc.goal_bias);
-      p->setRewireFactor(fc.rewire_factor);
-      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
-      planner = p;
-      break;
-    }
+  auto rrt_family = [&](auto p) {
+    p->setRange(fc.range_m);
+    p->setGoalBias(fc.goal_bias);
+    p->setRewireFactor(fc.rewire_factor);
+    has_solution = [p] { return std::isfinite(p->bestCost().value()); };
+    planner = p;
+  };
+  if (fc.planner == config::FrontEndKind::kInformedRrtStar) {
+    rrt_family(std::make_shared<Seeded<og::InformedRRTstar>>(si, planner_seed));
+  } else if (fc.planner == config::FrontEndKind::kBitStar) {
+    auto p = std::make_shared<og::BITstar>(si, "kBITstar");
+    has_solution = [p] { return std::isfinite(p->bestCost().value()); };
+    planner = p;
+  } else {
+    rrt_family(std::make_shared<Seeded<og::RRTstar>>(si, planner_seed));
   }
   planner->setProblemDefinition(pdef);
   planner->setup();

@@ -98,7 +98,7 @@ long long first_invalid_pose(const PoseChecker& checker, const Path& path, doubl
     const double dyaw = wrap_angle(b.yaw - a.yaw);
     for (int k = 1; k < n; ++k) {
       const double t = static_cast<double>(k) / n;
-      if (!checker.valid(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.yaw + t * dyaw))
+      if (!checker.cells_valid(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.yaw + t * dyaw))
         return static_cast<long long>(i);
     }
   }

@@ -11,6 +11,7 @@
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
+#include "uneven/core/stats.hpp"
 #include "uneven/core/text.hpp"
 #include "uneven/frontend/front_end.hpp"
 #include "uneven/mapping/cache.hpp"
@@ -18,21 +19,6 @@
 
 using namespace uneven;
 
-namespace {
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double f = pos - i;
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / v.size();
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -102,8 +88,8 @@ int main(int argc, char** argv) {
       const int interior = static_cast<int>(pairs.size()) - border_pairs;
       const int interior_failures = static_cast<int>(pairs.size()) - ok - border_failures;
       std::printf("%-17s %7.1f%% %10.2f %10.2f %10.2f %10.2f %10.2f %8d   interior pairs %d: %.1f%%\n",
-                  name.c_str(), 100.0 * ok / pairs.size(), mean(times), percentile(times, 0.5),
-                  percentile(times, 0.95), percentile(firsts, 0.5), mean(lengths), invalid, interior,
+                  name.c_str(), 100.0 * ok / pairs.size(), mean_of(times), quantile_of(times, 0.5),
+                  quantile_of(times, 0.95), quantile_of(firsts, 0.5), mean_of(lengths), invalid, interior,
                   interior > 0 ? 100.0 * (interior - interior_failures) / interior : 0.0);
       std::fputs(failures.c_str(), stdout);
     }

@@ -13,27 +13,13 @@
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
+#include "uneven/core/stats.hpp"
 #include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/components.hpp"
 #include "uneven/planner/plan_pair.hpp"
 
 using namespace uneven;
 
-namespace {
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double f = pos - i;
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-double mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / v.size();
-}
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -94,10 +80,10 @@ int main(int argc, char** argv) {
     for (const auto& [k, v] : counts) std::printf(" %s %d", k.c_str(), v);
     std::printf("\n  success %.1f%% of pairs, %.1f%% of pairs with a path\n", 100.0 * counts["ok"] / n,
                 path_found ? 100.0 * counts["ok"] / path_found : 0.0);
-    std::printf("  plan ms    mean %.1f  median %.1f  p95 %.1f\n", mean(plan), percentile(plan, 0.5), percentile(plan, 0.95));
-    std::printf("  front ms   mean %.1f  median %.1f  p95 %.1f\n", mean(front), percentile(front, 0.5), percentile(front, 0.95));
-    std::printf("  back ms    mean %.1f  median %.1f  p95 %.1f\n", mean(back), percentile(back, 0.5), percentile(back, 0.95));
-    std::printf("  kappa_mean %.3f 1/m   worst dense violation (trajectories returned) %.4f\n", mean(kappa),
+    std::printf("  plan ms    mean %.1f  median %.1f  p95 %.1f\n", mean_of(plan), quantile_of(plan, 0.5), quantile_of(plan, 0.95));
+    std::printf("  front ms   mean %.1f  median %.1f  p95 %.1f\n", mean_of(front), quantile_of(front, 0.5), quantile_of(front, 0.95));
+    std::printf("  back ms    mean %.1f  median %.1f  p95 %.1f\n", mean_of(back), quantile_of(back, 0.5), quantile_of(back, 0.95));
+    std::printf("  kappa_mean %.3f 1/m   worst dense violation (trajectories returned) %.4f\n", mean_of(kappa),
                 viol.empty() ? 0.0 : *std::max_element(viol.begin(), viol.end()));
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -77,3 +77,21 @@ TEST(Random, SameSeedSameSequence) {
 }
 
 }  // namespace uneven
+
+#include "uneven/core/stats.hpp"
+
+namespace uneven {
+
+TEST(Stats, MeanAndQuantiles) {
+  EXPECT_EQ(mean_of({}), 0.0);
+  EXPECT_EQ(quantile_of({}, 0.5), 0.0);
+  EXPECT_DOUBLE_EQ(mean_of({1, 2, 6}), 3.0);
+  EXPECT_DOUBLE_EQ(quantile_of({5, 1, 3}, 0.5), 3.0);
+  EXPECT_DOUBLE_EQ(quantile_of({1, 2, 3, 4}, 0.5), 2.5);
+  std::vector<double> v;
+  for (int i = 0; i <= 100; ++i) v.push_back(i);
+  EXPECT_DOUBLE_EQ(quantile_of(v, 0.95), 95.0);
+  EXPECT_DOUBLE_EQ(quantile_of(v, 1.0), 100.0);
+}
+
+}  // namespace uneven

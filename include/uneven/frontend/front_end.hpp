@@ -44,6 +44,11 @@ class PoseChecker {
     if (rule_ == config::OccupancyRule::kAnyYaw) return map_.traversable_any_yaw(x, y);
     return map_.traversable(x, y, yaw) && map_.interpolated_traversable(x, y, yaw);
   }
+  /// The cell rule alone: what segment_valid guarantees everywhere between samples.
+  bool cells_valid(double x, double y, double yaw) const {
+    return rule_ == config::OccupancyRule::kYawAware ? map_.traversable(x, y, yaw)
+                                                     : map_.traversable_any_yaw(x, y);
+  }
   /// Every cell that the curve between two nearby samples a and b can touch is traversable:
   /// the cells meeting the (x, y, yaw) box spanned by a and b, widened by `pad_xy` [m] and
   /// `pad_yaw` [rad] for the curve's bulge between them. Checking consecutive samples this way
@@ -73,8 +78,9 @@ double turning_radius(const config::VehicleConfig& v);
 /// kInvalidStart / kInvalidGoal with a message naming the pose and why.
 FrontEndResult check_endpoints(const PoseChecker& checker, const Pose2& start, const Pose2& goal);
 
-/// Re-checks a path densely: every pose, and poses interpolated between neighbours at most
-/// `step_m` apart. Returns the index of the first invalid pose found, or -1 when all are valid.
+/// Re-checks a path densely: every pose of the path fully (PoseChecker::valid), and the cell rule
+/// at poses interpolated between neighbours at most `step_m` apart. Returns the index of the
+/// first invalid pose found, or -1 when all are valid.
 long long first_invalid_pose(const PoseChecker& checker, const Path& path, double step_m);
 
 /// The front end named by config.frontend.planner, planning on `map` (kept by reference).
