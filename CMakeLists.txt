@@ -11,6 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(UNEVEN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(UNEVEN_BUILD_BENCHMARKS "Build the benchmark programs (bench_frontend, bench_planner)" ON)
 option(UNEVEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # Warnings live on an interface target so that nothing overwrites CMAKE_CXX_FLAGS.
@@ -126,10 +127,12 @@ if(UNEVEN_BUILD_TESTS)
 endif()
 
 # Benchmarks, run on demand (scripts/), not part of the test suite.
-add_executable(bench_frontend tests/bench/bench_frontend.cpp)
-target_link_libraries(bench_frontend PRIVATE uneven_backend uneven_frontend uneven_mapping uneven_config uneven_core
-                      uneven_warnings)
+if(UNEVEN_BUILD_BENCHMARKS)
+  add_executable(bench_frontend tests/bench/bench_frontend.cpp)
+  target_link_libraries(bench_frontend PRIVATE uneven_backend uneven_frontend uneven_mapping uneven_config uneven_core
+                        uneven_warnings)
 
-add_executable(bench_planner tests/bench/bench_planner.cpp)
-target_link_libraries(bench_planner PRIVATE uneven_planner uneven_mapping uneven_config uneven_core
-                      uneven_warnings)
+  add_executable(bench_planner tests/bench/bench_planner.cpp)
+  target_link_libraries(bench_planner PRIVATE uneven_planner uneven_mapping uneven_config uneven_core
+                        uneven_warnings)
+endif()

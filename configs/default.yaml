@@ -62,7 +62,7 @@ backend:                       # trajectory optimisation (DESIGN.md section 4)
   driver: phr                  # phr: PHR outer loop around NLopt L-BFGS | auglag: NLopt AUGLAG + L-BFGS
   terrain_model: full          # full: terrain-coupled dynamics | flat: as if level (traversability kept)
   roughness_cost: sigma        # sigma (paper) | sigma_squared (authors' code)
-  samples_per_piece: 16        # constraint samples K per x-y piece (K + 1 points) [-]
+  samples_per_piece: 12        # constraint samples K per x-y piece (authors: 16; see README) [-]
   weight_jerk: 1               # weight of the jerk energy [-]
   weight_roughness: 10         # rho_ter: weight of the roughness integral [1/s]
   weight_time: 500             # rho_T: weight of the total time [1/s]
@@ -76,7 +76,7 @@ backend:                       # trajectory optimisation (DESIGN.md section 4)
   lbfgs_memory: 16             # L-BFGS stored corrections [-]
   inner_ftol_rel: 1.0e-6       # PHR: L-BFGS stops when the objective changes by less than this, relatively [-]
   auglag_max_evaluations: 3000 # AUGLAG: total evaluations [-]
-  dense_refinements: 1         # re-solve with twice the samples when a limit is exceeded between them [-]
+  dense_refinements: 2         # re-solve with twice the samples when a limit is exceeded between them [-]
   time_limit_s: 2.0            # safety net per query; exceeding it is a timeout [s]
 
 bench:

@@ -30,7 +30,6 @@ backend:
   roughness_cost: sigma_squared  # their code integrates sigma^2 (the paper writes sigma)
   weight_roughness: 10
   weight_time: 500
-  samples_per_piece: 16
   piece_length_m: 0.3
   yaw_pieces_per_piece: 2
   mean_speed_mps: 0.5

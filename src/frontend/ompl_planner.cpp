@@ -12,6 +12,7 @@
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <chrono>
 #include <cmath>
@@ -52,6 +53,10 @@ void install_log_bridge() {
     static LogBridge bridge;
     ompl::msg::useOutputHandler(&bridge);
     ompl::msg::setLogLevel(ompl::msg::LOG_DEBUG);
+    // Informed RRT* and BIT* draw from samplers whose RNGs OMPL seeds from its global seed: fix it
+    // so that a single-threaded run repeats itself. (RRT* does not depend on it: its sampler and
+    // RNG are seeded per query.)
+    ompl::RNG::setSeed(1);
   });
 }
 

@@ -92,7 +92,7 @@ struct BackendConfig {
   BackendDriver driver = BackendDriver::kPhr;
   TerrainModel terrain_model = TerrainModel::kFull;  ///< kFlat: dynamics as on level ground
   RoughnessCost roughness_cost = RoughnessCost::kSigma;
-  int samples_per_piece = 16;        ///< constraint samples K per x-y piece (K + 1 points)
+  int samples_per_piece = 12;        ///< constraint samples K per x-y piece (K + 1 points)
   double weight_jerk = 1.0;          ///< weight of the jerk energy
   double weight_roughness = 10.0;    ///< rho_ter: weight of the roughness integral
   double weight_time = 500.0;        ///< rho_T: weight of the total time [1/s]
@@ -106,7 +106,7 @@ struct BackendConfig {
   int lbfgs_memory = 16;             ///< L-BFGS stored corrections
   double inner_ftol_rel = 1e-6;      ///< PHR: L-BFGS stops when the relative change of the objective is below
   int auglag_max_evaluations = 3000; ///< AUGLAG: total evaluations
-  int dense_refinements = 1;         ///< re-solves with twice the samples after a dense violation
+  int dense_refinements = 2;         ///< re-solves with twice the samples after a dense violation
   double time_limit_s = 2.0;         ///< safety net per query [s]
 };
 
