@@ -259,7 +259,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   char buf[200];
   if (timed_out && !converged) {
     result.status = PlanStatus::kTimeout;
-    std::snprintf(buf, sizeof buf, "time limit %.3g s reached (residual %.3g)", limit_s, res);
+    std::snprintf(buf, sizeof buf, "time limit %.3g s reached (residual %.3g)", be.time_limit_s, res);
   } else if (viol > 0.02) {
     result.status = PlanStatus::kInfeasible;
     std::snprintf(buf, sizeof buf, "limits violated on dense resampling: %s (residual %.3g)",

@@ -7,9 +7,17 @@
 namespace uneven::backend {
 namespace {
 
+/// The configuration of these tests: iteration budgets decide, the clock never does (sanitizer
+/// builds run several times slower).
+config::Config test_config() {
+  config::Config c;
+  c.backend.time_limit_s = 300.0;
+  return c;
+}
+
 TEST(Optimizer, StraightFlatCaseHasASymmetricSpeedProfile) {
   const mapping::TerrainMap map = test::plane_map(0.0, 2.0);
-  config::Config cfg;
+  config::Config cfg = test_config();
   const InitialGuess guess = frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend);
   const BackendResult r = optimize(guess, map, cfg);
   ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
@@ -35,7 +43,7 @@ TEST(Optimizer, FullModelRespectsBodyFrameLimitsOnASlopeWhereFlatDoesNot) {
   // g sin(pitch) = 3.4 m/s^2 to the longitudinal acceleration. With a_lon = 4 m/s^2, a flat model
   // accelerates too hard and drives too fast along the slope.
   const mapping::TerrainMap map = test::plane_map(0.35, 2.0);
-  config::Config cfg;
+  config::Config cfg = test_config();
   cfg.limits.a_lon_mps2 = 4.0;
   const InitialGuess guess = frontend::make_initial_guess(test::straight_path({-1.5, 0.1}, {1.5, 0.1}), cfg.backend);
   const BackendResult full = optimize(guess, map, cfg);
@@ -55,7 +63,7 @@ TEST(Optimizer, LimitsThatCannotBeMetGiveAStatus) {
   // Gravity along a 20 degree slope alone is 3.4 m/s^2, above an a_lon limit of 2 m/s^2: no
   // trajectory can stand on it, let alone climb.
   const mapping::TerrainMap map = test::plane_map(0.35, 2.0);
-  config::Config cfg;
+  config::Config cfg = test_config();
   cfg.limits.a_lon_mps2 = 2.0;
   cfg.backend.max_outer_iterations = 4;
   const InitialGuess guess = frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend);
@@ -68,7 +76,7 @@ TEST(Optimizer, LimitsThatCannotBeMetGiveAStatus) {
 
 TEST(Optimizer, AuglagDriverAlsoSolvesTheFlatCase) {
   const mapping::TerrainMap map = test::plane_map(0.0, 2.0);
-  config::Config cfg;
+  config::Config cfg = test_config();
   cfg.backend.driver = config::BackendDriver::kAuglag;
   const InitialGuess guess = frontend::make_initial_guess(test::straight_path({-1.0, 0.0}, {1.0, 0.2}), cfg.backend);
   const BackendResult r = optimize(guess, map, cfg);
