@@ -115,6 +115,8 @@ std::string small_scenario(const TempDir& t) {
     return "";
   test::write_text(t.file("s.yaml"),
                    "name: small\nterrain: p.pcd\nmapping:\n  bounds: [-2, 2, -2, 2]\n  yaw_cells: 32\n"
+                   // Budgets decide, not the clock (sanitizer builds are slow).
+                   "frontend:\n  time_limit_s: 300\nbackend:\n  time_limit_s: 300\n"
                    "pairs:\n  list:\n    - {start: [-1.5, -1.0, 0.2], goal: [1.5, 0.5, 0.3]}\n");
   return t.file("s.yaml");
 }

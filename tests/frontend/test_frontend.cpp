@@ -35,6 +35,7 @@ config::Config planner_config(config::FrontEndKind kind) {
   c.mapping.bounds = {-2.5, 2.5, -2.5, 2.5};
   c.frontend.planner = kind;
   c.frontend.max_iterations = 20000;
+  c.frontend.time_limit_s = 300.0;  // iteration budgets decide, also in slow sanitizer builds
   return c;
 }
 
