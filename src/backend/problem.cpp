@@ -22,6 +22,21 @@ struct Basis {
     }
   }
 };
+/// The state at one constraint sample: x-y piece i at local time t_xy (position, velocity,
+/// acceleration, jerk) and yaw piece yk at local time t_yaw (yaw, rate, acceleration).
+struct SamplePoint {
+  Basis bx, by;
+  double p[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
+  double th[3] = {0, 0, 0};
+  SamplePoint(const Eigen::MatrixXd& cxy, const Eigen::MatrixXd& cyaw, int i, double t_xy, int yk, double t_yaw)
+      : bx(t_xy), by(t_yaw) {
+    for (int order = 0; order < 4; ++order)
+      for (int k = 0; k < 6; ++k)
+        for (int d = 0; d < 2; ++d) p[order][d] += bx.b[order][k] * cxy(6 * i + k, d);
+    for (int order = 0; order < 3; ++order)
+      for (int k = 0; k < 6; ++k) th[order] += by.b[order][k] * cyaw(6 * yk + k, 0);
+  }
+};
 }  // namespace
 
 double time_from_tau(double tau) {
@@ -217,20 +232,14 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
   for (int i = 0; i < m_; ++i) {
     for (int j = 0; j <= k_; ++j) {
       const int s = i * (k_ + 1) + j;
-      const Basis bx(j * h_step);
-      double p[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};  // pos, vel, acc, jerk
-      for (int order = 0; order < 4; ++order)
-        for (int k = 0; k < 6; ++k) {
-          p[order][0] += bx.b[order][k] * cxy(6 * i + k, 0);
-          p[order][1] += bx.b[order][k] * cxy(6 * i + k, 1);
-        }
       int yk;
       double frac;
       yaw_location(i, j, yk, frac);
-      const Basis by(frac * t_yaw);
-      double th[3] = {0, 0, 0};  // yaw, rate, acceleration
-      for (int order = 0; order < 3; ++order)
-        for (int k = 0; k < 6; ++k) th[order] += by.b[order][k] * cyaw(6 * yk + k, 0);
+      const SamplePoint sp(cxy, cyaw, i, j * h_step, yk, frac * t_yaw);
+      const Basis& bx = sp.bx;
+      const Basis& by = sp.by;
+      const auto& p = sp.p;
+      const auto& th = sp.th;
       const SampleIn in{p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1], th[0], th[1]};
       SampleOut out;
       const double trap = (j == 0 || j == k_) ? 0.5 : 1.0;
@@ -333,18 +342,14 @@ void TrajectoryProblem::constraint_jacobians(const double* x, std::vector<double
   for (int i = 0; i < m_; ++i) {
     for (int j = 0; j <= k_; ++j) {
       const int s = i * (k_ + 1) + j;
-      const Basis bx(j * h_step);
-      double p[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
-      for (int order = 0; order < 4; ++order)
-        for (int k = 0; k < 6; ++k)
-          for (int d = 0; d < 2; ++d) p[order][d] += bx.b[order][k] * cxy(6 * i + k, d);
       int yk;
       double frac;
       yaw_location(i, j, yk, frac);
-      const Basis by(frac * t_yaw);
-      double th[3] = {0, 0, 0};
-      for (int order = 0; order < 3; ++order)
-        for (int k = 0; k < 6; ++k) th[order] += by.b[order][k] * cyaw(6 * yk + k, 0);
+      const SamplePoint sp(cxy, cyaw, i, j * h_step, yk, frac * t_yaw);
+      const Basis& bx = sp.bx;
+      const Basis& by = sp.by;
+      const auto& p = sp.p;
+      const auto& th = sp.th;
       const SampleIn in{p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1], th[0], th[1]};
       SampleOut out;
       SampleCache cache;
