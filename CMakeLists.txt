@@ -59,6 +59,7 @@ add_library(uneven_core
   src/core/text.cpp
   src/core/path.cpp
   src/core/trajectory.cpp
+  src/core/kinematics.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(uneven_core PUBLIC include)
 target_link_libraries(uneven_core PUBLIC Eigen3::Eigen PRIVATE uneven_warnings spdlog::spdlog
@@ -113,11 +114,22 @@ add_library(uneven_backend
 target_link_libraries(uneven_backend PUBLIC uneven_mapping uneven_core uneven_config
                       PRIVATE uneven_warnings NLopt::nlopt)
 
+add_library(uneven_tracking
+  src/tracking/reference.cpp
+  src/tracking/simulator.cpp
+  src/tracking/mpc.cpp
+  src/tracking/track.cpp)
+target_link_libraries(uneven_tracking PUBLIC uneven_mapping uneven_core uneven_config
+                      PRIVATE uneven_warnings NLopt::nlopt)
+
 add_library(uneven_planner src/planner/plan_pair.cpp)
 target_link_libraries(uneven_planner PUBLIC uneven_frontend uneven_backend PRIVATE uneven_warnings)
 
+add_library(uneven_bench src/bench/record.cpp)
+target_link_libraries(uneven_bench PUBLIC uneven_planner uneven_tracking PRIVATE uneven_warnings)
+
 add_executable(uneven src/cli/main.cpp src/cli/commands.cpp)
-target_link_libraries(uneven PRIVATE uneven_planner uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
+target_link_libraries(uneven PRIVATE uneven_bench uneven_planner uneven_tracking uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
                       uneven_warnings CLI11::CLI11 Threads::Threads)
 set_target_properties(uneven PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -6,7 +6,7 @@ set(UNEVEN_SHARED_DIR_DEFAULT "${CMAKE_SOURCE_DIR}/../shared")
 
 function(uneven_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
+  target_link_libraries(${name} PRIVATE uneven_tracking uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
                         uneven_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE

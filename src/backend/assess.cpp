@@ -26,27 +26,23 @@ std::string Assessment::violated() const {
   return s.empty() ? "none" : s;
 }
 
-std::vector<DenseSample> dense_samples(const Trajectory& tr, const mapping::TerrainMap& map, double dt) {
+std::vector<DenseSample> dense_samples(const std::vector<KinematicSample>& samples,
+                                       const mapping::TerrainMap& map) {
   constexpr double kGravity = 9.81;
-  const double total = tr.duration();
-  const int n = std::max(1, static_cast<int>(std::ceil(total / dt - 1e-9)));
   std::vector<DenseSample> out;
-  out.reserve(static_cast<std::size_t>(n) + 1);
-  for (int i = 0; i <= n; ++i) {
-    const double t = std::min(total, i * dt);
-    const Eigen::VectorXd p = tr.xy.eval(t, 0), v = tr.xy.eval(t, 1), acc = tr.xy.eval(t, 2);
-    const double th = tr.yaw.eval(t, 0)[0], om = tr.yaw.eval(t, 1)[0];
-    const double ct = std::cos(th), st = std::sin(th);
-    DenseSample d{t, p[0], p[1], 0.0, wrap_angle(th), 0, 0, 0, 0, 1.0, 0.0, v[0] * st - v[1] * ct, false};
+  out.reserve(samples.size());
+  for (const KinematicSample& k : samples) {
+    const double ct = std::cos(k.yaw), st = std::sin(k.yaw);
+    DenseSample d{k.t, k.x, k.y, 0.0, wrap_angle(k.yaw), 0, 0, 0, 0, 1.0, 0.0, k.vx * st - k.vy * ct, false};
     mapping::TerrainSample ts;
-    if (map.sample(p[0], p[1], th, ts)) {
+    if (map.sample(k.x, k.y, k.yaw, ts)) {
       d.on_map = true;
       d.z = ts.z;
-      d.vx = std::hypot(v[0], v[1]) / ts.cos_phi_x;
-      const double at = acc[0] * ct + acc[1] * st, an = -acc[0] * st + acc[1] * ct;
+      d.vx = std::hypot(k.vx, k.vy) / ts.cos_phi_x;
+      const double at = k.ax * ct + k.ay * st, an = -k.ax * st + k.ay * ct;
       d.ax = at / ts.cos_phi_x + kGravity * ts.sin_vphi_x;
       d.ay = an / ts.cos_phi_y + kGravity * ts.sin_vphi_y;
-      d.kappa = d.vx > 0.05 ? (om / ts.cos_xi) / d.vx : 0.0;
+      d.kappa = d.vx > 0.05 ? (k.yaw_rate / ts.cos_xi) / d.vx : 0.0;
       d.cos_xi = ts.cos_xi;
       d.sigma = ts.sigma;
     }
@@ -55,15 +51,19 @@ std::vector<DenseSample> dense_samples(const Trajectory& tr, const mapping::Terr
   return out;
 }
 
-Assessment assess(const Trajectory& tr, const mapping::TerrainMap& map, const config::Config& cfg,
-                  double dt) {
+std::vector<DenseSample> dense_samples(const Trajectory& tr, const mapping::TerrainMap& map, double dt) {
+  return dense_samples(sample_kinematics(tr, dt), map);
+}
+
+Assessment assess(const std::vector<KinematicSample>& kinematics, const mapping::TerrainMap& map,
+                  const config::Config& cfg) {
   Assessment a;
   const auto& lim = cfg.limits;
   const double kappa_max = std::tan(cfg.vehicle.max_steer_rad) / cfg.vehicle.wheelbase_m;
-  a.duration_s = tr.duration();
+  a.duration_s = kinematics.empty() ? 0.0 : kinematics.back().t - kinematics.front().t;
   double kappa_sum = 0.0;
   int kappa_count = 0;
-  const auto samples = dense_samples(tr, map, dt);
+  const auto samples = dense_samples(kinematics, map);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const DenseSample& d = samples[i];
     if (i > 0) a.length_m += std::hypot(d.x - samples[i - 1].x, d.y - samples[i - 1].y);
@@ -95,6 +95,11 @@ Assessment assess(const Trajectory& tr, const mapping::TerrainMap& map, const co
                     &a.viol_roughness})
     *v = std::max(0.0, *v);
   return a;
+}
+
+Assessment assess(const Trajectory& tr, const mapping::TerrainMap& map, const config::Config& cfg,
+                  double dt) {
+  return assess(sample_kinematics(tr, dt), map, cfg);
 }
 
 }  // namespace uneven::backend

@@ -13,8 +13,14 @@
 #include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/components.hpp"
 #include "uneven/mapping/query.hpp"
-#include "uneven/planner/plan_pair.hpp"
+#include "uneven/backend/assess.hpp"
+#include "uneven/bench/record.hpp"
+#include "uneven/core/kinematics.hpp"
+#include "uneven/frontend/front_end.hpp"
 #include "uneven/terrain/scene.hpp"
+#include "uneven/tracking/reference.hpp"
+#include "uneven/tracking/simulator.hpp"
+#include "uneven/tracking/track.hpp"
 
 #include <chrono>
 #include <ctime>
@@ -179,15 +185,57 @@ std::string timestamp() {
   return buf;
 }
 
-std::ofstream open_out(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw RunError(path + ": cannot create file");
-  return out;
+void make_folder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw RunError(dir + ": cannot create the output folder: " + ec.message());
 }
 
-void close_out(std::ofstream& out, const std::string& path) {
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw RunError(path + ": cannot create file");
+  out << text;
   out.flush();
   if (!out) throw RunError(path + ": write failed (disk full?)");
+}
+
+std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map) {
+  std::string text = "t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n";
+  char buf[256];
+  for (const auto& d : backend::dense_samples(trajectory, map)) {
+    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", d.t, d.x, d.y,
+                  d.z, d.yaw, d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
+    text += buf;
+  }
+  return text;
+}
+
+std::string tracking_csv(const tracking::TrackingResult& tr) {
+  std::string text = "t,x,y,z,yaw,v,steer,ref_x,ref_y,error\n";
+  char buf[256];
+  for (const auto& s : tr.log) {
+    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t, s.x, s.y, s.z,
+                  s.yaw, s.v, s.steer, s.ref_x, s.ref_y, s.error);
+    text += buf;
+  }
+  return text;
+}
+
+void write_metrics(const std::string& path, const bench::PairRecord& r) {
+  std::string header;
+  for (const auto& c : bench::record_columns()) header += (header.empty() ? "" : ",") + c;
+  write_text(path, header + "\n" + bench::to_csv_row(r));
+}
+
+void print_tracking(const tracking::TrackingResult& tr) {
+  std::printf("tracking     %s: error mean %.4f m, rmse %.4f m, max %.4f m, cross-track %.4f m, final %.4f m / %.3f rad\n",
+              status_name(tr.status), tr.error_mean_m, tr.error_rmse_m, tr.error_max_m, tr.cross_track_mean_m,
+              tr.final_position_error_m, tr.final_yaw_error_rad);
+  std::printf("simulated    %.2f s in %.3f s wall (%.0fx real time), MPC %.3f ms mean / %.3f ms max per period, constrained %ld, fallbacks %ld\n",
+              tr.simulated_s, tr.wall_s, tr.wall_s > 0 ? tr.simulated_s / tr.wall_s : 0.0, tr.mpc_ms_mean,
+              tr.mpc_ms_max, tr.mpc_constrained, tr.mpc_failures);
+  if (tr.unknown_contacts > 0)
+    log::warn(std::to_string(tr.unknown_contacts) + " contact evaluations found too few points (flat ground assumed)");
 }
 
 }  // namespace
@@ -214,7 +262,8 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   }
   mapping::ObtainOptions oo;
   oo.jobs = sc.config.bench.jobs;
-  mapping::PoseMap pm = mapping::obtain_map(sc.terrain, sc.config, oo);
+  std::vector<Point3> points;
+  mapping::PoseMap pm = mapping::obtain_map(sc.terrain, sc.config, oo, nullptr, &points);
   const mapping::TerrainMap map(std::move(pm), sc.config.limits, sc.config.mapping.unknown_policy);
   if (!explicit_pose) {
     std::vector<PosePair> pairs = sc.pairs.list;
@@ -228,75 +277,104 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
                        std::to_string(pairs.back().id));
     pair = *it;
   }
+  const tracking::Ground ground(points, sc.config.mapping);
   const auto fe = frontend::make_front_end(sc.config, map);
-  const planner::PairPlan r = planner::plan_pair(*fe, map, sc.config, pair, planner::pair_seed(sc.config, pair.id));
+  bench::PairOutputs outputs;
+  outputs.keep = true;
+  const bench::PairRecord r = bench::evaluate_pair({map, ground, sc.config, *fe}, pair, "default",
+                                                   sc.config.bench.pair_timeout_s, &outputs);
 
   const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-plan-" + timestamp() : o.out;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw RunError(dir + ": cannot create the output folder: " + ec.message());
-  {
-    const std::string path = dir + "/config.yaml";
-    auto out = open_out(path);
-    out << config::to_yaml(sc.config);
-    close_out(out, path);
-  }
-  if (r.front.status == PlanStatus::kOk) {
-    const std::string path = dir + "/path.csv";
-    auto out = open_out(path);
-    out << "x,y,yaw\n";
+  make_folder(dir);
+  write_text(dir + "/config.yaml", config::to_yaml(sc.config));
+  if (!outputs.path.empty()) {
+    std::string text = "x,y,yaw\n";
     char buf[128];
-    for (const auto& p : r.front.path) {
+    for (const auto& p : outputs.path) {
       std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f\n", p.x, p.y, p.yaw);
-      out << buf;
+      text += buf;
     }
-    close_out(out, path);
+    write_text(dir + "/path.csv", text);
   }
-  const auto& a = r.back.assessment;
-  if (r.back.has_trajectory) {
-    const std::string path = dir + "/trajectory.csv";
-    auto out = open_out(path);
-    out << "t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n";
-    char buf[256];
-    for (const auto& d : backend::dense_samples(r.back.trajectory, map)) {
-      std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", d.t, d.x,
-                    d.y, d.z, d.yaw, d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
-      out << buf;
-    }
-    close_out(out, path);
-  }
-  {
-    const std::string path = dir + "/metrics.csv";
-    auto out = open_out(path);
-    out << "pair_id,sx,sy,syaw,gx,gy,gyaw,status,front_end_ms,back_end_ms,plan_ms,length_m,duration_s,"
-           "kappa_mean,kappa_max,max_vx,max_ax,max_ay,min_cos_xi,max_sigma,max_rel_violation,"
-           "nonholonomic_max_mps,solver_iterations,solver_evaluations,message\n";
-    char buf[640];
-    std::string msg = r.message;
-    std::replace(msg.begin(), msg.end(), ',', ';');
-    std::replace(msg.begin(), msg.end(), '\n', ' ');
-    const bool t = r.back.has_trajectory;
-    auto num = [t](double v) { return t ? format_double(v) : std::string(); };
-    std::snprintf(buf, sizeof buf, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%s,%.3f,%.3f,%.3f,", pair.id, pair.start.x,
-                  pair.start.y, pair.start.yaw, pair.goal.x, pair.goal.y, pair.goal.yaw, status_name(r.status),
-                  r.front_end_ms, r.back_end_ms, r.plan_ms);
-    out << buf << num(a.length_m) << "," << num(a.duration_s) << "," << num(a.kappa_mean) << ","
-        << num(a.kappa_max) << "," << num(a.max_vx) << "," << num(a.max_ax) << "," << num(a.max_ay) << ","
-        << num(a.min_cos_xi) << "," << num(a.max_sigma) << "," << num(a.max_rel_violation()) << ","
-        << num(a.nonholonomic_max_mps) << "," << (t ? std::to_string(r.back.outer_iterations) : "") << ","
-        << (t ? std::to_string(r.back.evaluations) : "") << "," << msg << "\n";
-    close_out(out, path);
-  }
-  std::printf("pair         %d: (%.3f, %.3f, %.3f) -> (%.3f, %.3f, %.3f)\n", pair.id, pair.start.x,
-              pair.start.y, pair.start.yaw, pair.goal.x, pair.goal.y, pair.goal.yaw);
+  if (outputs.trajectory) write_text(dir + "/trajectory.csv", trajectory_csv(*outputs.trajectory, map));
+  if (r.tracked) write_text(dir + "/tracking.csv", tracking_csv(outputs.tracking));
+  write_metrics(dir + "/metrics.csv", r);
+
+  const auto& p = r.pair;
+  std::printf("pair         %d: (%.3f, %.3f, %.3f) -> (%.3f, %.3f, %.3f)\n", p.id, p.start.x, p.start.y,
+              p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw);
   std::printf("status       %s: %s\n", status_name(r.status), r.message.c_str());
   std::printf("time         front end %.1f ms, back end %.1f ms, total %.1f ms\n", r.front_end_ms,
               r.back_end_ms, r.plan_ms);
-  if (r.back.has_trajectory)
+  if (r.has_trajectory)
     std::printf("trajectory   %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m, worst violation %.4f\n",
-                a.length_m, a.duration_s, a.max_vx, a.kappa_mean, a.max_rel_violation());
-  std::printf("written      %s/{metrics.csv,trajectory.csv,path.csv,config.yaml}\n", dir.c_str());
+                r.length_m, r.duration_s, r.max_vx, r.kappa_mean, r.max_rel_violation);
+  if (r.tracked) print_tracking(outputs.tracking);
+  std::printf("written      %s/{metrics.csv,trajectory.csv,tracking.csv,path.csv,config.yaml}\n", dir.c_str());
   return r.status == PlanStatus::kOk ? 0 : 1;
+}
+
+int run_track(const CommonOptions& common, const TrackOptions& o) {
+  const config::Scenario sc = config::load_scenario(o.scenario, common.config_file, common.sets);
+  const std::vector<TimedPose> poses = tracking::read_trajectory_csv(o.trajectory);
+  const auto& b = sc.config.mapping.bounds;
+  const TimedPose& s0 = poses.front();
+  if (s0.x < b[0] || s0.x > b[1] || s0.y < b[2] || s0.y > b[3])
+    throw InputError(o.trajectory + ": the trajectory starts at (" + format_double(s0.x) + ", " +
+                     format_double(s0.y) + "), outside the map [" + format_double(b[0]) + ", " +
+                     format_double(b[1]) + "] x [" + format_double(b[2]) + ", " + format_double(b[3]) + "]");
+  mapping::ObtainOptions oo;
+  oo.jobs = sc.config.bench.jobs;
+  std::vector<Point3> points;
+  mapping::PoseMap pm = mapping::obtain_map(sc.terrain, sc.config, oo, nullptr, &points);
+  const mapping::TerrainMap map(std::move(pm), sc.config.limits, sc.config.mapping.unknown_policy);
+  const tracking::Ground ground(points, sc.config.mapping);
+
+  const std::vector<KinematicSample> kin = kinematics_from_poses(poses);
+  const backend::Assessment a = backend::assess(kin, map, sc.config);
+  const tracking::Reference ref(kin, sc.config.vehicle.wheelbase_m, sc.config.vehicle.max_steer_rad);
+  const tracking::TrackingResult tr =
+      tracking::track(ref, ground.fitter(), sc.config, sc.config.tracking.seed, true, sc.config.bench.pair_timeout_s);
+
+  bench::PairRecord r;
+  r.variant = "track";
+  r.pair.start = {poses.front().x, poses.front().y, poses.front().yaw};
+  r.pair.goal = {poses.back().x, poses.back().y, poses.back().yaw};
+  r.status = tr.status;
+  r.message = tr.message;
+  r.has_trajectory = true;
+  r.length_m = a.length_m;
+  r.duration_s = a.duration_s;
+  r.kappa_mean = a.kappa_mean;
+  r.kappa_max = a.kappa_max;
+  r.max_vx = a.max_vx;
+  r.max_ax = a.max_ax;
+  r.max_ay = a.max_ay;
+  r.min_cos_xi = a.min_cos_xi;
+  r.max_sigma = a.max_sigma;
+  r.max_rel_violation = a.max_rel_violation();
+  r.nonholonomic_max_mps = a.nonholonomic_max_mps;
+  r.tracked = tr.status != PlanStatus::kTimeout;
+  r.track_ms = tr.wall_s * 1000.0;
+  r.tracking_error_mean_m = tr.error_mean_m;
+  r.tracking_error_max_m = tr.error_max_m;
+  r.tracking_error_rmse_m = tr.error_rmse_m;
+  r.cross_track_mean_m = tr.cross_track_mean_m;
+  r.final_position_error_m = tr.final_position_error_m;
+  r.final_yaw_error_rad = tr.final_yaw_error_rad;
+  r.mpc_ms_mean = tr.mpc_ms_mean;
+
+  const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-track-" + timestamp() : o.out;
+  make_folder(dir);
+  write_text(dir + "/config.yaml", config::to_yaml(sc.config));
+  write_text(dir + "/tracking.csv", tracking_csv(tr));
+  write_metrics(dir + "/metrics.csv", r);
+  std::printf("trajectory   %s: %zu samples, %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m\n",
+              o.trajectory.c_str(), poses.size(), a.length_m, a.duration_s, a.max_vx, a.kappa_mean);
+  std::printf("limits       worst relative violation %.4f (%s)\n", a.max_rel_violation(), a.violated().c_str());
+  print_tracking(tr);
+  std::printf("written      %s/{metrics.csv,tracking.csv,config.yaml}\n", dir.c_str());
+  return tr.status == PlanStatus::kOk ? 0 : 1;
 }
 
 int run_not_built(const std::string& command, const std::string& issue) {

@@ -36,11 +36,18 @@ struct PlanOptions {
   std::string out;
 };
 
+struct TrackOptions {
+  std::string scenario;
+  std::string trajectory;
+  std::string out;
+};
+
 /// Each returns the process exit status (0 ok, 1 run failed, 2 input error) or throws
 /// InputError / RunError, which main maps to 2 / 1.
 int run_map(const CommonOptions& common, const MapOptions& options);
 int run_scene_generate(const CommonOptions& common, const SceneOptions& options);
 int run_plan(const CommonOptions& common, const PlanOptions& options);
+int run_track(const CommonOptions& common, const TrackOptions& options);
 int run_not_built(const std::string& command, const std::string& issue);
 
 }  // namespace uneven::cli

@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
   add_common(merge, common, verbosity);
   merge->add_option("dirs", merge_dirs, "Shard folders")->required();
   merge->add_option("--out", out_dir, "Merged folder");
-  auto* track = app.add_subcommand("track", "Track a trajectory in the simulator (not built yet)");
+  auto* track = app.add_subcommand("track", "Drive a trajectory CSV with the simulated robot and MPC; report its metrics");
   add_common(track, common, verbosity);
   track->add_option("scenario", scenario, "Scenario YAML")->required();
   track->add_option("--trajectory", trajectory, "Trajectory CSV (t,x,y,yaw at least)")->required();
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     if (bench->parsed()) return uneven::cli::run_not_built("bench", "#7");
     if (check->parsed()) return uneven::cli::run_not_built("check", "#7");
     if (merge->parsed()) return uneven::cli::run_not_built("merge", "#7");
-    if (track->parsed()) return uneven::cli::run_not_built("track", "#6");
+    if (track->parsed()) return uneven::cli::run_track(common, {scenario, trajectory, out_dir});
   } catch (const uneven::InputError& e) {
     uneven::log::error(e.what());
     return 2;

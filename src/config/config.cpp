@@ -168,6 +168,36 @@ void validate(const Config& c) {
     fail(c, "backend.dense_refinements", std::to_string(be.dense_refinements), "an integer in [0, 3]");
   require_positive(c, "backend.time_limit_s", be.time_limit_s);
 
+  const TrackingConfig& tr = c.tracking;
+  require_positive(c, "tracking.sim_dt_s", tr.sim_dt_s);
+  if (!(tr.sim_substeps >= 1 && tr.sim_substeps <= 100))
+    fail(c, "tracking.sim_substeps", std::to_string(tr.sim_substeps), "an integer in [1, 100]");
+  require_positive(c, "tracking.mpc_dt_s", tr.mpc_dt_s);
+  if (!(tr.mpc_horizon >= 1 && tr.mpc_horizon <= 200))
+    fail(c, "tracking.mpc_horizon", std::to_string(tr.mpc_horizon), "an integer in [1, 200]");
+  for (int i = 0; i < 3; ++i)
+    if (!(tr.mpc_q[i] >= 0.0)) fail(c, "tracking.mpc_q", format_double(tr.mpc_q[i]), "weights >= 0");
+  for (int i = 0; i < 2; ++i) {
+    if (!(tr.mpc_r[i] > 0.0)) fail(c, "tracking.mpc_r", format_double(tr.mpc_r[i]), "weights > 0");
+    if (!(tr.mpc_rd[i] >= 0.0)) fail(c, "tracking.mpc_rd", format_double(tr.mpc_rd[i]), "weights >= 0");
+  }
+  require_positive(c, "tracking.mpc_v_max_mps", tr.mpc_v_max_mps);
+  require_positive(c, "tracking.mpc_dv_max_mps", tr.mpc_dv_max_mps);
+  require_positive(c, "tracking.mpc_dsteer_max_rad", tr.mpc_dsteer_max_rad);
+  if (!(tr.mpc_max_iterations >= 1))
+    fail(c, "tracking.mpc_max_iterations", std::to_string(tr.mpc_max_iterations), "an integer >= 1");
+  if (!(tr.mpc_max_evaluations >= 1))
+    fail(c, "tracking.mpc_max_evaluations", std::to_string(tr.mpc_max_evaluations), "an integer >= 1");
+  require_positive(c, "tracking.speed_gain_per_s", tr.speed_gain_per_s);
+  if (!(tr.settle_s >= 0.0)) fail(c, "tracking.settle_s", format_double(tr.settle_s), "a value >= 0");
+  require_positive(c, "tracking.divergence_m", tr.divergence_m);
+  for (const auto& [key, sd] : {std::pair<const char*, double>{"tracking.noise_position_m", tr.noise_position_m},
+                               {"tracking.noise_yaw_rad", tr.noise_yaw_rad},
+                               {"tracking.noise_speed_mps", tr.noise_speed_mps},
+                               {"tracking.noise_steer_rad", tr.noise_steer_rad}})
+    if (!(sd >= 0.0)) fail(c, key, format_double(sd), "a standard deviation >= 0");
+  require_positive(c, "bench.pair_timeout_s", c.bench.pair_timeout_s);
+
   if (!(c.bench.jobs >= 0))
     fail(c, "bench.jobs", std::to_string(c.bench.jobs), "an integer >= 0 (0 = all cores)");
 }

@@ -142,7 +142,7 @@ Scenario load_scenario(const std::string& path, const std::string& explicit_conf
     } else if (!detail::is_section(k)) {
       throw InputError(where(path, kv.first) + ": unknown key '" + k +
                        "' (expected name, terrain, config, pairs, or a section: vehicle, limits, "
-                       "mapping, frontend, backend, bench)");
+                       "mapping, frontend, backend, tracking, bench)");
     }
   }
   if (sc.terrain.empty()) throw InputError(path + ": missing key 'terrain' (the cloud file)");

@@ -265,7 +265,30 @@ const std::vector<Param>& schema() {
       make_int("backend.auglag_max_evaluations", UNEVEN_FIELD(backend.auglag_max_evaluations)),
       make_int("backend.dense_refinements", UNEVEN_FIELD(backend.dense_refinements)),
       make_double("backend.time_limit_s", UNEVEN_FIELD(backend.time_limit_s)),
+      make_double("tracking.sim_dt_s", UNEVEN_FIELD(tracking.sim_dt_s)),
+      make_int("tracking.sim_substeps", UNEVEN_FIELD(tracking.sim_substeps)),
+      make_double("tracking.mpc_dt_s", UNEVEN_FIELD(tracking.mpc_dt_s)),
+      make_int("tracking.mpc_horizon", UNEVEN_FIELD(tracking.mpc_horizon)),
+      make_array<3>("tracking.mpc_q", UNEVEN_FIELD(tracking.mpc_q)),
+      make_array<2>("tracking.mpc_r", UNEVEN_FIELD(tracking.mpc_r)),
+      make_array<2>("tracking.mpc_rd", UNEVEN_FIELD(tracking.mpc_rd)),
+      make_double("tracking.mpc_v_max_mps", UNEVEN_FIELD(tracking.mpc_v_max_mps)),
+      make_double("tracking.mpc_dv_max_mps", UNEVEN_FIELD(tracking.mpc_dv_max_mps)),
+      make_double("tracking.mpc_dsteer_max_rad", UNEVEN_FIELD(tracking.mpc_dsteer_max_rad)),
+      make_enum<MpcSolver>("tracking.mpc_solver", UNEVEN_FIELD(tracking.mpc_solver),
+                           {{"admm", MpcSolver::kAdmm}, {"slsqp", MpcSolver::kSlsqp}}),
+      make_int("tracking.mpc_max_iterations", UNEVEN_FIELD(tracking.mpc_max_iterations)),
+      make_int("tracking.mpc_max_evaluations", UNEVEN_FIELD(tracking.mpc_max_evaluations)),
+      make_double("tracking.speed_gain_per_s", UNEVEN_FIELD(tracking.speed_gain_per_s)),
+      make_double("tracking.settle_s", UNEVEN_FIELD(tracking.settle_s)),
+      make_double("tracking.divergence_m", UNEVEN_FIELD(tracking.divergence_m)),
+      make_double("tracking.noise_position_m", UNEVEN_FIELD(tracking.noise_position_m)),
+      make_double("tracking.noise_yaw_rad", UNEVEN_FIELD(tracking.noise_yaw_rad)),
+      make_double("tracking.noise_speed_mps", UNEVEN_FIELD(tracking.noise_speed_mps)),
+      make_double("tracking.noise_steer_rad", UNEVEN_FIELD(tracking.noise_steer_rad)),
+      make_seed("tracking.seed", UNEVEN_FIELD(tracking.seed)),
       make_int("bench.jobs", UNEVEN_FIELD(bench.jobs)),
+      make_double("bench.pair_timeout_s", UNEVEN_FIELD(bench.pair_timeout_s)),
   };
   return params;
 }
@@ -324,7 +347,7 @@ void apply_file(Config& config, const std::string& path) {
     const std::string section = kv.first.Scalar();
     if (!detail::is_section(section))
       throw InputError(where(path, kv.first) + ": unknown section '" + section +
-                       "' (expected vehicle, limits, mapping, frontend, backend or bench)");
+                       "' (expected vehicle, limits, mapping, frontend, backend, tracking or bench)");
     detail::apply_section(config, section, kv.second, path);
   }
 }

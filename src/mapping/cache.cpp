@@ -266,7 +266,8 @@ void write_cache(const std::string& path, const PoseMap& map, const CacheIdentit
 }
 
 PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
-                   const ObtainOptions& options, ObtainReport* report) {
+                   const ObtainOptions& options, ObtainReport* report,
+                   std::vector<Point3>* points) {
   ObtainReport rep;
   auto t0 = std::chrono::steady_clock::now();
   terrain::LoadReport load;
@@ -308,6 +309,7 @@ PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
     rep.write_seconds = seconds_since(t0);
   }
   if (report) *report = rep;
+  if (points) *points = cloud.points;
   return map;
 }
 

@@ -36,7 +36,7 @@ TEST(Cli, UnbuiltCommandsSaySoAndExitTwo) {
   TempDir t;
   test::write_text(t.file("s.yaml"), "terrain: t.pcd\n");
   for (const std::string& cmd : {std::string("bench"), "check " + t.path(),
-                                "merge " + t.path(), "track --trajectory x.csv " + t.file("s.yaml")}) {
+                                "merge " + t.path()}) {
     const auto r = run_uneven(cmd);
     EXPECT_EQ(r.status, 2) << cmd;
     EXPECT_NE(r.err.find("not built yet"), std::string::npos) << cmd << ": " << r.err;
@@ -132,7 +132,7 @@ TEST(Cli, PlanWritesTrajectoryAndMetrics) {
   EXPECT_EQ(traj.rfind("t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n", 0), 0u);
   EXPECT_GT(std::count(traj.begin(), traj.end(), '\n'), 100);
   const std::string metrics = test::read_text(t.file("out/metrics.csv"));
-  EXPECT_NE(metrics.find("\n0,-1.500000,-1.000000,0.200000,1.500000,0.500000,0.300000,ok,"), std::string::npos)
+  EXPECT_NE(metrics.find("\ndefault,0,-1.500000,-1.000000,0.200000,1.500000,0.500000,0.300000,ok,"), std::string::npos)
       << metrics;
   // Explicit poses.
   r = run_uneven("plan " + sc + " --start=-1.5,0,0 --goal=1.5,0.2,0 --out " + t.file("out2"));

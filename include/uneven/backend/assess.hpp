@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "uneven/config/config.hpp"
+#include "uneven/core/kinematics.hpp"
 #include "uneven/core/trajectory.hpp"
 #include "uneven/mapping/query.hpp"
 
@@ -35,10 +36,16 @@ struct DenseSample {
   bool on_map;
 };
 
-/// Samples every `dt` seconds and at the end. kappa is 0 where v_x <= 0.05 m/s.
+/// The terrain-coupled quantities of each sample (full model). kappa is 0 where v_x <= 0.05 m/s.
+std::vector<DenseSample> dense_samples(const std::vector<KinematicSample>& samples,
+                                       const mapping::TerrainMap& map);
+/// Samples every `dt` seconds and at the end.
 std::vector<DenseSample> dense_samples(const Trajectory& trajectory, const mapping::TerrainMap& map,
                                        double dt = 0.01);
 
+/// Metrics and limit violations over the samples.
+Assessment assess(const std::vector<KinematicSample>& samples, const mapping::TerrainMap& map,
+                  const config::Config& config);
 /// Resamples every `dt` seconds (and at the end).
 Assessment assess(const Trajectory& trajectory, const mapping::TerrainMap& map,
                   const config::Config& config, double dt = 0.01);

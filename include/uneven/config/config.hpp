@@ -110,9 +110,38 @@ struct BackendConfig {
   double time_limit_s = 2.0;         ///< safety net per query [s]
 };
 
+enum class MpcSolver { kAdmm, kSlsqp };
+
+/// Tracking benchmark (DESIGN.md section 5, CONTRACT.md section 10): the simulated robot reads
+/// `vehicle` and `limits`; these keys set the controller, the integration and the metric.
+struct TrackingConfig {
+  double sim_dt_s = 0.01;            ///< control and metric period (100 Hz) [s]
+  int sim_substeps = 2;              ///< integration substeps per period [-]
+  double mpc_dt_s = 0.02;            ///< MPC prediction step [s]
+  int mpc_horizon = 30;              ///< MPC prediction steps [-]
+  std::array<double, 3> mpc_q{100.0, 100.0, 2.0};  ///< state error weights (x, y, yaw)
+  std::array<double, 2> mpc_r{0.01, 0.01};         ///< input weights (speed, steering), from feed-forward
+  std::array<double, 2> mpc_rd{0.01, 100.0};       ///< input change weights (speed, steering)
+  double mpc_v_max_mps = 0.8;        ///< |v| bound of the controller's commands [m/s]
+  double mpc_dv_max_mps = 0.2;       ///< |change of v| per MPC step [m/s]
+  double mpc_dsteer_max_rad = 0.03;  ///< |change of steering| per MPC step [rad]
+  MpcSolver mpc_solver = MpcSolver::kAdmm;  ///< constrained QPs: admm (OSQP iteration) | slsqp (NLopt)
+  int mpc_max_iterations = 400;      ///< admm: iterations per control period [-]
+  int mpc_max_evaluations = 100;     ///< slsqp: evaluations per control period [-]
+  double speed_gain_per_s = 10.0;    ///< robot's speed loop: acceleration per m/s of speed error [1/s]
+  double settle_s = 1.0;             ///< the metric runs this long after the trajectory ends [s]
+  double divergence_m = 1.0;         ///< error beyond this stops the run as tracking_diverged [m]
+  double noise_position_m = 0.0;     ///< localisation noise, standard deviation [m]
+  double noise_yaw_rad = 0.0;        ///< localisation noise, standard deviation [rad]
+  double noise_speed_mps = 0.0;      ///< actuator noise on the speed command, standard deviation [m/s]
+  double noise_steer_rad = 0.0;      ///< actuator noise on the steering command, standard deviation [rad]
+  std::uint64_t seed = 1;            ///< noise stream, combined with the pair id
+};
+
 /// Batch settings.
 struct BenchConfig {
   int jobs = 0;  ///< worker threads; 0 = all cores
+  double pair_timeout_s = 60.0;  ///< wall-clock safety net per pair (planning + tracking) [s]
 };
 
 struct Config {
@@ -121,6 +150,7 @@ struct Config {
   MappingConfig mapping;
   FrontendConfig frontend;
   BackendConfig backend;
+  TrackingConfig tracking;
   BenchConfig bench;
   /// Where each key was last set ("file:line" or "--set"), for error messages. Not a parameter.
   std::map<std::string, std::string> sources;

@@ -18,6 +18,11 @@ struct PiecewiseQuintic {
   Eigen::VectorXd eval(double t, int order) const;
 };
 
+/// A time-stamped planar pose: a trajectory given as samples (CSV input, other planners).
+struct TimedPose {
+  double t = 0.0, x = 0.0, y = 0.0, yaw = 0.0;  ///< [s, m, m, rad]
+};
+
 /// A planar trajectory: x, y as one piecewise quintic, yaw as another (its own pieces).
 struct Trajectory {
   PiecewiseQuintic xy;   ///< 2 channels [m]

@@ -70,8 +70,10 @@ struct ObtainReport {
 
 /// Loads the terrain, then loads the matching cache or builds (and writes) the map. A stale or
 /// corrupt cache is rebuilt with a warning naming what differs; with `no_rebuild` it throws
-/// InputError instead.
+/// InputError instead. `points`, when given, receives the preprocessed cloud (the simulator's
+/// ground truth).
 PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
-                   const ObtainOptions& options, ObtainReport* report = nullptr);
+                   const ObtainOptions& options, ObtainReport* report = nullptr,
+                   std::vector<Point3>* points = nullptr);
 
 }  // namespace uneven::mapping

@@ -1,0 +1,77 @@
+#pragma once
+/// One benchmark row: a pair through front end, back end and tracking (CONTRACT.md sections 7
+/// and 8), and the CSV form of `runs.csv`.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uneven/config/config.hpp"
+#include "uneven/core/path.hpp"
+#include "uneven/core/status.hpp"
+#include "uneven/core/trajectory.hpp"
+#include "uneven/core/types.hpp"
+#include "uneven/frontend/front_end.hpp"
+#include "uneven/mapping/query.hpp"
+#include "uneven/tracking/simulator.hpp"
+#include "uneven/tracking/track.hpp"
+
+namespace uneven::bench {
+
+struct PairRecord {
+  std::string variant;
+  PosePair pair;
+  PlanStatus status = PlanStatus::kError;
+  std::string message;
+  double front_end_ms = 0.0, back_end_ms = 0.0, plan_ms = 0.0, track_ms = 0.0;
+  bool planned = false;  ///< reached the planner (timings apply)
+  bool has_trajectory = false;
+  double length_m = 0, duration_s = 0, kappa_mean = 0, kappa_max = 0, max_vx = 0, max_ax = 0,
+         max_ay = 0, min_cos_xi = 1, max_sigma = 0, max_rel_violation = 0, nonholonomic_max_mps = 0;
+  int solver_iterations = 0, solver_evaluations = 0;
+  bool tracked = false;
+  double tracking_error_mean_m = 0, tracking_error_max_m = 0, tracking_error_rmse_m = 0,
+         cross_track_mean_m = 0, final_position_error_m = 0, final_yaw_error_rad = 0, mpc_ms_mean = 0;
+};
+
+/// What one evaluation produced besides the row (kept only when asked for).
+struct PairOutputs {
+  bool keep = false;
+  Path path;                             ///< the front end's path (when found)
+  std::optional<Trajectory> trajectory;  ///< the back end's trajectory (when returned)
+  tracking::TrackingResult tracking;
+};
+
+/// Everything a pair needs, shared read-only between workers (the front end is per worker).
+struct PairContext {
+  const mapping::TerrainMap& map;
+  const tracking::Ground& ground;
+  const config::Config& config;
+  const frontend::FrontEnd& front_end;
+};
+
+/// Plans the pair, assesses the trajectory densely and tracks every returned trajectory (also
+/// those that did not converge, so variants compare on the same pairs). `ok` that diverges in
+/// tracking becomes tracking_diverged. `deadline_s` is the wall-clock safety net of the whole
+/// pair. Never throws for planning outcomes.
+PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std::string& variant,
+                         double deadline_s, PairOutputs* outputs = nullptr);
+
+/// The columns of runs.csv, in order.
+const std::vector<std::string>& record_columns();
+/// One CSV line (with the newline); fields that do not apply are empty, never NaN.
+std::string to_csv_row(const PairRecord& r);
+
+/// Rows read back from a runs.csv: header plus string fields, for summaries, merge and resume.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const;  ///< -1 when absent
+};
+/// Strict reader of unquoted CSV: a missing file is empty; a row whose field count differs is an InputError
+/// naming the file and line, except an unterminated last line (a write cut by a kill), which is
+/// dropped and reported through `dropped_partial`.
+CsvTable read_csv(const std::string& path, bool* dropped_partial = nullptr);
+/// Free text made safe for an unquoted CSV field (commas become ';', line breaks spaces).
+std::string csv_text(const std::string& s);
+
+}  // namespace uneven::bench

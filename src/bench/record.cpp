@@ -1,0 +1,168 @@
+#include "uneven/bench/record.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "uneven/core/error.hpp"
+#include "uneven/core/kinematics.hpp"
+#include "uneven/core/text.hpp"
+#include "uneven/planner/plan_pair.hpp"
+
+namespace uneven::bench {
+
+PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std::string& variant,
+                         double deadline_s, PairOutputs* outputs) {
+  PairRecord r;
+  r.variant = variant;
+  r.pair = pair;
+  const planner::PairPlan plan =
+      planner::plan_pair(ctx.front_end, ctx.map, ctx.config, pair, planner::pair_seed(ctx.config, pair.id));
+  r.status = plan.status;
+  r.message = plan.message;
+  r.planned = true;
+  r.front_end_ms = plan.front_end_ms;
+  r.back_end_ms = plan.back_end_ms;
+  r.plan_ms = plan.plan_ms;
+  if (outputs && outputs->keep) outputs->path = plan.front.path;
+  if (!plan.back.has_trajectory) return r;
+
+  const auto& a = plan.back.assessment;
+  r.has_trajectory = true;
+  r.length_m = a.length_m;
+  r.duration_s = a.duration_s;
+  r.kappa_mean = a.kappa_mean;
+  r.kappa_max = a.kappa_max;
+  r.max_vx = a.max_vx;
+  r.max_ax = a.max_ax;
+  r.max_ay = a.max_ay;
+  r.min_cos_xi = a.min_cos_xi;
+  r.max_sigma = a.max_sigma;
+  r.max_rel_violation = a.max_rel_violation();
+  r.nonholonomic_max_mps = a.nonholonomic_max_mps;
+  r.solver_iterations = plan.back.outer_iterations;
+  r.solver_evaluations = plan.back.evaluations;
+  if (outputs && outputs->keep) outputs->trajectory = plan.back.trajectory;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const tracking::Reference ref(sample_kinematics(plan.back.trajectory, ctx.config.tracking.sim_dt_s),
+                                ctx.config.vehicle.wheelbase_m, ctx.config.vehicle.max_steer_rad);
+  const double left_s = std::max(0.0, deadline_s - plan.plan_ms / 1000.0);
+  tracking::TrackingResult tr =
+      tracking::track(ref, ctx.ground.fitter(), ctx.config,
+                      ctx.config.tracking.seed * 1000003ULL + static_cast<std::uint64_t>(pair.id),
+                      outputs && outputs->keep, left_s);
+  r.track_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (tr.status == PlanStatus::kTimeout) {
+    r.status = PlanStatus::kTimeout;
+    r.message = tr.message;
+  } else {
+    r.tracked = true;
+    r.tracking_error_mean_m = tr.error_mean_m;
+    r.tracking_error_max_m = tr.error_max_m;
+    r.tracking_error_rmse_m = tr.error_rmse_m;
+    r.cross_track_mean_m = tr.cross_track_mean_m;
+    r.final_position_error_m = tr.final_position_error_m;
+    r.final_yaw_error_rad = tr.final_yaw_error_rad;
+    r.mpc_ms_mean = tr.mpc_ms_mean;
+    if (tr.status == PlanStatus::kTrackingDiverged && r.status == PlanStatus::kOk) {
+      r.status = PlanStatus::kTrackingDiverged;
+      r.message = tr.message;
+    }
+  }
+  if (outputs) outputs->tracking = std::move(tr);
+  return r;
+}
+
+const std::vector<std::string>& record_columns() {
+  static const std::vector<std::string> cols = {
+      "variant", "pair_id", "sx", "sy", "syaw", "gx", "gy", "gyaw", "status",
+      "front_end_ms", "back_end_ms", "plan_ms", "track_ms",
+      "length_m", "duration_s", "kappa_mean", "kappa_max", "max_vx", "max_ax", "max_ay",
+      "min_cos_xi", "max_sigma", "max_rel_violation", "nonholonomic_max_mps",
+      "tracking_error_mean_m", "tracking_error_max_m", "tracking_error_rmse_m", "cross_track_mean_m",
+      "final_position_error_m", "final_yaw_error_rad", "mpc_ms_mean",
+      "solver_iterations", "solver_evaluations", "message"};
+  return cols;
+}
+
+std::string csv_text(const std::string& s) {
+  std::string out = s;
+  for (char& ch : out) {
+    if (ch == ',') ch = ';';
+    else if (ch == '"') ch = '\'';
+    else if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  return out;
+}
+
+namespace {
+
+std::string num(double v, const char* fmt = "%.6g") {
+  if (!std::isfinite(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+}  // namespace
+
+std::string to_csv_row(const PairRecord& r) {
+  const auto& p = r.pair;
+  std::string s = csv_text(r.variant) + "," + std::to_string(p.id);
+  for (double v : {p.start.x, p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw}) s += "," + num(v, "%.6f");
+  s += std::string(",") + status_name(r.status);
+  for (double v : {r.front_end_ms, r.back_end_ms, r.plan_ms})
+    s += "," + (r.planned ? num(v, "%.3f") : std::string());
+  s += "," + (r.tracked ? num(r.track_ms, "%.3f") : std::string());
+  for (double v : {r.length_m, r.duration_s, r.kappa_mean, r.kappa_max, r.max_vx, r.max_ax, r.max_ay,
+                   r.min_cos_xi, r.max_sigma, r.max_rel_violation, r.nonholonomic_max_mps})
+    s += "," + (r.has_trajectory ? num(v) : std::string());
+  for (double v : {r.tracking_error_mean_m, r.tracking_error_max_m, r.tracking_error_rmse_m,
+                   r.cross_track_mean_m, r.final_position_error_m, r.final_yaw_error_rad})
+    s += "," + (r.tracked ? num(v) : std::string());
+  s += "," + (r.tracked ? num(r.mpc_ms_mean, "%.4f") : std::string());
+  s += "," + (r.has_trajectory ? std::to_string(r.solver_iterations) : std::string());
+  s += "," + (r.has_trajectory ? std::to_string(r.solver_evaluations) : std::string());
+  s += "," + csv_text(r.message) + "\n";
+  return s;
+}
+
+int CsvTable::column(const std::string& name) const {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+CsvTable read_csv(const std::string& path, bool* dropped_partial) {
+  CsvTable t;
+  if (dropped_partial) *dropped_partial = false;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return t;
+  std::fclose(f);
+  std::string text = read_file(path);
+  if (!text.empty() && text.back() != '\n') {
+    // The last write was cut (kill during a write): its row is incomplete.
+    text.erase(text.find_last_of('\n') == std::string::npos ? 0 : text.find_last_of('\n') + 1);
+    if (dropped_partial) *dropped_partial = true;
+  }
+  const auto lines = split(text, '\n');
+  std::size_t li = 0;
+  for (; li < lines.size(); ++li) {
+    if (trim(lines[li]).empty()) continue;
+    if (t.header.empty()) {
+      for (const auto& h : split(trim(lines[li]), ',')) t.header.push_back(trim(h));
+      continue;
+    }
+    std::string line = lines[li];
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    auto cells = split(line, ',');
+    if (cells.size() != t.header.size())
+      throw InputError(path + ":" + std::to_string(li + 1) + ": expected " + std::to_string(t.header.size()) +
+                       " fields, got " + std::to_string(cells.size()));
+    t.rows.push_back(std::move(cells));
+  }
+  return t;
+}
+
+}  // namespace uneven::bench

@@ -1,0 +1,101 @@
+#include "uneven/tracking/reference.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "uneven/core/error.hpp"
+#include "uneven/core/text.hpp"
+#include "uneven/core/types.hpp"
+
+namespace uneven::tracking {
+
+Reference::Reference(const std::vector<KinematicSample>& samples, double wheelbase_m,
+                     double max_steer_rad) {
+  if (samples.size() < 2) throw InputError("tracking reference: at least two samples are needed");
+  const double t0 = samples.front().t;
+  for (const KinematicSample& k : samples) {
+    const double v = k.vx * std::cos(k.yaw) + k.vy * std::sin(k.yaw);
+    const double kappa = k.yaw_rate * v / (v * v + 0.0025);
+    t_.push_back(k.t - t0);
+    x_.push_back(k.x);
+    y_.push_back(k.y);
+    yaw_.push_back(k.yaw);
+    v_.push_back(v);
+    steer_.push_back(std::clamp(std::atan(wheelbase_m * kappa), -max_steer_rad, max_steer_rad));
+  }
+}
+
+ReferenceState Reference::at(double t) const {
+  const std::size_t n = t_.size();
+  if (t <= 0.0) return {x_[0], y_[0], yaw_[0], v_[0], steer_[0]};
+  if (t >= t_.back()) return {x_[n - 1], y_[n - 1], yaw_[n - 1], 0.0, 0.0};
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+  const double s = (t - t_[i]) / (t_[i + 1] - t_[i]);
+  auto lerp = [s, i](const std::vector<double>& f) { return f[i] + s * (f[i + 1] - f[i]); };
+  return {lerp(x_), lerp(y_), lerp(yaw_), lerp(v_), lerp(steer_)};
+}
+
+double Reference::distance_to_path(double x, double y, double t, double window_s) const {
+  const auto lo = std::lower_bound(t_.begin(), t_.end(), t - window_s) - t_.begin();
+  const auto hi = std::upper_bound(t_.begin(), t_.end(), t + window_s) - t_.begin();
+  std::size_t a = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, lo - 1));
+  const std::size_t b = std::min(t_.size() - 1, static_cast<std::size_t>(hi));
+  double best = std::hypot(x - x_[a], y - y_[a]);
+  for (; a < b; ++a) {
+    const double ex = x_[a + 1] - x_[a], ey = y_[a + 1] - y_[a];
+    const double len2 = ex * ex + ey * ey;
+    const double s = len2 > 0.0 ? std::clamp(((x - x_[a]) * ex + (y - y_[a]) * ey) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, std::hypot(x - x_[a] - s * ex, y - y_[a] - s * ey));
+  }
+  return best;
+}
+
+std::vector<TimedPose> parse_trajectory_csv(const std::string& text, const std::string& source) {
+  const auto lines = split(text, '\n');
+  std::size_t li = 0;
+  while (li < lines.size() && trim(lines[li]).empty()) ++li;
+  if (li == lines.size()) throw InputError(source + ": empty file (expected a header with t,x,y,yaw)");
+  const auto header = split(trim(lines[li]), ',');
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < header.size(); ++i) col[trim(header[i])] = i;
+  const char* names[4] = {"t", "x", "y", "yaw"};
+  for (const char* c : names)
+    if (!col.count(c))
+      throw InputError(source + ":" + std::to_string(li + 1) + ": missing column '" + c +
+                       "' (expected a header with at least t,x,y,yaw)");
+  std::vector<TimedPose> poses;
+  for (std::size_t i = li + 1; i < lines.size(); ++i) {
+    const std::string line = trim(lines[i]);
+    if (line.empty()) continue;
+    const auto cells = split(line, ',');
+    const std::string at = source + ":" + std::to_string(i + 1);
+    if (cells.size() != header.size())
+      throw InputError(at + ": expected " + std::to_string(header.size()) + " fields, got " +
+                       std::to_string(cells.size()));
+    double v[4];
+    for (int k = 0; k < 4; ++k) {
+      const std::string& cell = cells[col.at(names[k])];
+      const auto d = parse_double(cell);
+      if (!d || !std::isfinite(*d))
+        throw InputError(at + ": column '" + names[k] + "': expected a finite number, got '" + trim(cell) + "'");
+      v[k] = *d;
+    }
+    if (!poses.empty() && !(v[0] > poses.back().t))
+      throw InputError(at + ": column 't': times must increase strictly (" + format_double(v[0]) +
+                       " after " + format_double(poses.back().t) + ")");
+    if (std::abs(v[1]) > 1e7 || std::abs(v[2]) > 1e7 || std::abs(v[0]) > 1e7)
+      throw InputError(at + ": coordinates or time beyond 1e7: not a trajectory in metres and seconds");
+    poses.push_back({v[0], v[1], v[2], v[3]});
+  }
+  if (poses.size() < 2)
+    throw InputError(source + ": " + std::to_string(poses.size()) +
+                     " trajectory rows; at least two are needed");
+  return poses;
+}
+
+std::vector<TimedPose> read_trajectory_csv(const std::string& path) {
+  return parse_trajectory_csv(read_file(path), path);
+}
+
+}  // namespace uneven::tracking

@@ -1,0 +1,113 @@
+#include "uneven/tracking/track.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "uneven/core/random.hpp"
+#include "uneven/core/types.hpp"
+#include "uneven/tracking/mpc.hpp"
+#include "uneven/tracking/simulator.hpp"
+
+namespace uneven::tracking {
+
+TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
+                     const config::Config& config, std::uint64_t seed, bool keep_log,
+                     double max_wall_s) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const auto& tc = config.tracking;
+  TrackingResult r;
+  Simulator sim(ground, config);
+  MpcController mpc(config);
+  Rng rng(seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL);
+  auto noise = [&rng](double sd) { return sd > 0.0 ? sd * rng.normal() : 0.0; };
+
+  const ReferenceState r0 = ref.at(0.0);
+  VehicleState s;
+  s.x = r0.x;
+  s.y = r0.y;
+  s.yaw = r0.yaw;
+  s.steer = r0.steer;
+  Contact c = sim.contact(s.x, s.y, s.yaw);
+  s.v = std::clamp(r0.v / c.cos_phi_x, -config.limits.v_max_mps, config.limits.v_max_mps);
+  double prev_v = r0.v, prev_steer = r0.steer;
+
+  const double dt = tc.sim_dt_s;
+  const int total_ticks = static_cast<int>(std::ceil((ref.duration() + tc.settle_s) / dt - 1e-9));
+  double sum = 0.0, sum2 = 0.0, cross = 0.0;
+  int run = 0;
+  for (int i = 0; i <= total_ticks; ++i) {
+    const double t = i * dt;
+    const ReferenceState rt = ref.at(t);
+    const double err = std::hypot(s.x - rt.x, s.y - rt.y);
+    if (!std::isfinite(err) || err > tc.divergence_m) {
+      const int rest = total_ticks + 1 - i;  // this tick and the ones not run count at the bound
+      sum += rest * tc.divergence_m;
+      sum2 += rest * tc.divergence_m * tc.divergence_m;
+      r.error_max_m = std::max(r.error_max_m, tc.divergence_m);
+      r.status = PlanStatus::kTrackingDiverged;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "tracking error %.3f m exceeds tracking.divergence_m %.3g m at t = %.2f s",
+                    err, tc.divergence_m, t);
+      r.message = buf;
+      r.final_position_error_m = err;
+      break;
+    }
+    sum += err;
+    sum2 += err * err;
+    r.error_max_m = std::max(r.error_max_m, err);
+    cross += ref.distance_to_path(s.x, s.y, t);
+    ++run;
+    r.final_position_error_m = err;
+    r.final_yaw_error_rad = std::abs(wrap_angle(s.yaw - rt.yaw));
+    if (keep_log) r.log.push_back({t, s.x, s.y, c.z, wrap_angle(s.yaw), s.v, s.steer, rt.x, rt.y, err});
+    if (i == total_ticks) break;
+    if (i % 100 == 99 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() > max_wall_s) {
+      r.status = PlanStatus::kTimeout;
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "tracking stopped at t = %.2f s: the pair's %.3g s wall-clock budget ran out",
+                    t, max_wall_s);
+      r.message = buf;
+      break;
+    }
+
+    // Control: the MPC plans in the plane from the measured pose.
+    const MpcCommand cmd = mpc.solve(s.x + noise(tc.noise_position_m), s.y + noise(tc.noise_position_m),
+                                     s.yaw + noise(tc.noise_yaw_rad), t, ref, prev_v, prev_steer);
+    prev_v = cmd.v;
+    prev_steer = cmd.steer;
+    // The robot's drive converts the planar commands with its measured attitude: body speed
+    // v / cos(phi_x), steering for the planar curvature (kappa_planar = tan(steer) cos(xi) /
+    // (L cos(phi_x))); its speed loop compensates the measured pitch.
+    c = sim.contact(s.x, s.y, s.yaw);
+    const double v_set = cmd.v / c.cos_phi_x + noise(tc.noise_speed_mps);
+    const double steer_set =
+        std::atan(std::tan(cmd.steer) * c.cos_phi_x / c.cos_xi) + noise(tc.noise_steer_rad);
+    MotorCommand u;
+    u.accel = cmd.accel / c.cos_phi_x + tc.speed_gain_per_s * (v_set - s.v) + kGravity * c.sin_vphi_x;
+    u.steer_setpoint = steer_set;
+    sim.step(s, u, dt);
+  }
+  const int n = r.status == PlanStatus::kTimeout ? std::max(run, 1) : total_ticks + 1;
+  r.ticks = run;
+  r.error_mean_m = sum / n;
+  r.error_rmse_m = std::sqrt(sum2 / n);
+  r.cross_track_mean_m = run > 0 ? cross / run : 0.0;
+  r.unknown_contacts = sim.unknown_contacts();
+  r.mpc_constrained = mpc.stats().constrained;
+  r.mpc_failures = mpc.stats().failures;
+  r.mpc_ms_mean = mpc.stats().mean_ms();
+  r.mpc_ms_max = mpc.stats().max_ms;
+  r.simulated_s = run * dt;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (r.status == PlanStatus::kOk) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "tracked: mean error %.4f m, max %.4f m", r.error_mean_m, r.error_max_m);
+    r.message = buf;
+  }
+  return r;
+}
+
+}  // namespace uneven::tracking
