@@ -125,8 +125,9 @@ target_link_libraries(uneven_tracking PUBLIC uneven_mapping uneven_core uneven_c
 add_library(uneven_planner src/planner/plan_pair.cpp)
 target_link_libraries(uneven_planner PUBLIC uneven_frontend uneven_backend PRIVATE uneven_warnings)
 
-add_library(uneven_bench src/bench/record.cpp)
-target_link_libraries(uneven_bench PUBLIC uneven_planner uneven_tracking PRIVATE uneven_warnings)
+add_library(uneven_bench src/bench/record.cpp src/bench/summary.cpp src/bench/runner.cpp)
+target_link_libraries(uneven_bench PUBLIC uneven_planner uneven_tracking
+                      PRIVATE uneven_warnings yaml-cpp Threads::Threads)
 
 add_executable(uneven src/cli/main.cpp src/cli/commands.cpp)
 target_link_libraries(uneven PRIVATE uneven_bench uneven_planner uneven_tracking uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "uneven/bench/runner.hpp"
+#include "uneven/bench/summary.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/version.hpp"
@@ -85,26 +87,25 @@ int main(int argc, char** argv) {
   plan->add_option("--goal", plan_opt.goal, "Goal pose X,Y,YAW [m, m, rad]");
   plan->add_option("--out", plan_opt.out, "Output folder (default results/runs/<scenario>-plan-<time>)");
 
-  // Commands whose stages are not built yet: the surface exists so scripts can be written.
   std::string scenario, out_dir, thresholds, trajectory, shard, ompl_log;
   std::vector<std::string> merge_dirs;
-  int jobs = 0;
+  int jobs = -1;
   bool resume = false, save_traj = false, plots = false;
-  auto* bench = app.add_subcommand("bench", "Run a scenario's pairs and write metrics (not built yet)");
+  auto* bench = app.add_subcommand("bench", "Run a scenario's pairs through every variant and write metrics (runs.csv, summary.csv)");
   add_common(bench, common, verbosity);
   bench->add_option("scenario", scenario, "Scenario YAML (default: scenes/default.yaml)");
   bench->add_option("--out", out_dir, "Results folder");
-  bench->add_option("--jobs", jobs, "Parallel pairs");
+  bench->add_option("--jobs", jobs, "Parallel pairs (default bench.jobs; 0 = all cores)")->check(CLI::Range(0, 1024));
   bench->add_flag("--resume", resume, "Skip pairs already in --out");
   bench->add_option("--shard", shard, "K/N: run pairs with pair_id mod N == K-1");
   bench->add_flag("--save-trajectories", save_traj, "Write each trajectory");
   bench->add_flag("--plots", plots, "Make figures");
   bench->add_option("--ompl-log", ompl_log, "Write an OMPL benchmark log");
-  auto* check = app.add_subcommand("check", "Gate a results folder on thresholds (not built yet)");
+  auto* check = app.add_subcommand("check", "Gate a results folder on thresholds: exit 1 when any fails");
   add_common(check, common, verbosity);
   check->add_option("results", out_dir, "Results folder or summary CSV")->required();
   check->add_option("--thresholds", thresholds, "Thresholds YAML");
-  auto* merge = app.add_subcommand("merge", "Merge shard folders (not built yet)");
+  auto* merge = app.add_subcommand("merge", "Merge shard folders into one with a recomputed summary");
   add_common(merge, common, verbosity);
   merge->add_option("dirs", merge_dirs, "Shard folders")->required();
   merge->add_option("--out", out_dir, "Merged folder");
@@ -131,9 +132,27 @@ int main(int argc, char** argv) {
     if (map->parsed()) return uneven::cli::run_map(common, map_opt);
     if (generate->parsed()) return uneven::cli::run_scene_generate(common, scene_opt);
     if (plan->parsed()) return uneven::cli::run_plan(common, plan_opt);
-    if (bench->parsed()) return uneven::cli::run_not_built("bench", "#7");
-    if (check->parsed()) return uneven::cli::run_not_built("check", "#7");
-    if (merge->parsed()) return uneven::cli::run_not_built("merge", "#7");
+    if (bench->parsed()) {
+      if (plots) return uneven::cli::run_not_built("bench --plots", "#8");
+      if (!ompl_log.empty()) return uneven::cli::run_not_built("bench --ompl-log", "#7 (item 6)");
+      uneven::bench::BenchOptions b;
+      b.scenario = scenario.empty() ? "scenes/default.yaml" : scenario;
+      b.config_file = common.config_file;
+      b.sets = common.sets;
+      b.out = out_dir;
+      b.jobs = jobs;
+      b.resume = resume;
+      if (!shard.empty()) uneven::bench::parse_shard(shard, b.shard_index, b.shard_count);
+      b.save_trajectories = save_traj;
+      for (int i = 0; i < argc; ++i) b.command_line += (i ? " " : "") + std::string(argv[i]);
+      return uneven::bench::run_bench(b);
+    }
+    if (check->parsed()) {
+      const auto outcome = uneven::bench::check_results(out_dir, thresholds);
+      std::printf("%s%d passed, %d failed\n", outcome.table.c_str(), outcome.passed, outcome.failed);
+      return outcome.failed > 0 ? 1 : 0;
+    }
+    if (merge->parsed()) return uneven::bench::run_merge(merge_dirs, out_dir);
     if (track->parsed()) return uneven::cli::run_track(common, {scenario, trajectory, out_dir});
   } catch (const uneven::InputError& e) {
     uneven::log::error(e.what());

@@ -118,6 +118,106 @@ PairSource read_pairs(const YAML::Node& n, const std::string& file, const fs::pa
 
 }  // namespace
 
+namespace {
+
+std::string flow_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+using Sets = std::vector<std::pair<std::string, std::string>>;
+
+Sets read_set_map(const YAML::Node& n, const std::string& file, const std::string& what) {
+  if (!n.IsMap()) throw InputError(where(file, n) + ": " + what + ": expected a mapping of KEY: VALUE");
+  detail::reject_duplicate_keys(n, file, what);
+  Sets out;
+  for (const auto& kv : n) out.emplace_back(kv.first.Scalar(), flow_text(kv.second));
+  return out;
+}
+
+Config apply_variant(const Config& base, const Sets& sets, const YAML::Node& node, const std::string& file,
+                     const std::string& name) {
+  Config c = base;
+  try {
+    for (const auto& [key, value] : sets) apply_set(c, key + "=" + value);
+    validate(c);
+  } catch (const InputError& e) {
+    throw InputError(where(file, node) + ": variant '" + name + "': " + e.what());
+  }
+  for (const auto& [key, value] : sets) c.sources[key] = where(file, node) + " (variant " + name + ")";
+  return c;
+}
+
+}  // namespace
+
+static void read_variants(const YAML::Node& root, const std::string& path, Scenario& sc) {
+  std::vector<std::pair<std::string, Sets>> listed;
+  YAML::Node listed_node, grid_node;
+  bool has_listed = false, has_grid = false;
+  for (const auto& kv : root) {
+    const std::string k = kv.first.Scalar();
+    if (k == "variants") {
+      listed_node = kv.second;
+      has_listed = true;
+    }
+    if (k == "grid") {
+      grid_node = kv.second;
+      has_grid = true;
+    }
+  }
+  if (has_listed) {
+    if (!listed_node.IsSequence() || listed_node.size() == 0)
+      throw InputError(where(path, listed_node) + ": variants: expected a non-empty list of {name, set}");
+    for (const auto& v : listed_node) {
+      if (!v.IsMap()) throw InputError(where(path, v) + ": variants: each entry is a mapping {name, set}");
+      std::string name;
+      Sets sets;
+      for (const auto& kv : v) {
+        const std::string k = kv.first.Scalar();
+        if (k == "name") name = as_string(kv.second, path, "variants.name");
+        else if (k == "set") sets = read_set_map(kv.second, path, "variants.set");
+        else throw InputError(where(path, kv.first) + ": variants: unknown key '" + k + "' (expected name, set)");
+      }
+      if (name.empty()) throw InputError(where(path, v) + ": variants: entry without a name");
+      for (const auto& [n, s] : listed)
+        if (n == name) throw InputError(where(path, v) + ": variants: duplicate name '" + name + "'");
+      listed.emplace_back(name, sets);
+    }
+  }
+  std::vector<std::pair<std::string, Sets>> grid{{"", {}}};
+  if (has_grid) {
+    if (!grid_node.IsMap() || grid_node.size() == 0)
+      throw InputError(where(path, grid_node) + ": grid: expected a mapping {KEY: [values]}");
+    detail::reject_duplicate_keys(grid_node, path, "grid");
+    for (const auto& kv : grid_node) {
+      const std::string key = kv.first.Scalar();
+      if (!kv.second.IsSequence() || kv.second.size() == 0)
+        throw InputError(where(path, kv.second) + ": grid." + key + ": expected a non-empty list of values");
+      std::vector<std::pair<std::string, Sets>> next;
+      for (const auto& [name, sets] : grid)
+        for (const auto& value : kv.second) {
+          Sets s = sets;
+          s.emplace_back(key, flow_text(value));
+          next.emplace_back(name + (name.empty() ? "" : " ") + key + "=" + flow_text(value), s);
+        }
+      grid = std::move(next);
+    }
+  }
+  if (listed.empty()) listed.emplace_back("", Sets{});
+  for (const auto& [lname, lsets] : listed)
+    for (const auto& [gname, gsets] : grid) {
+      Variant v;
+      v.name = lname.empty() ? (gname.empty() ? "default" : gname) : (gname.empty() ? lname : lname + " " + gname);
+      v.sets = lsets;
+      v.sets.insert(v.sets.end(), gsets.begin(), gsets.end());
+      const YAML::Node& node = !gname.empty() ? grid_node : has_listed ? listed_node : root;
+      v.config = apply_variant(sc.config, v.sets, node, path, v.name);
+      sc.variants.push_back(std::move(v));
+    }
+}
+
 Scenario load_scenario(const std::string& path, const std::string& explicit_config,
                        const std::vector<std::string>& sets) {
   const YAML::Node root = detail::load_yaml_file(path);
@@ -139,9 +239,11 @@ Scenario load_scenario(const std::string& path, const std::string& explicit_conf
       scenario_base = resolve(dir, as_string(kv.second, path, "config"));
     } else if (k == "pairs") {
       sc.pairs = read_pairs(kv.second, path, dir);
+    } else if (k == "variants" || k == "grid") {
+      // read after the configuration is resolved
     } else if (!detail::is_section(k)) {
       throw InputError(where(path, kv.first) + ": unknown key '" + k +
-                       "' (expected name, terrain, config, pairs, or a section: vehicle, limits, "
+                       "' (expected name, terrain, config, pairs, variants, grid, or a section: vehicle, limits, "
                        "mapping, frontend, backend, tracking, bench)");
     }
   }
@@ -155,6 +257,7 @@ Scenario load_scenario(const std::string& path, const std::string& explicit_conf
   }
   for (const auto& s : sets) apply_set(sc.config, s);
   validate(sc.config);
+  read_variants(root, path, sc);
   return sc;
 }
 

@@ -16,7 +16,7 @@ Reference::Reference(const std::vector<KinematicSample>& samples, double wheelba
   const double t0 = samples.front().t;
   for (const KinematicSample& k : samples) {
     const double v = k.vx * std::cos(k.yaw) + k.vy * std::sin(k.yaw);
-    const double kappa = k.yaw_rate * v / (v * v + 0.0025);
+    const double kappa = k.yaw_rate * v / std::max(v * v, 0.0025);
     t_.push_back(k.t - t0);
     x_.push_back(k.x);
     y_.push_back(k.y);

@@ -20,6 +20,13 @@ struct PairSource {
   double min_distance_m = 3.0;   ///< kRandom: minimum start-goal distance [m]
 };
 
+/// One configuration of a sweep: a name and the keys it sets over the scenario's configuration.
+struct Variant {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> sets;  ///< key, YAML value text
+  Config config;  ///< the scenario's configuration with `sets` applied, validated
+};
+
 struct Scenario {
   std::string path;          ///< the scenario file as given
   std::string name;          ///< `name:`, default the file stem
@@ -27,6 +34,10 @@ struct Scenario {
   std::string base_config;   ///< the configuration file applied under the scenario's overrides
   Config config;             ///< fully resolved and validated
   PairSource pairs;
+  /// `variants:` (a list of {name, set: {KEY: VALUE}}) and/or `grid:` ({KEY: [v1, v2, ...]}, the
+  /// cartesian product, combined with each listed variant). Without either: one variant
+  /// "default" with the scenario's configuration. A variant's keys win over --set.
+  std::vector<Variant> variants;
 };
 
 /// Loads the base configuration for a command: `explicit_config` when given, otherwise the

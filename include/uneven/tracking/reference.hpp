@@ -19,7 +19,7 @@ struct ReferenceState {
 class Reference {
  public:
   /// `samples` with increasing times (at least two). Times are shifted to start at 0. The
-  /// steering feed-forward is atan(L kappa) with kappa = yaw_rate v / (v^2 + 0.05^2) (finite at
+  /// steering feed-forward is atan(L kappa) with kappa = yaw_rate v / max(v^2, 0.05^2) (finite at
   /// rest), clamped to +- max_steer_rad.
   Reference(const std::vector<KinematicSample>& samples, double wheelbase_m, double max_steer_rad);
 

@@ -1,0 +1,34 @@
+#pragma once
+/// `uneven bench`: a scenario's pairs through every variant, one flushed row per finished pair,
+/// resumable and shardable (CONTRACT.md sections 3, 6, 7, 9), and `uneven merge`.
+#include <string>
+#include <vector>
+
+namespace uneven::bench {
+
+struct BenchOptions {
+  std::string scenario;
+  std::string config_file;        ///< --config
+  std::vector<std::string> sets;  ///< --set
+  std::string out;                ///< empty: results/runs/<scenario>-<timestamp>
+  int jobs = -1;                  ///< -1: bench.jobs
+  bool resume = false;
+  int shard_index = 1, shard_count = 1;  ///< --shard K/N
+  bool save_trajectories = false;
+  std::string command_line;       ///< for meta.yaml and the resume hint
+};
+
+/// Parses "K/N" (1 <= K <= N). Throws InputError.
+void parse_shard(const std::string& text, int& k, int& n);
+
+/// Runs the batch. Returns 0 when it completed (whatever the pairs' statuses), 130 after SIGINT
+/// (rows in flight finished, summary written, resume command printed). Throws InputError
+/// (exit 2) for bad input or a --resume folder with another configuration, RunError (exit 1)
+/// when results cannot be written.
+int run_bench(const BenchOptions& options);
+
+/// Combines shard folders (same configuration, variants and pairs) into `out` with a
+/// recomputed summary. Throws InputError when the folders do not belong together.
+int run_merge(const std::vector<std::string>& dirs, const std::string& out);
+
+}  // namespace uneven::bench

@@ -1,0 +1,482 @@
+#include "uneven/bench/runner.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "uneven/backend/assess.hpp"
+#include "uneven/bench/record.hpp"
+#include "uneven/bench/summary.hpp"
+#include "uneven/config/loader.hpp"
+#include "uneven/config/scenario.hpp"
+#include "uneven/core/error.hpp"
+#include "uneven/core/log.hpp"
+#include "uneven/core/progress.hpp"
+#include "uneven/core/text.hpp"
+#include "uneven/core/version.hpp"
+#include "uneven/frontend/front_end.hpp"
+#include "uneven/mapping/cache.hpp"
+#include "uneven/mapping/components.hpp"
+
+namespace uneven::bench {
+namespace fs = std::filesystem;
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_sigint(int) {
+  g_interrupted.store(true);
+  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C stops at once
+}
+
+std::string now_text(const char* format = "%Y-%m-%dT%H:%M:%SZ") {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[40];
+  std::strftime(buf, sizeof buf, format, &tm);
+  return buf;
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return trim(line.substr(line.find(':') + 1));
+  return "unknown";
+}
+
+std::string yaml_quote(const std::string& s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+/// The map and ground of one mapping configuration (variants that only change the planner
+/// share them).
+struct MapBundle {
+  std::string signature;
+  std::unique_ptr<mapping::TerrainMap> map;
+  std::unique_ptr<tracking::Ground> ground;
+  std::string identity, cache_path;
+};
+
+std::string mapping_signature(const config::Config& c) {
+  std::string s;
+  for (const auto& key : config::parameter_keys())
+    if (key.rfind("mapping.", 0) == 0 || key.rfind("limits.", 0) == 0) s += key + "=" + config::value_text(c, key) + "\n";
+  return s;
+}
+
+std::string variants_yaml(const std::vector<config::Variant>& variants) {
+  std::string s;
+  for (const auto& v : variants) {
+    s += "- name: " + yaml_quote(v.name) + "\n  set: {";
+    for (std::size_t i = 0; i < v.sets.size(); ++i)
+      s += (i ? ", " : "") + v.sets[i].first + ": " + v.sets[i].second;
+    s += "}\n";
+  }
+  return s;
+}
+
+std::string pairs_text(const std::vector<PosePair>& pairs) {
+  std::string s = "pair_id,sx,sy,syaw,gx,gy,gyaw\n";
+  char buf[256];
+  for (const auto& p : pairs) {
+    std::snprintf(buf, sizeof buf, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", p.id, p.start.x, p.start.y, p.start.yaw,
+                  p.goal.x, p.goal.y, p.goal.yaw);
+    s += buf;
+  }
+  return s;
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw RunError(path + ": cannot create file");
+  out << text;
+  out.flush();
+  if (!out) throw RunError(path + ": write failed (disk full?)");
+}
+
+/// First differing line of two texts, for the --resume refusal.
+std::string first_difference(const std::string& a, const std::string& b) {
+  const auto la = split(a, '\n'), lb = split(b, '\n');
+  for (std::size_t i = 0; i < std::max(la.size(), lb.size()); ++i) {
+    const std::string x = i < la.size() ? la[i] : "(end)", y = i < lb.size() ? lb[i] : "(end)";
+    if (x != y) return "line " + std::to_string(i + 1) + ": folder has '" + x + "', this run has '" + y + "'";
+  }
+  return "identical";
+}
+
+std::vector<std::string> variant_names(const std::string& variants_path) {
+  std::vector<std::string> names;
+  for (const auto& line : split(read_file(variants_path), '\n')) {
+    const std::string l = trim(line);
+    if (l.rfind("- name: ", 0) != 0) continue;
+    std::string n = l.substr(8);
+    if (n.size() >= 2 && n.front() == '"') {
+      std::string out;
+      for (std::size_t i = 1; i + 1 < n.size(); ++i) {
+        if (n[i] == '\\' && i + 2 < n.size()) ++i;
+        out += n[i];
+      }
+      n = out;
+    }
+    names.push_back(n);
+  }
+  return names;
+}
+
+std::string trajectory_name(std::size_t variant, int pair) {
+  return "v" + std::to_string(variant) + "-pair" + std::to_string(pair) + ".csv";
+}
+
+void write_report(const std::string& dir, const CsvTable& summary, const std::string& scenario) {
+  std::string s = "# Benchmark report: " + scenario + "\n\n";
+  s += "Written by `uneven bench` on " + now_text() + " (commit " + git_commit() + "). Definitions: README, \"Metrics\".\n\n";
+  s += "## Outcomes\n\n" +
+       markdown_table(summary, {"variant", "pairs", "success_rate", "plan_success_rate", "ok", "no_path",
+                                "not_converged", "infeasible", "tracking_diverged", "timeout", "error"}) +
+       "\n## Planning time (ok pairs) [ms]\n\n" +
+       markdown_table(summary, {"variant", "plan_ms_mean", "plan_ms_median", "plan_ms_p95", "front_end_ms_mean",
+                                "back_end_ms_mean", "plan_ms_mean_all"}) +
+       "\n## Trajectory quality\n\n" +
+       markdown_table(summary, {"variant", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
+                                "max_rel_violation_max", "common_pairs", "kappa_mean_common",
+                                "tracking_error_mean_common_m"}) +
+       "\nFiles: `runs.csv` (one row per pair and variant), `summary.csv`, `pairs.csv`, `config.yaml`, "
+       "`variants.yaml`, `meta.yaml`.\n";
+  write_file(dir + "/report.md", s);
+}
+
+void finish_folder(const std::string& dir, const std::vector<std::string>& names, const std::string& scenario) {
+  const CsvTable runs = read_csv(dir + "/runs.csv");
+  const CsvTable summary = summarize(runs, names);
+  write_csv(dir + "/summary.csv", summary);
+  write_report(dir, summary, scenario);
+}
+
+}  // namespace
+
+void parse_shard(const std::string& text, int& k, int& n) {
+  const auto parts = split(text, '/');
+  const auto a = parts.size() == 2 ? parse_int(parts[0]) : std::nullopt;
+  const auto b = parts.size() == 2 ? parse_int(parts[1]) : std::nullopt;
+  if (!a || !b || *b < 1 || *a < 1 || *a > *b || *b > 1000000)
+    throw InputError("--shard '" + text + "': expected K/N with 1 <= K <= N, e.g. 2/8");
+  k = static_cast<int>(*a);
+  n = static_cast<int>(*b);
+}
+
+int run_bench(const BenchOptions& o) {
+  const config::Scenario sc = config::load_scenario(o.scenario, o.config_file, o.sets);
+  const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-" + now_text("%Y%m%d-%H%M%S") : o.out;
+  const int jobs_cfg = o.jobs >= 0 ? o.jobs : sc.config.bench.jobs;
+  const int jobs = jobs_cfg > 0 ? jobs_cfg : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  // Maps: one per distinct mapping configuration, the base configuration's first (pairs are
+  // drawn on it, CONTRACT.md section 6).
+  std::vector<std::unique_ptr<MapBundle>> maps;
+  auto map_for = [&](const config::Config& c) -> const MapBundle& {
+    const std::string sig = mapping_signature(c);
+    for (const auto& m : maps)
+      if (m->signature == sig) return *m;
+    auto m = std::make_unique<MapBundle>();
+    m->signature = sig;
+    mapping::ObtainOptions oo;
+    oo.jobs = jobs;
+    mapping::ObtainReport rep;
+    std::vector<Point3> points;
+    mapping::PoseMap pm = mapping::obtain_map(sc.terrain, c, oo, &rep, &points);
+    m->map = std::make_unique<mapping::TerrainMap>(std::move(pm), c.limits, c.mapping.unknown_policy);
+    m->ground = std::make_unique<tracking::Ground>(points, c.mapping);
+    m->identity = rep.identity;
+    m->cache_path = rep.cache_path;
+    log::info("map          " + std::string(rep.built ? "built" : "loaded") + " " + rep.cache_path);
+    maps.push_back(std::move(m));
+    return *maps.back();
+  };
+  const MapBundle& base = map_for(sc.config);
+  std::vector<const MapBundle*> variant_maps;
+  for (const auto& v : sc.variants) variant_maps.push_back(&map_for(v.config));
+
+  std::vector<PosePair> pairs;
+  switch (sc.pairs.kind) {
+    case config::PairSource::Kind::kRandom:
+      pairs = mapping::draw_random_pairs(*base.map, sc.pairs.count, sc.pairs.seed, sc.pairs.min_distance_m, sc.path);
+      break;
+    case config::PairSource::Kind::kList:
+    case config::PairSource::Kind::kFile: pairs = sc.pairs.list; break;
+    case config::PairSource::Kind::kNone:
+      throw InputError(sc.path + ": the scenario has no pairs (add pairs: list, file or random)");
+  }
+  if (pairs.empty()) throw InputError(sc.path + ": the scenario's pair list is empty");
+
+  // The folder: fresh, or resumed when it holds the same configuration.
+  const std::string config_text = config::to_yaml(sc.config);
+  const std::string variants_text = variants_yaml(sc.variants);
+  const std::string pairs_csv_text = pairs_text(pairs);
+  const std::string runs_path = dir + "/runs.csv";
+  std::set<std::pair<std::string, int>> done;
+  if (o.resume) {
+    if (!fs::exists(dir + "/config.yaml"))
+      throw InputError("--resume: " + dir + " holds no run (no config.yaml); run without --resume first");
+    for (const auto& [file, text] : {std::pair<std::string, std::string>{"config.yaml", config_text},
+                                     {"variants.yaml", variants_text},
+                                     {"pairs.csv", pairs_csv_text}}) {
+      const std::string have = fs::exists(dir + "/" + file) ? read_file(dir + "/" + file) : std::string();
+      if (have != text)
+        throw InputError("--resume: " + dir + "/" + file + " differs from this run's (" + first_difference(have, text) +
+                         "); resume only with the same scenario, configuration and --set");
+    }
+    bool partial = false;
+    const CsvTable runs = read_csv(runs_path, &partial);
+    if (partial) {
+      // A row cut by a kill: drop it so the pair runs again.
+      const std::string text = read_file(runs_path);
+      fs::resize_file(runs_path, text.find_last_of('\n') + 1);
+      log::warn(runs_path + ": dropped an incomplete last row (the previous run was killed while writing it)");
+    }
+    if (!runs.rows.empty() && runs.header != record_columns())
+      throw InputError("--resume: " + runs_path + " has other columns than this version writes");
+    const int cv = runs.column("variant"), cp = runs.column("pair_id");
+    for (const auto& r : runs.rows)
+      done.insert({r[static_cast<std::size_t>(cv)], static_cast<int>(parse_int(r[static_cast<std::size_t>(cp)]).value_or(-1))});
+  } else {
+    if (fs::exists(runs_path) && fs::file_size(runs_path) > 0)
+      throw InputError(dir + " already holds a run (runs.csv); add --resume to continue it or choose another --out");
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw RunError(dir + ": cannot create the results folder: " + ec.message());
+    write_file(dir + "/config.yaml", config_text);
+    write_file(dir + "/variants.yaml", variants_text);
+    write_file(dir + "/pairs.csv", pairs_csv_text);
+  }
+  if (o.save_trajectories) fs::create_directories(dir + "/trajectories");
+  const std::string started = now_text();
+  auto write_meta = [&](const std::string& ended, bool interrupted) {
+    std::string m = "uneven_version: " + yaml_quote(version()) + "\ngit_commit: " + yaml_quote(git_commit()) +
+                    "\nhost: " + yaml_quote(host_name()) + "\ncpu: " + yaml_quote(cpu_model()) +
+                    "\ncommand: " + yaml_quote(o.command_line) + "\nscenario: " + yaml_quote(sc.path) +
+                    "\nterrain: " + yaml_quote(sc.terrain) + "\nfrontend_seed: " + std::to_string(sc.config.frontend.seed) +
+                    "\ntracking_seed: " + std::to_string(sc.config.tracking.seed) +
+                    "\npairs_seed: " + std::to_string(sc.pairs.seed) + "\npairs: " + std::to_string(pairs.size()) +
+                    "\nshard: \"" + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) + "\"" +
+                    "\njobs: " + std::to_string(jobs) + "\nresumed: " + (o.resume ? "true" : "false") +
+                    "\nstart_time: " + started + "\nend_time: " + ended +
+                    "\ninterrupted: " + (interrupted ? "true" : "false") + "\ncaches:\n";
+    for (std::size_t i = 0; i < sc.variants.size(); ++i)
+      m += "  - variant: " + yaml_quote(sc.variants[i].name) + "\n    identity: " + variant_maps[i]->identity +
+           "\n    path: " + yaml_quote(variant_maps[i]->cache_path) + "\n";
+    write_file(dir + "/meta.yaml", m);
+  };
+  write_meta("", false);
+
+  struct Task {
+    std::size_t variant;
+    const PosePair* pair;
+  };
+  std::vector<Task> tasks;
+  std::size_t skipped = 0;
+  for (std::size_t v = 0; v < sc.variants.size(); ++v)
+    for (const auto& p : pairs) {
+      if (p.id % o.shard_count != o.shard_index - 1) continue;
+      if (done.count({sc.variants[v].name, p.id})) {
+        ++skipped;
+        continue;
+      }
+      tasks.push_back({v, &p});
+    }
+  std::vector<std::string> names;
+  for (const auto& v : sc.variants) names.push_back(v.name);
+
+  std::FILE* runs = std::fopen(runs_path.c_str(), "ab");
+  if (!runs) throw RunError(runs_path + ": cannot open for writing");
+  if (std::ftell(runs) == 0) {
+    std::string header;
+    for (const auto& c : record_columns()) header += (header.empty() ? "" : ",") + c;
+    header += "\n";
+    std::fputs(header.c_str(), runs);
+    std::fflush(runs);
+  }
+  log::info("bench        " + std::to_string(tasks.size()) + " rows to run (" + std::to_string(sc.variants.size()) +
+            " variants x " + std::to_string(pairs.size()) + " pairs" +
+            (o.shard_count > 1 ? ", shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) : "") +
+            (skipped ? ", " + std::to_string(skipped) + " already done" : "") + ") on " + std::to_string(jobs) +
+            " threads -> " + dir);
+
+  g_interrupted.store(false);
+  auto previous = std::signal(SIGINT, on_sigint);
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> not_ok{0};
+  std::mutex write_mutex;
+  std::string write_error;
+  std::size_t written = 0;
+  Progress progress("bench", static_cast<std::int64_t>(tasks.size()));
+  auto worker = [&]() {
+    std::map<std::size_t, std::unique_ptr<frontend::FrontEnd>> front_ends;
+    for (;;) {
+      if (g_interrupted.load()) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= tasks.size()) return;
+      const Task& t = tasks[i];
+      const config::Variant& v = sc.variants[t.variant];
+      const MapBundle& m = *variant_maps[t.variant];
+      PairRecord rec;
+      PairOutputs outputs;
+      outputs.keep = o.save_trajectories;
+      try {
+        auto& fe = front_ends[t.variant];
+        if (!fe) fe = frontend::make_front_end(v.config, *m.map);
+        rec = evaluate_pair({*m.map, *m.ground, v.config, *fe}, *t.pair, v.name, v.config.bench.pair_timeout_s, &outputs);
+      } catch (const std::exception& e) {
+        rec = PairRecord{};
+        rec.variant = v.name;
+        rec.pair = *t.pair;
+        rec.status = PlanStatus::kError;
+        rec.message = std::string("unexpected error: ") + e.what();
+      }
+      if (o.save_trajectories && outputs.trajectory) {
+        std::string text = "t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n";
+        char buf[256];
+        for (const auto& d : backend::dense_samples(*outputs.trajectory, *m.map)) {
+          std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", d.t, d.x, d.y,
+                        d.z, d.yaw, d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
+          text += buf;
+        }
+        try {
+          write_file(dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id), text);
+        } catch (const std::exception& e) {
+          std::lock_guard<std::mutex> lock(write_mutex);
+          if (write_error.empty()) write_error = e.what();
+          g_interrupted.store(true);
+        }
+      }
+      if (rec.status != PlanStatus::kOk) ++not_ok;
+      const std::string line = to_csv_row(rec);
+      {
+        std::lock_guard<std::mutex> lock(write_mutex);
+        if (std::fputs(line.c_str(), runs) < 0 || std::fflush(runs) != 0) {
+          if (write_error.empty()) write_error = runs_path + ": write failed (disk full?)";
+          g_interrupted.store(true);
+          return;
+        }
+        ++written;
+      }
+      progress.set_note(std::to_string(not_ok.load()) + " not ok");
+      progress.advance();
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, tasks.size()))); ++j)
+    threads.emplace_back(worker);
+  for (auto& th : threads) th.join();
+  progress.finish();
+  std::signal(SIGINT, previous);
+  const bool closed = std::fclose(runs) == 0;
+  if (!write_error.empty() || !closed)
+    throw RunError((write_error.empty() ? runs_path + ": close failed (disk full?)" : write_error) + "; " +
+                   std::to_string(written) + " rows of this session are in " + runs_path);
+  const bool interrupted = g_interrupted.load() && written < tasks.size();
+  finish_folder(dir, names, sc.name);
+  write_meta(now_text(), interrupted);
+  std::printf("results      %s: %zu rows written this session, %d not ok\n", dir.c_str(), written, not_ok.load());
+  if (interrupted) {
+    std::fprintf(stderr,
+                 "interrupted: %zu of %zu rows done this session; the summary covers the rows written.\n"
+                 "resume with: uneven bench %s --out %s --resume\n",
+                 written, tasks.size(), o.scenario.c_str(), dir.c_str());
+    return 130;
+  }
+  const CsvTable summary = read_csv(dir + "/summary.csv");
+  std::printf("%s", markdown_table(summary, {"variant", "pairs", "success_rate", "plan_ms_mean", "plan_ms_p95",
+                                             "kappa_mean", "tracking_error_mean_m"})
+                        .c_str());
+  return 0;
+}
+
+int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
+  if (dirs.empty()) throw InputError("uneven merge: give the shard folders to merge");
+  if (out.empty()) throw InputError("uneven merge: --out DIR is required");
+  std::string config_text, variants_text, pairs_csv_text;
+  CsvTable merged;
+  std::map<std::pair<std::string, std::string>, std::string> seen;  // (variant, pair) -> folder
+  for (const auto& d : dirs) {
+    for (const char* f : {"config.yaml", "variants.yaml", "pairs.csv", "runs.csv"})
+      if (!fs::exists(d + "/" + f)) throw InputError(d + ": not a results folder (no " + f + ")");
+    const std::string c = read_file(d + "/config.yaml"), v = read_file(d + "/variants.yaml"),
+                      p = read_file(d + "/pairs.csv");
+    if (config_text.empty()) {
+      config_text = c;
+      variants_text = v;
+      pairs_csv_text = p;
+    } else {
+      if (c != config_text) throw InputError(d + "/config.yaml differs from " + dirs[0] + "'s (" + first_difference(config_text, c) + ")");
+      if (v != variants_text) throw InputError(d + "/variants.yaml differs from " + dirs[0] + "'s");
+      if (p != pairs_csv_text) throw InputError(d + "/pairs.csv differs from " + dirs[0] + "'s");
+    }
+    bool partial = false;
+    const CsvTable t = read_csv(d + "/runs.csv", &partial);
+    if (partial) log::warn(d + "/runs.csv: its last row is incomplete and is left out");
+    if (t.rows.empty()) continue;
+    if (merged.header.empty()) merged.header = t.header;
+    if (t.header != merged.header) throw InputError(d + "/runs.csv: columns differ from the other folders'");
+    const int cv = t.column("variant"), cp = t.column("pair_id");
+    for (const auto& r : t.rows) {
+      const auto key = std::make_pair(r[static_cast<std::size_t>(cv)], r[static_cast<std::size_t>(cp)]);
+      if (seen.count(key))
+        throw InputError(d + "/runs.csv: pair " + key.second + " of variant '" + key.first + "' is also in " +
+                         seen[key] + " (shards overlap)");
+      seen[key] = d;
+      merged.rows.push_back(r);
+    }
+  }
+  if (merged.header.empty()) merged.header = record_columns();
+  const std::vector<std::string> names = variant_names(dirs[0] + "/variants.yaml");
+  const int cv = merged.column("variant"), cp = merged.column("pair_id");
+  auto rank = [&](const std::string& v) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), v) - names.begin());
+  };
+  std::sort(merged.rows.begin(), merged.rows.end(), [&](const auto& a, const auto& b) {
+    const auto ra = rank(a[static_cast<std::size_t>(cv)]), rb = rank(b[static_cast<std::size_t>(cv)]);
+    if (ra != rb) return ra < rb;
+    return parse_int(a[static_cast<std::size_t>(cp)]).value_or(0) < parse_int(b[static_cast<std::size_t>(cp)]).value_or(0);
+  });
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw RunError(out + ": cannot create the folder: " + ec.message());
+  if (fs::exists(out + "/runs.csv")) throw InputError(out + " already holds runs.csv; merge into a new folder");
+  write_file(out + "/config.yaml", config_text);
+  write_file(out + "/variants.yaml", variants_text);
+  write_file(out + "/pairs.csv", pairs_csv_text);
+  write_csv(out + "/runs.csv", merged);
+  std::string meta = "merged_from:\n";
+  for (const auto& d : dirs) meta += "  - " + yaml_quote(d) + "\n";
+  meta += "merged_at: " + now_text() + "\ngit_commit: " + yaml_quote(git_commit()) + "\n";
+  write_file(out + "/meta.yaml", meta);
+  finish_folder(out, names, fs::path(out).filename().string());
+  std::printf("merged       %zu folders, %zu rows -> %s\n", dirs.size(), merged.rows.size(), out.c_str());
+  return 0;
+}
+
+}  // namespace uneven::bench

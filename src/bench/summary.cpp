@@ -1,0 +1,297 @@
+#include "uneven/bench/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+
+#include <yaml-cpp/yaml.h>
+
+#include "uneven/core/error.hpp"
+#include "uneven/core/stats.hpp"
+#include "uneven/core/text.hpp"
+
+namespace uneven::bench {
+namespace {
+
+const char* const kStatuses[] = {"ok", "invalid_start", "invalid_goal", "no_path", "not_converged",
+                                 "infeasible", "tracking_diverged", "timeout", "error"};
+
+std::string fmt(double v, const char* f = "%.6g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+struct Columns {
+  int variant, pair, status, plan, front, back, kappa, track_err, viol;
+};
+
+std::optional<double> number(const std::vector<std::string>& row, int col) {
+  if (col < 0 || trim(row[static_cast<std::size_t>(col)]).empty()) return std::nullopt;
+  return parse_double(row[static_cast<std::size_t>(col)]);
+}
+
+}  // namespace
+
+CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants) {
+  const Columns c{runs.column("variant"), runs.column("pair_id"), runs.column("status"),
+                  runs.column("plan_ms"), runs.column("front_end_ms"), runs.column("back_end_ms"),
+                  runs.column("kappa_mean"), runs.column("tracking_error_mean_m"),
+                  runs.column("max_rel_violation")};
+  if (!runs.rows.empty() && (c.variant < 0 || c.pair < 0 || c.status < 0))
+    throw InputError("runs.csv: missing the variant, pair_id or status column");
+  // Pairs every variant tracked, for the like-for-like columns.
+  std::map<std::string, std::map<std::string, std::pair<double, double>>> tracked;  // pair -> variant -> (err, kappa)
+  for (const auto& row : runs.rows) {
+    const auto err = number(row, c.track_err), kappa = number(row, c.kappa);
+    if (err && kappa) tracked[row[static_cast<std::size_t>(c.pair)]][row[static_cast<std::size_t>(c.variant)]] = {*err, *kappa};
+  }
+  std::set<std::string> common;
+  for (const auto& [pair, by_variant] : tracked) {
+    bool all = true;
+    for (const auto& v : variants) all = all && by_variant.count(v);
+    if (all) common.insert(pair);
+  }
+
+  CsvTable out;
+  out.header = {"variant", "pairs", "success_rate", "plan_success_rate"};
+  for (const char* s : kStatuses) out.header.push_back(s);
+  for (const char* h : {"plan_ms_mean", "plan_ms_median", "plan_ms_p95", "plan_ms_mean_all", "front_end_ms_mean",
+                        "back_end_ms_mean", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
+                        "max_rel_violation_max", "common_pairs", "kappa_mean_common",
+                        "tracking_error_mean_common_m"})
+    out.header.push_back(h);
+  for (const auto& v : variants) {
+    std::map<std::string, int> counts;
+    std::vector<double> plan_ok, plan_all, front_ok, back_ok, kappa_ok, err, viol, kappa_common, err_common;
+    int pairs = 0, plan_success = 0;
+    for (const auto& row : runs.rows) {
+      if (row[static_cast<std::size_t>(c.variant)] != v) continue;
+      ++pairs;
+      const std::string& st = row[static_cast<std::size_t>(c.status)];
+      ++counts[st];
+      const bool ok = st == "ok";
+      if (const auto x = number(row, c.plan)) {
+        plan_all.push_back(*x);
+        if (ok) plan_ok.push_back(*x);
+      }
+      if (ok) {
+        if (const auto x = number(row, c.front)) front_ok.push_back(*x);
+        if (const auto x = number(row, c.back)) back_ok.push_back(*x);
+        if (const auto x = number(row, c.kappa)) kappa_ok.push_back(*x);
+      }
+      const auto vi = number(row, c.viol);
+      if (vi) viol.push_back(*vi);
+      if ((ok || st == "tracking_diverged") && vi && *vi <= 0.02) ++plan_success;
+      if (const auto x = number(row, c.track_err)) err.push_back(*x);
+      const std::string& pair = row[static_cast<std::size_t>(c.pair)];
+      if (common.count(pair)) {
+        const auto& e = tracked[pair][v];
+        err_common.push_back(e.first);
+        kappa_common.push_back(e.second);
+      }
+    }
+    std::vector<std::string> r = {v, std::to_string(pairs),
+                                  fmt(pairs ? static_cast<double>(counts["ok"]) / pairs : 0.0, "%.4f"),
+                                  fmt(pairs ? static_cast<double>(plan_success) / pairs : 0.0, "%.4f")};
+    for (const char* s : kStatuses) r.push_back(std::to_string(counts[s]));
+    auto opt = [](const std::vector<double>& x, double value, const char* f = "%.6g") {
+      return x.empty() ? std::string() : fmt(value, f);
+    };
+    r.push_back(opt(plan_ok, mean_of(plan_ok), "%.3f"));
+    r.push_back(opt(plan_ok, quantile_of(plan_ok, 0.5), "%.3f"));
+    r.push_back(opt(plan_ok, quantile_of(plan_ok, 0.95), "%.3f"));
+    r.push_back(opt(plan_all, mean_of(plan_all), "%.3f"));
+    r.push_back(opt(front_ok, mean_of(front_ok), "%.3f"));
+    r.push_back(opt(back_ok, mean_of(back_ok), "%.3f"));
+    r.push_back(opt(kappa_ok, mean_of(kappa_ok)));
+    r.push_back(opt(err, mean_of(err)));
+    r.push_back(opt(err, quantile_of(err, 0.95)));
+    r.push_back(opt(viol, viol.empty() ? 0.0 : *std::max_element(viol.begin(), viol.end())));
+    r.push_back(std::to_string(common.size()));
+    r.push_back(opt(kappa_common, mean_of(kappa_common)));
+    r.push_back(opt(err_common, mean_of(err_common)));
+    out.rows.push_back(std::move(r));
+  }
+  return out;
+}
+
+void write_csv(const std::string& path, const CsvTable& table) {
+  std::string text;
+  auto line = [&text](const std::vector<std::string>& cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i) text += (i ? "," : "") + csv_text(cells[i]);
+    text += "\n";
+  };
+  line(table.header);
+  for (const auto& r : table.rows) line(r);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw RunError(path + ": cannot create file");
+    out << text;
+    out.flush();
+    if (!out) throw RunError(path + ": write failed (disk full?)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw RunError(path + ": cannot move into place: " + ec.message());
+}
+
+std::string markdown_table(const CsvTable& table, const std::vector<std::string>& columns) {
+  std::string s = "|";
+  for (const auto& c : columns) s += " " + c + " |";
+  s += "\n|";
+  for (std::size_t i = 0; i < columns.size(); ++i) s += "---|";
+  s += "\n";
+  for (const auto& r : table.rows) {
+    s += "|";
+    for (const auto& c : columns) {
+      const int k = table.column(c);
+      s += " " + (k >= 0 ? r[static_cast<std::size_t>(k)] : std::string()) + " |";
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+namespace {
+
+struct Bound {
+  std::optional<double> min, max;
+};
+
+Bound read_bound(const YAML::Node& n, const std::string& file, const std::string& what) {
+  const std::string at = file + ":" + std::to_string(n.Mark().line + 1);
+  if (!n.IsMap()) throw InputError(at + ": " + what + ": expected {min: X} or {max: X}");
+  Bound b;
+  for (const auto& kv : n) {
+    const std::string k = kv.first.Scalar();
+    const auto v = kv.second.IsScalar() ? parse_double(kv.second.Scalar()) : std::nullopt;
+    if (!v || !std::isfinite(*v))
+      throw InputError(at + ": " + what + "." + k + ": expected a finite number");
+    if (k == "min") b.min = *v;
+    else if (k == "max") b.max = *v;
+    else throw InputError(at + ": " + what + ": unknown key '" + k + "' (expected min or max)");
+  }
+  if (!b.min && !b.max) throw InputError(at + ": " + what + ": expected min or max");
+  return b;
+}
+
+void judge(CheckOutcome& o, const std::string& who, const std::string& metric, const std::string& text,
+           const Bound& b) {
+  const auto v = parse_double(text);
+  auto line = [&](const char* kind, double bound, bool pass, const std::string& value, const std::string& margin) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%-28s %-30s %12s %4s %-10.6g %12s  %s\n", who.c_str(), metric.c_str(),
+                  value.c_str(), kind, bound, margin.c_str(), pass ? "PASS" : "FAIL");
+    o.table += buf;
+    pass ? ++o.passed : ++o.failed;
+  };
+  for (const auto& [kind, bound] : {std::pair<const char*, std::optional<double>>{"min", b.min}, {"max", b.max}}) {
+    if (!bound) continue;
+    if (!v) {
+      line(kind, *bound, false, "(none)", "");
+      continue;
+    }
+    const double margin = std::string(kind) == "min" ? *v - *bound : *bound - *v;
+    line(kind, *bound, margin >= 0.0, fmt(*v), fmt(margin, "%+.4g"));
+  }
+}
+
+}  // namespace
+
+CheckOutcome check_results(const std::string& results, const std::string& thresholds_path) {
+  namespace fs = std::filesystem;
+  const bool is_dir = fs::is_directory(results);
+  const std::string summary_path = is_dir ? results + "/summary.csv" : results;
+  if (!fs::exists(summary_path)) throw InputError(summary_path + ": no such file (expected a results folder or a summary.csv)");
+  const CsvTable summary = read_csv(summary_path);
+  if (summary.column("variant") < 0) throw InputError(summary_path + ": not a summary (no variant column)");
+  if (thresholds_path.empty()) throw InputError("uneven check: --thresholds FILE is required");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(thresholds_path);
+  } catch (const YAML::BadFile&) {
+    throw InputError(thresholds_path + ": cannot open thresholds file");
+  } catch (const YAML::ParserException& e) {
+    throw InputError(thresholds_path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(thresholds_path + ": expected a mapping of METRIC: {min|max: X}");
+
+  CheckOutcome o;
+  char head[256];
+  std::snprintf(head, sizeof head, "%-28s %-30s %12s %4s %-10s %12s  %s\n", "variant", "metric", "value", "", "bound",
+                "margin", "result");
+  o.table += head;
+  auto metric_column = [&](const std::string& metric, const YAML::Node& at) {
+    const int k = summary.column(metric);
+    if (k < 0) {
+      std::string known;
+      for (const auto& h : summary.header) known += (known.empty() ? "" : ", ") + h;
+      throw InputError(thresholds_path + ":" + std::to_string(at.Mark().line + 1) + ": unknown metric '" + metric +
+                       "' (summary columns: " + known + ")");
+    }
+    return k;
+  };
+  auto apply = [&](const YAML::Node& map, const std::string* only_variant) {
+    for (const auto& kv : map) {
+      const std::string metric = kv.first.Scalar();
+      const int k = metric_column(metric, kv.first);
+      const Bound b = read_bound(kv.second, thresholds_path, metric);
+      for (const auto& row : summary.rows)
+        if (!only_variant || row[0] == *only_variant)
+          judge(o, row[0], metric, row[static_cast<std::size_t>(k)], b);
+    }
+  };
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (key == "variants") {
+      if (!kv.second.IsMap()) throw InputError(thresholds_path + ": variants: expected {NAME: {METRIC: ...}}");
+      for (const auto& vk : kv.second) {
+        const std::string name = vk.first.Scalar();
+        bool found = false;
+        for (const auto& row : summary.rows) found = found || row[0] == name;
+        if (!found)
+          throw InputError(thresholds_path + ":" + std::to_string(vk.first.Mark().line + 1) + ": variant '" + name +
+                           "' is not in " + summary_path);
+        if (!vk.second.IsMap()) throw InputError(thresholds_path + ": variants." + name + ": expected a mapping");
+        apply(vk.second, &name);
+      }
+    } else if (key == "rows") {
+      if (!is_dir) throw InputError(thresholds_path + ": rows: thresholds need a results folder (runs.csv)");
+      const CsvTable runs = read_csv(results + "/runs.csv");
+      if (!kv.second.IsMap()) throw InputError(thresholds_path + ": rows: expected {COLUMN: {min|max: X}}");
+      for (const auto& ck : kv.second) {
+        const std::string col = ck.first.Scalar();
+        const int k = runs.column(col);
+        if (k < 0) throw InputError(thresholds_path + ": rows: unknown column '" + col + "' in runs.csv");
+        const Bound b = read_bound(ck.second, thresholds_path, "rows." + col);
+        CheckOutcome rows;
+        for (const auto& row : runs.rows)
+          if (!trim(row[static_cast<std::size_t>(k)]).empty())
+            judge(rows, row[0] + " pair " + row[1], col, row[static_cast<std::size_t>(k)], b);
+        o.passed += rows.passed;
+        o.failed += rows.failed;
+        // Only the failing rows are listed; the passing ones are counted.
+        for (const auto& l : split(rows.table, '\n'))
+          if (l.find("FAIL") != std::string::npos) o.table += l + "\n";
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%-28s %-30s %d rows pass, %d fail\n", "(every row)", col.c_str(), rows.passed,
+                      rows.failed);
+        o.table += buf;
+      }
+    } else {
+      YAML::Node single;
+      single[key] = kv.second;
+      apply(single, nullptr);
+    }
+  }
+  return o;
+}
+
+}  // namespace uneven::bench
