@@ -8,5 +8,5 @@ bash "$root/scripts/build.sh"
 echo "setup: build done; running the default scenario"
 cd "$root"
 ./build/uneven map --terrain scenes/default.yaml
-# `uneven bench` (the batch over all pairs) is not built yet: plan the scenario's first pair.
-./build/uneven plan scenes/default.yaml --pair 0
+# The batch over the scenario's pairs: planning, tracking, runs.csv and summary.csv.
+./build/uneven bench scenes/default.yaml

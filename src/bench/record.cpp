@@ -3,7 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
+#include "uneven/backend/assess.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/kinematics.hpp"
 #include "uneven/core/text.hpp"
@@ -72,6 +74,21 @@ PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std
   }
   if (outputs) outputs->tracking = std::move(tr);
   return r;
+}
+
+std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map) {
+  std::string text = "t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n";
+  char buf[256], last_t[32] = "";
+  for (const auto& d : backend::dense_samples(trajectory, map)) {
+    char t[32];
+    std::snprintf(t, sizeof t, "%.6f", d.t);
+    if (std::strcmp(t, last_t) == 0) continue;  // the end sample can fall within 1e-6 s of the last tick
+    std::memcpy(last_t, t, sizeof t);
+    std::snprintf(buf, sizeof buf, "%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, d.x, d.y, d.z, d.yaw,
+                  d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
+    text += buf;
+  }
+  return text;
 }
 
 const std::vector<std::string>& record_columns() {

@@ -15,7 +15,6 @@
 #include <set>
 #include <thread>
 
-#include "uneven/backend/assess.hpp"
 #include "uneven/bench/record.hpp"
 #include "uneven/bench/summary.hpp"
 #include "uneven/config/loader.hpp"
@@ -357,13 +356,7 @@ int run_bench(const BenchOptions& o) {
         rec.message = std::string("unexpected error: ") + e.what();
       }
       if (o.save_trajectories && outputs.trajectory) {
-        std::string text = "t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n";
-        char buf[256];
-        for (const auto& d : backend::dense_samples(*outputs.trajectory, *m.map)) {
-          std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", d.t, d.x, d.y,
-                        d.z, d.yaw, d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
-          text += buf;
-        }
+        const std::string text = trajectory_csv(*outputs.trajectory, *m.map);
         try {
           write_file(dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id), text);
         } catch (const std::exception& e) {

@@ -199,17 +199,6 @@ void write_text(const std::string& path, const std::string& text) {
   if (!out) throw RunError(path + ": write failed (disk full?)");
 }
 
-std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map) {
-  std::string text = "t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n";
-  char buf[256];
-  for (const auto& d : backend::dense_samples(trajectory, map)) {
-    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", d.t, d.x, d.y,
-                  d.z, d.yaw, d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
-    text += buf;
-  }
-  return text;
-}
-
 std::string tracking_csv(const tracking::TrackingResult& tr) {
   std::string text = "t,x,y,z,yaw,v,steer,ref_x,ref_y,error\n";
   char buf[256];
@@ -296,7 +285,7 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
     }
     write_text(dir + "/path.csv", text);
   }
-  if (outputs.trajectory) write_text(dir + "/trajectory.csv", trajectory_csv(*outputs.trajectory, map));
+  if (outputs.trajectory) write_text(dir + "/trajectory.csv", bench::trajectory_csv(*outputs.trajectory, map));
   if (r.tracked) write_text(dir + "/tracking.csv", tracking_csv(outputs.tracking));
   write_metrics(dir + "/metrics.csv", r);
 

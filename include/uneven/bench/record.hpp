@@ -56,6 +56,10 @@ struct PairContext {
 PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std::string& variant,
                          double deadline_s, PairOutputs* outputs = nullptr);
 
+/// The trajectory densely sampled (0.01 s) as `t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma`, the
+/// format `uneven track` reads (times strictly increasing).
+std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map);
+
 /// The columns of runs.csv, in order.
 const std::vector<std::string>& record_columns();
 /// One CSV line (with the newline); fields that do not apply are empty, never NaN.

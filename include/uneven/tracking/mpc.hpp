@@ -7,8 +7,8 @@
 /// Otherwise (tracking.mpc_solver): `admm`, the OSQP iteration (alternating direction method of
 /// multipliers, as the authors' OSQP; OSQP itself is not packaged in Debian 12) on the bounds of
 /// |v|, |steer| and of their change per step, warm-started from the previous period; or `slsqp`,
-/// NLopt's SLSQP with the box bounds and the change bounds as linear inequalities (measured 40x
-/// slower, README).
+/// NLopt's SLSQP with the box bounds and the change bounds as linear inequalities (measured about
+/// 20x slower per constrained QP, README "Tracking").
 #include <memory>
 
 #include <Eigen/Core>

@@ -1,0 +1,4 @@
+- name: "full"
+  set: {backend.terrain_model: full}
+- name: "flat"
+  set: {backend.terrain_model: flat}

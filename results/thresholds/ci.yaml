@@ -1,0 +1,18 @@
+# Regression gate of .ci/run: `uneven check build/ci-bench --thresholds results/thresholds/ci.yaml`
+# on `uneven bench scenes/ci.yaml`. Non-timing metrics only (timings are printed, not gated).
+# Set at the committed baseline (results/baselines/ci/summary.csv) with the tolerance stated on
+# each line; tighten freely, loosen only with a justification in the issue note.
+error: {max: 0}                      # baseline 0: no unexpected errors, for every variant
+timeout: {max: 0}                    # baseline 0: budgets are iteration counts, the clock is a safety net
+pairs: {min: 20}                     # every pair produced a row
+variants:
+  full:
+    success_rate: {min: 0.85}        # baseline 0.90 (18/20); one pair of slack
+    plan_success_rate: {min: 0.85}   # baseline 0.90
+    kappa_mean: {max: 0.55}          # baseline 0.501 1/m; +10 %
+    tracking_error_mean_m: {max: 0.005}  # baseline 0.0011 m; the issue's bound is 0.05 m
+    max_rel_violation_max: {max: 0.02}   # baseline 0.003; CONTRACT.md 8: ok means <= 0.02
+    tracking_diverged: {max: 0}      # baseline 0
+  flat:
+    success_rate: {max: 0.6}         # baseline 0.40: the ablation must keep showing what the terrain model buys
+    tracking_error_mean_m: {min: 0.0015}  # baseline 0.0032 m, about 3x the full model's
