@@ -13,6 +13,7 @@ endif()
 option(UNEVEN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(UNEVEN_BUILD_BENCHMARKS "Build the benchmark programs (bench_frontend, bench_planner)" ON)
 option(UNEVEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(UNEVEN_FUZZ "Build the libFuzzer harnesses (clang; instruments every library)" OFF)
 
 # Warnings live on an interface target so that nothing overwrites CMAKE_CXX_FLAGS.
 add_library(uneven_warnings INTERFACE)
@@ -20,6 +21,14 @@ target_compile_options(uneven_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 if(UNEVEN_SANITIZE)
   target_compile_options(uneven_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                    -fno-sanitize-recover=undefined)
+  target_link_options(uneven_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(UNEVEN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "UNEVEN_FUZZ needs clang: CXX=clang++ CC=clang cmake -DUNEVEN_FUZZ=ON ...")
+  endif()
+  target_compile_options(uneven_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                   -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(uneven_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -137,6 +146,16 @@ set_target_properties(uneven PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_
 if(UNEVEN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# libFuzzer harnesses (tests/fuzz/, seed corpora committed beside them; .ci/run runs each 30 s).
+if(UNEVEN_FUZZ)
+  foreach(target config pairs_csv trajectory_csv cache)
+    add_executable(fuzz_${target} tests/fuzz/fuzz_${target}.cpp)
+    target_link_libraries(fuzz_${target} PRIVATE uneven_tracking uneven_mapping uneven_config uneven_core
+                          uneven_warnings)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
 
 # Benchmarks, run on demand (scripts/), not part of the test suite.

@@ -1,0 +1,3 @@
+terrain: small_hills.pcd
+planner: {seed: 1}
+pairs: {list: [{start: [0, 0, 0], goal: [0.5, 0.5, 0]}]}

@@ -1,0 +1,3 @@
+terrain: small_hills.pcd
+mapping: {xy_resolution: 0}
+pairs: {list: [{start: [0, 0, 0], goal: [0.5, 0.5, 0]}]}

@@ -1,0 +1,3 @@
+terrain: small_hills.pcd
+mapping: {bounds: [-1, 1, -1, 1], yaw_cells: 8}
+pairs: {file: pairs_missing_column.csv}

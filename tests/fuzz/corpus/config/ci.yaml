@@ -1,0 +1,10 @@
+# The CI regression benchmark (.ci/run): the default terrain, 20 random pairs, the terrain-aware
+# planner and its flat ablation. Gated by `uneven check` on results/thresholds/ci.yaml
+# (non-timing metrics only); the committed baseline is results/baselines/ci/.
+name: ci
+terrain: hills.pcd
+pairs:
+  random: {count: 20, seed: 2, min_distance_m: 3.0}
+variants:
+  - {name: full, set: {backend.terrain_model: full}}
+  - {name: flat, set: {backend.terrain_model: flat}}
