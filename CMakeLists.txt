@@ -137,6 +137,7 @@ target_link_libraries(uneven_planner PUBLIC uneven_frontend uneven_backend PRIVA
 add_library(uneven_bench src/bench/record.cpp src/bench/summary.cpp src/bench/runner.cpp)
 target_link_libraries(uneven_bench PUBLIC uneven_planner uneven_tracking
                       PRIVATE uneven_warnings yaml-cpp Threads::Threads)
+target_compile_definitions(uneven_bench PRIVATE UNEVEN_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 
 add_executable(uneven src/cli/main.cpp src/cli/commands.cpp)
 target_link_libraries(uneven PRIVATE uneven_bench uneven_planner uneven_tracking uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core

@@ -91,6 +91,17 @@ std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainM
   return text;
 }
 
+std::string tracking_csv(const tracking::TrackingResult& tr) {
+  std::string text = "t,x,y,z,yaw,v,steer,ref_x,ref_y,error\n";
+  char buf[256];
+  for (const auto& s : tr.log) {
+    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t, s.x, s.y, s.z,
+                  s.yaw, s.v, s.steer, s.ref_x, s.ref_y, s.error);
+    text += buf;
+  }
+  return text;
+}
+
 const std::vector<std::string>& record_columns() {
   static const std::vector<std::string> cols = {
       "variant", "pair_id", "sx", "sy", "syaw", "gx", "gy", "gyaw", "status",

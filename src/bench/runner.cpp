@@ -2,9 +2,11 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -150,6 +152,19 @@ std::string trajectory_name(std::size_t variant, int pair) {
   return "v" + std::to_string(variant) + "-pair" + std::to_string(pair) + ".csv";
 }
 
+/// The figures plot_run.py left in DIR/figures, as Markdown links.
+std::string figure_links(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir + "/figures", ec))
+    if (e.path().extension() == ".png") names.push_back(e.path().filename().string());
+  if (names.empty()) return "";
+  std::sort(names.begin(), names.end());
+  std::string s = "\n## Figures\n\n";
+  for (const auto& n : names) s += "![" + n.substr(0, n.size() - 4) + "](figures/" + n + ")\n\n";
+  return s;
+}
+
 void write_report(const std::string& dir, const CsvTable& summary, const std::string& scenario) {
   std::string s = "# Benchmark report: " + scenario + "\n\n";
   s += "Written by `uneven bench` on " + now_text() + " (commit " + git_commit() + "). Definitions: README, \"Metrics\".\n\n";
@@ -159,18 +174,27 @@ void write_report(const std::string& dir, const CsvTable& summary, const std::st
        "\n## Planning time (ok pairs) [ms]\n\n" +
        markdown_table(summary, {"variant", "plan_ms_mean", "plan_ms_median", "plan_ms_p95", "front_end_ms_mean",
                                 "back_end_ms_mean", "plan_ms_mean_all"}) +
+       "\n## Tracking simulation\n\n" +
+       markdown_table(summary, {"variant", "track_ms_mean", "track_realtime_factor_median"}) +
        "\n## Trajectory quality\n\n" +
        markdown_table(summary, {"variant", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
                                 "max_rel_violation_max", "common_pairs", "kappa_mean_common",
                                 "tracking_error_mean_common_m"}) +
        "\nFiles: `runs.csv` (one row per pair and variant), `summary.csv`, `pairs.csv`, `config.yaml`, "
-       "`variants.yaml`, `meta.yaml`.\n";
+       "`variants.yaml`, `meta.yaml`.\n" + figure_links(dir);
   write_file(dir + "/report.md", s);
+}
+
+/// tracking.settle_s of a folder's config.yaml (the summary's real-time factor needs it).
+double settle_of(const std::string& dir) {
+  for (const auto& line : split(read_file(dir + "/config.yaml"), '\n'))
+    if (trim(line).rfind("settle_s:", 0) == 0) return parse_double(trim(trim(line).substr(9))).value_or(1.0);
+  return 1.0;
 }
 
 void finish_folder(const std::string& dir, const std::vector<std::string>& names, const std::string& scenario) {
   const CsvTable runs = read_csv(dir + "/runs.csv");
-  const CsvTable summary = summarize(runs, names);
+  const CsvTable summary = summarize(runs, names, settle_of(dir));
   write_csv(dir + "/summary.csv", summary);
   write_report(dir, summary, scenario);
 }
@@ -271,7 +295,12 @@ int run_bench(const BenchOptions& o) {
     write_file(dir + "/variants.yaml", variants_text);
     write_file(dir + "/pairs.csv", pairs_csv_text);
   }
-  if (o.save_trajectories) fs::create_directories(dir + "/trajectories");
+  const bool save_trajectories = o.save_trajectories || o.plots;
+  if (save_trajectories) {
+    fs::create_directories(dir + "/trajectories");
+    fs::create_directories(dir + "/tracking");
+    mapping::export_ply(*base.map, 0.0, dir + "/map.ply");
+  }
   const std::string started = now_text();
   auto write_meta = [&](const std::string& ended, bool interrupted) {
     std::string m = "uneven_version: " + yaml_quote(version()) + "\ngit_commit: " + yaml_quote(git_commit()) +
@@ -343,7 +372,7 @@ int run_bench(const BenchOptions& o) {
       const MapBundle& m = *variant_maps[t.variant];
       PairRecord rec;
       PairOutputs outputs;
-      outputs.keep = o.save_trajectories;
+      outputs.keep = save_trajectories;
       try {
         auto& fe = front_ends[t.variant];
         if (!fe) fe = frontend::make_front_end(v.config, *m.map);
@@ -355,10 +384,12 @@ int run_bench(const BenchOptions& o) {
         rec.status = PlanStatus::kError;
         rec.message = std::string("unexpected error: ") + e.what();
       }
-      if (o.save_trajectories && outputs.trajectory) {
-        const std::string text = trajectory_csv(*outputs.trajectory, *m.map);
+      if (save_trajectories && outputs.trajectory) {
         try {
-          write_file(dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id), text);
+          write_file(dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id),
+                     trajectory_csv(*outputs.trajectory, *m.map));
+          if (!outputs.tracking.log.empty())
+            write_file(dir + "/tracking/" + trajectory_name(t.variant, t.pair->id), tracking_csv(outputs.tracking));
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(write_mutex);
           if (write_error.empty()) write_error = e.what();
@@ -400,6 +431,15 @@ int run_bench(const BenchOptions& o) {
                  "resume with: uneven bench %s --out %s --resume\n",
                  written, tasks.size(), o.scenario.c_str(), dir.c_str());
     return 130;
+  }
+  if (o.plots) {
+    const char* py = std::getenv("UNEVEN_PYTHON");
+    const char* scripts = std::getenv("UNEVEN_SCRIPTS_DIR");
+    const std::string cmd = std::string("'") + (py ? py : "/usr/bin/python3") + "' '" +
+                            (scripts ? scripts : UNEVEN_SCRIPTS_DIR) + "/plot_run.py' '" + dir + "'";
+    if (std::system(cmd.c_str()) != 0)
+      throw RunError("--plots: " + cmd + " failed; the results in " + dir + " are complete, the figures are not");
+    finish_folder(dir, names, sc.name);  // report.md with the figure links
   }
   const CsvTable summary = read_csv(dir + "/summary.csv");
   std::printf("%s", markdown_table(summary, {"variant", "pairs", "success_rate", "plan_ms_mean", "plan_ms_p95",

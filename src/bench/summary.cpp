@@ -28,7 +28,7 @@ std::string fmt(double v, const char* f = "%.6g") {
 }
 
 struct Columns {
-  int variant, pair, status, plan, front, back, kappa, track_err, viol;
+  int variant, pair, status, plan, front, back, kappa, track_err, viol, track_ms, duration;
 };
 
 std::optional<double> number(const std::vector<std::string>& row, int col) {
@@ -38,11 +38,11 @@ std::optional<double> number(const std::vector<std::string>& row, int col) {
 
 }  // namespace
 
-CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants) {
+CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants, double settle_s) {
   const Columns c{runs.column("variant"), runs.column("pair_id"), runs.column("status"),
                   runs.column("plan_ms"), runs.column("front_end_ms"), runs.column("back_end_ms"),
                   runs.column("kappa_mean"), runs.column("tracking_error_mean_m"),
-                  runs.column("max_rel_violation")};
+                  runs.column("max_rel_violation"), runs.column("track_ms"), runs.column("duration_s")};
   if (!runs.rows.empty() && (c.variant < 0 || c.pair < 0 || c.status < 0))
     throw InputError("runs.csv: missing the variant, pair_id or status column");
   // Pairs every variant tracked, for the like-for-like columns.
@@ -64,11 +64,12 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
   for (const char* h : {"plan_ms_mean", "plan_ms_median", "plan_ms_p95", "plan_ms_mean_all", "front_end_ms_mean",
                         "back_end_ms_mean", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
                         "max_rel_violation_max", "common_pairs", "kappa_mean_common",
-                        "tracking_error_mean_common_m"})
+                        "tracking_error_mean_common_m", "track_ms_mean", "track_realtime_factor_median"})
     out.header.push_back(h);
   for (const auto& v : variants) {
     std::map<std::string, int> counts;
-    std::vector<double> plan_ok, plan_all, front_ok, back_ok, kappa_ok, err, viol, kappa_common, err_common;
+    std::vector<double> plan_ok, plan_all, front_ok, back_ok, kappa_ok, err, viol, kappa_common, err_common, track,
+        realtime;
     int pairs = 0, plan_success = 0;
     for (const auto& row : runs.rows) {
       if (row[static_cast<std::size_t>(c.variant)] != v) continue;
@@ -89,6 +90,11 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
       if (vi) viol.push_back(*vi);
       if ((ok || st == "tracking_diverged") && vi && *vi <= 0.02) ++plan_success;
       if (const auto x = number(row, c.track_err)) err.push_back(*x);
+      if (const auto tm = number(row, c.track_ms)) {
+        track.push_back(*tm);
+        // Simulated time: the trajectory plus the settling window (tracking.settle_s).
+        if (const auto d = number(row, c.duration); d && *tm > 0) realtime.push_back((*d + settle_s) * 1000.0 / *tm);
+      }
       const std::string& pair = row[static_cast<std::size_t>(c.pair)];
       if (common.count(pair)) {
         const auto& e = tracked[pair][v];
@@ -116,6 +122,8 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
     r.push_back(std::to_string(common.size()));
     r.push_back(opt(kappa_common, mean_of(kappa_common)));
     r.push_back(opt(err_common, mean_of(err_common)));
+    r.push_back(opt(track, mean_of(track), "%.3f"));
+    r.push_back(opt(realtime, quantile_of(realtime, 0.5), "%.1f"));
     out.rows.push_back(std::move(r));
   }
   return out;

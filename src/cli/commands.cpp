@@ -199,17 +199,6 @@ void write_text(const std::string& path, const std::string& text) {
   if (!out) throw RunError(path + ": write failed (disk full?)");
 }
 
-std::string tracking_csv(const tracking::TrackingResult& tr) {
-  std::string text = "t,x,y,z,yaw,v,steer,ref_x,ref_y,error\n";
-  char buf[256];
-  for (const auto& s : tr.log) {
-    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t, s.x, s.y, s.z,
-                  s.yaw, s.v, s.steer, s.ref_x, s.ref_y, s.error);
-    text += buf;
-  }
-  return text;
-}
-
 void write_metrics(const std::string& path, const bench::PairRecord& r) {
   std::string header;
   for (const auto& c : bench::record_columns()) header += (header.empty() ? "" : ",") + c;
@@ -286,7 +275,7 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
     write_text(dir + "/path.csv", text);
   }
   if (outputs.trajectory) write_text(dir + "/trajectory.csv", bench::trajectory_csv(*outputs.trajectory, map));
-  if (r.tracked) write_text(dir + "/tracking.csv", tracking_csv(outputs.tracking));
+  if (r.tracked) write_text(dir + "/tracking.csv", bench::tracking_csv(outputs.tracking));
   write_metrics(dir + "/metrics.csv", r);
 
   const auto& p = r.pair;
@@ -356,7 +345,7 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-track-" + timestamp() : o.out;
   make_folder(dir);
   write_text(dir + "/config.yaml", config::to_yaml(sc.config));
-  write_text(dir + "/tracking.csv", tracking_csv(tr));
+  write_text(dir + "/tracking.csv", bench::tracking_csv(tr));
   write_metrics(dir + "/metrics.csv", r);
   std::printf("trajectory   %s: %zu samples, %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m\n",
               o.trajectory.c_str(), poses.size(), a.length_m, a.duration_s, a.max_vx, a.kappa_mean);

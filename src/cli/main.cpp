@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   bench->add_flag("--resume", resume, "Skip pairs already in --out");
   bench->add_option("--shard", shard, "K/N: run pairs with pair_id mod N == K-1");
   bench->add_flag("--save-trajectories", save_traj, "Write each trajectory");
-  bench->add_flag("--plots", plots, "Make figures");
+  bench->add_flag("--plots", plots, "Make figures (scripts/plot_run.py; implies --save-trajectories)");
   bench->add_option("--ompl-log", ompl_log, "Write an OMPL benchmark log");
   auto* check = app.add_subcommand("check", "Gate a results folder on thresholds: exit 1 when any fails");
   add_common(check, common, verbosity);
@@ -133,7 +133,6 @@ int main(int argc, char** argv) {
     if (generate->parsed()) return uneven::cli::run_scene_generate(common, scene_opt);
     if (plan->parsed()) return uneven::cli::run_plan(common, plan_opt);
     if (bench->parsed()) {
-      if (plots) return uneven::cli::run_not_built("bench --plots", "#8");
       if (!ompl_log.empty()) return uneven::cli::run_not_built("bench --ompl-log", "#7 (item 6)");
       uneven::bench::BenchOptions b;
       b.scenario = scenario.empty() ? "scenes/default.yaml" : scenario;
@@ -144,6 +143,7 @@ int main(int argc, char** argv) {
       b.resume = resume;
       if (!shard.empty()) uneven::bench::parse_shard(shard, b.shard_index, b.shard_count);
       b.save_trajectories = save_traj;
+      b.plots = plots;
       for (int i = 0; i < argc; ++i) b.command_line += (i ? " " : "") + std::string(argv[i]);
       return uneven::bench::run_bench(b);
     }

@@ -192,6 +192,36 @@ TEST_F(BenchCli, CheckPassesFailsAndNamesUnknownMetrics) {
   EXPECT_NE(r.err.find("variant 'nosuch' is not in"), std::string::npos) << r.err;
 }
 
+/// A PNG signature and more than `min_bytes` of image.
+bool is_png(const std::string& path, std::size_t min_bytes) {
+  const std::string data = read_text(path);
+  return data.size() > min_bytes && data.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+}
+
+TEST_F(BenchCli, PlotsWriteNonEmptyFiguresAndTheReportLinksThem) {
+  const auto r = bench(dir("run"), "--plots");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  for (const char* f : {"trajectories", "distributions"}) {
+    EXPECT_TRUE(is_png(dir("run") + "/figures/" + f + ".png", 10000)) << f;
+    EXPECT_GT(std::filesystem::file_size(dir("run") + "/figures/" + f + ".svg"), 1000u) << f;
+  }
+  int profiles = 0, tracking = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir("run") + "/figures")) {
+    const std::string n = e.path().filename().string();
+    if (n.find("_profiles.png") != std::string::npos && is_png(e.path().string(), 10000)) ++profiles;
+    if (n.find("_tracking.png") != std::string::npos && is_png(e.path().string(), 10000)) ++tracking;
+  }
+  EXPECT_EQ(profiles, 1);
+  EXPECT_EQ(tracking, 1);
+  EXPECT_NE(read_text(dir("run") + "/report.md").find("](figures/trajectories.png)"), std::string::npos);
+  // The mapping figures, straight from the scenario.
+  const int rc = shell("/usr/bin/python3 '" + test::source_dir() + "/scripts/plot_mapping.py' " + scenario() +
+                       " --uneven '" + UNEVEN_BINARY + "' --out " + dir("map") + " >/dev/null");
+  EXPECT_EQ(rc, 0);
+  EXPECT_TRUE(is_png(dir("map") + "/mapping_yaw.png", 10000));
+  EXPECT_TRUE(is_png(dir("map") + "/mapping_vs_yaw.png", 10000));
+}
+
 TEST_F(BenchCli, BadScenarioVariantsAreInputErrors) {
   write_text(scenario(), "terrain: h.pcd\nmapping: {bounds: [-2, 2, -2, 2], yaw_cells: 16}\n"
                          "pairs: {random: {count: 2, seed: 1}}\nvariants:\n  - {name: a, set: {backend.nosuch: 1}}\n");

@@ -35,7 +35,7 @@ TEST(Cli, UsageErrorsExitTwo) {
 TEST(Cli, UnbuiltOptionsSaySoAndExitTwo) {
   TempDir t;
   test::write_text(t.file("s.yaml"), "terrain: t.pcd\n");
-  for (const std::string& cmd : {"bench " + t.file("s.yaml") + " --plots", "bench " + t.file("s.yaml") + " --ompl-log x"}) {
+  for (const std::string& cmd : {"bench " + t.file("s.yaml") + " --ompl-log x"}) {
     const auto r = run_uneven(cmd);
     EXPECT_EQ(r.status, 2) << cmd;
     EXPECT_NE(r.err.find("not built yet"), std::string::npos) << cmd << ": " << r.err;

@@ -112,8 +112,7 @@ TEST(Tracking, FeasibleTrajectoryOnFlatGroundIsTrackedWithinACentimetre) {
   EXPECT_EQ(r.ticks, static_cast<int>(r.log.size()));
   EXPECT_NEAR(r.log.back().t, ref.duration() + c.tracking.settle_s, 0.011);
   EXPECT_EQ(r.unknown_contacts, 0);
-  // Faster than real time by a wide margin (a generous bound: shared, sanitised machines).
-  EXPECT_GT(r.simulated_s / r.wall_s, 5.0);
+  // (Speed against real time is a benchmark figure: summary.csv's realtime_factor_median.)
 }
 
 TEST(Tracking, TooFastReferenceDivergesAndCountsAtTheBound) {
@@ -156,7 +155,9 @@ TEST(Kinematics, FiniteDifferencesOfACircleGiveItsSpeedAndYawRate) {
     EXPECT_NEAR(std::hypot(k[i].vx, k[i].vy), 0.4, 1e-4);
     EXPECT_NEAR(k[i].yaw_rate, 0.5, 1e-9);
     // Centripetal v^2 / r, where both differences are central (not next to the ends).
-    if (i >= 2 && i + 2 < k.size()) EXPECT_NEAR(std::hypot(k[i].ax, k[i].ay), 0.4 * 0.5, 1e-4);
+    if (i >= 2 && i + 2 < k.size()) {
+      EXPECT_NEAR(std::hypot(k[i].ax, k[i].ay), 0.4 * 0.5, 1e-4);
+    }
   }
   const tracking::Reference ref(k, 0.26, 0.5);
   EXPECT_NEAR(ref.at(1.0).steer, std::atan(0.26 / 0.8), 1e-3);

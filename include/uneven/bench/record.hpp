@@ -60,6 +60,9 @@ PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std
 /// format `uneven track` reads (times strictly increasing).
 std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map);
 
+/// A tracking run's log as `t,x,y,z,yaw,v,steer,ref_x,ref_y,error` (one row per control period).
+std::string tracking_csv(const tracking::TrackingResult& result);
+
 /// The columns of runs.csv, in order.
 const std::vector<std::string>& record_columns();
 /// One CSV line (with the newline); fields that do not apply are empty, never NaN.

@@ -14,7 +14,8 @@ struct BenchOptions {
   int jobs = -1;                  ///< -1: bench.jobs
   bool resume = false;
   int shard_index = 1, shard_count = 1;  ///< --shard K/N
-  bool save_trajectories = false;
+  bool save_trajectories = false;  ///< also tracking logs and map.ply (the base map at yaw 0)
+  bool plots = false;              ///< implies save_trajectories; runs scripts/plot_run.py
   std::string command_line;       ///< for meta.yaml and the resume hint
 };
 

@@ -11,8 +11,9 @@ namespace uneven::bench {
 /// One summary row per variant, in `variants` order (variants without rows get zero counts).
 /// Timings and kappa over ok rows; plan_ms_mean_all over rows that reached the planner;
 /// tracking error over tracked rows; *_common over the pairs every variant tracked;
-/// max_rel_violation_max over rows with a trajectory.
-CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants);
+/// max_rel_violation_max over rows with a trajectory; track_ms_mean and the median real-time
+/// factor of the tracking simulation ((duration + settle_s) / track time) over tracked rows.
+CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants, double settle_s);
 
 /// Writes a table as CSV; throws RunError naming the file on failure (disk full).
 void write_csv(const std::string& path, const CsvTable& table);
