@@ -201,6 +201,84 @@ void finish_folder(const std::string& dir, const std::vector<std::string>& names
 
 }  // namespace
 
+void write_ompl_log(const std::string& dir, const std::string& path) {
+  const CsvTable runs = read_csv(dir + "/runs.csv");
+  const auto meta_lines = split(read_file(dir + "/meta.yaml"), '\n');
+  auto meta = [&](const std::string& key) {
+    for (const auto& l : meta_lines)
+      if (l.rfind(key + ":", 0) == 0) {
+        std::string v = trim(l.substr(key.size() + 1));
+        if (v.size() >= 2 && v.front() == '"') v = v.substr(1, v.size() - 2);
+        return v;
+      }
+    return std::string();
+  };
+  const std::string config = read_file(dir + "/config.yaml");
+  auto config_value = [&](const std::string& section, const std::string& key) {
+    bool in = false;
+    for (const auto& l : split(config, '\n')) {
+      if (!l.empty() && l[0] != ' ') in = trim(l) == section + ":";
+      else if (in && trim(l).rfind(key + ":", 0) == 0) return parse_double(trim(trim(l).substr(key.size() + 1))).value_or(0.0);
+    }
+    return 0.0;
+  };
+  const char* const statuses[] = {"ok", "invalid_start", "invalid_goal", "no_path", "not_converged",
+                                  "infeasible", "tracking_diverged", "timeout", "error"};
+  // Numeric columns: everything except the identifiers and free text.
+  std::vector<int> numeric;
+  for (std::size_t i = 0; i < runs.header.size(); ++i)
+    if (runs.header[i] != "variant" && runs.header[i] != "status" && runs.header[i] != "message")
+      numeric.push_back(static_cast<int>(i));
+  const int cv = runs.column("variant"), cs = runs.column("status"), cp = runs.column("plan_ms");
+  double total_s = 0.0;
+  for (const auto& r : runs.rows)
+    if (cp >= 0) total_s += parse_double(r[static_cast<std::size_t>(cp)]).value_or(0.0) / 1000.0;
+
+  std::string s = "uneven version " + std::string(version()) + "\n";
+  s += "Experiment " + fs::path(dir).filename().string() + "\n";
+  s += "Running on " + (meta("host").empty() ? host_name() : meta("host")) + "\n";
+  s += "Starting at " + meta("start_time") + "\n";
+  s += "<<<|\nuneven " + std::string(version()) + " (commit " + meta("git_commit") + "), scenario " + meta("scenario") +
+       ", terrain " + meta("terrain") + "\nconfiguration:\n" + config + "|>>>\n";
+  s += "<<<|\n" + meta("cpu") + "\n|>>>\n";
+  s += std::to_string(static_cast<long long>(config_value("frontend", "seed"))) + " is the random seed\n";
+  s += format_double(config_value("frontend", "time_limit_s") + config_value("backend", "time_limit_s")) +
+       " seconds per run\n";
+  s += "0 MB per run\n";
+  s += format_double(total_s) + " seconds spent to collect the data\n";
+  s += "1 enum type\nstatus";
+  for (const char* st : statuses) s += std::string("|") + st;
+  s += "\n";
+  const std::vector<std::string> names = variant_names(dir + "/variants.yaml");
+  s += std::to_string(names.size()) + " planners\n";
+  for (const auto& name : names) {
+    std::string planner = "uneven_" + name;
+    for (char& ch : planner)
+      if (ch == ' ') ch = '_';
+    s += planner + "\n0 common properties\n";
+    s += std::to_string(numeric.size() + 3) + " properties for each run\n";
+    s += "time REAL\nsolved BOOLEAN\nstatus ENUM\n";
+    for (int k : numeric) s += runs.header[static_cast<std::size_t>(k)] + " REAL\n";
+    std::string rows;
+    int count = 0;
+    for (const auto& r : runs.rows) {
+      if (r[static_cast<std::size_t>(cv)] != name) continue;
+      ++count;
+      const std::string& st = r[static_cast<std::size_t>(cs)];
+      const auto plan = cp >= 0 ? parse_double(r[static_cast<std::size_t>(cp)]) : std::nullopt;
+      rows += (plan ? format_double(*plan / 1000.0) : std::string()) + "; " + (st == "ok" ? "1" : "0") + "; ";
+      int idx = 0;
+      for (int i = 0; i < 9; ++i)
+        if (st == statuses[i]) idx = i;
+      rows += std::to_string(idx) + "; ";
+      for (int k : numeric) rows += r[static_cast<std::size_t>(k)] + "; ";
+      rows += "\n";
+    }
+    s += std::to_string(count) + " runs\n" + rows + ".\n";
+  }
+  write_file(path, s);
+}
+
 void parse_shard(const std::string& text, int& k, int& n) {
   const auto parts = split(text, '/');
   const auto a = parts.size() == 2 ? parse_int(parts[0]) : std::nullopt;
@@ -432,6 +510,7 @@ int run_bench(const BenchOptions& o) {
                  written, tasks.size(), o.scenario.c_str(), dir.c_str());
     return 130;
   }
+  if (!o.ompl_log.empty()) write_ompl_log(dir, o.ompl_log);
   if (o.plots) {
     const char* py = std::getenv("UNEVEN_PYTHON");
     const char* scripts = std::getenv("UNEVEN_SCRIPTS_DIR");

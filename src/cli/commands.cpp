@@ -355,9 +355,5 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   return tr.status == PlanStatus::kOk ? 0 : 1;
 }
 
-int run_not_built(const std::string& command, const std::string& issue) {
-  log::error("uneven " + command + ": not built yet (tracked in issue " + issue + ")");
-  return 2;
-}
 
 }  // namespace uneven::cli

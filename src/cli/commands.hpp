@@ -48,6 +48,5 @@ int run_map(const CommonOptions& common, const MapOptions& options);
 int run_scene_generate(const CommonOptions& common, const SceneOptions& options);
 int run_plan(const CommonOptions& common, const PlanOptions& options);
 int run_track(const CommonOptions& common, const TrackOptions& options);
-int run_not_built(const std::string& command, const std::string& issue);
 
 }  // namespace uneven::cli

@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
   bench->add_option("--shard", shard, "K/N: run pairs with pair_id mod N == K-1");
   bench->add_flag("--save-trajectories", save_traj, "Write each trajectory");
   bench->add_flag("--plots", plots, "Make figures (scripts/plot_run.py; implies --save-trajectories)");
-  bench->add_option("--ompl-log", ompl_log, "Write an OMPL benchmark log");
+  bench->add_option("--ompl-log", ompl_log, "Also write the run as an OMPL benchmark log (ompl_benchmark_statistics, Planner Arena)");
   auto* check = app.add_subcommand("check", "Gate a results folder on thresholds: exit 1 when any fails");
   add_common(check, common, verbosity);
   check->add_option("results", out_dir, "Results folder or summary CSV")->required();
@@ -133,7 +133,6 @@ int main(int argc, char** argv) {
     if (generate->parsed()) return uneven::cli::run_scene_generate(common, scene_opt);
     if (plan->parsed()) return uneven::cli::run_plan(common, plan_opt);
     if (bench->parsed()) {
-      if (!ompl_log.empty()) return uneven::cli::run_not_built("bench --ompl-log", "#7 (item 6)");
       uneven::bench::BenchOptions b;
       b.scenario = scenario.empty() ? "scenes/default.yaml" : scenario;
       b.config_file = common.config_file;
@@ -144,6 +143,7 @@ int main(int argc, char** argv) {
       if (!shard.empty()) uneven::bench::parse_shard(shard, b.shard_index, b.shard_count);
       b.save_trajectories = save_traj;
       b.plots = plots;
+      b.ompl_log = ompl_log;
       for (int i = 0; i < argc; ++i) b.command_line += (i ? " " : "") + std::string(argv[i]);
       return uneven::bench::run_bench(b);
     }

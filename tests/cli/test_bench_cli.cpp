@@ -222,6 +222,26 @@ TEST_F(BenchCli, PlotsWriteNonEmptyFiguresAndTheReportLinksThem) {
   EXPECT_TRUE(is_png(dir("map") + "/mapping_vs_yaw.png", 10000));
 }
 
+TEST_F(BenchCli, OmplLogIsReadByOmplsOwnParser) {
+  const auto r = bench(dir("run"), "--ompl-log " + dir("run.log"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string log = read_text(dir("run.log"));
+  EXPECT_EQ(log.rfind("uneven version ", 0), 0u);
+  EXPECT_NE(log.find("\n2 planners\nuneven_full\n"), std::string::npos) << log.substr(0, 400);
+  EXPECT_NE(log.find("\n6 runs\n"), std::string::npos);
+  const std::string parser = "/usr/bin/ompl_benchmark_statistics";
+  if (!std::filesystem::exists(parser)) {
+    if (std::getenv("CI")) FAIL() << parser << " missing (package ompl-demos, scripts/install_deps.sh)";
+    GTEST_SKIP() << parser << " not installed (ompl-demos)";
+  }
+  ASSERT_EQ(shell(parser + " " + dir("run.log") + " -d " + dir("b.db") + " >/dev/null"), 0);
+  // Every row is a run of its variant's planner configuration.
+  ASSERT_EQ(shell("/usr/bin/python3 -c \"import sqlite3,sys; c=sqlite3.connect('" + dir("b.db") +
+                  "'); n=c.execute('select count(*) from runs').fetchone()[0]; "
+                  "p=c.execute('select count(*) from plannerConfigs').fetchone()[0]; sys.exit(0 if (n, p) == (12, 2) else 1)\""),
+            0);
+}
+
 TEST_F(BenchCli, BadScenarioVariantsAreInputErrors) {
   write_text(scenario(), "terrain: h.pcd\nmapping: {bounds: [-2, 2, -2, 2], yaw_cells: 16}\n"
                          "pairs: {random: {count: 2, seed: 1}}\nvariants:\n  - {name: a, set: {backend.nosuch: 1}}\n");

@@ -32,16 +32,6 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run_uneven("map --terrain x.pcd --jobs -3").status, 2);
 }
 
-TEST(Cli, UnbuiltOptionsSaySoAndExitTwo) {
-  TempDir t;
-  test::write_text(t.file("s.yaml"), "terrain: t.pcd\n");
-  for (const std::string& cmd : {"bench " + t.file("s.yaml") + " --ompl-log x"}) {
-    const auto r = run_uneven(cmd);
-    EXPECT_EQ(r.status, 2) << cmd;
-    EXPECT_NE(r.err.find("not built yet"), std::string::npos) << cmd << ": " << r.err;
-  }
-}
-
 TEST(Cli, SceneThenMapThenQueryAndExport) {
   TempDir t;
   auto r = run_uneven("scene generate --kind hills --seed 3 --size 2.5 --density 900 --out " +

@@ -16,6 +16,7 @@ struct BenchOptions {
   int shard_index = 1, shard_count = 1;  ///< --shard K/N
   bool save_trajectories = false;  ///< also tracking logs and map.ply (the base map at yaw 0)
   bool plots = false;              ///< implies save_trajectories; runs scripts/plot_run.py
+  std::string ompl_log;            ///< also write the run as an OMPL benchmark log here
   std::string command_line;       ///< for meta.yaml and the resume hint
 };
 
@@ -27,6 +28,11 @@ void parse_shard(const std::string& text, int& k, int& n);
 /// (exit 2) for bad input or a --resume folder with another configuration, RunError (exit 1)
 /// when results cannot be written.
 int run_bench(const BenchOptions& options);
+
+/// Writes a results folder's rows as an OMPL benchmark log (the format ompl_benchmark_statistics
+/// and Planner Arena read): one "planner" per variant, one run per pair, every numeric column of
+/// runs.csv as a REAL property, plus time (plan_ms in s), solved (status ok) and status (ENUM).
+void write_ompl_log(const std::string& results_dir, const std::string& path);
 
 /// Combines shard folders (same configuration, variants and pairs) into `out` with a
 /// recomputed summary. Throws InputError when the folders do not belong together.
