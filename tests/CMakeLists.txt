@@ -28,4 +28,6 @@ uneven_test(test_backend backend/test_minco.cpp backend/test_problem.cpp backend
 target_include_directories(test_backend PRIVATE ${CMAKE_SOURCE_DIR}/src/backend)
 uneven_test(test_tracking tracking/test_tracking.cpp)
 uneven_test(test_cli cli/test_cli.cpp cli/test_bench_cli.cpp cli/test_bad_input.cpp)
+uneven_test(test_bench_faults cli/test_bench_faults.cpp)
+add_dependencies(test_bench_faults uneven)
 add_dependencies(test_cli uneven)

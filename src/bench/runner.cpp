@@ -290,6 +290,12 @@ void parse_shard(const std::string& text, int& k, int& n) {
 }
 
 int run_bench(const BenchOptions& o) {
+  // From the start: a Ctrl-C while the map loads also ends with a resumable folder.
+  g_interrupted.store(false);
+  struct RestoreSignal {
+    void (*previous)(int);
+    ~RestoreSignal() { std::signal(SIGINT, previous); }
+  } restore{std::signal(SIGINT, on_sigint)};
   const config::Scenario sc = config::load_scenario(o.scenario, o.config_file, o.sets);
   const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-" + now_text("%Y%m%d-%H%M%S") : o.out;
   const int jobs_cfg = o.jobs >= 0 ? o.jobs : sc.config.bench.jobs;
@@ -431,8 +437,6 @@ int run_bench(const BenchOptions& o) {
             (skipped ? ", " + std::to_string(skipped) + " already done" : "") + ") on " + std::to_string(jobs) +
             " threads -> " + dir);
 
-  g_interrupted.store(false);
-  auto previous = std::signal(SIGINT, on_sigint);
   std::atomic<std::size_t> next{0};
   std::atomic<int> not_ok{0};
   std::mutex write_mutex;
@@ -494,12 +498,11 @@ int run_bench(const BenchOptions& o) {
     threads.emplace_back(worker);
   for (auto& th : threads) th.join();
   progress.finish();
-  std::signal(SIGINT, previous);
   const bool closed = std::fclose(runs) == 0;
   if (!write_error.empty() || !closed)
     throw RunError((write_error.empty() ? runs_path + ": close failed (disk full?)" : write_error) + "; " +
                    std::to_string(written) + " rows of this session are in " + runs_path);
-  const bool interrupted = g_interrupted.load() && written < tasks.size();
+  const bool interrupted = g_interrupted.load();
   finish_folder(dir, names, sc.name);
   write_meta(now_text(), interrupted);
   std::printf("results      %s: %zu rows written this session, %d not ok\n", dir.c_str(), written, not_ok.load());

@@ -115,14 +115,18 @@ TEST(Faults, AFullDiskIsReportedNotSilent) {
   // Warm the cache, then limit the size of files the process may write (EFBIG, as a full disk).
   const std::string scenario = test::source_dir() + "/scenes/default.yaml";
   ASSERT_EQ(run_uneven("map --quiet --terrain " + scenario).status, 0);
-  const std::string cmd = "trap '' XFSZ; ulimit -f 8; '" + std::string(UNEVEN_BINARY) + "' bench " + scenario +
-                          " --quiet --save-trajectories --out " + t.file("out") + " >" + t.file("o") + " 2>" + t.file("e");
+  // 4 KiB: room for config.yaml, pairs.csv and meta.yaml, not for the 20 rows of runs.csv.
+  const std::string cmd = "trap '' XFSZ; ulimit -f 4; '" + std::string(UNEVEN_BINARY) + "' bench " + scenario +
+                          " --quiet --out " + t.file("out") + " >" + t.file("o") + " 2>" + t.file("e");
   const int rc = std::system(("bash -c \"" + replace_all(cmd, "\"", "\\\"") + "\"").c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   const std::string err = read_text(t.file("e"));
   EXPECT_EQ(WEXITSTATUS(rc), 1) << err;
-  EXPECT_NE(err.find("disk full?"), std::string::npos) << err;
+  EXPECT_NE(err.find("runs.csv: write failed (disk full?)"), std::string::npos) << err;
   EXPECT_NE(err.find("rows of this session are in"), std::string::npos) << err;
+  // What was written before the failure stays readable: whole rows only.
+  const auto rows = split(read_text(t.file("out/runs.csv")), '\n');
+  EXPECT_GT(rows.size(), 2u);
 }
 
 TEST(Faults, ARunawayOptimisationIsStoppedByItsBudgetAndTheBatchGoesOn) {

@@ -1,70 +1,10 @@
-// uneven bench / check / merge through the binary: the results folder, determinism across
-// --jobs, shards and merge, resume after a kill or SIGINT, and the regression gate.
-#include <gtest/gtest.h>
-
-#include <algorithm>
-#include <cstdlib>
-#include <filesystem>
-
-#include "test_support.hpp"
-#include "uneven/core/text.hpp"
+// uneven bench / check / merge through the binary: the results folder, figures, the OMPL log
+// and the regression gate. (Determinism across --jobs and shards, and resume after faults, are
+// in test_bench_faults.cpp.)
+#include "bench_fixture.hpp"
 
 namespace uneven {
 namespace {
-
-using test::read_text;
-using test::run_uneven;
-using test::TempDir;
-using test::write_text;
-
-/// A small generated terrain and a scenario with two variants on 6 random pairs.
-class BenchCli : public ::testing::Test {
- protected:
-  void SetUp() override {
-    setenv("XDG_CACHE_HOME", t_.file("cache").c_str(), 1);
-    const auto r = run_uneven("scene generate --kind hills --seed 2 --size 4.5 --density 400 --out " + t_.file("h.pcd"));
-    ASSERT_EQ(r.status, 0) << r.err;
-    write_scenario(6);
-  }
-  void write_scenario(int pairs) {
-    write_text(scenario(),
-               "name: small\nterrain: h.pcd\n"
-               "mapping: {bounds: [-2, 2, -2, 2], yaw_cells: 16}\n"
-               "pairs:\n  random: {count: " + std::to_string(pairs) + ", seed: 3, min_distance_m: 1.5}\n"
-               "variants:\n  - {name: full, set: {backend.terrain_model: full}}\n"
-               "  - {name: flat, set: {backend.terrain_model: flat}}\n");
-  }
-  std::string scenario() const { return t_.file("s.yaml"); }
-  std::string dir(const std::string& name) const { return t_.file(name); }
-  test::RunResult bench(const std::string& out, const std::string& extra = "") const {
-    return run_uneven("bench " + scenario() + " --quiet --out " + out + " " + extra);
-  }
-  TempDir t_;
-};
-
-/// runs.csv rows without the timing columns (*_ms*), sorted by variant and pair: the form in
-/// which CONTRACT.md section 7 compares runs.
-std::vector<std::string> comparable_rows(const std::string& runs_csv) {
-  const auto lines = split(read_text(runs_csv), '\n');
-  std::vector<std::string> out;
-  if (lines.empty()) return out;
-  const auto header = split(lines[0], ',');
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    if (lines[i].empty()) continue;
-    const auto cells = split(lines[i], ',');
-    std::string row;
-    for (std::size_t k = 0; k < header.size() && k < cells.size(); ++k)
-      if (header[k].find("_ms") == std::string::npos) row += cells[k] + ",";
-    out.push_back(row);
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-int shell(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
-}
 
 TEST_F(BenchCli, WritesTheResultsFolderWithOneRowPerPairAndVariant) {
   const auto r = bench(dir("run"), "--jobs 2 --save-trajectories");
@@ -104,69 +44,6 @@ TEST_F(BenchCli, WritesTheResultsFolderWithOneRowPerPairAndVariant) {
   const auto again = bench(dir("run"));
   EXPECT_EQ(again.status, 2);
   EXPECT_NE(again.err.find("already holds a run"), std::string::npos) << again.err;
-}
-
-TEST_F(BenchCli, JobsShardsAndMergeGiveTheSameRows) {
-  ASSERT_EQ(bench(dir("one"), "--jobs 1").status, 0);
-  ASSERT_EQ(bench(dir("two"), "--jobs 2").status, 0);
-  EXPECT_EQ(comparable_rows(dir("one") + "/runs.csv"), comparable_rows(dir("two") + "/runs.csv"));
-  ASSERT_EQ(bench(dir("s1"), "--shard 1/2").status, 0);
-  ASSERT_EQ(bench(dir("s2"), "--shard 2/2").status, 0);
-  const auto s1 = comparable_rows(dir("s1") + "/runs.csv");
-  EXPECT_EQ(s1.size(), 6u);  // pair ids 0, 2, 4 for both variants
-  const auto m = run_uneven("merge " + dir("s1") + " " + dir("s2") + " --out " + dir("merged"));
-  ASSERT_EQ(m.status, 0) << m.err;
-  EXPECT_EQ(comparable_rows(dir("merged") + "/runs.csv"), comparable_rows(dir("one") + "/runs.csv"));
-  EXPECT_NE(read_text(dir("merged") + "/summary.csv").find("\nfull,6,"), std::string::npos);
-  // Overlapping shards are refused.
-  const auto overlap = run_uneven("merge " + dir("s1") + " " + dir("one") + " --out " + dir("bad"));
-  EXPECT_EQ(overlap.status, 2);
-  EXPECT_NE(overlap.err.find("shards overlap"), std::string::npos) << overlap.err;
-  EXPECT_EQ(run_uneven("bench " + scenario() + " --shard 3/2").status, 2);
-}
-
-TEST_F(BenchCli, ResumeAfterAKillOrACutRowLosesAndDuplicatesNothing) {
-  write_scenario(14);
-  ASSERT_EQ(bench(dir("full"), "--jobs 2").status, 0);
-  const auto expected = comparable_rows(dir("full") + "/runs.csv");
-  ASSERT_EQ(expected.size(), 28u);
-
-  // SIGKILL part-way, then resume.
-  shell("timeout -s KILL 2 '" + std::string(UNEVEN_BINARY) + "' bench " + scenario() + " --quiet --jobs 2 --out " +
-        dir("killed") + " >/dev/null 2>&1");
-  const auto r = bench(dir("killed"), "--resume --jobs 2");
-  ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(comparable_rows(dir("killed") + "/runs.csv"), expected);
-
-  // A row cut in the middle of its write (as a kill can leave it) is dropped and re-run.
-  const std::string path = dir("full") + "/runs.csv";
-  const std::string text = read_text(path);
-  write_text(path, text.substr(0, text.size() - 25));
-  const auto cut = run_uneven("bench " + scenario() + " --out " + dir("full") + " --resume --jobs 2");
-  ASSERT_EQ(cut.status, 0) << cut.err;
-  EXPECT_NE(cut.err.find("dropped an incomplete last row"), std::string::npos) << cut.err;
-  EXPECT_EQ(comparable_rows(path), expected);
-
-  // Another configuration is refused.
-  const auto other = bench(dir("full"), "--resume --set backend.weight_time=400");
-  EXPECT_EQ(other.status, 2);
-  EXPECT_NE(other.err.find("config.yaml differs"), std::string::npos) << other.err;
-}
-
-TEST_F(BenchCli, SigintFinishesTheRowsInFlightAndPrintsHowToResume) {
-  write_scenario(14);
-  const std::string out = dir("int");
-  const int rc = shell("timeout --preserve-status -s INT 2 '" + std::string(UNEVEN_BINARY) + "' bench " + scenario() +
-                       " --jobs 2 --out " + out + " >" + dir("o.txt") + " 2>" + dir("e.txt"));
-  const std::string err = read_text(dir("e.txt"));
-  if (rc == 0) GTEST_SKIP() << "the batch finished before the signal (machine faster than expected)";
-  EXPECT_EQ(rc, 130) << err;
-  EXPECT_NE(err.find("resume with: uneven bench"), std::string::npos) << err;
-  EXPECT_TRUE(std::filesystem::exists(out + "/summary.csv"));
-  const auto partial = comparable_rows(out + "/runs.csv");
-  EXPECT_LT(partial.size(), 28u);
-  ASSERT_EQ(bench(out, "--resume").status, 0);
-  EXPECT_EQ(comparable_rows(out + "/runs.csv").size(), 28u);
 }
 
 TEST_F(BenchCli, CheckPassesFailsAndNamesUnknownMetrics) {

@@ -1,0 +1,75 @@
+// The batch under faults and parallelism (issue 7 and 9): identical rows whatever --jobs and
+// --shard are, no row lost or duplicated after SIGKILL or a cut row, a clean SIGINT. The
+// sanitizer run of .ci/run leaves the BenchFaults suite out (heavy: minutes under ASan).
+#include "bench_fixture.hpp"
+
+namespace uneven {
+namespace {
+
+class BenchFaults : public BenchCli {};
+
+TEST_F(BenchFaults, JobsShardsAndMergeGiveTheSameRows) {
+  ASSERT_EQ(bench(dir("one"), "--jobs 1").status, 0);
+  ASSERT_EQ(bench(dir("two"), "--jobs 2").status, 0);
+  EXPECT_EQ(comparable_rows(dir("one") + "/runs.csv"), comparable_rows(dir("two") + "/runs.csv"));
+  ASSERT_EQ(bench(dir("s1"), "--shard 1/2").status, 0);
+  ASSERT_EQ(bench(dir("s2"), "--shard 2/2").status, 0);
+  const auto s1 = comparable_rows(dir("s1") + "/runs.csv");
+  EXPECT_EQ(s1.size(), 6u);  // pair ids 0, 2, 4 for both variants
+  const auto m = run_uneven("merge " + dir("s1") + " " + dir("s2") + " --out " + dir("merged"));
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_EQ(comparable_rows(dir("merged") + "/runs.csv"), comparable_rows(dir("one") + "/runs.csv"));
+  EXPECT_NE(read_text(dir("merged") + "/summary.csv").find("\nfull,6,"), std::string::npos);
+  // Overlapping shards are refused.
+  const auto overlap = run_uneven("merge " + dir("s1") + " " + dir("one") + " --out " + dir("bad"));
+  EXPECT_EQ(overlap.status, 2);
+  EXPECT_NE(overlap.err.find("shards overlap"), std::string::npos) << overlap.err;
+  EXPECT_EQ(run_uneven("bench " + scenario() + " --shard 3/2").status, 2);
+}
+
+TEST_F(BenchFaults, ResumeAfterAKillOrACutRowLosesAndDuplicatesNothing) {
+  write_scenario(14);
+  ASSERT_EQ(bench(dir("full"), "--jobs 2").status, 0);
+  const auto expected = comparable_rows(dir("full") + "/runs.csv");
+  ASSERT_EQ(expected.size(), 28u);
+
+  // SIGKILL part-way, then resume.
+  shell("timeout -s KILL 2 '" + std::string(UNEVEN_BINARY) + "' bench " + scenario() + " --quiet --jobs 2 --out " +
+        dir("killed") + " >/dev/null 2>&1");
+  const auto r = bench(dir("killed"), "--resume --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(comparable_rows(dir("killed") + "/runs.csv"), expected);
+
+  // A row cut in the middle of its write (as a kill can leave it) is dropped and re-run.
+  const std::string path = dir("full") + "/runs.csv";
+  const std::string text = read_text(path);
+  write_text(path, text.substr(0, text.size() - 25));
+  const auto cut = run_uneven("bench " + scenario() + " --out " + dir("full") + " --resume --jobs 2");
+  ASSERT_EQ(cut.status, 0) << cut.err;
+  EXPECT_NE(cut.err.find("dropped an incomplete last row"), std::string::npos) << cut.err;
+  EXPECT_EQ(comparable_rows(path), expected);
+
+  // Another configuration is refused.
+  const auto other = bench(dir("full"), "--resume --set backend.weight_time=400");
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("config.yaml differs"), std::string::npos) << other.err;
+}
+
+TEST_F(BenchFaults, SigintFinishesTheRowsInFlightAndPrintsHowToResume) {
+  write_scenario(14);
+  const std::string out = dir("int");
+  const int rc = shell("timeout --preserve-status -s INT 1 '" + std::string(UNEVEN_BINARY) + "' bench " + scenario() +
+                       " --jobs 2 --out " + out + " >" + dir("o.txt") + " 2>" + dir("e.txt"));
+  const std::string err = read_text(dir("e.txt"));
+  if (rc == 0) GTEST_SKIP() << "the batch finished before the signal (machine faster than expected)";
+  EXPECT_EQ(rc, 130) << err;
+  EXPECT_NE(err.find("resume with: uneven bench"), std::string::npos) << err;
+  EXPECT_TRUE(std::filesystem::exists(out + "/summary.csv"));
+  const auto partial = comparable_rows(out + "/runs.csv");
+  EXPECT_LT(partial.size(), 28u);
+  ASSERT_EQ(bench(out, "--resume").status, 0);
+  EXPECT_EQ(comparable_rows(out + "/runs.csv").size(), 28u);
+}
+
+}  // namespace
+}  // namespace uneven
