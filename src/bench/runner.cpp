@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <ctime>
+#include <time.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -36,9 +37,24 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
+std::atomic<long long> g_first_sigint_ns{0};
+
+long long monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);  // async-signal-safe
+  return static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+/// First SIGINT: stop taking pairs, finish the rows in flight. A second one more than a second
+/// later stops at once (tools such as timeout(1) deliver one signal twice, within microseconds).
 extern "C" void on_sigint(int) {
-  g_interrupted.store(true);
-  std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C stops at once
+  const long long now = monotonic_ns();
+  long long first = 0;
+  if (g_first_sigint_ns.compare_exchange_strong(first, now)) {
+    g_interrupted.store(true);
+    return;
+  }
+  if (now - first > 1000000000LL) _exit(130);
 }
 
 std::string now_text(const char* format = "%Y-%m-%dT%H:%M:%SZ") {
@@ -292,6 +308,7 @@ void parse_shard(const std::string& text, int& k, int& n) {
 int run_bench(const BenchOptions& o) {
   // From the start: a Ctrl-C while the map loads also ends with a resumable folder.
   g_interrupted.store(false);
+  g_first_sigint_ns.store(0);
   struct RestoreSignal {
     void (*previous)(int);
     ~RestoreSignal() { std::signal(SIGINT, previous); }

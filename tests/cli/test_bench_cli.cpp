@@ -119,6 +119,39 @@ TEST_F(BenchCli, OmplLogIsReadByOmplsOwnParser) {
             0);
 }
 
+TEST(Check, TheCommittedBaselinePassesTheCiThresholdsAndAWorseResultFails) {
+  const std::string thresholds = test::source_dir() + "/results/thresholds/ci.yaml";
+  const std::string baseline = test::source_dir() + "/results/baselines/ci/summary.csv";
+  auto r = run_uneven("check " + baseline + " --thresholds " + thresholds);
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find(" 0 failed"), std::string::npos) << r.out;
+  // The same summary with the full model's success rate and tracking error made worse.
+  TempDir t;
+  const auto lines = split(read_text(baseline), '\n');
+  const auto header = split(lines[0], ',');
+  auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  ASSERT_LT(col("tracking_error_mean_m"), header.size());
+  std::string worse;
+  for (const auto& line : lines) {
+    if (line.empty()) continue;
+    auto cells = split(line, ',');
+    if (cells[0] == "full") {
+      cells[col("success_rate")] = "0.5";
+      cells[col("tracking_error_mean_m")] = "0.04";
+    }
+    std::string joined;
+    for (std::size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
+    worse += joined + "\n";
+  }
+  write_text(t.file("summary.csv"), worse);
+  r = run_uneven("check " + t.file("summary.csv") + " --thresholds " + thresholds);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("success_rate"), std::string::npos);
+  EXPECT_NE(r.out.find(" 2 failed"), std::string::npos) << r.out;
+}
+
 TEST_F(BenchCli, BadScenarioVariantsAreInputErrors) {
   write_text(scenario(), "terrain: h.pcd\nmapping: {bounds: [-2, 2, -2, 2], yaw_cells: 16}\n"
                          "pairs: {random: {count: 2, seed: 1}}\nvariants:\n  - {name: a, set: {backend.nosuch: 1}}\n");

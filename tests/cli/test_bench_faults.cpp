@@ -12,11 +12,11 @@ TEST_F(BenchFaults, JobsShardsAndMergeGiveTheSameRows) {
   ASSERT_EQ(bench(dir("one"), "--jobs 1").status, 0);
   ASSERT_EQ(bench(dir("two"), "--jobs 2").status, 0);
   EXPECT_EQ(comparable_rows(dir("one") + "/runs.csv"), comparable_rows(dir("two") + "/runs.csv"));
-  ASSERT_EQ(bench(dir("s1"), "--shard 1/2").status, 0);
-  ASSERT_EQ(bench(dir("s2"), "--shard 2/2").status, 0);
+  for (int k = 1; k <= 3; ++k)
+    ASSERT_EQ(bench(dir("s" + std::to_string(k)), "--shard " + std::to_string(k) + "/3").status, 0);
   const auto s1 = comparable_rows(dir("s1") + "/runs.csv");
-  EXPECT_EQ(s1.size(), 6u);  // pair ids 0, 2, 4 for both variants
-  const auto m = run_uneven("merge " + dir("s1") + " " + dir("s2") + " --out " + dir("merged"));
+  EXPECT_EQ(s1.size(), 4u);  // pair ids 0 and 3 for both variants
+  const auto m = run_uneven("merge " + dir("s1") + " " + dir("s2") + " " + dir("s3") + " --out " + dir("merged"));
   ASSERT_EQ(m.status, 0) << m.err;
   EXPECT_EQ(comparable_rows(dir("merged") + "/runs.csv"), comparable_rows(dir("one") + "/runs.csv"));
   EXPECT_NE(read_text(dir("merged") + "/summary.csv").find("\nfull,6,"), std::string::npos);
@@ -25,6 +25,15 @@ TEST_F(BenchFaults, JobsShardsAndMergeGiveTheSameRows) {
   EXPECT_EQ(overlap.status, 2);
   EXPECT_NE(overlap.err.find("shards overlap"), std::string::npos) << overlap.err;
   EXPECT_EQ(run_uneven("bench " + scenario() + " --shard 3/2").status, 2);
+}
+
+TEST_F(BenchFaults, BenchWithoutArgumentsRunsTheDefaultScenario) {
+  const int rc = shell("cd '" + test::source_dir() + "' && '" + std::string(UNEVEN_BINARY) + "' bench --quiet --out " +
+                       dir("default") + " >" + dir("o.txt") + " 2>" + dir("e.txt"));
+  ASSERT_EQ(rc, 0) << read_text(dir("e.txt"));
+  EXPECT_EQ(comparable_rows(dir("default") + "/runs.csv").size(), 20u);
+  EXPECT_NE(read_text(dir("default") + "/summary.csv").find("\ndefault,20,"), std::string::npos);
+  EXPECT_NE(read_text(dir("default") + "/meta.yaml").find("scenes/default.yaml"), std::string::npos);
 }
 
 TEST_F(BenchFaults, ResumeAfterAKillOrACutRowLosesAndDuplicatesNothing) {

@@ -1,0 +1,12 @@
+# A Table-II-style comparison on the authors' mountain terrain (issue 7): front ends x solver drivers x
+# terrain models on the same 50 random pairs, reference profile. uneven bench writes one summary
+# row per variant; tracking included.
+name: table2-mountain
+terrain: ${UNEVEN_SHARED_DIR:-../../shared}/scenes/mountain.pcd
+config: ../configs/reference.yaml
+pairs:
+  random: {count: 50, seed: 7, min_distance_m: 3.0}
+grid:
+  frontend.planner: [rrtstar, hybrid_astar]
+  backend.driver: [phr, auglag]
+  backend.terrain_model: [full, flat]
