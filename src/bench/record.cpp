@@ -13,6 +13,34 @@
 
 namespace uneven::bench {
 
+void set_assessment(PairRecord& r, const backend::Assessment& a) {
+  r.has_trajectory = true;
+  r.length_m = a.length_m;
+  r.duration_s = a.duration_s;
+  r.kappa_mean = a.kappa_mean;
+  r.kappa_max = a.kappa_max;
+  r.max_vx = a.max_vx;
+  r.max_ax = a.max_ax;
+  r.max_ay = a.max_ay;
+  r.min_cos_xi = a.min_cos_xi;
+  r.max_sigma = a.max_sigma;
+  r.max_rel_violation = a.max_rel_violation();
+  r.nonholonomic_max_mps = a.nonholonomic_max_mps;
+}
+
+void set_tracking(PairRecord& r, const tracking::TrackingResult& t) {
+  r.track_ms = t.wall_s * 1000.0;
+  if (t.status == PlanStatus::kTimeout) return;
+  r.tracked = true;
+  r.tracking_error_mean_m = t.error_mean_m;
+  r.tracking_error_max_m = t.error_max_m;
+  r.tracking_error_rmse_m = t.error_rmse_m;
+  r.cross_track_mean_m = t.cross_track_mean_m;
+  r.final_position_error_m = t.final_position_error_m;
+  r.final_yaw_error_rad = t.final_yaw_error_rad;
+  r.mpc_ms_mean = t.mpc_ms_mean;
+}
+
 PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std::string& variant,
                          double deadline_s, PairOutputs* outputs) {
   PairRecord r;
@@ -29,19 +57,7 @@ PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std
   if (outputs && outputs->keep) outputs->path = plan.front.path;
   if (!plan.back.has_trajectory) return r;
 
-  const auto& a = plan.back.assessment;
-  r.has_trajectory = true;
-  r.length_m = a.length_m;
-  r.duration_s = a.duration_s;
-  r.kappa_mean = a.kappa_mean;
-  r.kappa_max = a.kappa_max;
-  r.max_vx = a.max_vx;
-  r.max_ax = a.max_ax;
-  r.max_ay = a.max_ay;
-  r.min_cos_xi = a.min_cos_xi;
-  r.max_sigma = a.max_sigma;
-  r.max_rel_violation = a.max_rel_violation();
-  r.nonholonomic_max_mps = a.nonholonomic_max_mps;
+  set_assessment(r, plan.back.assessment);
   r.solver_iterations = plan.back.outer_iterations;
   r.solver_evaluations = plan.back.evaluations;
   if (outputs && outputs->keep) outputs->trajectory = plan.back.trajectory;
@@ -59,14 +75,7 @@ PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std
     r.status = PlanStatus::kTimeout;
     r.message = tr.message;
   } else {
-    r.tracked = true;
-    r.tracking_error_mean_m = tr.error_mean_m;
-    r.tracking_error_max_m = tr.error_max_m;
-    r.tracking_error_rmse_m = tr.error_rmse_m;
-    r.cross_track_mean_m = tr.cross_track_mean_m;
-    r.final_position_error_m = tr.final_position_error_m;
-    r.final_yaw_error_rad = tr.final_yaw_error_rad;
-    r.mpc_ms_mean = tr.mpc_ms_mean;
+    set_tracking(r, tr);
     if (tr.status == PlanStatus::kTrackingDiverged && r.status == PlanStatus::kOk) {
       r.status = PlanStatus::kTrackingDiverged;
       r.message = tr.message;

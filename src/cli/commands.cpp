@@ -185,6 +185,12 @@ std::string timestamp() {
   return buf;
 }
 
+/// "(x, y) is outside the map [x0, x1] x [y0, y1]".
+std::string outside_map(double x, double y, const std::array<double, 4>& b) {
+  return "(" + format_double(x) + ", " + format_double(y) + ") is outside the map [" + format_double(b[0]) + ", " +
+         format_double(b[1]) + "] x [" + format_double(b[2]) + ", " + format_double(b[3]) + "]";
+}
+
 void make_folder(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -234,9 +240,7 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
     const auto& b = sc.config.mapping.bounds;
     for (const auto& [name, p] : {std::pair<const char*, Pose2>{"--start", pair.start}, {"--goal", pair.goal}})
       if (p.x < b[0] || p.x > b[1] || p.y < b[2] || p.y > b[3])
-        throw InputError(std::string("uneven plan: ") + name + " (" + format_double(p.x) + ", " +
-                         format_double(p.y) + ") is outside the map [" + format_double(b[0]) + ", " +
-                         format_double(b[1]) + "] x [" + format_double(b[2]) + ", " + format_double(b[3]) + "]");
+        throw InputError(std::string("uneven plan: ") + name + " " + outside_map(p.x, p.y, b));
   }
   mapping::ObtainOptions oo;
   oo.jobs = sc.config.bench.jobs;
@@ -298,9 +302,7 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   const auto& b = sc.config.mapping.bounds;
   const TimedPose& s0 = poses.front();
   if (s0.x < b[0] || s0.x > b[1] || s0.y < b[2] || s0.y > b[3])
-    throw InputError(o.trajectory + ": the trajectory starts at (" + format_double(s0.x) + ", " +
-                     format_double(s0.y) + "), outside the map [" + format_double(b[0]) + ", " +
-                     format_double(b[1]) + "] x [" + format_double(b[2]) + ", " + format_double(b[3]) + "]");
+    throw InputError(o.trajectory + ": the first sample " + outside_map(s0.x, s0.y, b));
   mapping::ObtainOptions oo;
   oo.jobs = sc.config.bench.jobs;
   std::vector<Point3> points;
@@ -320,27 +322,8 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   r.pair.goal = {poses.back().x, poses.back().y, poses.back().yaw};
   r.status = tr.status;
   r.message = tr.message;
-  r.has_trajectory = true;
-  r.length_m = a.length_m;
-  r.duration_s = a.duration_s;
-  r.kappa_mean = a.kappa_mean;
-  r.kappa_max = a.kappa_max;
-  r.max_vx = a.max_vx;
-  r.max_ax = a.max_ax;
-  r.max_ay = a.max_ay;
-  r.min_cos_xi = a.min_cos_xi;
-  r.max_sigma = a.max_sigma;
-  r.max_rel_violation = a.max_rel_violation();
-  r.nonholonomic_max_mps = a.nonholonomic_max_mps;
-  r.tracked = tr.status != PlanStatus::kTimeout;
-  r.track_ms = tr.wall_s * 1000.0;
-  r.tracking_error_mean_m = tr.error_mean_m;
-  r.tracking_error_max_m = tr.error_max_m;
-  r.tracking_error_rmse_m = tr.error_rmse_m;
-  r.cross_track_mean_m = tr.cross_track_mean_m;
-  r.final_position_error_m = tr.final_position_error_m;
-  r.final_yaw_error_rad = tr.final_yaw_error_rad;
-  r.mpc_ms_mean = tr.mpc_ms_mean;
+  bench::set_assessment(r, a);
+  bench::set_tracking(r, tr);
 
   const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-track-" + timestamp() : o.out;
   make_folder(dir);

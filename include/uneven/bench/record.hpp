@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "uneven/backend/assess.hpp"
 #include "uneven/config/config.hpp"
 #include "uneven/core/path.hpp"
 #include "uneven/core/status.hpp"
@@ -32,6 +33,11 @@ struct PairRecord {
   double tracking_error_mean_m = 0, tracking_error_max_m = 0, tracking_error_rmse_m = 0,
          cross_track_mean_m = 0, final_position_error_m = 0, final_yaw_error_rad = 0, mpc_ms_mean = 0;
 };
+
+/// Fills the trajectory columns of `r` from a dense assessment (and sets has_trajectory).
+void set_assessment(PairRecord& r, const backend::Assessment& a);
+/// Fills the tracking columns of `r` (and sets tracked) unless the run timed out.
+void set_tracking(PairRecord& r, const tracking::TrackingResult& t);
 
 /// What one evaluation produced besides the row (kept only when asked for).
 struct PairOutputs {
