@@ -7,9 +7,22 @@
 
 namespace uneven::tracking {
 
+namespace {
+
+/// The planner's fit parameters, except that a contact needs a plane: with fewer than three
+/// points in general position the ground is taken as unseen and flat (the authors' profile
+/// fits single points, which gives a vertical "normal" that would stop the robot dead at every
+/// gap in the scan).
+config::MappingConfig contact_fit(config::MappingConfig m) {
+  m.min_points = std::max(3, m.min_points);
+  return m;
+}
+
+}  // namespace
+
 Ground::Ground(const std::vector<Point3>& points, const config::MappingConfig& mapping)
     : index_(std::make_unique<mapping::PointIndex>(points, std::max(0.05, 0.5 * mapping.ellipsoid[0]))),
-      fitter_(std::make_unique<mapping::PlaneFitter>(*index_, mapping)) {}
+      fitter_(std::make_unique<mapping::PlaneFitter>(*index_, contact_fit(mapping))) {}
 
 Simulator::Simulator(const mapping::PlaneFitter& ground, const config::Config& config)
     : ground_(ground), vehicle_(config.vehicle), limits_(config.limits),

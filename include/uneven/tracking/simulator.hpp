@@ -16,7 +16,8 @@ namespace uneven::tracking {
 constexpr double kGravity = 9.81;
 
 /// The simulator's ground truth: the preprocessed cloud with its index and the mapping's plane
-/// fit. Immutable after construction; share one between threads.
+/// fit (with at least three points per fit: fewer fix no plane and count as unseen, flat
+/// ground). Immutable after construction; share one between threads.
 class Ground {
  public:
   Ground(const std::vector<Point3>& points, const config::MappingConfig& mapping);
