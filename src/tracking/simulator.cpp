@@ -29,25 +29,30 @@ Simulator::Simulator(const mapping::PlaneFitter& ground, const config::Config& c
       substeps_(config.tracking.sim_substeps) {}
 
 Contact Simulator::contact(double x, double y, double yaw) {
+  if (have_last_ && x == last_x_ && y == last_y_ && yaw == last_yaw_) return last_;
   ground_.gather_column(x, y, ws_);
   const mapping::PlaneFit fit = ground_.fit(x, y, yaw, ws_);
   Contact c;
   c.known = !fit.unknown;
+  c.z = fit.z;
   if (fit.unknown) {
     ++unknown_contacts_;
-    c.z = fit.z;
-    return c;
+  } else {
+    mapping::TerrainSample s;
+    s.a = fit.a;
+    s.b = fit.b;
+    s.c = fit.c;
+    mapping::terrain_factors(yaw, s);
+    c.cos_phi_x = s.cos_phi_x;
+    c.sin_vphi_x = s.sin_vphi_x;
+    c.cos_xi = s.cos_xi;
+    c.sigma = fit.sigma;
   }
-  mapping::TerrainSample s;
-  s.a = fit.a;
-  s.b = fit.b;
-  s.c = fit.c;
-  mapping::terrain_factors(yaw, s);
-  c.z = fit.z;
-  c.cos_phi_x = s.cos_phi_x;
-  c.sin_vphi_x = s.sin_vphi_x;
-  c.cos_xi = s.cos_xi;
-  c.sigma = fit.sigma;
+  have_last_ = true;
+  last_x_ = x;
+  last_y_ = y;
+  last_yaw_ = yaw;
+  last_ = c;
   return c;
 }
 

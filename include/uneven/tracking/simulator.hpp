@@ -57,7 +57,8 @@ class Simulator {
   /// Keeps a reference to `ground`, which must outlive the simulator.
   Simulator(const mapping::PlaneFitter& ground, const config::Config& config);
 
-  /// The plane fit at the pose and its attitude factors.
+  /// The plane fit at the pose and its attitude factors. The last pose's contact is kept: the
+  /// drive reads it before a step and the step's first substep needs it again.
   Contact contact(double x, double y, double yaw);
   /// Advances `s` by dt: v' = clamp(accel, +-a_lon) - g sin(pitch), |v| <= v_max; steering
   /// follows its setpoint through a first-order lag with rate and angle limits; the pose moves
@@ -73,6 +74,9 @@ class Simulator {
   config::LimitsConfig limits_;
   int substeps_;
   int unknown_contacts_ = 0;
+  bool have_last_ = false;
+  double last_x_ = 0.0, last_y_ = 0.0, last_yaw_ = 0.0;
+  Contact last_;
 };
 
 }  // namespace uneven::tracking
