@@ -12,11 +12,14 @@
 #include <time.h>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
+
+#include <yaml-cpp/yaml.h>
 
 #include "uneven/bench/record.hpp"
 #include "uneven/bench/summary.hpp"
@@ -145,21 +148,24 @@ std::string first_difference(const std::string& a, const std::string& b) {
   return "identical";
 }
 
+/// A YAML file this tool wrote into a results folder; a damaged one is an input error naming it.
+YAML::Node load_folder_yaml(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": cannot read (" + e.what() + ")");
+  }
+}
+
+/// The variant names of a folder's variants.yaml, in run order.
 std::vector<std::string> variant_names(const std::string& variants_path) {
   std::vector<std::string> names;
-  for (const auto& line : split(read_file(variants_path), '\n')) {
-    const std::string l = trim(line);
-    if (l.rfind("- name: ", 0) != 0) continue;
-    std::string n = l.substr(8);
-    if (n.size() >= 2 && n.front() == '"') {
-      std::string out;
-      for (std::size_t i = 1; i + 1 < n.size(); ++i) {
-        if (n[i] == '\\' && i + 2 < n.size()) ++i;
-        out += n[i];
-      }
-      n = out;
-    }
-    names.push_back(n);
+  const YAML::Node root = load_folder_yaml(variants_path);
+  if (!root.IsSequence()) throw InputError(variants_path + ": expected a list of {name, set}");
+  for (const auto& v : root) {
+    if (!v.IsMap() || !v["name"] || !v["name"].IsScalar())
+      throw InputError(variants_path + ": every entry needs a name");
+    names.push_back(v["name"].Scalar());
   }
   return names;
 }
@@ -201,16 +207,10 @@ void write_report(const std::string& dir, const CsvTable& summary, const std::st
   write_file(dir + "/report.md", s);
 }
 
-/// tracking.settle_s of a folder's config.yaml (the summary's real-time factor needs it).
-double settle_of(const std::string& dir) {
-  for (const auto& line : split(read_file(dir + "/config.yaml"), '\n'))
-    if (trim(line).rfind("settle_s:", 0) == 0) return parse_double(trim(trim(line).substr(9))).value_or(1.0);
-  return 1.0;
-}
-
 void finish_folder(const std::string& dir, const std::vector<std::string>& names, const std::string& scenario) {
   const CsvTable runs = read_csv(dir + "/runs.csv");
-  const CsvTable summary = summarize(runs, names, settle_of(dir));
+  const config::Config config = config::load_config(dir + "/config.yaml", {});
+  const CsvTable summary = summarize(runs, names, config.tracking.settle_s);
   write_csv(dir + "/summary.csv", summary);
   write_report(dir, summary, scenario);
 }
@@ -219,27 +219,12 @@ void finish_folder(const std::string& dir, const std::vector<std::string>& names
 
 void write_ompl_log(const std::string& dir, const std::string& path) {
   const CsvTable runs = read_csv(dir + "/runs.csv");
-  const auto meta_lines = split(read_file(dir + "/meta.yaml"), '\n');
-  auto meta = [&](const std::string& key) {
-    for (const auto& l : meta_lines)
-      if (l.rfind(key + ":", 0) == 0) {
-        std::string v = trim(l.substr(key.size() + 1));
-        if (v.size() >= 2 && v.front() == '"') v = v.substr(1, v.size() - 2);
-        return v;
-      }
-    return std::string();
+  const YAML::Node meta_root = load_folder_yaml(dir + "/meta.yaml");
+  auto meta = [&](const char* key) {
+    const YAML::Node n = meta_root[key];
+    return n && n.IsScalar() ? n.Scalar() : std::string();
   };
-  const std::string config = read_file(dir + "/config.yaml");
-  auto config_value = [&](const std::string& section, const std::string& key) {
-    bool in = false;
-    for (const auto& l : split(config, '\n')) {
-      if (!l.empty() && l[0] != ' ') in = trim(l) == section + ":";
-      else if (in && trim(l).rfind(key + ":", 0) == 0) return parse_double(trim(trim(l).substr(key.size() + 1))).value_or(0.0);
-    }
-    return 0.0;
-  };
-  const char* const statuses[] = {"ok", "invalid_start", "invalid_goal", "no_path", "not_converged",
-                                  "infeasible", "tracking_diverged", "timeout", "error"};
+  const config::Config config = config::load_config(dir + "/config.yaml", {});
   // Numeric columns: everything except the identifiers and free text.
   std::vector<int> numeric;
   for (std::size_t i = 0; i < runs.header.size(); ++i)
@@ -255,15 +240,14 @@ void write_ompl_log(const std::string& dir, const std::string& path) {
   s += "Running on " + (meta("host").empty() ? host_name() : meta("host")) + "\n";
   s += "Starting at " + meta("start_time") + "\n";
   s += "<<<|\nuneven " + std::string(version()) + " (commit " + meta("git_commit") + "), scenario " + meta("scenario") +
-       ", terrain " + meta("terrain") + "\nconfiguration:\n" + config + "|>>>\n";
+       ", terrain " + meta("terrain") + "\nconfiguration:\n" + config::to_yaml(config) + "|>>>\n";
   s += "<<<|\n" + meta("cpu") + "\n|>>>\n";
-  s += std::to_string(static_cast<long long>(config_value("frontend", "seed"))) + " is the random seed\n";
-  s += format_double(config_value("frontend", "time_limit_s") + config_value("backend", "time_limit_s")) +
-       " seconds per run\n";
+  s += std::to_string(config.frontend.seed) + " is the random seed\n";
+  s += format_double(config.frontend.time_limit_s + config.backend.time_limit_s) + " seconds per run\n";
   s += "0 MB per run\n";
   s += format_double(total_s) + " seconds spent to collect the data\n";
   s += "1 enum type\nstatus";
-  for (const char* st : statuses) s += std::string("|") + st;
+  for (PlanStatus st : kAllStatuses) s += std::string("|") + status_name(st);
   s += "\n";
   const std::vector<std::string> names = variant_names(dir + "/variants.yaml");
   s += std::to_string(names.size()) + " planners\n";
@@ -284,8 +268,8 @@ void write_ompl_log(const std::string& dir, const std::string& path) {
       const auto plan = cp >= 0 ? parse_double(r[static_cast<std::size_t>(cp)]) : std::nullopt;
       rows += (plan ? format_double(*plan / 1000.0) : std::string()) + "; " + (st == "ok" ? "1" : "0") + "; ";
       int idx = 0;
-      for (int i = 0; i < 9; ++i)
-        if (st == statuses[i]) idx = i;
+      for (int i = 0; i < static_cast<int>(std::size(kAllStatuses)); ++i)
+        if (st == status_name(kAllStatuses[i])) idx = i;
       rows += std::to_string(idx) + "; ";
       for (int k : numeric) rows += r[static_cast<std::size_t>(k)] + "; ";
       rows += "\n";

@@ -18,9 +18,6 @@
 namespace uneven::bench {
 namespace {
 
-const char* const kStatuses[] = {"ok", "invalid_start", "invalid_goal", "no_path", "not_converged",
-                                 "infeasible", "tracking_diverged", "timeout", "error"};
-
 std::string fmt(double v, const char* f = "%.6g") {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
@@ -60,7 +57,7 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
 
   CsvTable out;
   out.header = {"variant", "pairs", "success_rate", "plan_success_rate"};
-  for (const char* s : kStatuses) out.header.push_back(s);
+  for (PlanStatus st : kAllStatuses) out.header.push_back(status_name(st));
   for (const char* h : {"plan_ms_mean", "plan_ms_median", "plan_ms_p95", "plan_ms_mean_all", "front_end_ms_mean",
                         "back_end_ms_mean", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
                         "max_rel_violation_max", "common_pairs", "kappa_mean_common",
@@ -105,7 +102,7 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
     std::vector<std::string> r = {v, std::to_string(pairs),
                                   fmt(pairs ? static_cast<double>(counts["ok"]) / pairs : 0.0, "%.4f"),
                                   fmt(pairs ? static_cast<double>(plan_success) / pairs : 0.0, "%.4f")};
-    for (const char* s : kStatuses) r.push_back(std::to_string(counts[s]));
+    for (PlanStatus st : kAllStatuses) r.push_back(std::to_string(counts[status_name(st)]));
     auto opt = [](const std::vector<double>& x, double value, const char* f = "%.6g") {
       return x.empty() ? std::string() : fmt(value, f);
     };

@@ -17,6 +17,11 @@ enum class PlanStatus {
   kError,
 };
 
+/// Every status, in the order of the enum (summary columns, enum tables).
+constexpr PlanStatus kAllStatuses[] = {PlanStatus::kOk,           PlanStatus::kInvalidStart, PlanStatus::kInvalidGoal,
+                                       PlanStatus::kNoPath,       PlanStatus::kNotConverged, PlanStatus::kInfeasible,
+                                       PlanStatus::kTrackingDiverged, PlanStatus::kTimeout,  PlanStatus::kError};
+
 inline const char* status_name(PlanStatus s) {
   switch (s) {
     case PlanStatus::kOk: return "ok";
