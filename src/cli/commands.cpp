@@ -3,10 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
 
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
+#include "uneven/core/csv.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/text.hpp"
@@ -31,36 +31,9 @@ namespace {
 
 /// Reads `x,y,yaw` rows (header required, any column order, extra columns ignored).
 std::vector<Pose2> read_query_poses(const std::string& path) {
-  const auto lines = split(read_file(path), '\n');
-  std::size_t li = 0;
-  while (li < lines.size() && trim(lines[li]).empty()) ++li;
-  if (li == lines.size()) throw InputError(path + ": empty file (expected a header x,y,yaw)");
-  std::map<std::string, std::size_t> col;
-  const auto header = split(trim(lines[li]), ',');
-  for (std::size_t i = 0; i < header.size(); ++i) col[trim(header[i])] = i;
-  for (const char* c : {"x", "y", "yaw"})
-    if (!col.count(c))
-      throw InputError(path + ":" + std::to_string(li + 1) + ": missing column '" + c +
-                       "' (expected header x,y,yaw)");
   std::vector<Pose2> poses;
-  for (std::size_t i = li + 1; i < lines.size(); ++i) {
-    const std::string line = trim(lines[i]);
-    if (line.empty()) continue;
-    const auto cells = split(line, ',');
-    if (cells.size() != header.size())
-      throw InputError(path + ":" + std::to_string(i + 1) + ": expected " +
-                       std::to_string(header.size()) + " fields, got " + std::to_string(cells.size()));
-    double v[3];
-    const char* names[3] = {"x", "y", "yaw"};
-    for (int k = 0; k < 3; ++k) {
-      const auto d = parse_double(cells[col.at(names[k])]);
-      if (!d || !std::isfinite(*d))
-        throw InputError(path + ":" + std::to_string(i + 1) + ": column '" + names[k] +
-                         "': expected a finite number, got '" + trim(cells[col.at(names[k])]) + "'");
-      v[k] = *d;
-    }
+  for (const auto& v : parse_numeric_csv(read_file(path), path, {"x", "y", "yaw"}).values)
     poses.push_back({v[0], v[1], v[2]});
-  }
   return poses;
 }
 

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
+#include "uneven/core/csv.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/text.hpp"
 #include "uneven/core/types.hpp"
@@ -52,45 +52,20 @@ double Reference::distance_to_path(double x, double y, double t, double window_s
 }
 
 std::vector<TimedPose> parse_trajectory_csv(const std::string& text, const std::string& source) {
-  const auto lines = split(text, '\n');
-  std::size_t li = 0;
-  while (li < lines.size() && trim(lines[li]).empty()) ++li;
-  if (li == lines.size()) throw InputError(source + ": empty file (expected a header with t,x,y,yaw)");
-  const auto header = split(trim(lines[li]), ',');
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[trim(header[i])] = i;
-  const char* names[4] = {"t", "x", "y", "yaw"};
-  for (const char* c : names)
-    if (!col.count(c))
-      throw InputError(source + ":" + std::to_string(li + 1) + ": missing column '" + c +
-                       "' (expected a header with at least t,x,y,yaw)");
+  const NumericRows rows = parse_numeric_csv(text, source, {"t", "x", "y", "yaw"});
   std::vector<TimedPose> poses;
-  for (std::size_t i = li + 1; i < lines.size(); ++i) {
-    const std::string line = trim(lines[i]);
-    if (line.empty()) continue;
-    const auto cells = split(line, ',');
-    const std::string at = source + ":" + std::to_string(i + 1);
-    if (cells.size() != header.size())
-      throw InputError(at + ": expected " + std::to_string(header.size()) + " fields, got " +
-                       std::to_string(cells.size()));
-    double v[4];
-    for (int k = 0; k < 4; ++k) {
-      const std::string& cell = cells[col.at(names[k])];
-      const auto d = parse_double(cell);
-      if (!d || !std::isfinite(*d))
-        throw InputError(at + ": column '" + names[k] + "': expected a finite number, got '" + trim(cell) + "'");
-      v[k] = *d;
-    }
+  for (std::size_t i = 0; i < rows.values.size(); ++i) {
+    const auto& v = rows.values[i];
+    const std::string at = source + ":" + std::to_string(rows.lines[i]);
     if (!poses.empty() && !(v[0] > poses.back().t))
-      throw InputError(at + ": column 't': times must increase strictly (" + format_double(v[0]) +
-                       " after " + format_double(poses.back().t) + ")");
+      throw InputError(at + ": column 't': times must increase strictly (" + format_double(v[0]) + " after " +
+                       format_double(poses.back().t) + ")");
     if (std::abs(v[1]) > 1e7 || std::abs(v[2]) > 1e7 || std::abs(v[0]) > 1e7)
       throw InputError(at + ": coordinates or time beyond 1e7: not a trajectory in metres and seconds");
     poses.push_back({v[0], v[1], v[2], v[3]});
   }
   if (poses.size() < 2)
-    throw InputError(source + ": " + std::to_string(poses.size()) +
-                     " trajectory rows; at least two are needed");
+    throw InputError(source + ": " + std::to_string(poses.size()) + " trajectory rows; at least two are needed");
   return poses;
 }
 

@@ -174,7 +174,7 @@ TEST(TrajectoryCsv, BadInputIsRejectedWithFileLineAndColumn) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(error_of(""), "traj.csv: empty file (expected a header with t,x,y,yaw)");
+  EXPECT_EQ(error_of(""), "traj.csv: empty file (expected a header with at least t,x,y,yaw)");
   EXPECT_EQ(error_of("t,x,y\n0,0,0\n"), "traj.csv:1: missing column 'yaw' (expected a header with at least t,x,y,yaw)");
   EXPECT_EQ(error_of("t,x,y,yaw\n0,0,0,0\n0,1,0,0\n"),
             "traj.csv:3: column 't': times must increase strictly (0 after 0)");
