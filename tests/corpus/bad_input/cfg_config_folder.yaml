@@ -1,0 +1,2 @@
+terrain: small_hills.pcd
+config: !tag
