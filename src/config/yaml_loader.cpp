@@ -23,7 +23,7 @@ YAML::Node load_yaml_file(const std::string& path) {
   // A directory opens as a stream but fails on the first read, inside the parser (found by fuzzing:
   // an empty `config:` value resolves to the scenario's folder).
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw InputError(path + ": not a readable YAML file" +
                      (std::filesystem::is_directory(path, ec) ? std::string(" (it is a folder)") : std::string()));
   std::ifstream in(path);
