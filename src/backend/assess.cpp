@@ -38,11 +38,13 @@ std::vector<DenseSample> dense_samples(const std::vector<KinematicSample>& sampl
     if (map.sample(k.x, k.y, k.yaw, ts)) {
       d.on_map = true;
       d.z = ts.z;
-      d.vx = std::hypot(k.vx, k.vy) / ts.cos_phi_x;
+      // Signed: negative when reversing (the velocity points against the heading).
+      const double sign = k.vx * ct + k.vy * st < 0.0 ? -1.0 : 1.0;
+      d.vx = sign * std::hypot(k.vx, k.vy) / ts.cos_phi_x;
       const double at = k.ax * ct + k.ay * st, an = -k.ax * st + k.ay * ct;
       d.ax = at / ts.cos_phi_x + kGravity * ts.sin_vphi_x;
       d.ay = an / ts.cos_phi_y + kGravity * ts.sin_vphi_y;
-      d.kappa = d.vx > 0.05 ? (k.yaw_rate / ts.cos_xi) / d.vx : 0.0;
+      d.kappa = std::abs(d.vx) > 0.05 ? (k.yaw_rate / ts.cos_xi) / d.vx : 0.0;
       d.cos_xi = ts.cos_xi;
       d.sigma = ts.sigma;
     }
@@ -72,17 +74,18 @@ Assessment assess(const std::vector<KinematicSample>& kinematics, const mapping:
       a.left_map = true;
       continue;
     }
-    a.max_vx = std::max(a.max_vx, d.vx);
+    const double speed = std::abs(d.vx);
+    a.max_vx = std::max(a.max_vx, speed);
     a.max_ax = std::max(a.max_ax, std::abs(d.ax));
     a.max_ay = std::max(a.max_ay, std::abs(d.ay));
     a.min_cos_xi = std::min(a.min_cos_xi, d.cos_xi);
     a.max_sigma = std::max(a.max_sigma, d.sigma);
-    a.viol_speed = std::max(a.viol_speed, d.vx / lim.v_max_mps - 1.0);
+    a.viol_speed = std::max(a.viol_speed, speed / lim.v_max_mps - 1.0);
     a.viol_lon = std::max(a.viol_lon, std::abs(d.ax) / lim.a_lon_mps2 - 1.0);
     a.viol_lat = std::max(a.viol_lat, std::abs(d.ay) / lim.a_lat_mps2 - 1.0);
     a.viol_attitude = std::max(a.viol_attitude, (lim.c_min - d.cos_xi) / lim.c_min);
     a.viol_roughness = std::max(a.viol_roughness, d.sigma / lim.sigma_max - 1.0);
-    if (d.vx > 0.05) {
+    if (speed > 0.05) {
       const double kappa = std::abs(d.kappa);
       kappa_sum += kappa;
       ++kappa_count;

@@ -15,6 +15,9 @@
 namespace uneven::backend {
 namespace {
 
+/// Longer than any trajectory on a map: a total time beyond it means the solve diverged [s].
+constexpr double kMaxDurationS = 1e4;
+
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -248,6 +251,16 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   }
   // The returned trajectory is the final accepted iterate, re-checked densely.
   problem.evaluate(x.data(), nullptr, nullptr);
+  if (!(problem.cost_terms().time < kMaxDurationS)) {
+    // A diverged time would make the dense check allocate without bound.
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "the total time diverged (%.3g s; the initial guess had %.3g s)",
+                  problem.cost_terms().time, guess.total_time_s);
+    result.status = PlanStatus::kError;
+    result.message = buf;
+    result.time_ms = ms_since(t0);
+    return result;
+  }
   result.cost_jerk = problem.cost_terms().jerk;
   result.cost_roughness = problem.cost_terms().roughness;
   result.total_time_s = problem.cost_terms().time;
@@ -306,6 +319,81 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
   r.outer_iterations = outer;
   r.time_ms = ms_since(t0);
   return r;
+}
+
+namespace {
+
+/// Worse outcomes first: the joined trajectory carries its worst segment's status.
+int severity(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk: return 0;
+    case PlanStatus::kNotConverged: return 1;
+    case PlanStatus::kInfeasible: return 2;
+    case PlanStatus::kTimeout: return 3;
+    default: return 4;
+  }
+}
+
+}  // namespace
+
+BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
+                       const config::Config& config) {
+  if (segments.size() == 1) return optimize(segments.front(), map, config);
+  const auto t0 = std::chrono::steady_clock::now();
+  BackendResult joined;
+  if (segments.empty()) {
+    joined.message = "initial guess has no segments";
+    return joined;
+  }
+  joined.status = PlanStatus::kOk;
+  int worst = -1;
+  std::string worst_message;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    // The segments share the time limit; a segment that starts with none left still gets a
+    // minimal budget, so that it reports a timeout rather than no trajectory.
+    config::Config cfg = config;
+    cfg.backend.time_limit_s = std::max(1e-3, config.backend.time_limit_s - ms_since(t0) / 1000.0);
+    const BackendResult r = optimize(segments[i], map, cfg);
+    joined.evaluations += r.evaluations;
+    joined.outer_iterations += r.outer_iterations;
+    joined.residual = std::max(joined.residual, r.residual);
+    joined.cost_jerk += r.cost_jerk;
+    joined.cost_roughness += r.cost_roughness;
+    joined.total_time_s += r.total_time_s;
+    const std::string where = "segment " + std::to_string(i + 1) + "/" + std::to_string(segments.size()) +
+                              (segments[i].direction < 0 ? " (reverse)" : " (forward)");
+    if (severity(r.status) > worst) {
+      worst = severity(r.status);
+      joined.status = r.status;
+      worst_message = where + ": " + r.message;
+    }
+    if (!r.has_trajectory) {
+      joined.message = worst_message;
+      joined.time_ms = ms_since(t0);
+      return joined;  // nothing to join: the outcome is this segment's
+    }
+    joined.trajectory.append(r.trajectory);
+  }
+  joined.has_trajectory = true;
+  joined.assessment = assess(joined.trajectory, map, config);
+  const double viol = joined.assessment.max_rel_violation();
+  if (joined.status == PlanStatus::kOk && viol > 0.02) {
+    // Each segment passed on its own; a join cannot add a violation, but the check is the contract.
+    joined.status = PlanStatus::kInfeasible;
+    worst_message = "limits violated on dense resampling: " + joined.assessment.violated();
+  }
+  char buf[160];
+  const int reverse = static_cast<int>(std::count_if(segments.begin(), segments.end(),
+                                                     [](const InitialGuess& g) { return g.direction < 0; }));
+  if (joined.status == PlanStatus::kOk) {
+    std::snprintf(buf, sizeof buf, "converged in %zu segments (%d reverse; residual %.3g, worst dense violation %.3g)",
+                  segments.size(), reverse, joined.residual, viol);
+    joined.message = buf;
+  } else {
+    joined.message = worst_message;
+  }
+  joined.time_ms = ms_since(t0);
+  return joined;
 }
 
 }  // namespace uneven::backend

@@ -100,6 +100,10 @@ void validate(const Config& c) {
          "a grid of at most 4e8 cells (this one has " + format_double(cells) + ")");
 
   const auto& f = c.frontend;
+  if (f.planner == FrontEndKind::kHybridAStar && f.state_space == StateSpaceKind::kReedsShepp)
+    fail(c, "frontend.state_space", "reeds_shepp",
+         "dubins with frontend.planner = hybrid_astar (its primitives drive forward; Reeds-Shepp curves are "
+         "for the OMPL planners)");
   if (!(f.max_iterations >= 1))
     fail(c, "frontend.max_iterations", std::to_string(f.max_iterations), "an integer >= 1");
   if (!(f.refine_iterations >= 0))

@@ -25,4 +25,17 @@ Eigen::VectorXd PiecewiseQuintic::eval(double t, int order) const {
   return out;
 }
 
+void PiecewiseQuintic::append(const PiecewiseQuintic& next) {
+  if (pieces() == 0) {
+    *this = next;
+    return;
+  }
+  const Eigen::Index n = durations.size(), m = next.durations.size();
+  durations.conservativeResize(n + m);
+  durations.tail(m) = next.durations;
+  const Eigen::Index rows = coeffs.rows();
+  coeffs.conservativeResize(rows + next.coeffs.rows(), Eigen::NoChange);
+  coeffs.bottomRows(next.coeffs.rows()) = next.coeffs;
+}
+
 }  // namespace uneven

@@ -6,7 +6,13 @@
 
 namespace uneven::frontend {
 
-InitialGuess make_initial_guess(const Path& path, const config::BackendConfig& be) {
+namespace {
+
+constexpr int kMinPieces = 3;
+
+/// The guess for one direction segment; `stop_start` / `stop_goal`: zero velocity there (a cusp).
+InitialGuess guess_for(const Path& path, const config::BackendConfig& be, int direction, bool stop_start,
+                       bool stop_goal) {
   assert(path.size() >= 2);
   // Cumulative arc length and unwrapped yaw (continuous, so the yaw polynomials never jump 2 pi).
   std::vector<double> s(path.size(), 0.0), yaw(path.size(), path.front().yaw);
@@ -29,7 +35,9 @@ InitialGuess make_initial_guess(const Path& path, const config::BackendConfig& b
   };
   InitialGuess g;
   g.length_m = length;
-  const int m = std::max(1, static_cast<int>(std::lround(length / be.piece_length_m)));
+  // At least three pieces: one quintic between fixed ends has no freedom left to follow the
+  // path's heading (short Reeds-Shepp manoeuvres stayed not converged on side slip with one).
+  const int m = std::max(kMinPieces, static_cast<int>(std::lround(length / be.piece_length_m)));
   const int omega = be.yaw_pieces_per_piece * m;
   for (int i = 0; i <= m; ++i) {
     double x, y, th;
@@ -47,9 +55,33 @@ InitialGuess make_initial_guess(const Path& path, const config::BackendConfig& b
   g.yaw.front() = yaw.front();
   g.yaw.back() = yaw.back();
   g.total_time_s = be.time_factor * length / be.mean_speed_mps;
-  g.start_velocity = be.boundary_speed_mps * Eigen::Vector2d(std::cos(yaw.front()), std::sin(yaw.front()));
-  g.goal_velocity = be.boundary_speed_mps * Eigen::Vector2d(std::cos(yaw.back()), std::sin(yaw.back()));
+  g.direction = direction;
+  const double v0 = stop_start ? 0.0 : direction * be.boundary_speed_mps;
+  const double v1 = stop_goal ? 0.0 : direction * be.boundary_speed_mps;
+  g.start_velocity = v0 * Eigen::Vector2d(std::cos(yaw.front()), std::sin(yaw.front()));
+  g.goal_velocity = v1 * Eigen::Vector2d(std::cos(yaw.back()), std::sin(yaw.back()));
   return g;
+}
+
+}  // namespace
+
+InitialGuess make_initial_guess(const Path& path, const config::BackendConfig& be) {
+  return guess_for(path, be, 1, false, false);
+}
+
+std::vector<InitialGuess> make_initial_guesses(const Path& path, const config::BackendConfig& be,
+                                               const config::LimitsConfig& limits) {
+  const std::vector<PathSegment> segments = split_at_cusps(path);
+  std::vector<InitialGuess> out;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const bool stop_start = i > 0, stop_goal = i + 1 < segments.size();
+    InitialGuess g = guess_for(segments[i].poses, be, segments[i].direction, stop_start, stop_goal);
+    // Minimum-jerk rest to rest over L in T peaks at 5.77 L / T^2.
+    if (stop_start || stop_goal)
+      g.total_time_s = std::max(g.total_time_s, std::sqrt(5.77 * g.length_m / (0.5 * limits.a_lon_mps2)));
+    out.push_back(std::move(g));
+  }
+  return out;
 }
 
 }  // namespace uneven::frontend

@@ -1,10 +1,11 @@
-// OMPL front ends: RRT*, informed RRT* and BIT* on the Dubins state space, with validity from
-// the pose map. Every OMPL type stays in this file.
+// OMPL front ends: RRT*, informed RRT* and BIT* on the Dubins or the Reeds-Shepp state space,
+// with validity from the pose map. Every OMPL type stays in this file.
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/datastructures/NearestNeighbors.h>
 #include <ompl/geometric/PathGeometric.h>
@@ -107,8 +108,24 @@ void set_pose(ob::State* st, const Pose2& p) {
   s->setYaw(p.yaw);
 }
 
+/// A pose on a curve and its arc length from the curve's start [m].
+struct CurvePoint {
+  Pose2 pose;
+  double s;
+};
+
+/// What validation and densification need from a state space of bounded-curvature curves.
+class CurveSampler {
+ public:
+  virtual ~CurveSampler() = default;
+  /// Poses along the curve from a to b at most `step` apart along it: after a, ending exactly at b,
+  /// with every cusp (a change of driving direction) as a sample of its own, so that straight
+  /// interpolation between neighbours never crosses one. Returns the curve's length [m].
+  virtual double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const = 0;
+};
+
 /// SE(2) with Dubins distances and interpolation along Dubins curves (our DubinsPath).
-class DubinsSpace : public ob::SE2StateSpace {
+class DubinsSpace : public ob::SE2StateSpace, public CurveSampler {
  public:
   explicit DubinsSpace(double radius) : radius_(radius) { setName("UnevenDubins" + getName()); }
   double distance(const ob::State* a, const ob::State* b) const override {
@@ -127,18 +144,64 @@ class DubinsSpace : public ob::SE2StateSpace {
     StateSpace::sanityChecks(std::numeric_limits<double>::epsilon(),
                              std::numeric_limits<float>::epsilon(), flags);
   }
-  double radius() const { return radius_; }
+  double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const override {
+    out.clear();
+    const DubinsPath path(a, b, radius_);
+    const double len = path.length();
+    const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
+    for (int i = 1; i < n; ++i) out.push_back({path.at(len * i / n), len * i / n});
+    out.push_back({b, len});
+    return len;
+  }
 
  private:
   double radius_;
 };
 
-/// Checks a motion along its Dubins curve: samples at most `step` apart, and every cell the curve
-/// can touch between consecutive samples (PoseChecker::segment_valid), end state included.
-class DubinsValidator : public ob::MotionValidator {
+/// OMPL's Reeds-Shepp space (forward and reverse; its curves were checked against their end
+/// poses on 3 million random pairs, exact to 2e-14), sampled segment by segment so that each
+/// cusp is a sample.
+class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
  public:
-  DubinsValidator(const ob::SpaceInformationPtr& si, const PoseChecker& checker, double radius, double step)
-      : ob::MotionValidator(si), checker_(checker), radius_(radius), step_(step),
+  explicit ReedsSheppSpace(double radius) : ob::ReedsSheppStateSpace(radius) {}
+  double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const override {
+    out.clear();
+    ob::State* from = allocState();
+    ob::State* to = allocState();
+    ob::State* tmp = allocState();
+    set_pose(from, a);
+    set_pose(to, b);
+    const ReedsSheppPath path = reedsShepp(from, to);
+    const double total = path.length();  // in turning radii
+    double done = 0.0;
+    for (int k = 0; k < 5 && total > 0.0; ++k) {
+      const double seg = std::abs(path.length_[k]);
+      if (seg <= 0.0) continue;
+      const int n = std::max(1, static_cast<int>(std::ceil(seg * rho_ / step)));
+      for (int i = 1; i <= n; ++i) {
+        const double s = done + seg * i / n;
+        interpolate(from, path, std::min(1.0, s / total), tmp);
+        out.push_back({pose_of(tmp), s * rho_});
+      }
+      done += seg;
+    }
+    if (out.empty()) out.push_back({b, 0.0});
+    out.back().pose = b;  // exactly
+    freeState(from);
+    freeState(to);
+    freeState(tmp);
+    return total * rho_;
+  }
+};
+
+/// Checks a motion along its curve: samples at most `step` apart (cusps included), and every cell
+/// the curve can touch between consecutive samples (PoseChecker::segment_valid), end state
+/// included.
+class CurveValidator : public ob::MotionValidator {
+ public:
+  CurveValidator(const ob::SpaceInformationPtr& si, const CurveSampler& curves, const PoseChecker& checker,
+                 double radius, double step)
+      : ob::MotionValidator(si), curves_(curves), checker_(checker), step_(step),
         pad_(segment_pad(step, 1.0 / radius)) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     std::pair<ob::State*, double> unused{nullptr, 0.0};
@@ -151,36 +214,36 @@ class DubinsValidator : public ob::MotionValidator {
 
  private:
   bool check(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const {
-    const DubinsPath path(pose_of(s1), pose_of(s2), radius_);
-    const double len = path.length();
-    const int n = std::max(1, static_cast<int>(std::ceil(len / step_)));
+    const double len = curves_.sample(pose_of(s1), pose_of(s2), step_, points_);
     Pose2 prev = pose_of(s1);
+    double prev_s = 0.0;
     bool ok = true;
-    int i = 1;
-    for (; i <= n; ++i) {
-      const Pose2 cur = i == n ? pose_of(s2) : path.at(len * i / n);
-      if (!checker_.segment_valid(prev, cur, pad_.xy, pad_.yaw)) {
+    for (const CurvePoint& p : points_) {
+      if (!checker_.segment_valid(prev, p.pose, pad_.xy, pad_.yaw)) {
         ok = false;
         break;
       }
-      prev = cur;
+      prev = p.pose;
+      prev_s = p.s;
     }
     if (!ok && last_valid.first) {
-      const double t = static_cast<double>(i - 1) / n;
-      set_pose(last_valid.first, path.at(len * t));
-      last_valid.second = t;
+      set_pose(last_valid.first, prev);
+      last_valid.second = len > 0.0 ? prev_s / len : 0.0;
     }
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
+  const CurveSampler& curves_;
   const PoseChecker& checker_;
-  double radius_, step_;
+  double step_;
   SegmentPad pad_;
+  mutable std::vector<CurvePoint> points_;  // one planner, one thread: a reused buffer
 };
 
-/// Exact nearest neighbours under the Dubins distance: elements are bucketed by (x, y), and
-/// since a Dubins path is never shorter than the straight line, rings of buckets are searched
-/// outward until the next ring is farther (in the plane) than the k-th best Dubins distance.
+/// Exact nearest neighbours under the curve distance (Dubins or Reeds-Shepp): elements are
+/// bucketed by (x, y), and since such a curve is never shorter than the straight line, rings of
+/// buckets are searched outward until the next ring is farther (in the plane) than the k-th best
+/// curve distance.
 /// Each distance is computed once per query (OMPL's linear structure re-computes them inside a
 /// sort), and ties keep insertion order, so results are deterministic.
 template <typename T>
@@ -262,10 +325,16 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     const auto [qx, qy] = cell_of(q);
     const int max_ring = std::max({qx - lo_x_, hi_x_ - qx, qy - lo_y_, hi_y_ - qy, 0});
     std::priority_queue<Hit> best;  // max-heap of the k best so far
+    const auto [px, py] = xy_(q);
     auto consider = [&](int cx, int cy) {
       const auto it = cells_.find(key(cx, cy));
       if (it == cells_.end()) return;
       for (const Item& item : it->second) {
+        // The straight line is a lower bound: skip the curve (tens of trigonometric calls for
+        // Reeds-Shepp) when even it cannot enter the result (equal may still win a tie on seq).
+        const auto [ix, iy] = xy_(item.value);
+        const double lower = std::hypot(ix - px, iy - py);
+        if (lower > radius || (best.size() == k && lower > best.top().d)) continue;
         const double d = this->distFun_(item.value, q);
         if (d > radius) continue;
         const Hit h{d, item.seq, item.value};
@@ -372,7 +441,17 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   const auto& fc = config_.frontend;
   const mapping::GridSpec& g = map_.spec();
 
-  auto space = std::make_shared<DubinsSpace>(radius_m_);
+  std::shared_ptr<ob::SE2StateSpace> space;
+  const CurveSampler* curves = nullptr;
+  if (fc.state_space == config::StateSpaceKind::kReedsShepp) {
+    auto rs = std::make_shared<ReedsSheppSpace>(radius_m_);
+    curves = rs.get();
+    space = rs;
+  } else {
+    auto dubins = std::make_shared<DubinsSpace>(radius_m_);
+    curves = dubins.get();
+    space = dubins;
+  }
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, g.x_min);
   bounds.setHigh(0, g.x_max());
@@ -389,8 +468,8 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     const auto* s = st->as<ob::SE2StateSpace::StateType>();
     return checker.valid(s->getX(), s->getY(), s->getYaw());
   });
-  // Motions are checked every step_m_ along the Dubins curve (a fraction of a grid cell).
-  si->setMotionValidator(std::make_shared<DubinsValidator>(si, checker_, radius_m_, step_m_));
+  // Motions are checked every step_m_ along the curve (a fraction of a grid cell).
+  si->setMotionValidator(std::make_shared<CurveValidator>(si, *curves, checker_, radius_m_, step_m_));
   si->setStateValidityCheckingResolution(step_m_ / space->getMaximumExtent());
   si->setup();
 
@@ -458,8 +537,8 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
   std::vector<const ob::State*> states(solution->getStates().begin(), solution->getStates().end());
   if (fc.simplify) {
-    // Greedy shortcutting: from each kept state, jump to the farthest state the Dubins curve
-    // reaches validly. Deterministic, and never longer (a Dubins curve is the shortest).
+    // Greedy shortcutting: from each kept state, jump to the farthest state the curve reaches
+    // validly. Deterministic, and never longer (Dubins and Reeds-Shepp curves are the shortest).
     std::vector<const ob::State*> kept{states.front()};
     std::size_t i = 0;
     while (i + 1 < states.size()) {
@@ -470,26 +549,14 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     }
     states = kept;
   }
-  // Densify along the curves, ending exactly at the goal.
-  ob::State* tmp = space->allocState();
-  Path path;
-  auto push = [&path](const ob::State* st) {
-    const auto* q = st->as<ob::SE2StateSpace::StateType>();
-    path.push_back({q->getX(), q->getY(), q->getYaw()});
-  };
+  // Densify along the curves (cusps included), ending exactly at the goal.
+  Path path{pose_of(states.front())};
+  std::vector<CurvePoint> points;
   double length = 0.0;
-  push(states.front());
   for (std::size_t k = 0; k + 1 < states.size(); ++k) {
-    const double d = space->distance(states[k], states[k + 1]);
-    length += d;
-    const int n = std::max(1, static_cast<int>(std::ceil(d / step_m_)));
-    for (int m = 1; m < n; ++m) {
-      space->interpolate(states[k], states[k + 1], static_cast<double>(m) / n, tmp);
-      push(tmp);
-    }
-    push(states[k + 1]);
+    length += curves->sample(pose_of(states[k]), pose_of(states[k + 1]), step_m_, points);
+    for (const CurvePoint& p : points) path.push_back(p.pose);
   }
-  space->freeState(tmp);
   path.front() = {start.x, start.y, wrap_angle(start.yaw)};
   path.back() = {goal.x, goal.y, wrap_angle(goal.yaw)};
   result.status = PlanStatus::kOk;

@@ -24,9 +24,10 @@ PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
     r.plan_ms = r.front_end_ms;
     return r;
   }
-  const InitialGuess guess = frontend::make_initial_guess(r.front.path, config.backend);
+  // One guess per direction of travel (a single one for forward-only front ends).
+  const std::vector<InitialGuess> guesses = frontend::make_initial_guesses(r.front.path, config.backend, config.limits);
   const auto t2 = std::chrono::steady_clock::now();
-  r.back = backend::optimize(guess, map, config);
+  r.back = backend::optimize(guesses, map, config);
   const auto t3 = std::chrono::steady_clock::now();
   r.back_end_ms = ms(t2, t3);
   r.plan_ms = ms(t0, t3);

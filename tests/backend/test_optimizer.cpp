@@ -38,6 +38,70 @@ TEST(Optimizer, StraightFlatCaseHasASymmetricSpeedProfile) {
   EXPECT_LT((r.trajectory.xy.eval(T, 0) - Eigen::Vector2d(1.5, 0.0)).norm(), 1e-6);
 }
 
+/// A straight path from a to b driven in reverse: the heading points from b to a.
+Path reverse_path(Eigen::Vector2d a, Eigen::Vector2d b) {
+  Path p = test::straight_path(a, b);
+  for (Pose2& q : p) q.yaw = wrap_angle(q.yaw + kPi);
+  return p;
+}
+
+TEST(Optimizer, ReversingStraightIsTheMirrorOfDrivingForward) {
+  const mapping::TerrainMap map = test::plane_map(0.0, 2.0);
+  const config::Config cfg = test_config();
+  const auto guesses = frontend::make_initial_guesses(reverse_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend, cfg.limits);
+  ASSERT_EQ(guesses.size(), 1u);
+  EXPECT_EQ(guesses[0].direction, -1);
+  const BackendResult r = optimize(guesses, map, cfg);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
+  EXPECT_LE(r.assessment.max_rel_violation(), 0.02);
+  EXPECT_NEAR(r.assessment.max_vx, cfg.limits.v_max_mps, 0.02);
+  EXPECT_LT(r.assessment.kappa_max, 0.01);
+  // The body-frame speed is negative all the way, symmetric in time.
+  const auto dense = dense_samples(r.trajectory, map);
+  for (std::size_t i = 1; i + 1 < dense.size(); ++i) ASSERT_LT(dense[i].vx, 0.0) << dense[i].t;
+  const double T = r.trajectory.duration();
+  for (double f : {0.05, 0.2, 0.35})
+    EXPECT_NEAR(r.trajectory.xy.eval(f * T, 1).norm(), r.trajectory.xy.eval((1 - f) * T, 1).norm(), 0.01);
+  // Forward over the same line takes about the same time (the problem is direction-agnostic;
+  // both solves stop at the residual tolerance, not at the exact optimum: 2.2 % apart measured).
+  const BackendResult fwd = optimize(frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend), map, cfg);
+  ASSERT_EQ(fwd.status, PlanStatus::kOk) << fwd.message;
+  EXPECT_NEAR(T, fwd.trajectory.duration(), 0.05 * T);
+}
+
+TEST(Optimizer, CuspStopsAndJoinsTheSegmentsContinuously) {
+  // Forward from x = -1.5 to 0.5 (heading 0), then reverse to x = -0.5 with the same heading.
+  const mapping::TerrainMap map = test::plane_map(0.0, 2.0);
+  const config::Config cfg = test_config();
+  Path path = test::straight_path({-1.5, 0.0}, {0.5, 0.0});
+  const Path back = reverse_path({0.5, 0.0}, {-0.5, 0.0});
+  path.insert(path.end(), back.begin() + 1, back.end());
+  const auto guesses = frontend::make_initial_guesses(path, cfg.backend, cfg.limits);
+  ASSERT_EQ(guesses.size(), 2u);
+  const BackendResult r = optimize(guesses, map, cfg);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
+  EXPECT_LE(r.assessment.max_rel_violation(), 0.02);
+  EXPECT_NE(r.message.find("2 segments (1 reverse"), std::string::npos) << r.message;
+  const auto& xy = r.trajectory.xy;
+  EXPECT_EQ(xy.pieces(), guesses[0].xy_pieces() + guesses[1].xy_pieces());
+  EXPECT_EQ(r.trajectory.yaw.pieces(), guesses[0].yaw_pieces() + guesses[1].yaw_pieces());
+  // The join: at rest at x = 0.5, position and velocity continuous.
+  double t_cusp = 0.0;
+  for (int i = 0; i < guesses[0].xy_pieces(); ++i) t_cusp += xy.durations[i];
+  EXPECT_NEAR(xy.eval(t_cusp, 0).x(), 0.5, 1e-6);
+  EXPECT_LT(xy.eval(t_cusp - 1e-9, 1).norm(), 1e-6);
+  EXPECT_LT(xy.eval(t_cusp + 1e-9, 1).norm(), 1e-6);
+  EXPECT_NEAR(r.trajectory.yaw.eval(t_cusp - 1e-9, 0)[0], r.trajectory.yaw.eval(t_cusp + 1e-9, 0)[0], 1e-6);
+  // Forward before the cusp, reverse after it; ends at x = -0.5.
+  const auto dense = dense_samples(r.trajectory, map);
+  for (const auto& d : dense) {
+    if (d.t > 0.05 && d.t < t_cusp - 0.05) ASSERT_GT(d.vx, 0.0) << d.t;
+    if (d.t > t_cusp + 0.05 && d.t < r.trajectory.duration() - 0.05) ASSERT_LT(d.vx, 0.0) << d.t;
+  }
+  EXPECT_NEAR(xy.eval(r.trajectory.duration(), 0).x(), -0.5, 1e-6);
+  EXPECT_NEAR(r.total_time_s, r.trajectory.duration(), 1e-9);
+}
+
 TEST(Optimizer, FullModelRespectsBodyFrameLimitsOnASlopeWhereFlatDoesNot) {
   // Driving up a 20 degree slope: the body-frame speed is |v| / cos(pitch) and gravity adds
   // g sin(pitch) = 3.4 m/s^2 to the longitudinal acceleration. With a_lon = 4 m/s^2, a flat model

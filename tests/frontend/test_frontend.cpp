@@ -4,6 +4,7 @@
 
 #include "../mapping/map_fixtures.hpp"
 #include "test_support.hpp"
+#include "uneven/core/error.hpp"
 #include "uneven/frontend/front_end.hpp"
 #include "uneven/frontend/initial_guess.hpp"
 
@@ -141,6 +142,118 @@ TEST(FrontEndSeeds, SameSeedSamePathDifferentSeedDifferentPath) {
   bool differs = a.path.size() != c.path.size();
   for (std::size_t i = 0; !differs && i < a.path.size(); ++i) differs = a.path[i].x != c.path[i].x;
   EXPECT_TRUE(differs);
+}
+
+/// Moves of a path against its heading: the number of reversing steps.
+int reversing_steps(const Path& path) {
+  int n = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double mid = path[i - 1].yaw + 0.5 * wrap_angle(path[i].yaw - path[i - 1].yaw);
+    n += (path[i].x - path[i - 1].x) * std::cos(mid) + (path[i].y - path[i - 1].y) * std::sin(mid) < -1e-9;
+  }
+  return n;
+}
+
+TEST(ReedsShepp, ReversesOutOfABorderAForwardCarCannotLeave) {
+  // 0.2 m from the border, facing it: a forward car needs one turning radius (0.57 m) to turn
+  // away, so it has no path; a car that may reverse backs out and turns.
+  const mapping::TerrainMap map = obstacle_map(false);
+  config::Config cfg = planner_config(config::FrontEndKind::kRrtStar);
+  cfg.frontend.max_iterations = 3000;
+  const Pose2 start{2.3, 0.4, 0.0}, goal{-2.0, 0.0, kPi};
+  const FrontEndResult forward = make_front_end(cfg, map)->plan(start, goal, 5);
+  EXPECT_EQ(forward.status, PlanStatus::kNoPath) << forward.message;
+
+  cfg.frontend.state_space = config::StateSpaceKind::kReedsShepp;
+  const auto fe = make_front_end(cfg, map);
+  const FrontEndResult r = fe->plan(start, goal, 5);
+  ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
+  EXPECT_DOUBLE_EQ(r.path.front().x, start.x);
+  EXPECT_DOUBLE_EQ(r.path.back().x, goal.x);
+  EXPECT_DOUBLE_EQ(r.path.back().yaw, wrap_angle(goal.yaw));
+  const PoseChecker checker(map, cfg.frontend.occupancy);
+  EXPECT_EQ(first_invalid_pose(checker, r.path, 0.005), -1);
+  EXPECT_GT(reversing_steps(r.path), 10);
+  const auto segments = split_at_cusps(r.path);
+  ASSERT_GE(segments.size(), 2u);
+  EXPECT_EQ(segments.front().direction, -1);  // it must back away from the border first
+  // Within the turning radius on both sides of every cusp (with sampling slack).
+  const double kappa_max = 1.0 / turning_radius(cfg.vehicle);
+  for (std::size_t i = 1; i < r.path.size(); ++i) {
+    const double ds = std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
+    if (ds > 1e-4) EXPECT_LE(std::abs(wrap_angle(r.path[i].yaw - r.path[i - 1].yaw)) / ds, kappa_max * 1.05 + 1e-3);
+  }
+  // Same seed, same path; another seed, another path.
+  const FrontEndResult again = fe->plan(start, goal, 5), other = fe->plan(start, goal, 6);
+  ASSERT_EQ(again.path.size(), r.path.size());
+  for (std::size_t i = 0; i < r.path.size(); ++i) EXPECT_EQ(again.path[i].x, r.path[i].x);
+  ASSERT_EQ(other.status, PlanStatus::kOk);
+  bool differs = other.path.size() != r.path.size();
+  for (std::size_t i = 0; !differs && i < r.path.size(); ++i) differs = other.path[i].x != r.path[i].x;
+  EXPECT_TRUE(differs);
+}
+
+TEST(ReedsShepp, HybridAStarRefusesItInTheConfiguration) {
+  config::Config cfg;
+  cfg.frontend.planner = config::FrontEndKind::kHybridAStar;
+  cfg.frontend.state_space = config::StateSpaceKind::kReedsShepp;
+  try {
+    config::validate(cfg);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frontend.state_space"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SplitAtCusps, DirectionsCuspsAndContinuousYaw) {
+  // Heading pi (written as +-pi alternately), forward 1 m along -x, then reversing 0.5 m back
+  // along +x with the same heading.
+  Path path;
+  for (int i = 0; i <= 100; ++i) path.push_back({-0.01 * i, 0.0, i % 2 ? -kPi + 1e-4 : kPi - 1e-4});
+  for (int i = 1; i <= 50; ++i) path.push_back({-1.0 + 0.01 * i, 0.0, kPi - 1e-4});
+  const auto seg = split_at_cusps(path);
+  ASSERT_EQ(seg.size(), 2u);
+  EXPECT_EQ(seg[0].direction, 1);
+  EXPECT_EQ(seg[1].direction, -1);
+  EXPECT_EQ(seg[0].poses.size(), 101u);
+  EXPECT_EQ(seg[1].poses.size(), 51u);
+  EXPECT_DOUBLE_EQ(seg[0].poses.back().x, -1.0);  // the cusp ends one and starts the other
+  EXPECT_DOUBLE_EQ(seg[1].poses.front().x, -1.0);
+  for (const auto& s : seg)
+    for (const Pose2& q : s.poses) EXPECT_NEAR(q.yaw, kPi - 1e-4, 3e-4);  // unwrapped, no 2 pi jump
+  // A 0.1 mm step back inside a forward stretch is noise, not a manoeuvre.
+  Path wiggle;
+  for (int i = 0; i <= 50; ++i) wiggle.push_back({0.01 * i, 0.0, 0.0});
+  wiggle.push_back({0.5 - 1e-4, 0.0, 0.0});
+  for (int i = 1; i <= 50; ++i) wiggle.push_back({0.5 + 0.01 * i, 0.0, 0.0});
+  const auto one = split_at_cusps(wiggle);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].direction, 1);
+  EXPECT_EQ(one[0].poses.size(), wiggle.size());
+}
+
+TEST(InitialGuess, ReverseSegmentsPointAgainstTheHeadingAndStopAtCusps) {
+  Path path;  // heading 0: forward to x = 1, then reverse to x = 0.4
+  for (int i = 0; i <= 100; ++i) path.push_back({0.01 * i, 0.0, 0.0});
+  for (int i = 1; i <= 60; ++i) path.push_back({1.0 - 0.01 * i, 0.0, 0.0});
+  config::BackendConfig be;
+  const auto g = make_initial_guesses(path, be, config::LimitsConfig{});
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(g[0].direction, 1);
+  EXPECT_EQ(g[1].direction, -1);
+  EXPECT_NEAR(g[0].start_velocity.x(), 0.05, 1e-12);
+  EXPECT_EQ(g[0].goal_velocity.norm(), 0.0);  // stops at the cusp
+  EXPECT_EQ(g[1].start_velocity.norm(), 0.0);
+  EXPECT_NEAR(g[1].goal_velocity.x(), -0.05, 1e-12);  // still reversing at the goal
+  EXPECT_NEAR(g[0].length_m, 1.0, 1e-9);
+  EXPECT_NEAR(g[1].length_m, 0.6, 1e-9);
+  EXPECT_DOUBLE_EQ(g[1].xy.front().x(), 1.0);
+  EXPECT_DOUBLE_EQ(g[1].xy.back().x(), 0.4);
+  // A forward path gives exactly the single guess.
+  path.resize(101);
+  const auto f = make_initial_guesses(path, be, config::LimitsConfig{});
+  ASSERT_EQ(f.size(), 1u);
+  EXPECT_NEAR(f[0].goal_velocity.x(), 0.05, 1e-12);
 }
 
 TEST(InitialGuess, WaypointsByArcLengthAndUnwrappedYaw) {

@@ -115,6 +115,23 @@ TEST(Tracking, FeasibleTrajectoryOnFlatGroundIsTrackedWithinACentimetre) {
   // (Speed against real time is a benchmark figure: summary.csv's realtime_factor_median.)
 }
 
+TEST(Tracking, ReversingIsTrackedAsWellAsDrivingForward) {
+  // The S-curve of the test above, driven backwards: the same positions with the heading turned
+  // by pi, so the reference speed is -0.4 m/s and the steering mirrored.
+  config::Config c = flat_config();
+  const Ground ground(plane_points(0.0), c.mapping);
+  auto poses = drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
+  for (TimedPose& p : poses) p.yaw += kPi;
+  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m, c.vehicle.max_steer_rad);
+  EXPECT_LT(ref.at(4.0).v, -0.3);
+  const auto r = tracking::track(ref, ground.fitter(), c, 1, true);
+  EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
+  EXPECT_LT(r.error_mean_m, 0.01);
+  EXPECT_LT(r.error_max_m, 0.03);
+  for (const auto& row : r.log)
+    if (row.t > 0.5 && row.t < 7.5) ASSERT_LT(row.v, 0.0) << row.t;  // the robot drives backwards
+}
+
 TEST(Tracking, TooFastReferenceDivergesAndCountsAtTheBound) {
   config::Config c = flat_config();
   c.tracking.divergence_m = 0.3;

@@ -33,4 +33,12 @@ struct BackendResult {
 BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
                        const config::Config& config);
 
+/// Optimises a path with cusps: one guess per direction of travel (frontend::
+/// make_initial_guesses), each solved in order within one backend.time_limit_s, and joined into
+/// one trajectory (continuous position, yaw and velocity; the robot stops at each cusp). The
+/// status is the worst segment's (error, timeout, infeasible, not converged, ok, in that order);
+/// the assessment, costs and counts are the joined trajectory's. One guess = optimize(guess).
+BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
+                       const config::Config& config);
+
 }  // namespace uneven::backend

@@ -51,12 +51,16 @@ struct MappingConfig {
 
 enum class FrontEndKind { kRrtStar, kInformedRrtStar, kBitStar, kHybridAStar };
 enum class OccupancyRule { kYawAware, kAnyYaw };
+/// The sampling planners' curves: forward only (Dubins) or forward and reverse (Reeds-Shepp; the
+/// path is split at its cusps and each direction is optimised as its own trajectory segment).
+enum class StateSpaceKind { kDubins, kReedsShepp };
 
 /// Front end: the initial path (DESIGN.md section 3). Budgets that decide results are counts;
 /// the time limit is a safety net that yields a `timeout` outcome.
 struct FrontendConfig {
   FrontEndKind planner = FrontEndKind::kRrtStar;
   OccupancyRule occupancy = OccupancyRule::kYawAware;  ///< kAnyYaw: the authors' rule
+  StateSpaceKind state_space = StateSpaceKind::kDubins;  ///< OMPL planners only
   std::uint64_t seed = 1;            ///< combined with the pair id: one RNG stream per pair
   int max_iterations = 5000;         ///< sampling planners: iterations before "no path"
   int refine_iterations = 50;        ///< sampling planners: iterations after the first solution

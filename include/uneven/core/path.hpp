@@ -14,6 +14,19 @@ using Path = std::vector<Pose2>;
 /// Arc length of a path [m].
 double path_length(const Path& path);
 
+/// A stretch of a path driven in one direction: +1 forward (moving along the heading), -1 reverse.
+struct PathSegment {
+  Path poses;
+  int direction = 1;
+};
+
+/// Splits a path at its cusps, where the motion changes sign relative to the heading; the cusp
+/// pose ends one segment and starts the next. A step's direction is the sign of its chord along
+/// the mean heading of its ends (exact on arcs and lines), so the cusp poses must be in the path
+/// (the front ends put them there). Yaw is unwrapped along the whole path, so the segments'
+/// yaws join continuously. Zero-length steps take the direction of the step before.
+std::vector<PathSegment> split_at_cusps(const Path& path);
+
 /// What the back end starts from (DESIGN.md section 3): interior and boundary waypoints by arc
 /// length, an unwrapped yaw sequence, a total time and boundary conditions.
 struct InitialGuess {
@@ -23,6 +36,7 @@ struct InitialGuess {
   Eigen::Vector2d start_velocity = Eigen::Vector2d::Zero();  ///< [m/s], along the start heading
   Eigen::Vector2d goal_velocity = Eigen::Vector2d::Zero();   ///< [m/s], along the goal heading
   double length_m = 0.0;
+  int direction = 1;                 ///< +1 forward, -1 reverse (velocities against the heading)
   int xy_pieces() const { return static_cast<int>(xy.size()) - 1; }
   int yaw_pieces() const { return static_cast<int>(yaw.size()) - 1; }
 };

@@ -16,6 +16,8 @@ struct PiecewiseQuintic {
   double total_duration() const { return durations.sum(); }
   /// Derivative `order` (0..5) at global time t (clamped to [0, total]), per channel.
   Eigen::VectorXd eval(double t, int order) const;
+  /// Appends `next`'s pieces (same channels) after this one's end.
+  void append(const PiecewiseQuintic& next);
 };
 
 /// A time-stamped planar pose: a trajectory given as samples (CSV input, other planners).
@@ -28,6 +30,11 @@ struct Trajectory {
   PiecewiseQuintic xy;   ///< 2 channels [m]
   PiecewiseQuintic yaw;  ///< 1 channel [rad], unwrapped
   double duration() const { return xy.total_duration(); }
+  /// Appends `next` (which should start where this one ends) after this one's end.
+  void append(const Trajectory& next) {
+    xy.append(next.xy);
+    yaw.append(next.yaw);
+  }
 };
 
 }  // namespace uneven
