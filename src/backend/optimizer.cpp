@@ -353,6 +353,13 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     // minimal budget, so that it reports a timeout rather than no trajectory.
     config::Config cfg = config;
     cfg.backend.time_limit_s = std::max(1e-3, config.backend.time_limit_s - ms_since(t0) / 1000.0);
+    if (log::level() <= log::Level::kDebug) {
+      char line[160];
+      std::snprintf(line, sizeof line, "segment %zu/%zu: %s, %.3f m, %d x-y pieces, initial time %.3f s", i + 1,
+                    segments.size(), segments[i].direction < 0 ? "reverse" : "forward", segments[i].length_m,
+                    segments[i].xy_pieces(), segments[i].total_time_s);
+      log::debug(line);
+    }
     const BackendResult r = optimize(segments[i], map, cfg);
     joined.evaluations += r.evaluations;
     joined.outer_iterations += r.outer_iterations;

@@ -86,6 +86,30 @@ TEST_F(ProblemTest, AugmentedLagrangianGradientIncludingSwitchPoints) {
   check_gradient(p, x, &pen);
 }
 
+TEST_F(ProblemTest, AugmentedLagrangianGradientOnBothSidesOfACusp) {
+  // The S-curve forward, then back along it in reverse: each segment starts or ends at rest,
+  // where |v| -> 0 in the speed and curvature terms.
+  config::Config cfg;
+  cfg.backend.samples_per_piece = 6;
+  Path path = test::s_path();
+  const Path forward = path;
+  for (auto it = forward.rbegin() + 1; it != forward.rend(); ++it) path.push_back(*it);
+  const auto guesses = frontend::make_initial_guesses(path, cfg.backend, cfg.limits);
+  ASSERT_EQ(guesses.size(), 2u);
+  for (const InitialGuess& guess : guesses) {
+    TrajectoryProblem p(guess, *map_, cfg);
+    Rng rng(9);
+    const auto x = perturbed(p, rng, 0.02);
+    Penalty pen;
+    pen.rho = 3.0;
+    pen.lambda.assign(static_cast<std::size_t>(p.samples()), 0.0);
+    pen.mu.assign(static_cast<std::size_t>(p.samples()) * kIneqCount, 0.0);
+    for (auto& l : pen.lambda) l = rng.uniform(-1, 1);
+    for (auto& m : pen.mu) m = rng.uniform(0, 2);
+    check_gradient(p, x, &pen);
+  }
+}
+
 TEST_F(ProblemTest, ConstraintJacobiansMatchFiniteDifferences) {
   config::Config cfg;
   cfg.backend.samples_per_piece = 4;

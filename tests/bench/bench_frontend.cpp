@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
                gs.y_max() - q.y < clearance;
       };
       std::string failures;
+      std::vector<std::pair<double, std::string>> slowest;  // (ms, description) of ok pairs
       for (const auto& p : pairs) {
         const bool border = near_border(p.start) || near_border(p.goal);
         border_pairs += border;
@@ -75,6 +76,10 @@ int main(int argc, char** argv) {
           firsts.push_back(r.first_solution_ms);
           lengths.push_back(r.length_m);
           if (frontend::first_invalid_pose(checker, r.path, 0.005) >= 0) ++invalid;
+          char line[200];
+          std::snprintf(line, sizeof line, "  slow pair %d: %.1f ms, first solution %.1f ms, %lld iterations, %.2f m\n",
+                        p.id, r.time_ms, r.first_solution_ms, r.iterations, r.length_m);
+          slowest.emplace_back(r.time_ms, line);
         } else {
           border_failures += border;
           if (failures.size() < 1600) {
@@ -92,6 +97,8 @@ int main(int argc, char** argv) {
                   quantile_of(times, 0.95), quantile_of(firsts, 0.5), mean_of(lengths), invalid, interior,
                   interior > 0 ? 100.0 * (interior - interior_failures) / interior : 0.0);
       std::fputs(failures.c_str(), stdout);
+      std::sort(slowest.rbegin(), slowest.rend());
+      for (std::size_t i = 0; i < std::min<std::size_t>(3, slowest.size()); ++i) std::fputs(slowest[i].second.c_str(), stdout);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

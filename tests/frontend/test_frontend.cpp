@@ -221,10 +221,10 @@ TEST(SplitAtCusps, DirectionsCuspsAndContinuousYaw) {
   EXPECT_DOUBLE_EQ(seg[1].poses.front().x, -1.0);
   for (const auto& s : seg)
     for (const Pose2& q : s.poses) EXPECT_NEAR(q.yaw, kPi - 1e-4, 3e-4);  // unwrapped, no 2 pi jump
-  // A 0.1 mm step back inside a forward stretch is noise, not a manoeuvre.
+  // A 3 cm step back inside a forward stretch is a nudge, not a manoeuvre.
   Path wiggle;
   for (int i = 0; i <= 50; ++i) wiggle.push_back({0.01 * i, 0.0, 0.0});
-  wiggle.push_back({0.5 - 1e-4, 0.0, 0.0});
+  wiggle.push_back({0.5 - 0.03, 0.0, 0.0});
   for (int i = 1; i <= 50; ++i) wiggle.push_back({0.5 + 0.01 * i, 0.0, 0.0});
   const auto one = split_at_cusps(wiggle);
   ASSERT_EQ(one.size(), 1u);

@@ -24,7 +24,8 @@ struct PathSegment {
 /// pose ends one segment and starts the next. A step's direction is the sign of its chord along
 /// the mean heading of its ends (exact on arcs and lines), so the cusp poses must be in the path
 /// (the front ends put them there). Yaw is unwrapped along the whole path, so the segments'
-/// yaws join continuously. Zero-length steps take the direction of the step before.
+/// yaws join continuously. Zero-length steps take the direction of the step before. A stretch
+/// shorter than 5 cm joins its neighbour (a nudge the back end cannot shape, not a manoeuvre).
 std::vector<PathSegment> split_at_cusps(const Path& path);
 
 /// What the back end starts from (DESIGN.md section 3): interior and boundary waypoints by arc
