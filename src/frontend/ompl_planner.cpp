@@ -15,7 +15,9 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <array>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <functional>
 #include <mutex>
@@ -163,7 +165,29 @@ class DubinsSpace : public ob::SE2StateSpace, public CurveSampler {
 /// cusp is a sample.
 class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
  public:
-  explicit ReedsSheppSpace(double radius) : ob::ReedsSheppStateSpace(radius) {}
+  explicit ReedsSheppSpace(double radius) : ob::ReedsSheppStateSpace(radius), memo_(kMemoSize) {}
+  /// RRT* asks for the same distances several times in one iteration (nearest to the sample,
+  /// then the sample's neighbours, then their motion costs), and a Reeds-Shepp distance costs
+  /// about 4 us (all 48 words): a direct-mapped memo keyed by the exact pose values (so the
+  /// results are the same as without it).
+  double distance(const ob::State* a, const ob::State* b) const override {
+    const auto* sa = a->as<StateType>();
+    const auto* sb = b->as<StateType>();
+    const std::array<double, 6> key{sa->getX(), sa->getY(), sa->getYaw(), sb->getX(), sb->getY(), sb->getYaw()};
+    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
+    for (double v : key) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      h = (h ^ bits) * 0xBF58476D1CE4E5B9ULL;
+      h ^= h >> 31;
+    }
+    Memo& m = memo_[h & (kMemoSize - 1)];
+    if (m.valid && m.key == key) return m.distance;
+    m.key = key;
+    m.distance = ob::ReedsSheppStateSpace::distance(a, b);
+    m.valid = true;
+    return m.distance;
+  }
   double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const override {
     out.clear();
     ob::State* from = allocState();
@@ -192,6 +216,15 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
     freeState(tmp);
     return total * rho_;
   }
+
+ private:
+  struct Memo {
+    std::array<double, 6> key;
+    double distance = 0.0;
+    bool valid = false;
+  };
+  static constexpr std::size_t kMemoSize = 4096;  // a power of two
+  mutable std::vector<Memo> memo_;  // one planner, one thread
 };
 
 /// Checks a motion along its curve: samples at most `step` apart (cusps included), and every cell
