@@ -126,6 +126,44 @@ class CurveSampler {
   virtual double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const = 0;
 };
 
+/// RRT* asks for the same curve distance several times in one iteration (nearest to the sample,
+/// then the sample's neighbours, then their motion costs), and a Reeds-Shepp distance costs
+/// about 4 us (OMPL evaluates all 48 words). A direct-mapped memo keyed by the exact pose values,
+/// so results are the same as without it. One per state space, which serves one planner on one
+/// thread. (Our Dubins distance is cheap enough: the memo measured no gain there.)
+class DistanceMemo {
+ public:
+  template <typename Compute>
+  double get(const ob::State* a, const ob::State* b, Compute compute) const {
+    const auto* sa = a->as<ob::SE2StateSpace::StateType>();
+    const auto* sb = b->as<ob::SE2StateSpace::StateType>();
+    const std::array<double, 6> key{sa->getX(), sa->getY(), sa->getYaw(), sb->getX(), sb->getY(), sb->getYaw()};
+    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
+    for (double v : key) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      h = (h ^ bits) * 0xBF58476D1CE4E5B9ULL;
+      h ^= h >> 31;
+    }
+    Entry& e = entries_[h & (kSize - 1)];
+    if (!(e.valid && e.key == key)) {
+      e.key = key;
+      e.distance = compute();
+      e.valid = true;
+    }
+    return e.distance;
+  }
+
+ private:
+  struct Entry {
+    std::array<double, 6> key;
+    double distance = 0.0;
+    bool valid = false;
+  };
+  static constexpr std::size_t kSize = 4096;  // a power of two
+  mutable std::vector<Entry> entries_ = std::vector<Entry>(kSize);
+};
+
 /// SE(2) with Dubins distances and interpolation along Dubins curves (our DubinsPath).
 class DubinsSpace : public ob::SE2StateSpace, public CurveSampler {
  public:
@@ -162,31 +200,12 @@ class DubinsSpace : public ob::SE2StateSpace, public CurveSampler {
 
 /// OMPL's Reeds-Shepp space (forward and reverse; its curves were checked against their end
 /// poses on 3 million random pairs, exact to 2e-14), sampled segment by segment so that each
-/// cusp is a sample.
+/// cusp is a sample, with memoised distances.
 class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
  public:
-  explicit ReedsSheppSpace(double radius) : ob::ReedsSheppStateSpace(radius), memo_(kMemoSize) {}
-  /// RRT* asks for the same distances several times in one iteration (nearest to the sample,
-  /// then the sample's neighbours, then their motion costs), and a Reeds-Shepp distance costs
-  /// about 4 us (all 48 words): a direct-mapped memo keyed by the exact pose values (so the
-  /// results are the same as without it).
+  explicit ReedsSheppSpace(double radius) : ob::ReedsSheppStateSpace(radius) {}
   double distance(const ob::State* a, const ob::State* b) const override {
-    const auto* sa = a->as<StateType>();
-    const auto* sb = b->as<StateType>();
-    const std::array<double, 6> key{sa->getX(), sa->getY(), sa->getYaw(), sb->getX(), sb->getY(), sb->getYaw()};
-    std::uint64_t h = 0x9E3779B97F4A7C15ULL;
-    for (double v : key) {
-      std::uint64_t bits;
-      std::memcpy(&bits, &v, sizeof bits);
-      h = (h ^ bits) * 0xBF58476D1CE4E5B9ULL;
-      h ^= h >> 31;
-    }
-    Memo& m = memo_[h & (kMemoSize - 1)];
-    if (m.valid && m.key == key) return m.distance;
-    m.key = key;
-    m.distance = ob::ReedsSheppStateSpace::distance(a, b);
-    m.valid = true;
-    return m.distance;
+    return memo_.get(a, b, [&] { return ob::ReedsSheppStateSpace::distance(a, b); });
   }
   double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const override {
     out.clear();
@@ -218,13 +237,7 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
   }
 
  private:
-  struct Memo {
-    std::array<double, 6> key;
-    double distance = 0.0;
-    bool valid = false;
-  };
-  static constexpr std::size_t kMemoSize = 4096;  // a power of two
-  mutable std::vector<Memo> memo_;  // one planner, one thread
+  DistanceMemo memo_;
 };
 
 /// Checks a motion along its curve: samples at most `step` apart (cusps included), and every cell
