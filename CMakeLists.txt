@@ -58,6 +58,18 @@ execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_
 if(NOT UNEVEN_GIT_COMMIT)
   set(UNEVEN_GIT_COMMIT "unknown")
 endif()
+# Re-configure when the commit moves (HEAD, or the branch it points to), so that a build in an
+# existing folder does not stamp results with a stale commit.
+execute_process(COMMAND git rev-parse --absolute-git-dir WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE UNEVEN_GIT_DIR OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git symbolic-ref -q HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE UNEVEN_GIT_REF OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(UNEVEN_GIT_DIR AND EXISTS "${UNEVEN_GIT_DIR}/HEAD")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${UNEVEN_GIT_DIR}/HEAD")
+  if(UNEVEN_GIT_REF AND EXISTS "${UNEVEN_GIT_DIR}/${UNEVEN_GIT_REF}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${UNEVEN_GIT_DIR}/${UNEVEN_GIT_REF}")
+  endif()
+endif()
 configure_file(src/core/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp @ONLY)
 
 # --- One library per module; dependencies point one way (README "Architecture"). ---

@@ -1,5 +1,5 @@
 # The CI regression benchmark (.ci/run): the default terrain, 20 random pairs, the terrain-aware
-# planner and its flat ablation. Gated by `uneven check` on results/thresholds/ci.yaml
+# planner, its flat ablation, and the planner that may reverse (Reeds-Shepp front end, cusps). Gated by `uneven check` on results/thresholds/ci.yaml
 # (non-timing metrics only); the committed baseline is results/baselines/ci/.
 name: ci
 terrain: hills.pcd
@@ -8,3 +8,4 @@ pairs:
 variants:
   - {name: full, set: {backend.terrain_model: full}}
   - {name: flat, set: {backend.terrain_model: flat}}
+  - {name: reverse, set: {backend.terrain_model: full, frontend.state_space: reeds_shepp}}
