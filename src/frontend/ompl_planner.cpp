@@ -110,10 +110,12 @@ void set_pose(ob::State* st, const Pose2& p) {
   s->setYaw(p.yaw);
 }
 
-/// A pose on a curve and its arc length from the curve's start [m].
+/// A pose on a curve, its arc length from the curve's start [m], and whether the driving
+/// direction changes there.
 struct CurvePoint {
   Pose2 pose;
   double s;
+  bool cusp = false;
 };
 
 /// What validation and densification need from a state space of bounded-curvature curves.
@@ -226,6 +228,12 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
         interpolate(from, path, std::min(1.0, s / total), tmp);
         out.push_back({pose_of(tmp), s * rho_});
       }
+      // A cusp where the next non-empty segment drives the other way.
+      for (int j = k + 1; j < 5; ++j)
+        if (path.length_[j] != 0.0) {
+          out.back().cusp = (path.length_[j] > 0.0) != (path.length_[k] > 0.0);
+          break;
+        }
       done += seg;
     }
     if (out.empty()) out.push_back({b, 0.0});
@@ -246,9 +254,9 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
 class CurveValidator : public ob::MotionValidator {
  public:
   CurveValidator(const ob::SpaceInformationPtr& si, const CurveSampler& curves, const PoseChecker& checker,
-                 double radius, double step)
+                 double radius, double step, double a_lon)
       : ob::MotionValidator(si), curves_(curves), checker_(checker), step_(step),
-        pad_(segment_pad(step, 1.0 / radius)) {}
+        pad_(segment_pad(step, 1.0 / radius)), a_lon_(a_lon) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     std::pair<ob::State*, double> unused{nullptr, 0.0};
     return check(s1, s2, unused);
@@ -265,7 +273,8 @@ class CurveValidator : public ob::MotionValidator {
     double prev_s = 0.0;
     bool ok = true;
     for (const CurvePoint& p : points_) {
-      if (!checker_.segment_valid(prev, p.pose, pad_.xy, pad_.yaw)) {
+      // A cusp is a stop: the robot must be able to stand there.
+      if (!checker_.segment_valid(prev, p.pose, pad_.xy, pad_.yaw) || (p.cusp && !checker_.can_stop(p.pose, a_lon_))) {
         ok = false;
         break;
       }
@@ -283,6 +292,7 @@ class CurveValidator : public ob::MotionValidator {
   const PoseChecker& checker_;
   double step_;
   SegmentPad pad_;
+  double a_lon_;
   mutable std::vector<CurvePoint> points_;  // one planner, one thread: a reused buffer
 };
 
@@ -515,7 +525,8 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     return checker.valid(s->getX(), s->getY(), s->getYaw());
   });
   // Motions are checked every step_m_ along the curve (a fraction of a grid cell).
-  si->setMotionValidator(std::make_shared<CurveValidator>(si, *curves, checker_, radius_m_, step_m_));
+  si->setMotionValidator(std::make_shared<CurveValidator>(si, *curves, checker_, radius_m_, step_m_,
+                                                          config_.limits.a_lon_mps2));
   si->setStateValidityCheckingResolution(step_m_ / space->getMaximumExtent());
   si->setup();
 

@@ -43,6 +43,12 @@ bool PoseChecker::segment_valid(const Pose2& a, const Pose2& b, double pad_xy, d
   return map_.interpolated_traversable(b.x, b.y, b.yaw);
 }
 
+bool PoseChecker::can_stop(const Pose2& p, double a_lon) const {
+  constexpr double kGravity = 9.81;
+  mapping::TerrainSample s;
+  return map_.sample(p.x, p.y, p.yaw, s) && kGravity * std::abs(s.sin_vphi_x) <= a_lon;
+}
+
 namespace {
 std::string pose_text(const Pose2& p) {
   char buf[96];

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "../backend/backend_fixtures.hpp"
 #include "../mapping/map_fixtures.hpp"
 #include "test_support.hpp"
 #include "uneven/core/error.hpp"
@@ -191,6 +192,20 @@ TEST(ReedsShepp, ReversesOutOfABorderAForwardCarCannotLeave) {
   bool differs = other.path.size() != r.path.size();
   for (std::size_t i = 0; !differs && i < r.path.size(); ++i) differs = other.path[i].x != r.path[i].x;
   EXPECT_TRUE(differs);
+}
+
+TEST(ReedsShepp, ACuspIsAStopThatSteepGroundAlongTheBodyCannotHold) {
+  // A 35 degree plane (z rises with x) is within the attitude limit (cos 35 = 0.82 >= 0.8), but
+  // gravity along a body axis pointing up it, 9.81 sin 35 = 5.6 m/s^2, exceeds a_lon = 5.
+  const mapping::TerrainMap map = test::plane_map(0.61, 2.0);
+  const PoseChecker checker(map, config::OccupancyRule::kYawAware);
+  const config::LimitsConfig limits;
+  ASSERT_TRUE(checker.valid(0.0, 0.0, 0.0));
+  EXPECT_FALSE(checker.can_stop({0.0, 0.0, 0.0}, limits.a_lon_mps2));       // facing up the slope
+  EXPECT_FALSE(checker.can_stop({0.0, 0.0, kPi}, limits.a_lon_mps2));       // facing down it
+  EXPECT_TRUE(checker.can_stop({0.0, 0.0, kPi / 2}, limits.a_lon_mps2));    // across it
+  EXPECT_TRUE(checker.can_stop({0.0, 0.0, 0.0}, 6.0));                      // a stronger motor
+  EXPECT_FALSE(checker.can_stop({9.0, 0.0, kPi / 2}, limits.a_lon_mps2));   // off the map
 }
 
 TEST(ReedsShepp, HybridAStarRefusesItInTheConfiguration) {

@@ -55,6 +55,11 @@ class PoseChecker {
   /// leaves no gap (a corner of a blocked cell cannot slip between two point checks). The
   /// interpolated values are checked at b.
   bool segment_valid(const Pose2& a, const Pose2& b, double pad_xy, double pad_yaw) const;
+  /// The robot can stand still at the pose (a cusp is a stop): gravity along its body axis,
+  /// g |sin vphi_x| on the interpolated map, is within the motor's `a_lon` [m/s^2]. False off the
+  /// map. (Steeper ground within the attitude limit exists: c_min 0.8 allows 37 degrees, a_lon 5
+  /// holds 31.)
+  bool can_stop(const Pose2& p, double a_lon) const;
   const mapping::TerrainMap& map() const { return map_; }
 
  private:
