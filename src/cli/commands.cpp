@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include "uneven/core/csv.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
+#include "uneven/core/path.hpp"
 #include "uneven/core/text.hpp"
 #include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/components.hpp"
@@ -261,6 +263,13 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   std::printf("status       %s: %s\n", status_name(r.status), r.message.c_str());
   std::printf("time         front end %.1f ms, back end %.1f ms, total %.1f ms\n", r.front_end_ms,
               r.back_end_ms, r.plan_ms);
+  if (!outputs.path.empty()) {
+    const auto stretches = split_at_cusps(outputs.path);
+    const long reverse = std::count_if(stretches.begin(), stretches.end(), [](const PathSegment& s) { return s.direction < 0; });
+    std::printf("path         %.2f m, %zu stretch%s (%ld reversing, %zu cusp%s)\n", path_length(outputs.path),
+                stretches.size(), stretches.size() == 1 ? "" : "es", reverse, stretches.size() - 1,
+                stretches.size() == 2 ? "" : "s");
+  }
   if (r.has_trajectory)
     std::printf("trajectory   %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m, worst violation %.4f\n",
                 r.length_m, r.duration_s, r.max_vx, r.kappa_mean, r.max_rel_violation);
