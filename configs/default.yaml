@@ -35,6 +35,7 @@ frontend:                      # the initial path (DESIGN.md section 3)
   planner: rrtstar             # rrtstar | informed_rrtstar | bitstar (OMPL, Dubins curves) | hybrid_astar
   occupancy: yaw_aware         # yaw_aware: check the cell of each pose | any_yaw: the authors' xy rule
   state_space: dubins          # OMPL planners: dubins (forward) | reeds_shepp (forward and reverse, split at cusps)
+  reverse_penalty: 1.0         # reeds_shepp: reverse arc length counts this many times in the path cost (1 = shortest) [-]
   seed: 1                      # combined with the pair id: each pair has its own RNG stream [-]
   max_iterations: 5000         # sampling planners: iterations before giving up (no_path) [-]
   refine_iterations: 50        # sampling planners: further iterations after the first solution [-]

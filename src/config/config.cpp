@@ -104,6 +104,9 @@ void validate(const Config& c) {
     fail(c, "frontend.state_space", "reeds_shepp",
          "dubins with frontend.planner = hybrid_astar (its primitives drive forward; Reeds-Shepp curves are "
          "for the OMPL planners)");
+  if (!(f.reverse_penalty >= 1.0 && f.reverse_penalty <= 100.0))
+    fail(c, "frontend.reverse_penalty", format_double(f.reverse_penalty),
+         "a factor in [1, 100] (reverse driving may cost more than forward, not less)");
   if (!(f.max_iterations >= 1))
     fail(c, "frontend.max_iterations", std::to_string(f.max_iterations), "an integer >= 1");
   if (!(f.refine_iterations >= 0))

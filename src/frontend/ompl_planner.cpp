@@ -209,6 +209,13 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
   double distance(const ob::State* a, const ob::State* b) const override {
     return memo_.get(a, b, [&] { return ob::ReedsSheppStateSpace::distance(a, b); });
   }
+  /// The shortest curve's length with its reverse parts counted `penalty` times [m].
+  double weighted_length(const ob::State* a, const ob::State* b, double penalty) const {
+    const ReedsSheppPath path = reedsShepp(a, b);
+    double forward = 0.0, reverse = 0.0;
+    for (double len : path.length_) (len < 0.0 ? reverse : forward) += std::abs(len);
+    return rho_ * (forward + penalty * reverse);
+  }
   double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const override {
     out.clear();
     ob::State* from = allocState();
@@ -245,6 +252,26 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
   }
 
  private:
+  DistanceMemo memo_;
+};
+
+/// Path length with reverse driving counted frontend.reverse_penalty times (>= 1), so that RRT*
+/// prefers driving forward. The curve is still the shortest one (OMPL's Reeds-Shepp words are
+/// ranked by length), and the nearest-neighbour distance stays its length: a lower bound of this
+/// cost, so OMPL's cost heuristics and informed sampling stay admissible.
+class ReverseWeightedLength : public ob::PathLengthOptimizationObjective {
+ public:
+  ReverseWeightedLength(const ob::SpaceInformationPtr& si, const ReedsSheppSpace& space, double penalty)
+      : ob::PathLengthOptimizationObjective(si), space_(space), penalty_(penalty) {
+    description_ = "Path length, reverse driving weighted by " + std::to_string(penalty);
+  }
+  ob::Cost motionCost(const ob::State* a, const ob::State* b) const override {
+    return ob::Cost(memo_.get(a, b, [&] { return space_.weighted_length(a, b, penalty_); }));
+  }
+
+ private:
+  const ReedsSheppSpace& space_;
+  double penalty_;
   DistanceMemo memo_;
 };
 
@@ -499,9 +526,11 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
 
   std::shared_ptr<ob::SE2StateSpace> space;
   const CurveSampler* curves = nullptr;
+  const ReedsSheppSpace* reeds_shepp = nullptr;
   if (fc.state_space == config::StateSpaceKind::kReedsShepp) {
     auto rs = std::make_shared<ReedsSheppSpace>(radius_m_);
     curves = rs.get();
+    reeds_shepp = rs.get();
     space = rs;
   } else {
     auto dubins = std::make_shared<DubinsSpace>(radius_m_);
@@ -538,7 +567,13 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   // A tiny threshold: a solution ends exactly at the goal state (sampled by goal biasing).
   pdef->setStartAndGoalStates(s, gl, 1e-9);
-  pdef->setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
+  ob::OptimizationObjectivePtr objective;
+  const bool weighted = reeds_shepp && fc.reverse_penalty != 1.0;
+  if (weighted)
+    objective = std::make_shared<ReverseWeightedLength>(si, *reeds_shepp, fc.reverse_penalty);
+  else
+    objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  pdef->setOptimizationObjective(objective);
 
   ob::PlannerPtr planner;
   std::function<bool()> has_solution;  // RRT* and BIT* report solutions to pdef only at the end
@@ -595,12 +630,20 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   std::vector<const ob::State*> states(solution->getStates().begin(), solution->getStates().end());
   if (fc.simplify) {
     // Greedy shortcutting: from each kept state, jump to the farthest state the curve reaches
-    // validly. Deterministic, and never longer (Dubins and Reeds-Shepp curves are the shortest).
+    // validly. Deterministic, and never longer (Dubins and Reeds-Shepp curves are the shortest);
+    // with a reverse penalty a shortcut must also not cost more than the states it skips.
+    auto cost = [&](std::size_t a, std::size_t b) { return objective->motionCost(states[a], states[b]).value(); };
+    auto not_costlier = [&](std::size_t a, std::size_t b) {
+      if (!weighted) return true;  // plain length: the curve is never longer
+      double along = 0.0;
+      for (std::size_t k = a; k < b; ++k) along += cost(k, k + 1);
+      return cost(a, b) <= along + 1e-9;
+    };
     std::vector<const ob::State*> kept{states.front()};
     std::size_t i = 0;
     while (i + 1 < states.size()) {
       std::size_t j = states.size() - 1;
-      while (j > i + 1 && !si->checkMotion(states[i], states[j])) --j;
+      while (j > i + 1 && !(not_costlier(i, j) && si->checkMotion(states[i], states[j]))) --j;
       kept.push_back(states[j]);
       i = j;
     }

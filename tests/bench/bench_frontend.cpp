@@ -11,6 +11,7 @@
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
+#include "uneven/core/path.hpp"
 #include "uneven/core/stats.hpp"
 #include "uneven/core/text.hpp"
 #include "uneven/frontend/front_end.hpp"
@@ -47,14 +48,14 @@ int main(int argc, char** argv) {
                            ? mapping::draw_random_pairs(map, count, sc.pairs.seed, sc.pairs.min_distance_m, scenario)
                            : sc.pairs.list;
     std::printf("scenario %s: %zu pairs\n", sc.name.c_str(), pairs.size());
-    std::printf("%-17s %8s %10s %10s %10s %10s %10s %8s\n", "front end", "success", "mean ms",
-                "median ms", "p95 ms", "first ms", "length m", "invalid");
+    std::printf("%-17s %8s %10s %10s %10s %10s %10s %10s %8s\n", "front end", "success", "mean ms",
+                "median ms", "p95 ms", "first ms", "length m", "reverse m", "invalid");
     for (const auto& name : planners) {
       config::Config cfg = sc.config;
       config::apply_set(cfg, "frontend.planner=" + name);
       const auto fe = frontend::make_front_end(cfg, map);
       const frontend::PoseChecker checker(map, cfg.frontend.occupancy);
-      std::vector<double> times, firsts, lengths;
+      std::vector<double> times, firsts, lengths, reverses;
       int ok = 0, invalid = 0, border_failures = 0, border_pairs = 0;
       // A forward-only car cannot turn around within 2 turning radii of the map border: count
       // the pairs whose start or goal lies there, and the failures among them.
@@ -75,6 +76,10 @@ int main(int argc, char** argv) {
           times.push_back(r.time_ms);
           firsts.push_back(r.first_solution_ms);
           lengths.push_back(r.length_m);
+          double reverse = 0.0;
+          for (const auto& stretch : split_at_cusps(r.path))
+            if (stretch.direction < 0) reverse += path_length(stretch.poses);
+          reverses.push_back(reverse);
           if (frontend::first_invalid_pose(checker, r.path, 0.005) >= 0) ++invalid;
           char line[200];
           std::snprintf(line, sizeof line, "  slow pair %d: %.1f ms, first solution %.1f ms, %lld iterations, %.2f m\n",
@@ -92,9 +97,9 @@ int main(int argc, char** argv) {
       }
       const int interior = static_cast<int>(pairs.size()) - border_pairs;
       const int interior_failures = static_cast<int>(pairs.size()) - ok - border_failures;
-      std::printf("%-17s %7.1f%% %10.2f %10.2f %10.2f %10.2f %10.2f %8d   interior pairs %d: %.1f%%\n",
+      std::printf("%-17s %7.1f%% %10.2f %10.2f %10.2f %10.2f %10.2f %10.2f %8d   interior pairs %d: %.1f%%\n",
                   name.c_str(), 100.0 * ok / pairs.size(), mean_of(times), quantile_of(times, 0.5),
-                  quantile_of(times, 0.95), quantile_of(firsts, 0.5), mean_of(lengths), invalid, interior,
+                  quantile_of(times, 0.95), quantile_of(firsts, 0.5), mean_of(lengths), mean_of(reverses), invalid, interior,
                   interior > 0 ? 100.0 * (interior - interior_failures) / interior : 0.0);
       std::fputs(failures.c_str(), stdout);
       std::sort(slowest.rbegin(), slowest.rend());

@@ -6,6 +6,7 @@
 #include "../mapping/map_fixtures.hpp"
 #include "test_support.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/random.hpp"
 #include "uneven/frontend/front_end.hpp"
 #include "uneven/frontend/initial_guess.hpp"
 
@@ -192,6 +193,43 @@ TEST(ReedsShepp, ReversesOutOfABorderAForwardCarCannotLeave) {
   bool differs = other.path.size() != r.path.size();
   for (std::size_t i = 0; !differs && i < r.path.size(); ++i) differs = other.path[i].x != r.path[i].x;
   EXPECT_TRUE(differs);
+}
+
+TEST(ReedsShepp, AReversePenaltyMakesTheCarPreferDrivingForward) {
+  // Twelve queries with random headings: the shortest curves reverse much of the way; with
+  // reverse driving counted 4 times the planner reverses far less (over all queries; a single
+  // query may keep its reverse stretch when RRT* finds no forward alternative in its budget).
+  const mapping::TerrainMap map = obstacle_map(false);
+  config::Config cfg = planner_config(config::FrontEndKind::kRrtStar);
+  cfg.frontend.state_space = config::StateSpaceKind::kReedsShepp;
+  auto reverse_length = [](const Path& path) {
+    double m = 0.0;
+    for (const auto& stretch : split_at_cusps(path))
+      if (stretch.direction < 0) m += path_length(stretch.poses);
+    return m;
+  };
+  const auto plain_fe = make_front_end(cfg, map);
+  cfg.frontend.reverse_penalty = 4.0;
+  const auto weighted_fe = make_front_end(cfg, map);
+  const PoseChecker checker(map, cfg.frontend.occupancy);
+  Rng rng(21);
+  double plain = 0.0, weighted = 0.0, plain_length = 0.0, weighted_length = 0.0;
+  for (int q = 0; q < 12; ++q) {
+    const Pose2 start{-2.0, rng.uniform(-2.0, 2.0), rng.uniform(-kPi, kPi)};
+    const Pose2 goal{2.0, rng.uniform(-2.0, 2.0), rng.uniform(-kPi, kPi)};
+    const FrontEndResult a = plain_fe->plan(start, goal, 100 + q), b = weighted_fe->plan(start, goal, 100 + q);
+    ASSERT_EQ(a.status, PlanStatus::kOk) << a.message;
+    ASSERT_EQ(b.status, PlanStatus::kOk) << b.message;
+    EXPECT_EQ(first_invalid_pose(checker, b.path, 0.005), -1);
+    plain += reverse_length(a.path);
+    weighted += reverse_length(b.path);
+    plain_length += a.length_m;
+    weighted_length += b.length_m;
+  }
+  // Measured: 36.0 of 58.1 m reversing plain, 14.7 of 65.5 m weighted (longer, mostly forward).
+  EXPECT_GT(plain, 0.2 * plain_length);
+  EXPECT_GT(weighted_length, plain_length);
+  EXPECT_LT(weighted, 0.5 * plain);
 }
 
 TEST(ReedsShepp, ACuspIsAStopThatSteepGroundAlongTheBodyCannotHold) {
