@@ -56,4 +56,11 @@ std::vector<PathSegment> split_at_cusps(const Path& path) {
   return merged;
 }
 
+double reverse_length(const Path& path) {
+  double m = 0.0;
+  for (const PathSegment& stretch : split_at_cusps(path))
+    if (stretch.direction < 0) m += path_length(stretch.poses);
+  return m;
+}
+
 }  // namespace uneven

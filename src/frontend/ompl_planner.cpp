@@ -218,6 +218,7 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
   }
   double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const override {
     out.clear();
+    // Three small allocations per call: keeping them as members measured no gain (100 mountain pairs).
     ob::State* from = allocState();
     ob::State* to = allocState();
     ob::State* tmp = allocState();
@@ -632,12 +633,14 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     // Greedy shortcutting: from each kept state, jump to the farthest state the curve reaches
     // validly. Deterministic, and never longer (Dubins and Reeds-Shepp curves are the shortest);
     // with a reverse penalty a shortcut must also not cost more than the states it skips.
-    auto cost = [&](std::size_t a, std::size_t b) { return objective->motionCost(states[a], states[b]).value(); };
+    // Cost along the solution up to each state, so a shortcut compares with one subtraction.
+    std::vector<double> along(states.size(), 0.0);
+    if (weighted)
+      for (std::size_t k = 1; k < states.size(); ++k)
+        along[k] = along[k - 1] + objective->motionCost(states[k - 1], states[k]).value();
     auto not_costlier = [&](std::size_t a, std::size_t b) {
       if (!weighted) return true;  // plain length: the curve is never longer
-      double along = 0.0;
-      for (std::size_t k = a; k < b; ++k) along += cost(k, k + 1);
-      return cost(a, b) <= along + 1e-9;
+      return objective->motionCost(states[a], states[b]).value() <= along[b] - along[a] + 1e-9;
     };
     std::vector<const ob::State*> kept{states.front()};
     std::size_t i = 0;

@@ -95,8 +95,12 @@ TEST(Optimizer, CuspStopsAndJoinsTheSegmentsContinuously) {
   // Forward before the cusp, reverse after it; ends at x = -0.5.
   const auto dense = dense_samples(r.trajectory, map);
   for (const auto& d : dense) {
-    if (d.t > 0.05 && d.t < t_cusp - 0.05) ASSERT_GT(d.vx, 0.0) << d.t;
-    if (d.t > t_cusp + 0.05 && d.t < r.trajectory.duration() - 0.05) ASSERT_LT(d.vx, 0.0) << d.t;
+    if (d.t > 0.05 && d.t < t_cusp - 0.05) {
+      ASSERT_GT(d.vx, 0.0) << d.t;
+    }
+    if (d.t > t_cusp + 0.05 && d.t < r.trajectory.duration() - 0.05) {
+      ASSERT_LT(d.vx, 0.0) << d.t;
+    }
   }
   EXPECT_NEAR(xy.eval(r.trajectory.duration(), 0).x(), -0.5, 1e-6);
   EXPECT_NEAR(r.total_time_s, r.trajectory.duration(), 1e-9);

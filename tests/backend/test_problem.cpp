@@ -20,6 +20,16 @@ std::vector<double> perturbed(const TrajectoryProblem& p, Rng& rng, double scale
   return x;
 }
 
+/// A penalty at rho 3 with random equality multipliers in [-1, 1] and zero inequality ones.
+Penalty random_penalty(const TrajectoryProblem& p, Rng& rng) {
+  Penalty pen;
+  pen.rho = 3.0;
+  pen.lambda.assign(static_cast<std::size_t>(p.samples()), 0.0);
+  pen.mu.assign(static_cast<std::size_t>(p.samples()) * kIneqCount, 0.0);
+  for (auto& l : pen.lambda) l = rng.uniform(-1, 1);
+  return pen;
+}
+
 /// Central differences of the augmented objective against its gradient.
 void check_gradient(TrajectoryProblem& p, const std::vector<double>& x, const Penalty* pen) {
   std::vector<double> g(x.size());
@@ -67,11 +77,7 @@ TEST_F(ProblemTest, AugmentedLagrangianGradientIncludingSwitchPoints) {
   TrajectoryProblem p(guess, *map_, cfg);
   Rng rng(8);
   const auto x = perturbed(p, rng, 0.02);
-  Penalty pen;
-  pen.rho = 3.0;
-  pen.lambda.assign(static_cast<std::size_t>(p.samples()), 0.0);
-  pen.mu.assign(static_cast<std::size_t>(p.samples()) * kIneqCount, 0.0);
-  for (auto& l : pen.lambda) l = rng.uniform(-1, 1);
+  Penalty pen = random_penalty(p, rng);
   p.evaluate(x.data(), nullptr, &pen);
   // Put some inequalities exactly at the penalty's switch point g + mu / rho = 0 (kink of
   // max(0, .)^2, which is C^1 there), others on either side.
@@ -100,11 +106,7 @@ TEST_F(ProblemTest, AugmentedLagrangianGradientOnBothSidesOfACusp) {
     TrajectoryProblem p(guess, *map_, cfg);
     Rng rng(9);
     const auto x = perturbed(p, rng, 0.02);
-    Penalty pen;
-    pen.rho = 3.0;
-    pen.lambda.assign(static_cast<std::size_t>(p.samples()), 0.0);
-    pen.mu.assign(static_cast<std::size_t>(p.samples()) * kIneqCount, 0.0);
-    for (auto& l : pen.lambda) l = rng.uniform(-1, 1);
+    Penalty pen = random_penalty(p, rng);
     for (auto& m : pen.mu) m = rng.uniform(0, 2);
     check_gradient(p, x, &pen);
   }

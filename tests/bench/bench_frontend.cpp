@@ -76,10 +76,7 @@ int main(int argc, char** argv) {
           times.push_back(r.time_ms);
           firsts.push_back(r.first_solution_ms);
           lengths.push_back(r.length_m);
-          double reverse = 0.0;
-          for (const auto& stretch : split_at_cusps(r.path))
-            if (stretch.direction < 0) reverse += path_length(stretch.poses);
-          reverses.push_back(reverse);
+          reverses.push_back(reverse_length(r.path));
           if (frontend::first_invalid_pose(checker, r.path, 0.005) >= 0) ++invalid;
           char line[200];
           std::snprintf(line, sizeof line, "  slow pair %d: %.1f ms, first solution %.1f ms, %lld iterations, %.2f m\n",

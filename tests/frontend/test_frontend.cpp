@@ -183,7 +183,9 @@ TEST(ReedsShepp, ReversesOutOfABorderAForwardCarCannotLeave) {
   const double kappa_max = 1.0 / turning_radius(cfg.vehicle);
   for (std::size_t i = 1; i < r.path.size(); ++i) {
     const double ds = std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
-    if (ds > 1e-4) EXPECT_LE(std::abs(wrap_angle(r.path[i].yaw - r.path[i - 1].yaw)) / ds, kappa_max * 1.05 + 1e-3);
+    if (ds > 1e-4) {
+      EXPECT_LE(std::abs(wrap_angle(r.path[i].yaw - r.path[i - 1].yaw)) / ds, kappa_max * 1.05 + 1e-3);
+    }
   }
   // Same seed, same path; another seed, another path.
   const FrontEndResult again = fe->plan(start, goal, 5), other = fe->plan(start, goal, 6);
@@ -202,12 +204,6 @@ TEST(ReedsShepp, AReversePenaltyMakesTheCarPreferDrivingForward) {
   const mapping::TerrainMap map = obstacle_map(false);
   config::Config cfg = planner_config(config::FrontEndKind::kRrtStar);
   cfg.frontend.state_space = config::StateSpaceKind::kReedsShepp;
-  auto reverse_length = [](const Path& path) {
-    double m = 0.0;
-    for (const auto& stretch : split_at_cusps(path))
-      if (stretch.direction < 0) m += path_length(stretch.poses);
-    return m;
-  };
   const auto plain_fe = make_front_end(cfg, map);
   cfg.frontend.reverse_penalty = 4.0;
   const auto weighted_fe = make_front_end(cfg, map);

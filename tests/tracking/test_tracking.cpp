@@ -128,8 +128,11 @@ TEST(Tracking, ReversingIsTrackedAsWellAsDrivingForward) {
   EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
   EXPECT_LT(r.error_mean_m, 0.01);
   EXPECT_LT(r.error_max_m, 0.03);
-  for (const auto& row : r.log)
-    if (row.t > 0.5 && row.t < 7.5) ASSERT_LT(row.v, 0.0) << row.t;  // the robot drives backwards
+  for (const auto& row : r.log) {
+    if (row.t > 0.5 && row.t < 7.5) {
+      ASSERT_LT(row.v, 0.0) << row.t;  // the robot drives backwards
+    }
+  }
 }
 
 TEST(Tracking, TooFastReferenceDivergesAndCountsAtTheBound) {

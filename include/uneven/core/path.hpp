@@ -28,6 +28,9 @@ struct PathSegment {
 /// shorter than 5 cm joins its neighbour (a nudge the back end cannot shape, not a manoeuvre).
 std::vector<PathSegment> split_at_cusps(const Path& path);
 
+/// Arc length of the path's reversing stretches (split_at_cusps) [m].
+double reverse_length(const Path& path);
+
 /// What the back end starts from (DESIGN.md section 3): interior and boundary waypoints by arc
 /// length, an unwrapped yaw sequence, a total time and boundary conditions.
 struct InitialGuess {
