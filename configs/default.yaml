@@ -36,6 +36,7 @@ frontend:                      # the initial path (DESIGN.md section 3)
   occupancy: yaw_aware         # yaw_aware: check the cell of each pose | any_yaw: the authors' xy rule
   state_space: dubins          # OMPL planners: dubins (forward) | reeds_shepp (forward and reverse, split at cusps)
   reverse_penalty: 1.0         # reeds_shepp: reverse arc length counts this many times in the path cost (1 = shortest) [-]
+  require_standstill: true     # every pose of the path one where the motor can hold the robot still: g |sin pitch| <= limits.a_lon_mps2
   seed: 1                      # combined with the pair id: each pair has its own RNG stream [-]
   max_iterations: 5000         # sampling planners: iterations before giving up (no_path) [-]
   refine_iterations: 50        # sampling planners: further iterations after the first solution [-]

@@ -9,7 +9,7 @@ variants:
   full:
     success_rate: {min: 0.85}        # baseline 0.90 (18/20); one pair of slack
     plan_success_rate: {min: 0.85}   # baseline 0.90
-    kappa_mean: {max: 0.55}          # baseline 0.501 1/m; +10 %
+    kappa_mean: {max: 0.55}          # baseline 0.512 1/m; +7 %
     tracking_error_mean_m: {max: 0.005}  # baseline 0.0011 m; the issue's bound is 0.05 m
     max_rel_violation_max: {max: 0.02}   # baseline 0.003; CONTRACT.md 8: ok means <= 0.02
     tracking_diverged: {max: 0}      # baseline 0
@@ -18,7 +18,7 @@ variants:
     tracking_error_mean_m: {min: 0.0015}  # baseline 0.0032 m, about 3x the full model's
   reverse:
     success_rate: {min: 0.95}        # baseline 1.00 (20/20: the 2 pairs full misses are reached by reversing); one pair of slack
-    kappa_mean: {max: 0.51}          # baseline 0.463 1/m; +10 %
+    kappa_mean: {max: 0.51}          # baseline 0.479 1/m; +6 %
     tracking_error_mean_m: {max: 0.005}  # baseline 0.0018 m (the robot tracks the reverse stretches too)
     max_rel_violation_max: {max: 0.02}   # baseline 0.003; CONTRACT.md 8: ok means <= 0.02
     tracking_diverged: {max: 0}      # baseline 0

@@ -230,6 +230,7 @@ const std::vector<Param>& schema() {
                                 {{"dubins", StateSpaceKind::kDubins},
                                  {"reeds_shepp", StateSpaceKind::kReedsShepp}}),
       make_double("frontend.reverse_penalty", UNEVEN_FIELD(frontend.reverse_penalty)),
+      make_bool("frontend.require_standstill", UNEVEN_FIELD(frontend.require_standstill)),
       make_seed("frontend.seed", UNEVEN_FIELD(frontend.seed)),
       make_int("frontend.max_iterations", UNEVEN_FIELD(frontend.max_iterations)),
       make_int("frontend.refine_iterations", UNEVEN_FIELD(frontend.refine_iterations)),

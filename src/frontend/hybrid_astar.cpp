@@ -43,7 +43,7 @@ Pose2 drive(const Pose2& p, double kappa, double s) {
 }  // namespace
 
 HybridAStar::HybridAStar(const config::Config& config, const mapping::TerrainMap& map)
-    : config_(config), map_(map), checker_(map, config.frontend.occupancy),
+    : config_(config), map_(map), checker_(map, config.frontend.occupancy, config.frontend.require_standstill),
       radius_m_(turning_radius(config.vehicle) * config.frontend.turning_radius_factor),
       step_m_(config.frontend.check_step_cells * map.spec().xy_resolution) {}
 

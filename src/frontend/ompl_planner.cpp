@@ -282,9 +282,9 @@ class ReverseWeightedLength : public ob::PathLengthOptimizationObjective {
 class CurveValidator : public ob::MotionValidator {
  public:
   CurveValidator(const ob::SpaceInformationPtr& si, const CurveSampler& curves, const PoseChecker& checker,
-                 double radius, double step, double a_lon)
+                 double radius, double step)
       : ob::MotionValidator(si), curves_(curves), checker_(checker), step_(step),
-        pad_(segment_pad(step, 1.0 / radius)), a_lon_(a_lon) {}
+        pad_(segment_pad(step, 1.0 / radius)) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     std::pair<ob::State*, double> unused{nullptr, 0.0};
     return check(s1, s2, unused);
@@ -301,8 +301,10 @@ class CurveValidator : public ob::MotionValidator {
     double prev_s = 0.0;
     bool ok = true;
     for (const CurvePoint& p : points_) {
-      // A cusp is a stop: the robot must be able to stand there.
-      if (!checker_.segment_valid(prev, p.pose, pad_.xy, pad_.yaw) || (p.cusp && !checker_.can_stop(p.pose, a_lon_))) {
+      // A cusp is a stop: the robot must be able to stand there (checked at every pose anyway
+      // under frontend.require_standstill).
+      if (!checker_.segment_valid(prev, p.pose, pad_.xy, pad_.yaw) ||
+          (p.cusp && !checker_.standstill() && !checker_.can_stop(p.pose))) {
         ok = false;
         break;
       }
@@ -320,7 +322,6 @@ class CurveValidator : public ob::MotionValidator {
   const PoseChecker& checker_;
   double step_;
   SegmentPad pad_;
-  double a_lon_;
   mutable std::vector<CurvePoint> points_;  // one planner, one thread: a reused buffer
 };
 
@@ -504,7 +505,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 OmplFrontEnd::OmplFrontEnd(const config::Config& config, const mapping::TerrainMap& map)
-    : config_(config), map_(map), checker_(map, config.frontend.occupancy),
+    : config_(config), map_(map), checker_(map, config.frontend.occupancy, config.frontend.require_standstill),
       radius_m_(turning_radius(config.vehicle) * config.frontend.turning_radius_factor),
       step_m_(config.frontend.check_step_cells * map.spec().xy_resolution) {
   install_log_bridge();
@@ -555,8 +556,7 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     return checker.valid(s->getX(), s->getY(), s->getYaw());
   });
   // Motions are checked every step_m_ along the curve (a fraction of a grid cell).
-  si->setMotionValidator(std::make_shared<CurveValidator>(si, *curves, checker_, radius_m_, step_m_,
-                                                          config_.limits.a_lon_mps2));
+  si->setMotionValidator(std::make_shared<CurveValidator>(si, *curves, checker_, radius_m_, step_m_));
   si->setStateValidityCheckingResolution(step_m_ / space->getMaximumExtent());
   si->setup();
 

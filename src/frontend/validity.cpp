@@ -23,7 +23,7 @@ bool PoseChecker::segment_valid(const Pose2& a, const Pose2& b, double pad_xy, d
     for (int ix = ix0; ix <= ix1; ++ix)
       for (int iy = iy0; iy <= iy1; ++iy)
         if (!map_.column_traversable(ix, iy)) return false;
-    return true;
+    return !standstill_ || map_.can_stand(b.x, b.y, b.yaw);
   }
   // Yaw range along the unwrapped short way from a to b, padded; at most a few cells.
   const double dyaw = wrap_angle(b.yaw - a.yaw);
@@ -40,13 +40,7 @@ bool PoseChecker::segment_valid(const Pose2& a, const Pose2& b, double pad_xy, d
         k = g.yaw_periodic ? (k + 1) % g.nyaw : std::min(k + 1, g.nyaw - 1);
       }
     }
-  return map_.interpolated_traversable(b.x, b.y, b.yaw);
-}
-
-bool PoseChecker::can_stop(const Pose2& p, double a_lon) const {
-  constexpr double kGravity = 9.81;
-  mapping::TerrainSample s;
-  return map_.sample(p.x, p.y, p.yaw, s) && kGravity * std::abs(s.sin_vphi_x) <= a_lon;
+  return map_.interpolated_traversable(b.x, b.y, b.yaw) && (!standstill_ || map_.can_stand(b.x, b.y, b.yaw));
 }
 
 namespace {
@@ -61,9 +55,17 @@ std::string why_invalid(const PoseChecker& c, const Pose2& p) {
   if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw)) return "not finite";
   if (!c.map().in_bounds(p.x, p.y)) return "outside the map";
   if (c.valid(p.x, p.y, p.yaw)) return "";
+  char buf[200];
+  double along = 0.0;
+  if (c.traversable(p.x, p.y, p.yaw) && !c.map().can_stand(p.x, p.y, p.yaw, &along)) {
+    std::snprintf(buf, sizeof buf,
+                  "on ground too steep along its heading to stand still (gravity along the body %.2f m/s^2 > "
+                  "limits.a_lon_mps2; frontend.require_standstill)",
+                  along);
+    return buf;
+  }
   mapping::TerrainSample s;
   c.map().sample(p.x, p.y, p.yaw, s);
-  char buf[160];
   std::snprintf(buf, sizeof buf, "on non-traversable ground (cos xi %.3f, sigma %.4f)", s.c, s.sigma);
   return buf;
 }

@@ -233,13 +233,46 @@ TEST(ReedsShepp, ACuspIsAStopThatSteepGroundAlongTheBodyCannotHold) {
   // gravity along a body axis pointing up it, 9.81 sin 35 = 5.6 m/s^2, exceeds a_lon = 5.
   const mapping::TerrainMap map = test::plane_map(0.61, 2.0);
   const PoseChecker checker(map, config::OccupancyRule::kYawAware);
-  const config::LimitsConfig limits;
   ASSERT_TRUE(checker.valid(0.0, 0.0, 0.0));
-  EXPECT_FALSE(checker.can_stop({0.0, 0.0, 0.0}, limits.a_lon_mps2));       // facing up the slope
-  EXPECT_FALSE(checker.can_stop({0.0, 0.0, kPi}, limits.a_lon_mps2));       // facing down it
-  EXPECT_TRUE(checker.can_stop({0.0, 0.0, kPi / 2}, limits.a_lon_mps2));    // across it
-  EXPECT_TRUE(checker.can_stop({0.0, 0.0, 0.0}, 6.0));                      // a stronger motor
-  EXPECT_FALSE(checker.can_stop({9.0, 0.0, kPi / 2}, limits.a_lon_mps2));   // off the map
+  EXPECT_FALSE(checker.can_stop({0.0, 0.0, 0.0}));       // facing up the slope
+  EXPECT_FALSE(checker.can_stop({0.0, 0.0, kPi}));       // facing down it
+  EXPECT_TRUE(checker.can_stop({0.0, 0.0, kPi / 2}));    // across it
+  EXPECT_FALSE(checker.can_stop({9.0, 0.0, kPi / 2}));   // off the map
+  double along = 0.0;
+  map.can_stand(0.0, 0.0, kPi / 4, &along);  // half-way round: the slope along the body is smaller
+  // x_b = the heading projected onto the plane along its normal: sin vphi_x =
+  // sin a cos a cos psi / sqrt(cos^2 psi cos^2 a + sin^2 psi).
+  const double ca = std::cos(0.61), sa = std::sin(0.61), cp = std::cos(kPi / 4), sp = std::sin(kPi / 4);
+  EXPECT_NEAR(along, 9.81 * sa * ca * cp / std::sqrt(cp * cp * ca * ca + sp * sp), 0.05);
+  EXPECT_TRUE(map.can_stand(0.0, 0.0, kPi / 4));
+}
+
+TEST(FrontEndStandstill, EveryPoseMustBeOneWhereTheRobotCanStand) {
+  // The same 35 degree plane: with frontend.require_standstill the robot may cross it but not
+  // face up or down it, and a start facing up it is refused with a message that says why.
+  const mapping::TerrainMap map = test::plane_map(0.61, 2.0);
+  const PoseChecker standing(map, config::OccupancyRule::kYawAware, true);
+  EXPECT_FALSE(standing.valid(0.0, 0.0, 0.0));
+  EXPECT_TRUE(standing.valid(0.0, 0.0, kPi / 2));
+  const FrontEndResult r = check_endpoints(standing, {0.0, 0.0, 0.0}, {0.0, 1.0, kPi / 2});
+  EXPECT_EQ(r.status, PlanStatus::kInvalidStart);
+  EXPECT_NE(r.message.find("stand still"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("require_standstill"), std::string::npos) << r.message;
+  // Planning across the slope (heading +-y) succeeds with every pose standable; without the
+  // rule the same start facing up the slope is accepted.
+  config::Config cfg;
+  cfg.frontend.state_space = config::StateSpaceKind::kReedsShepp;
+  for (const bool rule : {true, false}) {
+    cfg.frontend.require_standstill = rule;
+    const auto fe = make_front_end(cfg, map);
+    const FrontEndResult across = fe->plan({-0.5, -1.0, kPi / 2}, {0.5, 1.0, kPi / 2}, 7);
+    ASSERT_EQ(across.status, PlanStatus::kOk) << across.message;
+    if (rule) {
+      for (const Pose2& p : across.path) EXPECT_TRUE(map.can_stand(p.x, p.y, p.yaw)) << p.x << " " << p.yaw;
+    }
+    const FrontEndResult up = fe->plan({0.0, -1.0, 0.0}, {0.0, 1.0, kPi / 2}, 7);
+    EXPECT_EQ(up.status, rule ? PlanStatus::kInvalidStart : PlanStatus::kOk) << up.message;
+  }
 }
 
 TEST(ReedsShepp, HybridAStarRefusesItInTheConfiguration) {

@@ -62,6 +62,7 @@ struct FrontendConfig {
   OccupancyRule occupancy = OccupancyRule::kYawAware;  ///< kAnyYaw: the authors' rule
   StateSpaceKind state_space = StateSpaceKind::kDubins;  ///< OMPL planners only
   double reverse_penalty = 1.0;      ///< reeds_shepp: cost factor of reverse arc length (1 = shortest path)
+  bool require_standstill = true;    ///< every path pose one where the motor holds the robot still (g |sin vphi_x| <= a_lon)
   std::uint64_t seed = 1;            ///< combined with the pair id: one RNG stream per pair
   int max_iterations = 5000;         ///< sampling planners: iterations before "no path"
   int refine_iterations = 50;        ///< sampling planners: iterations after the first solution

@@ -37,10 +37,17 @@ class FrontEnd {
 /// Traversability as the front end sees it: inside the map, and the configured occupancy rule.
 class PoseChecker {
  public:
-  PoseChecker(const mapping::TerrainMap& map, config::OccupancyRule rule) : map_(map), rule_(rule) {}
+  /// `standstill`: every pose must also be one where the robot can stand still
+  /// (TerrainMap::can_stand; frontend.require_standstill).
+  PoseChecker(const mapping::TerrainMap& map, config::OccupancyRule rule, bool standstill = false)
+      : map_(map), rule_(rule), standstill_(standstill) {}
   /// The cell containing the pose is traversable, and so are the interpolated values the back
   /// end constrains (so a path the front end accepts is one the back end can keep).
   bool valid(double x, double y, double yaw) const {
+    return traversable(x, y, yaw) && (!standstill_ || map_.can_stand(x, y, yaw));
+  }
+  /// valid() without the standstill rule.
+  bool traversable(double x, double y, double yaw) const {
     if (rule_ == config::OccupancyRule::kAnyYaw) return map_.traversable_any_yaw(x, y);
     return map_.traversable(x, y, yaw) && map_.interpolated_traversable(x, y, yaw);
   }
@@ -53,18 +60,17 @@ class PoseChecker {
   /// the cells meeting the (x, y, yaw) box spanned by a and b, widened by `pad_xy` [m] and
   /// `pad_yaw` [rad] for the curve's bulge between them. Checking consecutive samples this way
   /// leaves no gap (a corner of a blocked cell cannot slip between two point checks). The
-  /// interpolated values are checked at b.
+  /// interpolated values (and the standstill rule, when on) are checked at b.
   bool segment_valid(const Pose2& a, const Pose2& b, double pad_xy, double pad_yaw) const;
-  /// The robot can stand still at the pose (a cusp is a stop): gravity along its body axis,
-  /// g |sin vphi_x| on the interpolated map, is within the motor's `a_lon` [m/s^2]. False off the
-  /// map. (Steeper ground within the attitude limit exists: c_min 0.8 allows 37 degrees, a_lon 5
-  /// holds 31.)
-  bool can_stop(const Pose2& p, double a_lon) const;
+  /// The robot can stand still at the pose (a cusp is a stop; TerrainMap::can_stand).
+  bool can_stop(const Pose2& p) const { return map_.can_stand(p.x, p.y, p.yaw); }
+  bool standstill() const { return standstill_; }
   const mapping::TerrainMap& map() const { return map_; }
 
  private:
   const mapping::TerrainMap& map_;
   config::OccupancyRule rule_;
+  bool standstill_;
 };
 
 /// Pads for PoseChecker::segment_valid when samples are at most `step` [m] apart along a curve of

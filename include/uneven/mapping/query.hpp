@@ -50,6 +50,12 @@ class TerrainMap {
   /// the map.
   bool interpolated_traversable(double x, double y, double yaw) const;
 
+  /// The motor can hold the robot still at the pose: gravity along its body axis on the
+  /// interpolated map, g |sin vphi_x|, is within limits.a_lon_mps2 (c_min allows steeper ground
+  /// than a_lon holds: 37 against 31 degrees with the reference limits). `gravity_along`, when
+  /// given, receives g |sin vphi_x| [m/s^2]. False off the map.
+  bool can_stand(double x, double y, double yaw, double* gravity_along = nullptr) const;
+
   /// Traversability of the cell containing the pose (yaw-aware): c >= c_min, sigma <= sigma_max,
   /// and known ground unless mapping.unknown_policy is free. False off the map.
   bool traversable(double x, double y, double yaw) const;
