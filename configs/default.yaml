@@ -39,10 +39,11 @@ frontend:                      # the initial path (DESIGN.md section 3)
   require_standstill: true     # every pose of the path one where the motor can hold the robot still: g |sin pitch| <= limits.a_lon_mps2
   seed: 1                      # combined with the pair id: each pair has its own RNG stream [-]
   max_iterations: 5000         # sampling planners: iterations before giving up (no_path) [-]
-  refine_iterations: 50        # sampling planners: further iterations after the first solution [-]
+  refine_iterations: 0         # sampling planners: further iterations after the first solution (README: they do not pay off) [-]
   time_limit_s: 10.0           # safety net per query (the iteration budgets decide); a timeout [s]
   range_m: 5.0                 # sampling planners: longest tree edge [m]; long edges reach the exact goal pose
   goal_bias: 0.1               # sampling planners: probability of sampling the goal [-]
+  endpoint_bias: 0.1           # RRT*: probability of sampling a pose on the start's or goal's heading line (3 turning radii) [-]
   rewire_factor: 0.3           # RRT*: scales the number of neighbours considered for rewiring [-]
   check_step_cells: 0.25       # motion validity step, in grid cells (0.25 x 0.05 m = 1.25 cm) [-]
   turning_radius_factor: 1.2   # front-end turning radius / the minimum L / tan(max steer): room for a smooth trajectory [-]

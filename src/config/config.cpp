@@ -115,6 +115,8 @@ void validate(const Config& c) {
   require_positive(c, "frontend.range_m", f.range_m);
   if (!(f.goal_bias >= 0.0 && f.goal_bias <= 1.0))
     fail(c, "frontend.goal_bias", format_double(f.goal_bias), "a probability in [0, 1]");
+  if (!(f.endpoint_bias >= 0.0 && f.endpoint_bias <= 1.0))
+    fail(c, "frontend.endpoint_bias", format_double(f.endpoint_bias), "a probability in [0, 1]");
   if (!(f.rewire_factor > 0.0 && f.rewire_factor <= 10.0))
     fail(c, "frontend.rewire_factor", format_double(f.rewire_factor), "a value in (0, 10]");
   if (!(f.check_step_cells > 0.0 && f.check_step_cells <= 1.0))

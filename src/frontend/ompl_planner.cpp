@@ -65,15 +65,37 @@ void install_log_bridge() {
 
 /// Uniform SE(2) sampling from an RNG seeded per query, so results do not depend on the order in
 /// which threads create OMPL objects (CONTRACT.md section 9).
+/// Where the uniform sampler also draws poses: the straight lines through the start and the
+/// goal along their headings (a car leaves its start and reaches its goal along them; near the
+/// border or between steep slopes nearly nothing else connects, and a uniform sample rarely
+/// falls there).
+struct EndpointLines {
+  Pose2 start, goal;
+  double probability = 0.0;  ///< of a sample on one of the lines instead of a uniform one
+  double length_m = 0.0;     ///< how far along the line from the endpoint
+  bool reverse = false;      ///< lines on both sides (Reeds-Shepp), else only where a forward car drives
+};
+
 class SeededSe2Sampler : public ob::StateSampler {
  public:
-  SeededSe2Sampler(const ob::StateSpace* space, std::uint32_t seed) : ob::StateSampler(space) {
+  SeededSe2Sampler(const ob::StateSpace* space, std::uint32_t seed, const EndpointLines& lines = {})
+      : ob::StateSampler(space), lines_(lines) {
     rng_.setLocalSeed(seed);
     const auto* se2 = space->as<ob::SE2StateSpace>();
     bounds_ = se2->getBounds();
   }
   void sampleUniform(ob::State* state) override {
     auto* s = state->as<ob::SE2StateSpace::StateType>();
+    if (lines_.probability > 0.0 && rng_.uniform01() < lines_.probability) {
+      // Start: ahead of it (behind too when reversing); goal: behind it (ahead too).
+      const bool at_goal = rng_.uniform01() < 0.5;
+      const Pose2& e = at_goal ? lines_.goal : lines_.start;
+      double d = rng_.uniformReal(0.0, lines_.length_m) * (at_goal ? -1.0 : 1.0);
+      if (lines_.reverse && rng_.uniform01() < 0.5) d = -d;
+      s->setXY(clampx(e.x + d * std::cos(e.yaw), 0), clampx(e.y + d * std::sin(e.yaw), 1));
+      s->setYaw(wrap_angle(e.yaw));
+      return;
+    }
     s->setXY(rng_.uniformReal(bounds_.low[0], bounds_.high[0]),
              rng_.uniformReal(bounds_.low[1], bounds_.high[1]));
     s->setYaw(rng_.uniformReal(-kPi, kPi));
@@ -93,6 +115,7 @@ class SeededSe2Sampler : public ob::StateSampler {
   }
 
  private:
+  EndpointLines lines_;
   double clampx(double v, int axis) const {
     return std::min(std::max(v, bounds_.low[axis]), bounds_.high[axis]);
   }
@@ -546,8 +569,9 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   bounds.setHigh(1, g.y_max());
   space->setBounds(bounds);
   const std::uint32_t sampler_seed = stream_seed(seed, 1);
-  space->setStateSamplerAllocator([sampler_seed](const ob::StateSpace* s) {
-    return std::make_shared<SeededSe2Sampler>(s, sampler_seed);
+  EndpointLines lines{start, goal, fc.endpoint_bias, 3.0 * radius_m_, reeds_shepp != nullptr};
+  space->setStateSamplerAllocator([sampler_seed, lines](const ob::StateSpace* s) {
+    return std::make_shared<SeededSe2Sampler>(s, sampler_seed, lines);
   });
   auto si = std::make_shared<ob::SpaceInformation>(space);
   const PoseChecker& checker = checker_;

@@ -51,10 +51,10 @@ int main(int argc, char** argv) {
     std::ofstream out;
     if (!csv.empty()) {
       out.open(csv);
-      out << "pair_id,status,front_end_ms,back_end_ms,plan_ms,kappa_mean,max_rel_violation,evaluations,outer,message\n";
+      out << "pair_id,status,front_end_ms,back_end_ms,plan_ms,kappa_mean,duration_s,max_rel_violation,evaluations,outer,message\n";
     }
     std::map<std::string, int> counts;
-    std::vector<double> plan, front, back, kappa, viol;
+    std::vector<double> plan, front, back, kappa, duration, viol;
     int path_found = 0;
     for (const auto& p : pairs) {
       const planner::PairPlan r = planner::plan_pair(*fe, map, sc.config, p, planner::pair_seed(sc.config, p.id));
@@ -65,13 +65,14 @@ int main(int argc, char** argv) {
         front.push_back(r.front_end_ms);
         back.push_back(r.back_end_ms);
         kappa.push_back(r.back.assessment.kappa_mean);
+        duration.push_back(r.back.total_time_s);
       }
       if (r.back.has_trajectory) viol.push_back(r.back.assessment.max_rel_violation());
       if (out) {
         std::string msg = r.message;
         std::replace(msg.begin(), msg.end(), ',', ';');
         out << p.id << "," << status_name(r.status) << "," << r.front_end_ms << "," << r.back_end_ms << ","
-            << r.plan_ms << "," << r.back.assessment.kappa_mean << "," << r.back.assessment.max_rel_violation()
+            << r.plan_ms << "," << r.back.assessment.kappa_mean << "," << r.back.total_time_s << "," << r.back.assessment.max_rel_violation()
             << "," << r.back.evaluations << "," << r.back.outer_iterations << "," << msg << "\n";
       }
     }
@@ -83,6 +84,7 @@ int main(int argc, char** argv) {
     std::printf("  plan ms    mean %.1f  median %.1f  p95 %.1f\n", mean_of(plan), quantile_of(plan, 0.5), quantile_of(plan, 0.95));
     std::printf("  front ms   mean %.1f  median %.1f  p95 %.1f\n", mean_of(front), quantile_of(front, 0.5), quantile_of(front, 0.95));
     std::printf("  back ms    mean %.1f  median %.1f  p95 %.1f\n", mean_of(back), quantile_of(back, 0.5), quantile_of(back, 0.95));
+    std::printf("  trajectory duration mean %.2f s\n", mean_of(duration));
     std::printf("  kappa_mean %.3f 1/m   worst dense violation (trajectories returned) %.4f\n", mean_of(kappa),
                 viol.empty() ? 0.0 : *std::max_element(viol.begin(), viol.end()));
   } catch (const InputError& e) {

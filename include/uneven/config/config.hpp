@@ -65,10 +65,11 @@ struct FrontendConfig {
   bool require_standstill = true;    ///< every path pose one where the motor holds the robot still (g |sin vphi_x| <= a_lon)
   std::uint64_t seed = 1;            ///< combined with the pair id: one RNG stream per pair
   int max_iterations = 5000;         ///< sampling planners: iterations before "no path"
-  int refine_iterations = 50;        ///< sampling planners: iterations after the first solution
+  int refine_iterations = 0;         ///< sampling planners: iterations after the first solution
   double time_limit_s = 10.0;        ///< safety net per query [s]
   double range_m = 5.0;              ///< sampling planners: longest tree edge [m]
   double goal_bias = 0.1;            ///< sampling planners: probability of sampling the goal
+  double endpoint_bias = 0.1;        ///< RRT*: probability of a sample on the start's or goal's heading line
   double rewire_factor = 0.3;        ///< RRT*: scales the number of neighbours rewired
   double check_step_cells = 0.25;    ///< motion check step, in mapping.xy_resolution cells
   double turning_radius_factor = 1.2;  ///< front-end turning radius / the vehicle's minimum: room for a smooth trajectory to follow a Dubins path
