@@ -63,7 +63,7 @@ TEST_P(FrontEndTest, FindsAValidPathAroundTheHill) {
   const auto fe = make_front_end(cfg, *open_);
   const PoseChecker checker(*open_, cfg.frontend.occupancy);
   ASSERT_FALSE(checker.valid(0.35, 0.0, 0.0)) << "the hill flank must be an obstacle";
-  const Pose2 start{-2.0, -0.1, 0.0}, goal{0.0, -1.975, kPi};
+  const Pose2 start{-2.0, -0.1, 0.0}, goal{2.0, 0.2, 0.3};
   const FrontEndResult r = fe->plan(start, goal, 7);
   ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
   ASSERT_GE(r.path.size(), 10u);
@@ -131,7 +131,7 @@ INSTANTIATE_TEST_SUITE_P(AllFrontEnds, FrontEndTest,
 TEST(FrontEndSeeds, SameSeedSamePathDifferentSeedDifferentPath) {
   const mapping::TerrainMap map = obstacle_map(false);
   const auto fe = make_front_end(planner_config(config::FrontEndKind::kRrtStar), map);
-  const Pose2 start{-2.0, -0.1, 0.0}, goal{0.0, -1.975, kPi};
+  const Pose2 start{-2.0, -0.1, 0.0}, goal{2.0, 0.2, 0.3};
   const auto a = fe->plan(start, goal, 11), b = fe->plan(start, goal, 11), c = fe->plan(start, goal, 12);
   ASSERT_EQ(a.status, PlanStatus::kOk);
   ASSERT_EQ(c.status, PlanStatus::kOk);
@@ -162,7 +162,7 @@ TEST(ReedsShepp, ReversesOutOfABorderAForwardCarCannotLeave) {
   const mapping::TerrainMap map = obstacle_map(false);
   config::Config cfg = planner_config(config::FrontEndKind::kRrtStar);
   cfg.frontend.max_iterations = 3000;
-  const Pose2 start{2.3, 0.4, 0.0}, goal{0.0, -1.975, kPi};
+  const Pose2 start{2.3, 0.4, 0.0}, goal{-2.0, 0.0, kPi};
   const FrontEndResult forward = make_front_end(cfg, map)->plan(start, goal, 5);
   EXPECT_EQ(forward.status, PlanStatus::kNoPath) << forward.message;
 
@@ -212,7 +212,7 @@ TEST(ReedsShepp, AReversePenaltyMakesTheCarPreferDrivingForward) {
   double plain = 0.0, weighted = 0.0, plain_length = 0.0, weighted_length = 0.0;
   for (int q = 0; q < 12; ++q) {
     const Pose2 start{-2.0, rng.uniform(-2.0, 2.0), rng.uniform(-kPi, kPi)};
-    const Pose2 goal{0.0, -1.975, kPi};
+    const Pose2 goal{2.0, rng.uniform(-2.0, 2.0), rng.uniform(-kPi, kPi)};
     const FrontEndResult a = plain_fe->plan(start, goal, 100 + q), b = weighted_fe->plan(start, goal, 100 + q);
     ASSERT_EQ(a.status, PlanStatus::kOk) << a.message;
     ASSERT_EQ(b.status, PlanStatus::kOk) << b.message;
