@@ -14,8 +14,8 @@ variants:
     max_rel_violation_max: {max: 0.02}   # baseline 0.003; CONTRACT.md 8: ok means <= 0.02
     tracking_diverged: {max: 0}      # baseline 0
   flat:
-    success_rate: {max: 0.6}         # baseline 0.40: the ablation must keep showing what the terrain model buys
-    tracking_error_mean_m: {min: 0.0015}  # baseline 0.0032 m, about 3x the full model's
+    success_rate: {max: 0.6}         # baseline 0.45: the ablation must keep showing what the terrain model buys
+    tracking_error_mean_m: {min: 0.0015}  # baseline 0.0024 m, about 2x the full model's
   reverse:
     success_rate: {min: 0.95}        # baseline 1.00 (20/20: the 2 pairs full misses are reached by reversing); one pair of slack
     kappa_mean: {max: 0.51}          # baseline 0.479 1/m; +6 %

@@ -30,6 +30,10 @@ struct Context {
   nlopt::opt* opt = nullptr;
   int evaluations = 0;
   std::string error;
+  // PHR: the convergence test of the outer loop, applied at every inner iterate when on.
+  double early_tolerance = 0.0;
+  bool early = false;
+  std::vector<double> early_x;
   // AUGLAG: the Jacobians of the last x, shared by the equality and inequality callbacks.
   std::vector<double> last_x, h, h_jac, g, g_jac;
 };
@@ -38,6 +42,18 @@ bool all_finite(const double* v, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(v[i])) return false;
   return true;
+}
+
+/// max(|h|_inf, |max(g, -mu / rho)|_inf): the PHR convergence measure (mu = 0: plain violation).
+double residual(const TrajectoryProblem& p, const Penalty* pen) {
+  double r = 0.0;
+  for (double h : p.equality_values()) r = std::max(r, std::abs(h));
+  const auto& g = p.inequality_values();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double floor = pen ? -pen->mu[i] / pen->rho : -HUGE_VAL;
+    r = std::max(r, std::abs(std::max(g[i], floor)));
+  }
+  return r;
 }
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
@@ -49,6 +65,11 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
       ctx.error = "non-finite objective or gradient";
       ctx.opt->force_stop();
       return HUGE_VAL;
+    }
+    if (ctx.early_tolerance > 0.0 && residual(*ctx.problem, ctx.penalty) < ctx.early_tolerance) {
+      ctx.early = true;
+      ctx.early_x.assign(x, x + n);
+      ctx.opt->force_stop();
     }
     return f;
   } catch (const std::exception& e) {
@@ -92,18 +113,6 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
   }
 }
 
-/// max(|h|_inf, |max(g, -mu / rho)|_inf): the PHR convergence measure (mu = 0: plain violation).
-double residual(const TrajectoryProblem& p, const Penalty* pen) {
-  double r = 0.0;
-  for (double h : p.equality_values()) r = std::max(r, std::abs(h));
-  const auto& g = p.inequality_values();
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    const double floor = pen ? -pen->mu[i] / pen->rho : -HUGE_VAL;
-    r = std::max(r, std::abs(std::max(g[i], floor)));
-  }
-  return r;
-}
-
 /// Runs one NLopt solve; returns false and sets `error` on a failure other than the benign
 /// "roundoff limited" (x then holds the best point found).
 bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& error, bool& timed_out) {
@@ -113,6 +122,7 @@ bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& err
     if (r == nlopt::MAXTIME_REACHED) timed_out = true;
   } catch (const nlopt::roundoff_limited&) {
   } catch (const nlopt::forced_stop&) {
+    if (ctx.early && ctx.error.empty()) return true;  // converged at an inner iterate
     error = ctx.error.empty() ? "solver stopped" : ctx.error;
     return false;
   } catch (const std::invalid_argument& e) {
@@ -160,6 +170,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   auto remaining = [&] { return std::max(1e-3, limit_s - ms_since(t0) / 1000.0); };
   Context ctx;
   ctx.problem = &problem;
+  ctx.early_x.reserve(n);  // no allocation inside the callbacks
   std::string error;
   bool timed_out = false;
   bool converged = false;
@@ -181,7 +192,12 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
       opt.set_ftol_rel(be.inner_ftol_rel);
       opt.set_maxtime(remaining());
       result.outer_iterations = outer + 1;
+      // From the second outer iteration on (multipliers in place), the convergence test is
+      // applied at every inner iterate: an inner solve that reaches it stops there instead of
+      // running to its evaluation cap (same criterion; README "Back end" has the measurement).
+      if (outer >= 1) ctx.early_tolerance = be.constraint_tolerance;
       if (!run(opt, x, ctx, error, timed_out)) break;
+      if (ctx.early) x = ctx.early_x;
       problem.evaluate(x.data(), nullptr, &pen);
       res = residual(problem, &pen);
       if (log::level() <= log::Level::kDebug) {
