@@ -127,7 +127,8 @@ void TrajectoryProblem::forward(const SampleIn& in, SampleOut& out, SampleCache&
   const double xc = std::clamp(in.x, gs.x_min + eps, gs.x_max() - eps);
   const double yc = std::clamp(in.y, gs.y_min + eps, gs.y_max() - eps);
   mapping::TerrainSample& ts = c.ts;
-  map_.sample(xc, yc, in.th, ts);
+  const double ct = std::cos(in.th), st = std::sin(in.th);
+  map_.sample(xc, yc, in.th, ct, st, ts);
   c.x_in = xc == in.x;
   c.y_in = yc == in.y;
 
@@ -135,7 +136,6 @@ void TrajectoryProblem::forward(const SampleIn& in, SampleOut& out, SampleCache&
   const double svx = flat ? 0.0 : ts.sin_vphi_x, svy = flat ? 0.0 : ts.sin_vphi_y;
   const double cxd = flat ? 1.0 : ts.cos_xi;  // in the dynamics
   const double cxt = ts.cos_xi;               // traversability is always the terrain's
-  const double ct = std::cos(in.th), st = std::sin(in.th);
   const double sp = std::sqrt(in.vx * in.vx + in.vy * in.vy + kSpeedEps);
   const double vxb = sp / cpx;
   const double at = in.ax * ct + in.ay * st, an = -in.ax * st + in.ay * ct;

@@ -76,16 +76,20 @@ Axis clamp_axis(double q, double origin, double res, int n) {
 
 Axis ring_axis(double yaw, double origin, double res, int n) {
   double u = (yaw - origin) / res - 0.5;
-  u = std::fmod(u, static_cast<double>(n));
-  if (u < 0.0) u += n;
+  if (u < 0.0 || u >= n) u -= n * std::floor(u / n);  // onto [0, n); no fmod on the common path
   int i0 = static_cast<int>(std::floor(u));
-  if (i0 >= n) i0 = n - 1;  // fmod rounding at the top
+  if (i0 >= n) i0 = n - 1;  // rounding at the top
+  if (i0 < 0) i0 = 0;
   return {i0, (i0 + 1) % n, u - i0, 1.0 / res};
 }
 
 }  // namespace
 
 bool TerrainMap::sample(double x, double y, double yaw, TerrainSample& s) const {
+  return sample(x, y, yaw, std::cos(yaw), std::sin(yaw), s);
+}
+
+bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double sin_yaw, TerrainSample& s) const {
   const GridSpec& g = map_.spec();
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
     return false;
@@ -125,7 +129,7 @@ bool TerrainMap::sample(double x, double y, double yaw, TerrainSample& s) const 
   s.d_sigma = {dvx[1], dvy[1], dvt[1]};
   s.d_a = {dvx[2], dvy[2], dvt[2]};
   s.d_b = {dvx[3], dvy[3], dvt[3]};
-  terrain_factors(yaw, s);
+  terrain_factors(cos_yaw, sin_yaw, s);
   return true;
 }
 
@@ -179,11 +183,12 @@ bool TerrainMap::can_stand(double x, double y, double yaw, double* gravity_along
   return along <= limits_.a_lon_mps2;
 }
 
-void terrain_factors(double yaw, TerrainSample& s) {
+void terrain_factors(double yaw, TerrainSample& s) { terrain_factors(std::cos(yaw), std::sin(yaw), s); }
+
+void terrain_factors(double ct, double st, TerrainSample& s) {
   // Floors keep every square root and division finite even for a vertical normal; the
   // traversability limit (c_min) is far above them.
   constexpr double kMinC2 = 1e-8;
-  const double ct = std::cos(yaw), st = std::sin(yaw);
   const double ab2 = s.a * s.a + s.b * s.b;
   double c2 = 1.0 - ab2;
   Eigen::Vector3d d_c2 = -2.0 * (s.a * s.d_a + s.b * s.d_b);

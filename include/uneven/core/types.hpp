@@ -24,6 +24,7 @@ struct Point3 {
 
 /// Wraps an angle into [-pi, pi).
 inline double wrap_angle(double a) {
+  if (a >= -kPi && a < kPi) return a;  // the common case, exact and without fmod
   double w = std::fmod(a + kPi, kTwoPi);
   if (w < 0.0) w += kTwoPi;
   return w - kPi;

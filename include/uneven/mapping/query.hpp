@@ -44,6 +44,8 @@ class TerrainMap {
   /// border (within half a cell) values are held constant outward. Returns false, leaving `out`
   /// untouched, when (x, y) is off the map or not finite.
   bool sample(double x, double y, double yaw, TerrainSample& out) const;
+  /// The same with cos(yaw) and sin(yaw) given.
+  bool sample(double x, double y, double yaw, double cos_yaw, double sin_yaw, TerrainSample& out) const;
 
   /// The back end's traversability constraints on the interpolated values at the pose:
   /// sigma <= sigma_max and c >= c_min (only the channels they need; no gradients). False off
@@ -86,5 +88,7 @@ class TerrainMap {
 /// Derived factors from (a, b) and their gradients at heading `yaw` (DESIGN.md 2.2), with the
 /// square roots and divisions guarded. Exposed for tests and for the simulator.
 void terrain_factors(double yaw, TerrainSample& s);
+/// The same with cos(yaw) and sin(yaw) given (the back end has them already).
+void terrain_factors(double cos_yaw, double sin_yaw, TerrainSample& s);
 
 }  // namespace uneven::mapping
