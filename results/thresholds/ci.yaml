@@ -18,7 +18,7 @@ variants:
     tracking_error_mean_m: {min: 0.0015}  # baseline 0.0024 m, about 2x the full model's
   reverse:
     success_rate: {min: 0.95}        # baseline 1.00 (20/20: the 2 pairs full misses are reached by reversing); one pair of slack
-    kappa_mean: {max: 0.51}          # baseline 0.479 1/m; +6 %
+    kappa_mean: {max: 0.51}          # baseline 0.490 1/m; +4 %
     tracking_error_mean_m: {max: 0.005}  # baseline 0.0018 m (the robot tracks the reverse stretches too)
     max_rel_violation_max: {max: 0.02}   # baseline 0.003; CONTRACT.md 8: ok means <= 0.02
     tracking_diverged: {max: 0}      # baseline 0

@@ -10,6 +10,38 @@ namespace {
 
 constexpr int kMinPieces = 3;
 
+/// Ramp time of the speed profile at an end where the robot is at rest (a cusp) [s].
+constexpr double kRampTimeS = 1.0;
+
+/// Fraction of the arc length travelled at each fraction of the time, for a speed that ramps
+/// smoothly up from rest and down to rest where the segment stops (uniform elsewhere): the
+/// waypoints of uniform time pieces then sit where a robot that stops would be.
+struct ArcProfile {
+  std::vector<double> s;  // at u = k / (s.size() - 1); empty: uniform, s(u) = u
+  double at(double u) const {
+    if (s.empty()) return u;
+    const double q = std::clamp(u, 0.0, 1.0) * static_cast<double>(s.size() - 1);
+    const auto k = std::min(static_cast<std::size_t>(q), s.size() - 2);
+    return s[k] + (q - static_cast<double>(k)) * (s[k + 1] - s[k]);
+  }
+};
+
+ArcProfile arc_profile(bool ramp_start, bool ramp_end, double ramp_fraction) {
+  constexpr int kSteps = 512;
+  if (!ramp_start && !ramp_end) return {};
+  const double rho = std::clamp(ramp_fraction, 1e-3, 0.4);
+  auto smooth = [](double u) { u = std::clamp(u, 0.0, 1.0); return u * u * (3.0 - 2.0 * u); };
+  auto speed = [&](double u) {
+    return (ramp_start ? smooth(u / rho) : 1.0) * (ramp_end ? smooth((1.0 - u) / rho) : 1.0);
+  };
+  ArcProfile p;
+  p.s.assign(kSteps + 1, 0.0);
+  for (int k = 1; k <= kSteps; ++k)
+    p.s[k] = p.s[k - 1] + 0.5 * (speed((k - 1.0) / kSteps) + speed(static_cast<double>(k) / kSteps));
+  for (double& v : p.s) v /= p.s.back();
+  return p;
+}
+
 /// The guess for one direction segment; `stop_start` / `stop_goal`: zero velocity there (a cusp).
 InitialGuess guess_for(const Path& path, const config::BackendConfig& be, int direction, bool stop_start,
                        bool stop_goal) {
@@ -39,14 +71,18 @@ InitialGuess guess_for(const Path& path, const config::BackendConfig& be, int di
   // path's heading (short Reeds-Shepp manoeuvres stayed not converged on side slip with one).
   const int m = std::max(kMinPieces, static_cast<int>(std::lround(length / be.piece_length_m)));
   const int omega = be.yaw_pieces_per_piece * m;
+  g.total_time_s = be.time_factor * length / be.mean_speed_mps;
+  // Where the segment stops (a cusp), the waypoints follow a speed that ramps to rest; at the
+  // start and goal (boundary speed, uniform spacing) a ramp measured worse (README).
+  const ArcProfile arc = arc_profile(stop_start, stop_goal, kRampTimeS / g.total_time_s);
   for (int i = 0; i <= m; ++i) {
     double x, y, th;
-    at(length * i / m, x, y, th);
+    at(length * arc.at(static_cast<double>(i) / m), x, y, th);
     g.xy.emplace_back(x, y);
   }
   for (int i = 0; i <= omega; ++i) {
     double x, y, th;
-    at(length * i / omega, x, y, th);
+    at(length * arc.at(static_cast<double>(i) / omega), x, y, th);
     g.yaw.push_back(th);
   }
   // Ends exactly at the path's end poses.
@@ -54,7 +90,6 @@ InitialGuess guess_for(const Path& path, const config::BackendConfig& be, int di
   g.xy.back() = {path.back().x, path.back().y};
   g.yaw.front() = yaw.front();
   g.yaw.back() = yaw.back();
-  g.total_time_s = be.time_factor * length / be.mean_speed_mps;
   g.direction = direction;
   const double v0 = stop_start ? 0.0 : direction * be.boundary_speed_mps;
   const double v1 = stop_goal ? 0.0 : direction * be.boundary_speed_mps;

@@ -363,11 +363,19 @@ TEST(InitialGuess, ReverseSegmentsPointAgainstTheHeadingAndStopAtCusps) {
   EXPECT_NEAR(g[1].length_m, 0.6, 1e-9);
   EXPECT_DOUBLE_EQ(g[1].xy.front().x(), 1.0);
   EXPECT_DOUBLE_EQ(g[1].xy.back().x(), 0.4);
-  // A forward path gives exactly the single guess.
+  // Towards the cusp the waypoints close up as a robot that brakes to rest would be spaced in
+  // equal time steps (the first stretch stops at its end, the second starts from rest).
+  const auto gap = [](const InitialGuess& q, std::size_t i) { return std::abs(q.xy[i + 1].x() - q.xy[i].x()); };
+  const std::size_t m0 = g[0].xy.size() - 1, m1 = g[1].xy.size() - 1;
+  EXPECT_LT(gap(g[0], m0 - 1), 0.5 * gap(g[0], 0));
+  EXPECT_LT(gap(g[1], 0), 0.5 * gap(g[1], m1 - 1));
+  for (std::size_t i = 0; i + 1 < g[0].xy.size(); ++i) EXPECT_GT(g[0].xy[i + 1].x(), g[0].xy[i].x());
+  // A forward path gives exactly the single guess, its waypoints uniform in arc length.
   path.resize(101);
   const auto f = make_initial_guesses(path, be, config::LimitsConfig{});
   ASSERT_EQ(f.size(), 1u);
   EXPECT_NEAR(f[0].goal_velocity.x(), 0.05, 1e-12);
+  for (std::size_t i = 0; i + 1 < f[0].xy.size(); ++i) EXPECT_NEAR(gap(f[0], i), gap(f[0], 0), 1e-9);
 }
 
 TEST(InitialGuess, WaypointsByArcLengthAndUnwrappedYaw) {
