@@ -43,6 +43,7 @@ frontend:                      # the initial path (DESIGN.md section 3)
   time_limit_s: 10.0           # safety net per query (the iteration budgets decide); a timeout [s]
   range_m: 5.0                 # sampling planners: longest tree edge [m]; long edges reach the exact goal pose
   goal_bias: 0.1               # sampling planners: probability of sampling the goal [-]
+  direct_curve: true           # OMPL planners: when the shortest curve from start to goal is valid, it is the path (no tree) [-]
   endpoint_bias: 0.1           # RRT*: probability of sampling a pose on the start's or goal's heading line (3 turning radii) [-]
   rewire_factor: 0.3           # RRT*: scales the number of neighbours considered for rewiring [-]
   check_step_cells: 0.25       # motion validity step, in grid cells (0.25 x 0.05 m = 1.25 cm) [-]

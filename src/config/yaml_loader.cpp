@@ -238,6 +238,7 @@ const std::vector<Param>& schema() {
       make_double("frontend.range_m", UNEVEN_FIELD(frontend.range_m)),
       make_double("frontend.goal_bias", UNEVEN_FIELD(frontend.goal_bias)),
       make_double("frontend.endpoint_bias", UNEVEN_FIELD(frontend.endpoint_bias)),
+      make_bool("frontend.direct_curve", UNEVEN_FIELD(frontend.direct_curve)),
       make_double("frontend.rewire_factor", UNEVEN_FIELD(frontend.rewire_factor)),
       make_double("frontend.check_step_cells", UNEVEN_FIELD(frontend.check_step_cells)),
       make_double("frontend.turning_radius_factor", UNEVEN_FIELD(frontend.turning_radius_factor)),

@@ -600,60 +600,70 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
   pdef->setOptimizationObjective(objective);
 
-  ob::PlannerPtr planner;
-  std::function<bool()> has_solution;  // RRT* and BIT* report solutions to pdef only at the end
-  const std::uint32_t planner_seed = stream_seed(seed, 2);
-  auto rrt_family = [&](auto p) {
-    p->setRange(fc.range_m);
-    p->setGoalBias(fc.goal_bias);
-    p->setRewireFactor(fc.rewire_factor);
-    has_solution = [p] { return std::isfinite(p->bestCost().value()); };
-    planner = p;
-  };
-  if (fc.planner == config::FrontEndKind::kInformedRrtStar) {
-    rrt_family(std::make_shared<Seeded<og::InformedRRTstar>>(si, planner_seed));
-  } else if (fc.planner == config::FrontEndKind::kBitStar) {
-    auto p = std::make_shared<og::BITstar>(si, "kBITstar");
-    has_solution = [p] { return std::isfinite(p->bestCost().value()); };
-    planner = p;
+  // The shortest curve from start to goal is the optimal path whenever it is valid (with the
+  // plain length objective): then no tree is grown (frontend.direct_curve).
+  std::vector<const ob::State*> states;
+  const bool direct = fc.direct_curve && !weighted && si->checkMotion(s.get(), gl.get());
+  if (direct) {
+    states = {s.get(), gl.get()};
+    result.iterations = 0;
+    result.first_solution_ms = ms_since(t0);
   } else {
-    rrt_family(std::make_shared<Seeded<og::RRTstar>>(si, planner_seed));
-  }
-  planner->setProblemDefinition(pdef);
-  planner->setup();
+    ob::PlannerPtr planner;
+    std::function<bool()> has_solution;  // RRT* and BIT* report solutions to pdef only at the end
+    const std::uint32_t planner_seed = stream_seed(seed, 2);
+    auto rrt_family = [&](auto p) {
+      p->setRange(fc.range_m);
+      p->setGoalBias(fc.goal_bias);
+      p->setRewireFactor(fc.rewire_factor);
+      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
+      planner = p;
+    };
+    if (fc.planner == config::FrontEndKind::kInformedRrtStar) {
+      rrt_family(std::make_shared<Seeded<og::InformedRRTstar>>(si, planner_seed));
+    } else if (fc.planner == config::FrontEndKind::kBitStar) {
+      auto p = std::make_shared<og::BITstar>(si, "kBITstar");
+      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
+      planner = p;
+    } else {
+      rrt_family(std::make_shared<Seeded<og::RRTstar>>(si, planner_seed));
+    }
+    planner->setProblemDefinition(pdef);
+    planner->setup();
 
-  // Iteration budgets decide the result; the wall clock is only a safety net.
-  long long iterations = 0, first_iteration = -1;
-  double first_ms = 0.0;
-  bool timed_out = false;
-  const double limit_ms = fc.time_limit_s * 1000.0;
-  ob::PlannerTerminationCondition ptc([&] {
-    ++iterations;
-    if (first_iteration < 0 && has_solution()) {
-      first_iteration = iterations;
-      first_ms = ms_since(t0);
+    // Iteration budgets decide the result; the wall clock is only a safety net.
+    long long iterations = 0, first_iteration = -1;
+    double first_ms = 0.0;
+    bool timed_out = false;
+    const double limit_ms = fc.time_limit_s * 1000.0;
+    ob::PlannerTerminationCondition ptc([&] {
+      ++iterations;
+      if (first_iteration < 0 && has_solution()) {
+        first_iteration = iterations;
+        first_ms = ms_since(t0);
+      }
+      if (first_iteration >= 0 && iterations - first_iteration >= fc.refine_iterations) return true;
+      if (iterations >= fc.max_iterations) return true;
+      if ((iterations & 63) == 0 && ms_since(t0) > limit_ms) {
+        timed_out = true;
+        return true;
+      }
+      return false;
+    });
+    const ob::PlannerStatus ps = planner->solve(ptc);
+    result.iterations = iterations;
+    result.first_solution_ms = first_ms;
+    if (ps != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
+      result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
+      result.message = std::string(name()) + ": no path after " + std::to_string(iterations) +
+                       " iterations" + (timed_out ? " (time limit " + std::to_string(fc.time_limit_s) + " s)" : "");
+      result.time_ms = ms_since(t0);
+      return result;
     }
-    if (first_iteration >= 0 && iterations - first_iteration >= fc.refine_iterations) return true;
-    if (iterations >= fc.max_iterations) return true;
-    if ((iterations & 63) == 0 && ms_since(t0) > limit_ms) {
-      timed_out = true;
-      return true;
-    }
-    return false;
-  });
-  const ob::PlannerStatus ps = planner->solve(ptc);
-  result.iterations = iterations;
-  result.first_solution_ms = first_ms;
-  if (ps != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
-    result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
-    result.message = std::string(name()) + ": no path after " + std::to_string(iterations) +
-                     " iterations" + (timed_out ? " (time limit " + std::to_string(fc.time_limit_s) + " s)" : "");
-    result.time_ms = ms_since(t0);
-    return result;
+    auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
+    states.assign(solution->getStates().begin(), solution->getStates().end());
   }
-  auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
-  std::vector<const ob::State*> states(solution->getStates().begin(), solution->getStates().end());
-  if (fc.simplify) {
+  if (fc.simplify && !direct) {
     // Greedy shortcutting: from each kept state, jump to the farthest state the curve reaches
     // validly. Deterministic, and never longer (Dubins and Reeds-Shepp curves are the shortest);
     // with a reverse penalty a shortcut must also not cost more than the states it skips.

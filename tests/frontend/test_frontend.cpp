@@ -307,6 +307,29 @@ TEST(FrontEndSampling, EndpointLinesReachAGoalAtTheEndOfACorridorInFewerIteratio
   EXPECT_LT(iterations[1], iterations[0] / 2);
 }
 
+TEST(FrontEndSampling, AValidShortestCurveIsThePathWithoutATree) {
+  // Open flat ground: the shortest curve from start to goal is valid, so it is the path (no
+  // RRT* iteration) and its length is the curve's; with frontend.direct_curve off the tree is
+  // grown and its shortcut path is no shorter.
+  const mapping::TerrainMap map = test::plane_map(0.0, 2.0);
+  config::Config cfg;
+  const Pose2 start{-1.0, -0.5, 0.3}, goal{1.0, 0.6, -0.4};
+  for (const auto space : {config::StateSpaceKind::kDubins, config::StateSpaceKind::kReedsShepp}) {
+    cfg.frontend.state_space = space;
+    cfg.frontend.direct_curve = true;
+    const FrontEndResult direct = make_front_end(cfg, map)->plan(start, goal, 3);
+    cfg.frontend.direct_curve = false;
+    const FrontEndResult tree = make_front_end(cfg, map)->plan(start, goal, 3);
+    ASSERT_EQ(direct.status, PlanStatus::kOk) << direct.message;
+    ASSERT_EQ(tree.status, PlanStatus::kOk) << tree.message;
+    EXPECT_EQ(direct.iterations, 0);
+    EXPECT_GT(tree.iterations, 0);
+    EXPECT_LE(direct.length_m, tree.length_m + 1e-9);
+    EXPECT_NEAR(direct.length_m, path_length(direct.path), 0.02 * direct.length_m);
+    EXPECT_DOUBLE_EQ(direct.path.back().x, goal.x);
+  }
+}
+
 TEST(ReedsShepp, HybridAStarRefusesItInTheConfiguration) {
   config::Config cfg;
   cfg.frontend.planner = config::FrontEndKind::kHybridAStar;
