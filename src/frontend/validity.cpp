@@ -40,7 +40,7 @@ bool PoseChecker::segment_valid(const Pose2& a, const Pose2& b, double pad_xy, d
         k = g.yaw_periodic ? (k + 1) % g.nyaw : std::min(k + 1, g.nyaw - 1);
       }
     }
-  return map_.interpolated_traversable(b.x, b.y, b.yaw) && (!standstill_ || map_.can_stand(b.x, b.y, b.yaw));
+  return map_.interpolated_traversable(b.x, b.y, b.yaw, standstill_);
 }
 
 namespace {

@@ -133,7 +133,7 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
   return true;
 }
 
-bool TerrainMap::interpolated_traversable(double x, double y, double yaw) const {
+bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, double& a, double& b) const {
   const GridSpec& g = map_.spec();
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y)) return false;
   const Axis ax = clamp_axis(x, g.x_min, g.xy_resolution, g.nx);
@@ -142,7 +142,7 @@ bool TerrainMap::interpolated_traversable(double x, double y, double yaw) const 
                                  : clamp_axis(wrap_angle(yaw), g.yaw_min, g.yaw_resolution, g.nyaw);
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
   const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
-  double sigma = 0.0, a = 0.0, b = 0.0;
+  sigma = a = b = 0.0;
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < 2; ++k) {
@@ -152,33 +152,29 @@ bool TerrainMap::interpolated_traversable(double x, double y, double yaw) const 
         a += w * c.a;
         b += w * c.b;
       }
-  return sigma <= limits_.sigma_max && 1.0 - a * a - b * b >= limits_.c_min * limits_.c_min;
+  return true;
 }
 
-bool TerrainMap::can_stand(double x, double y, double yaw, double* gravity_along) const {
+double TerrainMap::gravity_along_body(double a, double b, double yaw) {
   constexpr double kGravity = 9.81;
-  const GridSpec& g = map_.spec();
-  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y)) return false;
-  const Axis ax = clamp_axis(x, g.x_min, g.xy_resolution, g.nx);
-  const Axis ay = clamp_axis(y, g.y_min, g.xy_resolution, g.ny);
-  const Axis at = g.yaw_periodic ? ring_axis(yaw, g.yaw_min, g.yaw_resolution, g.nyaw)
-                                 : clamp_axis(wrap_angle(yaw), g.yaw_min, g.yaw_resolution, g.nyaw);
-  const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
-  const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
-  double a = 0.0, b = 0.0;
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k) {
-        const CellValue& c = map_.at(xs[i], ys[j], ts[k]);
-        const double w = wx[i] * wy[j] * wt[k];
-        a += w * c.a;
-        b += w * c.b;
-      }
   // sin vphi_x = -t c / sqrt(1 - t^2) with t = a cos(yaw) + b sin(yaw) (terrain_factors).
   const double t = a * std::cos(yaw) + b * std::sin(yaw);
   const double c = std::sqrt(std::max(0.0, 1.0 - a * a - b * b));
   const double q = std::sqrt(std::max(1e-8, 1.0 - t * t));
-  const double along = kGravity * std::abs(t) * c / q;
+  return kGravity * std::abs(t) * c / q;
+}
+
+bool TerrainMap::interpolated_traversable(double x, double y, double yaw, bool standstill) const {
+  double sigma, a, b;
+  if (!interpolate(x, y, yaw, sigma, a, b)) return false;
+  return sigma <= limits_.sigma_max && 1.0 - a * a - b * b >= limits_.c_min * limits_.c_min &&
+         (!standstill || gravity_along_body(a, b, yaw) <= limits_.a_lon_mps2);
+}
+
+bool TerrainMap::can_stand(double x, double y, double yaw, double* gravity_along) const {
+  double sigma, a, b;
+  if (!interpolate(x, y, yaw, sigma, a, b)) return false;
+  const double along = gravity_along_body(a, b, yaw);
   if (gravity_along) *gravity_along = along;
   return along <= limits_.a_lon_mps2;
 }

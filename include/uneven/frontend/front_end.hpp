@@ -44,7 +44,9 @@ class PoseChecker {
   /// The cell containing the pose is traversable, and so are the interpolated values the back
   /// end constrains (so a path the front end accepts is one the back end can keep).
   bool valid(double x, double y, double yaw) const {
-    return traversable(x, y, yaw) && (!standstill_ || map_.can_stand(x, y, yaw));
+    if (rule_ == config::OccupancyRule::kAnyYaw)
+      return map_.traversable_any_yaw(x, y) && (!standstill_ || map_.can_stand(x, y, yaw));
+    return map_.traversable(x, y, yaw) && map_.interpolated_traversable(x, y, yaw, standstill_);
   }
   /// valid() without the standstill rule.
   bool traversable(double x, double y, double yaw) const {

@@ -48,9 +48,9 @@ class TerrainMap {
   bool sample(double x, double y, double yaw, double cos_yaw, double sin_yaw, TerrainSample& out) const;
 
   /// The back end's traversability constraints on the interpolated values at the pose:
-  /// sigma <= sigma_max and c >= c_min (only the channels they need; no gradients). False off
-  /// the map.
-  bool interpolated_traversable(double x, double y, double yaw) const;
+  /// sigma <= sigma_max and c >= c_min (only the channels they need; no gradients), and with
+  /// `standstill` also can_stand (from the same interpolation). False off the map.
+  bool interpolated_traversable(double x, double y, double yaw, bool standstill = false) const;
 
   /// The motor can hold the robot still at the pose: gravity along its body axis on the
   /// interpolated map, g |sin vphi_x|, is within limits.a_lon_mps2 (c_min allows steeper ground
@@ -78,6 +78,11 @@ class TerrainMap {
   Fractions fractions() const;
 
  private:
+  /// Trilinear interpolation of sigma, a and b only (no gradients); false off the map.
+  bool interpolate(double x, double y, double yaw, double& sigma, double& a, double& b) const;
+  /// g |sin vphi_x| for the normal (a, b) at heading `yaw` [m/s^2].
+  static double gravity_along_body(double a, double b, double yaw);
+
   PoseMap map_;
   config::LimitsConfig limits_;
   config::UnknownPolicy unknown_;
