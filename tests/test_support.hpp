@@ -58,12 +58,12 @@ inline std::string shared_dir() {
 
 /// Returns the path of a shared file, or skips the test when it is absent outside CI.
 /// Under CI=true a missing shared file is a failure (CONTRACT.md section 1).
-#define UNEVEN_REQUIRE_SHARED(var, relative)                                              \
-  const std::string var = ::uneven::test::shared_dir() + "/" + (relative);                \
-  if (!std::filesystem::exists(var)) {                                                    \
-    const char* ci = std::getenv("CI");                                                   \
+#define UNEVEN_REQUIRE_SHARED(var, relative)                                                \
+  const std::string var = ::uneven::test::shared_dir() + "/" + (relative);                  \
+  if (!std::filesystem::exists(var)) {                                                      \
+    const char* ci = std::getenv("CI");                                                     \
     if (ci && std::string(ci) == "true") FAIL() << "shared file missing under CI: " << var; \
-    GTEST_SKIP() << "shared file not found: " << var;                                     \
+    GTEST_SKIP() << "shared file not found: " << var;                                       \
   }
 
 struct RunResult {
@@ -75,8 +75,8 @@ struct RunResult {
 inline RunResult run_uneven(const std::string& args) {
   TempDir tmp;
   const std::string out = tmp.file("out"), err = tmp.file("err");
-  const std::string cmd = std::string("'") + UNEVEN_BINARY + "' " + args + " >'" + out + "' 2>'" +
-                          err + "' </dev/null";
+  const std::string cmd =
+      std::string("'") + UNEVEN_BINARY + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
   const int rc = std::system(cmd.c_str());
   RunResult r;
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);

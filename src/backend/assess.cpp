@@ -14,9 +14,9 @@ double Assessment::max_rel_violation() const {
 std::string Assessment::violated() const {
   std::string s;
   char buf[64];
-  const std::pair<const char*, double> items[] = {{"speed", viol_speed},       {"longitudinal", viol_lon},
-                                                  {"lateral", viol_lat},       {"curvature", viol_curvature},
-                                                  {"attitude", viol_attitude}, {"roughness", viol_roughness}};
+  const std::pair<const char*, double> items[] = {
+      {"speed", viol_speed},         {"longitudinal", viol_lon},  {"lateral", viol_lat},
+      {"curvature", viol_curvature}, {"attitude", viol_attitude}, {"roughness", viol_roughness}};
   for (const auto& [name, v] : items)
     if (v > 0.0) {
       std::snprintf(buf, sizeof buf, "%s%s %.3g", s.empty() ? "" : ", ", name, v);
@@ -33,7 +33,8 @@ std::vector<DenseSample> dense_samples(const std::vector<KinematicSample>& sampl
   out.reserve(samples.size());
   for (const KinematicSample& k : samples) {
     const double ct = std::cos(k.yaw), st = std::sin(k.yaw);
-    DenseSample d{k.t, k.x, k.y, 0.0, wrap_angle(k.yaw), 0, 0, 0, 0, 1.0, 0.0, k.vx * st - k.vy * ct, false};
+    DenseSample d{k.t, k.x, k.y, 0.0, wrap_angle(k.yaw),     0,    0,
+                  0,   0,   1.0, 0.0, k.vx * st - k.vy * ct, false};
     mapping::TerrainSample ts;
     if (map.sample(k.x, k.y, k.yaw, ts)) {
       d.on_map = true;
@@ -53,7 +54,8 @@ std::vector<DenseSample> dense_samples(const std::vector<KinematicSample>& sampl
   return out;
 }
 
-std::vector<DenseSample> dense_samples(const Trajectory& tr, const mapping::TerrainMap& map, double dt) {
+std::vector<DenseSample> dense_samples(const Trajectory& tr, const mapping::TerrainMap& map,
+                                       double dt) {
   return dense_samples(sample_kinematics(tr, dt), map);
 }
 

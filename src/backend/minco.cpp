@@ -178,7 +178,8 @@ void end_derivatives(const Eigen::MatrixXd& c, int piece, double t, Eigen::Matri
 }
 }  // namespace
 
-void Minco::propagate(Eigen::MatrixXd& gd_c, Eigen::VectorXd& gd_t, Eigen::MatrixXd& gd_inner) const {
+void Minco::propagate(Eigen::MatrixXd& gd_c, Eigen::VectorXd& gd_t,
+                      Eigen::MatrixXd& gd_inner) const {
   // Adjoint: A^T lambda = dJ/dc; then dJ/db = lambda and dJ/dT_i -= lambda^T (dA/dT_i) c, where
   // d(row)/dT_i of a row that evaluates derivative m of piece i at T_i is derivative m + 1.
   a_.solve_transposed(gd_c);

@@ -1,13 +1,12 @@
 // The two augmented-Lagrangian drivers around NLopt (NLopt stays in this file).
 #include "uneven/backend/optimizer.hpp"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <nlopt.hpp>
 
 #include "problem.hpp"
 #include "uneven/core/log.hpp"
@@ -87,7 +86,8 @@ void refresh_jacobians(Context& ctx, unsigned n, const double* x) {
 
 /// AUGLAG's constraints: NLopt refuses more equalities than variables, so the non-holonomic
 /// equality of each sample becomes the pair h <= 0, -h <= 0 after the inequalities.
-void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                 void* data) {
   auto& ctx = *static_cast<Context*>(data);
   try {
     refresh_jacobians(ctx, n, x);
@@ -115,7 +115,8 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
 
 /// Runs one NLopt solve; returns false and sets `error` on a failure other than the benign
 /// "roundoff limited" (x then holds the best point found).
-bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& error, bool& timed_out) {
+bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& error,
+         bool& timed_out) {
   double f = 0.0;
   try {
     const nlopt::result r = opt.optimize(x, f);
@@ -205,13 +206,15 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
         for (double h : problem.equality_values()) hmax = std::max(hmax, std::abs(h));
         const auto& gv = problem.inequality_values();
         for (std::size_t i = 0; i < gv.size(); ++i)
-          gmax[i % kIneqCount] = std::max(gmax[i % kIneqCount], std::max(gv[i], -pen.mu[i] / pen.rho));
+          gmax[i % kIneqCount] =
+              std::max(gmax[i % kIneqCount], std::max(gv[i], -pen.mu[i] / pen.rho));
         char line[256];
-        std::snprintf(line, sizeof line,
-                      "phr outer %d: rho %.3g, evaluations %d, residual %.3g (h %.2g; g speed %.2g lon %.2g "
-                      "lat %.2g curv %.2g att %.2g rough %.2g map %.2g), T %.3f s",
-                      outer, pen.rho, ctx.evaluations, res, hmax, gmax[0], gmax[1], gmax[2], gmax[3], gmax[4],
-                      gmax[5], gmax[6], problem.cost_terms().time);
+        std::snprintf(
+            line, sizeof line,
+            "phr outer %d: rho %.3g, evaluations %d, residual %.3g (h %.2g; g speed %.2g lon %.2g "
+            "lat %.2g curv %.2g att %.2g rough %.2g map %.2g), T %.3f s",
+            outer, pen.rho, ctx.evaluations, res, hmax, gmax[0], gmax[1], gmax[2], gmax[3], gmax[4],
+            gmax[5], gmax[6], problem.cost_terms().time);
         log::debug(line);
       }
       if (res < be.constraint_tolerance) {
@@ -225,7 +228,8 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
       const auto& h = problem.equality_values();
       const auto& g = problem.inequality_values();
       for (std::size_t i = 0; i < h.size(); ++i) pen.lambda[i] += pen.rho * h[i];
-      for (std::size_t i = 0; i < g.size(); ++i) pen.mu[i] = std::max(0.0, pen.mu[i] + pen.rho * g[i]);
+      for (std::size_t i = 0; i < g.size(); ++i)
+        pen.mu[i] = std::max(0.0, pen.mu[i] + pen.rho * g[i]);
       pen.rho = std::min(pen.rho * be.phr_rho_growth, be.phr_rho_max);
     }
   } else {
@@ -242,7 +246,8 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
       opt.set_min_objective(objective, &ctx);
       const unsigned ns = static_cast<unsigned>(problem.samples());
       const unsigned m = ns * kIneqCount + 2 * ns;
-      opt.add_inequality_mconstraint(constraints, &ctx, std::vector<double>(m, be.constraint_tolerance));
+      opt.add_inequality_mconstraint(constraints, &ctx,
+                                     std::vector<double>(m, be.constraint_tolerance));
       opt.set_maxeval(be.auglag_max_evaluations);
       opt.set_ftol_rel(1e-10);
       opt.set_xtol_rel(1e-10);
@@ -288,18 +293,20 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   char buf[200];
   if (timed_out && !converged) {
     result.status = PlanStatus::kTimeout;
-    std::snprintf(buf, sizeof buf, "time limit %.3g s reached (residual %.3g)", be.time_limit_s, res);
+    std::snprintf(buf, sizeof buf, "time limit %.3g s reached (residual %.3g)", be.time_limit_s,
+                  res);
   } else if (viol > 0.02) {
     result.status = PlanStatus::kInfeasible;
     std::snprintf(buf, sizeof buf, "limits violated on dense resampling: %s (residual %.3g)",
                   result.assessment.violated().c_str(), res);
   } else if (!converged) {
     result.status = PlanStatus::kNotConverged;
-    std::snprintf(buf, sizeof buf, "residual %.3g above tolerance %.3g after %d outer iterations", res,
-                  be.constraint_tolerance, result.outer_iterations);
+    std::snprintf(buf, sizeof buf, "residual %.3g above tolerance %.3g after %d outer iterations",
+                  res, be.constraint_tolerance, result.outer_iterations);
   } else {
     result.status = PlanStatus::kOk;
-    std::snprintf(buf, sizeof buf, "converged (residual %.3g, worst dense violation %.3g)", res, viol);
+    std::snprintf(buf, sizeof buf, "converged (residual %.3g, worst dense violation %.3g)", res,
+                  viol);
   }
   result.message = buf;
   return result;
@@ -342,11 +349,16 @@ namespace {
 /// Worse outcomes first: the joined trajectory carries its worst segment's status.
 int severity(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kOk: return 0;
-    case PlanStatus::kNotConverged: return 1;
-    case PlanStatus::kInfeasible: return 2;
-    case PlanStatus::kTimeout: return 3;
-    default: return 4;
+    case PlanStatus::kOk:
+      return 0;
+    case PlanStatus::kNotConverged:
+      return 1;
+    case PlanStatus::kInfeasible:
+      return 2;
+    case PlanStatus::kTimeout:
+      return 3;
+    default:
+      return 4;
   }
 }
 
@@ -371,9 +383,10 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     cfg.backend.time_limit_s = std::max(1e-3, config.backend.time_limit_s - ms_since(t0) / 1000.0);
     if (log::level() <= log::Level::kDebug) {
       char line[160];
-      std::snprintf(line, sizeof line, "segment %zu/%zu: %s, %.3f m, %d x-y pieces, initial time %.3f s", i + 1,
-                    segments.size(), segments[i].direction < 0 ? "reverse" : "forward", segments[i].length_m,
-                    segments[i].xy_pieces(), segments[i].total_time_s);
+      std::snprintf(line, sizeof line,
+                    "segment %zu/%zu: %s, %.3f m, %d x-y pieces, initial time %.3f s", i + 1,
+                    segments.size(), segments[i].direction < 0 ? "reverse" : "forward",
+                    segments[i].length_m, segments[i].xy_pieces(), segments[i].total_time_s);
       log::debug(line);
     }
     const BackendResult r = optimize(segments[i], map, cfg);
@@ -383,7 +396,8 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     joined.cost_jerk += r.cost_jerk;
     joined.cost_roughness += r.cost_roughness;
     joined.total_time_s += r.total_time_s;
-    const std::string where = "segment " + std::to_string(i + 1) + "/" + std::to_string(segments.size()) +
+    const std::string where = "segment " + std::to_string(i + 1) + "/" +
+                              std::to_string(segments.size()) +
                               (segments[i].direction < 0 ? " (reverse)" : " (forward)");
     if (severity(r.status) > worst) {
       worst = severity(r.status);
@@ -406,11 +420,13 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     worst_message = "limits violated on dense resampling: " + joined.assessment.violated();
   }
   char buf[160];
-  const int reverse = static_cast<int>(std::count_if(segments.begin(), segments.end(),
-                                                     [](const InitialGuess& g) { return g.direction < 0; }));
+  const int reverse = static_cast<int>(std::count_if(
+      segments.begin(), segments.end(), [](const InitialGuess& g) { return g.direction < 0; }));
   if (joined.status == PlanStatus::kOk) {
-    std::snprintf(buf, sizeof buf, "converged in %zu segments (%d reverse; residual %.3g, worst dense violation %.3g)",
-                  segments.size(), reverse, joined.residual, viol);
+    std::snprintf(
+        buf, sizeof buf,
+        "converged in %zu segments (%d reverse; residual %.3g, worst dense violation %.3g)",
+        segments.size(), reverse, joined.residual, viol);
     joined.message = buf;
   } else {
     joined.message = worst_message;

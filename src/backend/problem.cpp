@@ -28,7 +28,8 @@ struct SamplePoint {
   Basis bx, by;
   double p[4][2] = {{0, 0}, {0, 0}, {0, 0}, {0, 0}};
   double th[3] = {0, 0, 0};
-  SamplePoint(const Eigen::MatrixXd& cxy, const Eigen::MatrixXd& cyaw, int i, double t_xy, int yk, double t_yaw)
+  SamplePoint(const Eigen::MatrixXd& cxy, const Eigen::MatrixXd& cyaw, int i, double t_xy, int yk,
+              double t_yaw)
       : bx(t_xy), by(t_yaw) {
     for (int order = 0; order < 4; ++order)
       for (int k = 0; k < 6; ++k)
@@ -160,12 +161,26 @@ void TrajectoryProblem::forward(const SampleIn& in, SampleOut& out, SampleCache&
   out.g[kBounds] = ox[ob] / gs.xy_resolution;
   out.sigma = ts.sigma;
   c.out_axis = ob;
-  c.cpx = cpx; c.cpy = cpy; c.svx = svx; c.svy = svy; c.cxd = cxd; c.ct = ct; c.st = st;
-  c.sp = sp; c.vxb = vxb; c.at = at; c.an = an; c.A = A; c.B = B; c.W = W; c.den = den;
+  c.cpx = cpx;
+  c.cpy = cpy;
+  c.svx = svx;
+  c.svy = svy;
+  c.cxd = cxd;
+  c.ct = ct;
+  c.st = st;
+  c.sp = sp;
+  c.vxb = vxb;
+  c.at = at;
+  c.an = an;
+  c.A = A;
+  c.B = B;
+  c.W = W;
+  c.den = den;
 }
 
 void TrajectoryProblem::backward(const SampleIn& in, const SampleOut& out, const SampleCache& c,
-                                 double w_h, const double* w_g, double w_sigma, SampleGrad& gr) const {
+                                 double w_h, const double* w_g, double w_sigma,
+                                 SampleGrad& gr) const {
   const auto& lim = cfg_.limits;
   const bool flat = cfg_.backend.terrain_model == config::TerrainModel::kFlat;
   const mapping::GridSpec& gs = map_.spec();
@@ -177,7 +192,8 @@ void TrajectoryProblem::backward(const SampleIn& in, const SampleOut& out, const
   // Reverse mode through the quantities of forward().
   // d g4 / d vxb with g4 = (W^2 - km2 v^2) / (km2 (v^2 + delta)).
   const double g4 = out.g[kCurvature];
-  const double d_vxb = w_g[kSpeed] * 2.0 * vxb / vm2 + w_g[kCurvature] * (-2.0 * vxb / den - g4 * 2.0 * vxb / den);
+  const double d_vxb =
+      w_g[kSpeed] * 2.0 * vxb / vm2 + w_g[kCurvature] * (-2.0 * vxb / den - g4 * 2.0 * vxb / den);
   const double d_A = w_g[kLonAcc] * 2.0 * A / al2, d_B = w_g[kLatAcc] * 2.0 * B / at2;
   const double d_W = w_g[kCurvature] * 2.0 * W / den / km2;
   const double phi_prime =
@@ -220,7 +236,8 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
   gd_c_yaw_.setZero();
   gd_t_xy_.setZero();
   gd_t_yaw_.setZero();
-  terms_.jerk = xy_.jerk_energy(w_jerk, gd_c_xy_, gd_t_xy_) + yaw_.jerk_energy(w_jerk, gd_c_yaw_, gd_t_yaw_);
+  terms_.jerk =
+      xy_.jerk_energy(w_jerk, gd_c_xy_, gd_t_xy_) + yaw_.jerk_energy(w_jerk, gd_c_yaw_, gd_t_yaw_);
   terms_.time = ts_;
   terms_.roughness = 0.0;
   double penalty = 0.0, gd_ts = 0.0;
@@ -249,7 +266,8 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
       SampleCache cache;
       forward(in, out, cache);
       h_[static_cast<std::size_t>(s)] = out.h;
-      for (int q = 0; q < kIneqCount; ++q) g_[static_cast<std::size_t>(s) * kIneqCount + q] = out.g[q];
+      for (int q = 0; q < kIneqCount; ++q)
+        g_[static_cast<std::size_t>(s) * kIneqCount + q] = out.g[q];
       const double phi = squared ? out.sigma * out.sigma : out.sigma;
       terms_.roughness += trap * h_step * phi;
       if (pen) {
@@ -271,8 +289,10 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
       const double gpos[2] = {gr.x, gr.y}, gvel[2] = {gr.vx, gr.vy}, gacc[2] = {gr.ax, gr.ay};
       for (int k = 0; k < 6; ++k)
         for (int d = 0; d < 2; ++d)
-          gd_c_xy_(6 * i + k, d) += gpos[d] * bx.b[0][k] + gvel[d] * bx.b[1][k] + gacc[d] * bx.b[2][k];
-      for (int k = 0; k < 6; ++k) gd_c_yaw_(6 * yk + k, 0) += gr.th * by.b[0][k] + gr.om * by.b[1][k];
+          gd_c_xy_(6 * i + k, d) +=
+              gpos[d] * bx.b[0][k] + gvel[d] * bx.b[1][k] + gacc[d] * bx.b[2][k];
+      for (int k = 0; k < 6; ++k)
+        gd_c_yaw_(6 * yk + k, 0) += gr.th * by.b[0][k] + gr.om * by.b[1][k];
       // Local times scale with T_s: t = j T_s / (M K) on x-y, frac T_s / Omega on yaw.
       const double dt_xy = static_cast<double>(j) / (m_ * k_), dt_yaw = frac / omega_;
       double dts = 0.0;
@@ -329,9 +349,11 @@ void TrajectoryProblem::constraint_jacobians(const double* x, std::vector<double
   h_jac.assign(static_cast<std::size_t>(samples_) * n, 0.0);
   g_jac.assign(static_cast<std::size_t>(samples_) * kIneqCount * n, 0.0);
   // dC_xy/dq: waypoint i moves both channels alike (channel d only for its own coordinate).
-  std::vector<Eigen::MatrixXd> s_xy(static_cast<std::size_t>(m_ - 1)), s_yaw(static_cast<std::size_t>(omega_ - 1));
+  std::vector<Eigen::MatrixXd> s_xy(static_cast<std::size_t>(m_ - 1)),
+      s_yaw(static_cast<std::size_t>(omega_ - 1));
   for (int i = 0; i < m_ - 1; ++i) s_xy[static_cast<std::size_t>(i)] = xy_.waypoint_sensitivity(i);
-  for (int i = 0; i < omega_ - 1; ++i) s_yaw[static_cast<std::size_t>(i)] = yaw_.waypoint_sensitivity(i);
+  for (int i = 0; i < omega_ - 1; ++i)
+    s_yaw[static_cast<std::size_t>(i)] = yaw_.waypoint_sensitivity(i);
   const double dts = dtime_dtau(x[n - 1]);
   const Eigen::MatrixXd st_xy = xy_.uniform_time_sensitivity() * dts;
   const Eigen::MatrixXd st_yaw = yaw_.uniform_time_sensitivity() * dts;
@@ -362,7 +384,8 @@ void TrajectoryProblem::constraint_jacobians(const double* x, std::vector<double
         backward(in, out, cache, q < 0 ? 1.0 : 0.0, unit, 0.0, local[q + 1]);
       }
       h[static_cast<std::size_t>(s)] = out.h;
-      for (int q = 0; q < kIneqCount; ++q) g[static_cast<std::size_t>(s) * kIneqCount + q] = out.g[q];
+      for (int q = 0; q < kIneqCount; ++q)
+        g[static_cast<std::size_t>(s) * kIneqCount + q] = out.g[q];
       auto row = [&](int q) {
         return q < 0 ? &h_jac[static_cast<std::size_t>(s) * n]
                      : &g_jac[(static_cast<std::size_t>(s) * kIneqCount + q) * n];

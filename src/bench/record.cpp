@@ -46,8 +46,8 @@ PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std
   PairRecord r;
   r.variant = variant;
   r.pair = pair;
-  const planner::PairPlan plan =
-      planner::plan_pair(ctx.front_end, ctx.map, ctx.config, pair, planner::pair_seed(ctx.config, pair.id));
+  const planner::PairPlan plan = planner::plan_pair(ctx.front_end, ctx.map, ctx.config, pair,
+                                                    planner::pair_seed(ctx.config, pair.id));
   r.status = plan.status;
   r.message = plan.message;
   r.planned = true;
@@ -63,14 +63,16 @@ PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std
   if (outputs && outputs->keep) outputs->trajectory = plan.back.trajectory;
 
   const auto t0 = std::chrono::steady_clock::now();
-  const tracking::Reference ref(sample_kinematics(plan.back.trajectory, ctx.config.tracking.sim_dt_s),
-                                ctx.config.vehicle.wheelbase_m, ctx.config.vehicle.max_steer_rad);
+  const tracking::Reference ref(
+      sample_kinematics(plan.back.trajectory, ctx.config.tracking.sim_dt_s),
+      ctx.config.vehicle.wheelbase_m, ctx.config.vehicle.max_steer_rad);
   const double left_s = std::max(0.0, deadline_s - plan.plan_ms / 1000.0);
   tracking::TrackingResult tr =
       tracking::track(ref, ctx.ground.fitter(), ctx.config,
                       ctx.config.tracking.seed * 1000003ULL + static_cast<std::uint64_t>(pair.id),
                       outputs && outputs->keep, left_s);
-  r.track_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  r.track_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (tr.status == PlanStatus::kTimeout) {
     r.status = PlanStatus::kTimeout;
     r.message = tr.message;
@@ -91,10 +93,11 @@ std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainM
   for (const auto& d : backend::dense_samples(trajectory, map)) {
     char t[32];
     std::snprintf(t, sizeof t, "%.6f", d.t);
-    if (std::strcmp(t, last_t) == 0) continue;  // the end sample can fall within 1e-6 s of the last tick
+    if (std::strcmp(t, last_t) == 0)
+      continue;  // the end sample can fall within 1e-6 s of the last tick
     std::memcpy(last_t, t, sizeof t);
-    std::snprintf(buf, sizeof buf, "%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, d.x, d.y, d.z, d.yaw,
-                  d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
+    std::snprintf(buf, sizeof buf, "%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, d.x,
+                  d.y, d.z, d.yaw, d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
     text += buf;
   }
   return text;
@@ -104,31 +107,60 @@ std::string tracking_csv(const tracking::TrackingResult& tr) {
   std::string text = "t,x,y,z,yaw,v,steer,ref_x,ref_y,error\n";
   char buf[256];
   for (const auto& s : tr.log) {
-    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t, s.x, s.y, s.z,
-                  s.yaw, s.v, s.steer, s.ref_x, s.ref_y, s.error);
+    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t, s.x,
+                  s.y, s.z, s.yaw, s.v, s.steer, s.ref_x, s.ref_y, s.error);
     text += buf;
   }
   return text;
 }
 
 const std::vector<std::string>& record_columns() {
-  static const std::vector<std::string> cols = {
-      "variant", "pair_id", "sx", "sy", "syaw", "gx", "gy", "gyaw", "status",
-      "front_end_ms", "back_end_ms", "plan_ms", "track_ms",
-      "length_m", "duration_s", "kappa_mean", "kappa_max", "max_vx", "max_ax", "max_ay",
-      "min_cos_xi", "max_sigma", "max_rel_violation", "nonholonomic_max_mps",
-      "tracking_error_mean_m", "tracking_error_max_m", "tracking_error_rmse_m", "cross_track_mean_m",
-      "final_position_error_m", "final_yaw_error_rad", "mpc_ms_mean",
-      "solver_iterations", "solver_evaluations", "message"};
+  static const std::vector<std::string> cols = {"variant",
+                                                "pair_id",
+                                                "sx",
+                                                "sy",
+                                                "syaw",
+                                                "gx",
+                                                "gy",
+                                                "gyaw",
+                                                "status",
+                                                "front_end_ms",
+                                                "back_end_ms",
+                                                "plan_ms",
+                                                "track_ms",
+                                                "length_m",
+                                                "duration_s",
+                                                "kappa_mean",
+                                                "kappa_max",
+                                                "max_vx",
+                                                "max_ax",
+                                                "max_ay",
+                                                "min_cos_xi",
+                                                "max_sigma",
+                                                "max_rel_violation",
+                                                "nonholonomic_max_mps",
+                                                "tracking_error_mean_m",
+                                                "tracking_error_max_m",
+                                                "tracking_error_rmse_m",
+                                                "cross_track_mean_m",
+                                                "final_position_error_m",
+                                                "final_yaw_error_rad",
+                                                "mpc_ms_mean",
+                                                "solver_iterations",
+                                                "solver_evaluations",
+                                                "message"};
   return cols;
 }
 
 std::string csv_text(const std::string& s) {
   std::string out = s;
   for (char& ch : out) {
-    if (ch == ',') ch = ';';
-    else if (ch == '"') ch = '\'';
-    else if (ch == '\n' || ch == '\r') ch = ' ';
+    if (ch == ',')
+      ch = ';';
+    else if (ch == '"')
+      ch = '\'';
+    else if (ch == '\n' || ch == '\r')
+      ch = ' ';
   }
   return out;
 }
@@ -147,13 +179,15 @@ std::string num(double v, const char* fmt = "%.6g") {
 std::string to_csv_row(const PairRecord& r) {
   const auto& p = r.pair;
   std::string s = csv_text(r.variant) + "," + std::to_string(p.id);
-  for (double v : {p.start.x, p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw}) s += "," + num(v, "%.6f");
+  for (double v : {p.start.x, p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw})
+    s += "," + num(v, "%.6f");
   s += std::string(",") + status_name(r.status);
   for (double v : {r.front_end_ms, r.back_end_ms, r.plan_ms})
     s += "," + (r.planned ? num(v, "%.3f") : std::string());
   s += "," + (r.tracked ? num(r.track_ms, "%.3f") : std::string());
-  for (double v : {r.length_m, r.duration_s, r.kappa_mean, r.kappa_max, r.max_vx, r.max_ax, r.max_ay,
-                   r.min_cos_xi, r.max_sigma, r.max_rel_violation, r.nonholonomic_max_mps})
+  for (double v :
+       {r.length_m, r.duration_s, r.kappa_mean, r.kappa_max, r.max_vx, r.max_ax, r.max_ay,
+        r.min_cos_xi, r.max_sigma, r.max_rel_violation, r.nonholonomic_max_mps})
     s += "," + (r.has_trajectory ? num(v) : std::string());
   for (double v : {r.tracking_error_mean_m, r.tracking_error_max_m, r.tracking_error_rmse_m,
                    r.cross_track_mean_m, r.final_position_error_m, r.final_yaw_error_rad})
@@ -195,8 +229,9 @@ CsvTable read_csv(const std::string& path, bool* dropped_partial) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     auto cells = split(line, ',');
     if (cells.size() != t.header.size())
-      throw InputError(path + ":" + std::to_string(li + 1) + ": expected " + std::to_string(t.header.size()) +
-                       " fields, got " + std::to_string(cells.size()));
+      throw InputError(path + ":" + std::to_string(li + 1) + ": expected " +
+                       std::to_string(t.header.size()) + " fields, got " +
+                       std::to_string(cells.size()));
     t.rows.push_back(std::move(cells));
   }
   return t;

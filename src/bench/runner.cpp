@@ -1,15 +1,16 @@
 #include "uneven/bench/runner.hpp"
 
+#include <time.h>
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
-#include <time.h>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -18,8 +19,6 @@
 #include <mutex>
 #include <set>
 #include <thread>
-
-#include <yaml-cpp/yaml.h>
 
 #include "uneven/bench/record.hpp"
 #include "uneven/bench/summary.hpp"
@@ -104,7 +103,8 @@ struct MapBundle {
 std::string mapping_signature(const config::Config& c) {
   std::string s;
   for (const auto& key : config::parameter_keys())
-    if (key.rfind("mapping.", 0) == 0 || key.rfind("limits.", 0) == 0) s += key + "=" + config::value_text(c, key) + "\n";
+    if (key.rfind("mapping.", 0) == 0 || key.rfind("limits.", 0) == 0)
+      s += key + "=" + config::value_text(c, key) + "\n";
   return s;
 }
 
@@ -123,8 +123,8 @@ std::string pairs_text(const std::vector<PosePair>& pairs) {
   std::string s = "pair_id,sx,sy,syaw,gx,gy,gyaw\n";
   char buf[256];
   for (const auto& p : pairs) {
-    std::snprintf(buf, sizeof buf, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", p.id, p.start.x, p.start.y, p.start.yaw,
-                  p.goal.x, p.goal.y, p.goal.yaw);
+    std::snprintf(buf, sizeof buf, "%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", p.id, p.start.x, p.start.y,
+                  p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw);
     s += buf;
   }
   return s;
@@ -143,7 +143,8 @@ std::string first_difference(const std::string& a, const std::string& b) {
   const auto la = split(a, '\n'), lb = split(b, '\n');
   for (std::size_t i = 0; i < std::max(la.size(), lb.size()); ++i) {
     const std::string x = i < la.size() ? la[i] : "(end)", y = i < lb.size() ? lb[i] : "(end)";
-    if (x != y) return "line " + std::to_string(i + 1) + ": folder has '" + x + "', this run has '" + y + "'";
+    if (x != y)
+      return "line " + std::to_string(i + 1) + ": folder has '" + x + "', this run has '" + y + "'";
   }
   return "identical";
 }
@@ -189,25 +190,30 @@ std::string figure_links(const std::string& dir) {
 
 void write_report(const std::string& dir, const CsvTable& summary, const std::string& scenario) {
   std::string s = "# Benchmark report: " + scenario + "\n\n";
-  s += "Written by `uneven bench` on " + now_text() + " (commit " + git_commit() + "). Definitions: README, \"Metrics\".\n\n";
+  s += "Written by `uneven bench` on " + now_text() + " (commit " + git_commit() +
+       "). Definitions: README, \"Metrics\".\n\n";
   s += "## Outcomes\n\n" +
-       markdown_table(summary, {"variant", "pairs", "success_rate", "plan_success_rate", "ok", "no_path",
-                                "not_converged", "infeasible", "tracking_diverged", "timeout", "error"}) +
+       markdown_table(summary,
+                      {"variant", "pairs", "success_rate", "plan_success_rate", "ok", "no_path",
+                       "not_converged", "infeasible", "tracking_diverged", "timeout", "error"}) +
        "\n## Planning time (ok pairs) [ms]\n\n" +
-       markdown_table(summary, {"variant", "plan_ms_mean", "plan_ms_median", "plan_ms_p95", "front_end_ms_mean",
-                                "back_end_ms_mean", "plan_ms_mean_all"}) +
+       markdown_table(summary, {"variant", "plan_ms_mean", "plan_ms_median", "plan_ms_p95",
+                                "front_end_ms_mean", "back_end_ms_mean", "plan_ms_mean_all"}) +
        "\n## Tracking simulation\n\n" +
        markdown_table(summary, {"variant", "track_ms_mean", "track_realtime_factor_median"}) +
        "\n## Trajectory quality\n\n" +
-       markdown_table(summary, {"variant", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
-                                "max_rel_violation_max", "common_pairs", "kappa_mean_common",
-                                "tracking_error_mean_common_m"}) +
-       "\nFiles: `runs.csv` (one row per pair and variant), `summary.csv`, `pairs.csv`, `config.yaml`, "
-       "`variants.yaml`, `meta.yaml`.\n" + figure_links(dir);
+       markdown_table(summary, {"variant", "kappa_mean", "tracking_error_mean_m",
+                                "tracking_error_p95_m", "max_rel_violation_max", "common_pairs",
+                                "kappa_mean_common", "tracking_error_mean_common_m"}) +
+       "\nFiles: `runs.csv` (one row per pair and variant), `summary.csv`, `pairs.csv`, "
+       "`config.yaml`, "
+       "`variants.yaml`, `meta.yaml`.\n" +
+       figure_links(dir);
   write_file(dir + "/report.md", s);
 }
 
-void finish_folder(const std::string& dir, const std::vector<std::string>& names, const std::string& scenario) {
+void finish_folder(const std::string& dir, const std::vector<std::string>& names,
+                   const std::string& scenario) {
   const CsvTable runs = read_csv(dir + "/runs.csv");
   const config::Config config = config::load_config(dir + "/config.yaml", {});
   const CsvTable summary = summarize(runs, names, config.tracking.settle_s);
@@ -239,11 +245,13 @@ void write_ompl_log(const std::string& dir, const std::string& path) {
   s += "Experiment " + fs::path(dir).filename().string() + "\n";
   s += "Running on " + (meta("host").empty() ? host_name() : meta("host")) + "\n";
   s += "Starting at " + meta("start_time") + "\n";
-  s += "<<<|\nuneven " + std::string(version()) + " (commit " + meta("git_commit") + "), scenario " + meta("scenario") +
-       ", terrain " + meta("terrain") + "\nconfiguration:\n" + config::to_yaml(config) + "|>>>\n";
+  s += "<<<|\nuneven " + std::string(version()) + " (commit " + meta("git_commit") +
+       "), scenario " + meta("scenario") + ", terrain " + meta("terrain") + "\nconfiguration:\n" +
+       config::to_yaml(config) + "|>>>\n";
   s += "<<<|\n" + meta("cpu") + "\n|>>>\n";
   s += std::to_string(config.frontend.seed) + " is the random seed\n";
-  s += format_double(config.frontend.time_limit_s + config.backend.time_limit_s) + " seconds per run\n";
+  s += format_double(config.frontend.time_limit_s + config.backend.time_limit_s) +
+       " seconds per run\n";
   s += "0 MB per run\n";
   s += format_double(total_s) + " seconds spent to collect the data\n";
   s += "1 enum type\nstatus";
@@ -266,7 +274,8 @@ void write_ompl_log(const std::string& dir, const std::string& path) {
       ++count;
       const std::string& st = r[static_cast<std::size_t>(cs)];
       const auto plan = cp >= 0 ? parse_double(r[static_cast<std::size_t>(cp)]) : std::nullopt;
-      rows += (plan ? format_double(*plan / 1000.0) : std::string()) + "; " + (st == "ok" ? "1" : "0") + "; ";
+      rows += (plan ? format_double(*plan / 1000.0) : std::string()) + "; " +
+              (st == "ok" ? "1" : "0") + "; ";
       int idx = 0;
       for (int i = 0; i < static_cast<int>(std::size(kAllStatuses)); ++i)
         if (st == status_name(kAllStatuses[i])) idx = i;
@@ -298,9 +307,11 @@ int run_bench(const BenchOptions& o) {
     ~RestoreSignal() { std::signal(SIGINT, previous); }
   } restore{std::signal(SIGINT, on_sigint)};
   const config::Scenario sc = config::load_scenario(o.scenario, o.config_file, o.sets);
-  const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-" + now_text("%Y%m%d-%H%M%S") : o.out;
+  const std::string dir =
+      o.out.empty() ? "results/runs/" + sc.name + "-" + now_text("%Y%m%d-%H%M%S") : o.out;
   const int jobs_cfg = o.jobs >= 0 ? o.jobs : sc.config.bench.jobs;
-  const int jobs = jobs_cfg > 0 ? jobs_cfg : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs =
+      jobs_cfg > 0 ? jobs_cfg : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
   // Maps: one per distinct mapping configuration, the base configuration's first (pairs are
   // drawn on it, CONTRACT.md section 6).
@@ -316,7 +327,8 @@ int run_bench(const BenchOptions& o) {
     mapping::ObtainReport rep;
     std::vector<Point3> points;
     mapping::PoseMap pm = mapping::obtain_map(sc.terrain, c, oo, &rep, &points);
-    m->map = std::make_unique<mapping::TerrainMap>(std::move(pm), c.limits, c.mapping.unknown_policy);
+    m->map =
+        std::make_unique<mapping::TerrainMap>(std::move(pm), c.limits, c.mapping.unknown_policy);
     m->ground = std::make_unique<tracking::Ground>(points, c.mapping);
     m->identity = rep.identity;
     m->cache_path = rep.cache_path;
@@ -331,10 +343,13 @@ int run_bench(const BenchOptions& o) {
   std::vector<PosePair> pairs;
   switch (sc.pairs.kind) {
     case config::PairSource::Kind::kRandom:
-      pairs = mapping::draw_random_pairs(*base.map, sc.pairs.count, sc.pairs.seed, sc.pairs.min_distance_m, sc.path);
+      pairs = mapping::draw_random_pairs(*base.map, sc.pairs.count, sc.pairs.seed,
+                                         sc.pairs.min_distance_m, sc.path);
       break;
     case config::PairSource::Kind::kList:
-    case config::PairSource::Kind::kFile: pairs = sc.pairs.list; break;
+    case config::PairSource::Kind::kFile:
+      pairs = sc.pairs.list;
+      break;
     case config::PairSource::Kind::kNone:
       throw InputError(sc.path + ": the scenario has no pairs (add pairs: list, file or random)");
   }
@@ -348,13 +363,17 @@ int run_bench(const BenchOptions& o) {
   std::set<std::pair<std::string, int>> done;
   if (o.resume) {
     if (!fs::exists(dir + "/config.yaml"))
-      throw InputError("--resume: " + dir + " holds no run (no config.yaml); run without --resume first");
-    for (const auto& [file, text] : {std::pair<std::string, std::string>{"config.yaml", config_text},
-                                     {"variants.yaml", variants_text},
-                                     {"pairs.csv", pairs_csv_text}}) {
-      const std::string have = fs::exists(dir + "/" + file) ? read_file(dir + "/" + file) : std::string();
+      throw InputError("--resume: " + dir +
+                       " holds no run (no config.yaml); run without --resume first");
+    for (const auto& [file, text] :
+         {std::pair<std::string, std::string>{"config.yaml", config_text},
+          {"variants.yaml", variants_text},
+          {"pairs.csv", pairs_csv_text}}) {
+      const std::string have =
+          fs::exists(dir + "/" + file) ? read_file(dir + "/" + file) : std::string();
       if (have != text)
-        throw InputError("--resume: " + dir + "/" + file + " differs from this run's (" + first_difference(have, text) +
+        throw InputError("--resume: " + dir + "/" + file + " differs from this run's (" +
+                         first_difference(have, text) +
                          "); resume only with the same scenario, configuration and --set");
     }
     bool partial = false;
@@ -363,16 +382,20 @@ int run_bench(const BenchOptions& o) {
       // A row cut by a kill: drop it so the pair runs again.
       const std::string text = read_file(runs_path);
       fs::resize_file(runs_path, text.find_last_of('\n') + 1);
-      log::warn(runs_path + ": dropped an incomplete last row (the previous run was killed while writing it)");
+      log::warn(runs_path +
+                ": dropped an incomplete last row (the previous run was killed while writing it)");
     }
     if (!runs.rows.empty() && runs.header != record_columns())
       throw InputError("--resume: " + runs_path + " has other columns than this version writes");
     const int cv = runs.column("variant"), cp = runs.column("pair_id");
     for (const auto& r : runs.rows)
-      done.insert({r[static_cast<std::size_t>(cv)], static_cast<int>(parse_int(r[static_cast<std::size_t>(cp)]).value_or(-1))});
+      done.insert({r[static_cast<std::size_t>(cv)],
+                   static_cast<int>(parse_int(r[static_cast<std::size_t>(cp)]).value_or(-1))});
   } else {
     if (fs::exists(runs_path) && fs::file_size(runs_path) > 0)
-      throw InputError(dir + " already holds a run (runs.csv); add --resume to continue it or choose another --out");
+      throw InputError(
+          dir +
+          " already holds a run (runs.csv); add --resume to continue it or choose another --out");
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw RunError(dir + ": cannot create the results folder: " + ec.message());
@@ -388,18 +411,22 @@ int run_bench(const BenchOptions& o) {
   }
   const std::string started = now_text();
   auto write_meta = [&](const std::string& ended, bool interrupted) {
-    std::string m = "uneven_version: " + yaml_quote(version()) + "\ngit_commit: " + yaml_quote(git_commit()) +
-                    "\nhost: " + yaml_quote(host_name()) + "\ncpu: " + yaml_quote(cpu_model()) +
-                    "\ncommand: " + yaml_quote(o.command_line) + "\nscenario: " + yaml_quote(sc.path) +
-                    "\nterrain: " + yaml_quote(sc.terrain) + "\nfrontend_seed: " + std::to_string(sc.config.frontend.seed) +
-                    "\ntracking_seed: " + std::to_string(sc.config.tracking.seed) +
-                    "\npairs_seed: " + std::to_string(sc.pairs.seed) + "\npairs: " + std::to_string(pairs.size()) +
-                    "\nshard: \"" + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) + "\"" +
-                    "\njobs: " + std::to_string(jobs) + "\nresumed: " + (o.resume ? "true" : "false") +
-                    "\nstart_time: " + started + "\nend_time: " + ended +
-                    "\ninterrupted: " + (interrupted ? "true" : "false") + "\ncaches:\n";
+    std::string m =
+        "uneven_version: " + yaml_quote(version()) + "\ngit_commit: " + yaml_quote(git_commit()) +
+        "\nhost: " + yaml_quote(host_name()) + "\ncpu: " + yaml_quote(cpu_model()) +
+        "\ncommand: " + yaml_quote(o.command_line) + "\nscenario: " + yaml_quote(sc.path) +
+        "\nterrain: " + yaml_quote(sc.terrain) +
+        "\nfrontend_seed: " + std::to_string(sc.config.frontend.seed) +
+        "\ntracking_seed: " + std::to_string(sc.config.tracking.seed) +
+        "\npairs_seed: " + std::to_string(sc.pairs.seed) +
+        "\npairs: " + std::to_string(pairs.size()) + "\nshard: \"" + std::to_string(o.shard_index) +
+        "/" + std::to_string(o.shard_count) + "\"" + "\njobs: " + std::to_string(jobs) +
+        "\nresumed: " + (o.resume ? "true" : "false") + "\nstart_time: " + started +
+        "\nend_time: " + ended + "\ninterrupted: " + (interrupted ? "true" : "false") +
+        "\ncaches:\n";
     for (std::size_t i = 0; i < sc.variants.size(); ++i)
-      m += "  - variant: " + yaml_quote(sc.variants[i].name) + "\n    identity: " + variant_maps[i]->identity +
+      m += "  - variant: " + yaml_quote(sc.variants[i].name) +
+           "\n    identity: " + variant_maps[i]->identity +
            "\n    path: " + yaml_quote(variant_maps[i]->cache_path) + "\n";
     write_file(dir + "/meta.yaml", m);
   };
@@ -432,11 +459,14 @@ int run_bench(const BenchOptions& o) {
     std::fputs(header.c_str(), runs);
     std::fflush(runs);
   }
-  log::info("bench        " + std::to_string(tasks.size()) + " rows to run (" + std::to_string(sc.variants.size()) +
-            " variants x " + std::to_string(pairs.size()) + " pairs" +
-            (o.shard_count > 1 ? ", shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) : "") +
-            (skipped ? ", " + std::to_string(skipped) + " already done" : "") + ") on " + std::to_string(jobs) +
-            " threads -> " + dir);
+  log::info("bench        " + std::to_string(tasks.size()) + " rows to run (" +
+            std::to_string(sc.variants.size()) + " variants x " + std::to_string(pairs.size()) +
+            " pairs" +
+            (o.shard_count > 1
+                 ? ", shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count)
+                 : "") +
+            (skipped ? ", " + std::to_string(skipped) + " already done" : "") + ") on " +
+            std::to_string(jobs) + " threads -> " + dir);
 
   std::atomic<std::size_t> next{0};
   std::atomic<int> not_ok{0};
@@ -459,7 +489,8 @@ int run_bench(const BenchOptions& o) {
       try {
         auto& fe = front_ends[t.variant];
         if (!fe) fe = frontend::make_front_end(v.config, *m.map);
-        rec = evaluate_pair({*m.map, *m.ground, v.config, *fe}, *t.pair, v.name, v.config.bench.pair_timeout_s, &outputs);
+        rec = evaluate_pair({*m.map, *m.ground, v.config, *fe}, *t.pair, v.name,
+                            v.config.bench.pair_timeout_s, &outputs);
       } catch (const std::exception& e) {
         rec = PairRecord{};
         rec.variant = v.name;
@@ -472,7 +503,8 @@ int run_bench(const BenchOptions& o) {
           write_file(dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id),
                      trajectory_csv(*outputs.trajectory, *m.map));
           if (!outputs.tracking.log.empty())
-            write_file(dir + "/tracking/" + trajectory_name(t.variant, t.pair->id), tracking_csv(outputs.tracking));
+            write_file(dir + "/tracking/" + trajectory_name(t.variant, t.pair->id),
+                       tracking_csv(outputs.tracking));
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(write_mutex);
           if (write_error.empty()) write_error = e.what();
@@ -495,23 +527,26 @@ int run_bench(const BenchOptions& o) {
     }
   };
   std::vector<std::thread> threads;
-  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, tasks.size()))); ++j)
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(1, tasks.size())));
+       ++j)
     threads.emplace_back(worker);
   for (auto& th : threads) th.join();
   progress.finish();
   const bool closed = std::fclose(runs) == 0;
   if (!write_error.empty() || !closed)
-    throw RunError((write_error.empty() ? runs_path + ": close failed (disk full?)" : write_error) + "; " +
-                   std::to_string(written) + " rows of this session are in " + runs_path);
+    throw RunError((write_error.empty() ? runs_path + ": close failed (disk full?)" : write_error) +
+                   "; " + std::to_string(written) + " rows of this session are in " + runs_path);
   const bool interrupted = g_interrupted.load();
   finish_folder(dir, names, sc.name);
   write_meta(now_text(), interrupted);
-  std::printf("results      %s: %zu rows written this session, %d not ok\n", dir.c_str(), written, not_ok.load());
+  std::printf("results      %s: %zu rows written this session, %d not ok\n", dir.c_str(), written,
+              not_ok.load());
   if (interrupted) {
-    std::fprintf(stderr,
-                 "interrupted: %zu of %zu rows done this session; the summary covers the rows written.\n"
-                 "resume with: uneven bench %s --out %s --resume\n",
-                 written, tasks.size(), o.scenario.c_str(), dir.c_str());
+    std::fprintf(
+        stderr,
+        "interrupted: %zu of %zu rows done this session; the summary covers the rows written.\n"
+        "resume with: uneven bench %s --out %s --resume\n",
+        written, tasks.size(), o.scenario.c_str(), dir.c_str());
     return 130;
   }
   if (!o.ompl_log.empty()) write_ompl_log(dir, o.ompl_log);
@@ -519,14 +554,16 @@ int run_bench(const BenchOptions& o) {
     const char* py = std::getenv("UNEVEN_PYTHON");
     const char* scripts = std::getenv("UNEVEN_SCRIPTS_DIR");
     const std::string cmd = std::string("'") + (py ? py : "/usr/bin/python3") + "' '" +
-                            (scripts ? scripts : UNEVEN_SCRIPTS_DIR) + "/plot_run.py' '" + dir + "'";
+                            (scripts ? scripts : UNEVEN_SCRIPTS_DIR) + "/plot_run.py' '" + dir +
+                            "'";
     if (std::system(cmd.c_str()) != 0)
-      throw RunError("--plots: " + cmd + " failed; the results in " + dir + " are complete, the figures are not");
+      throw RunError("--plots: " + cmd + " failed; the results in " + dir +
+                     " are complete, the figures are not");
     finish_folder(dir, names, sc.name);  // report.md with the figure links
   }
   const CsvTable summary = read_csv(dir + "/summary.csv");
-  std::printf("%s", markdown_table(summary, {"variant", "pairs", "success_rate", "plan_ms_mean", "plan_ms_p95",
-                                             "kappa_mean", "tracking_error_mean_m"})
+  std::printf("%s", markdown_table(summary, {"variant", "pairs", "success_rate", "plan_ms_mean",
+                                             "plan_ms_p95", "kappa_mean", "tracking_error_mean_m"})
                         .c_str());
   return 0;
 }
@@ -547,7 +584,9 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
       variants_text = v;
       pairs_csv_text = p;
     } else {
-      if (c != config_text) throw InputError(d + "/config.yaml differs from " + dirs[0] + "'s (" + first_difference(config_text, c) + ")");
+      if (c != config_text)
+        throw InputError(d + "/config.yaml differs from " + dirs[0] + "'s (" +
+                         first_difference(config_text, c) + ")");
       if (v != variants_text) throw InputError(d + "/variants.yaml differs from " + dirs[0] + "'s");
       if (p != pairs_csv_text) throw InputError(d + "/pairs.csv differs from " + dirs[0] + "'s");
     }
@@ -556,13 +595,15 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
     if (partial) log::warn(d + "/runs.csv: its last row is incomplete and is left out");
     if (t.rows.empty()) continue;
     if (merged.header.empty()) merged.header = t.header;
-    if (t.header != merged.header) throw InputError(d + "/runs.csv: columns differ from the other folders'");
+    if (t.header != merged.header)
+      throw InputError(d + "/runs.csv: columns differ from the other folders'");
     const int cv = t.column("variant"), cp = t.column("pair_id");
     for (const auto& r : t.rows) {
-      const auto key = std::make_pair(r[static_cast<std::size_t>(cv)], r[static_cast<std::size_t>(cp)]);
+      const auto key =
+          std::make_pair(r[static_cast<std::size_t>(cv)], r[static_cast<std::size_t>(cp)]);
       if (seen.count(key))
-        throw InputError(d + "/runs.csv: pair " + key.second + " of variant '" + key.first + "' is also in " +
-                         seen[key] + " (shards overlap)");
+        throw InputError(d + "/runs.csv: pair " + key.second + " of variant '" + key.first +
+                         "' is also in " + seen[key] + " (shards overlap)");
       seen[key] = d;
       merged.rows.push_back(r);
     }
@@ -574,14 +615,17 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
     return static_cast<std::size_t>(std::find(names.begin(), names.end(), v) - names.begin());
   };
   std::sort(merged.rows.begin(), merged.rows.end(), [&](const auto& a, const auto& b) {
-    const auto ra = rank(a[static_cast<std::size_t>(cv)]), rb = rank(b[static_cast<std::size_t>(cv)]);
+    const auto ra = rank(a[static_cast<std::size_t>(cv)]),
+               rb = rank(b[static_cast<std::size_t>(cv)]);
     if (ra != rb) return ra < rb;
-    return parse_int(a[static_cast<std::size_t>(cp)]).value_or(0) < parse_int(b[static_cast<std::size_t>(cp)]).value_or(0);
+    return parse_int(a[static_cast<std::size_t>(cp)]).value_or(0) <
+           parse_int(b[static_cast<std::size_t>(cp)]).value_or(0);
   });
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw RunError(out + ": cannot create the folder: " + ec.message());
-  if (fs::exists(out + "/runs.csv")) throw InputError(out + " already holds runs.csv; merge into a new folder");
+  if (fs::exists(out + "/runs.csv"))
+    throw InputError(out + " already holds runs.csv; merge into a new folder");
   write_file(out + "/config.yaml", config_text);
   write_file(out + "/variants.yaml", variants_text);
   write_file(out + "/pairs.csv", pairs_csv_text);
@@ -591,7 +635,8 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
   meta += "merged_at: " + now_text() + "\ngit_commit: " + yaml_quote(git_commit()) + "\n";
   write_file(out + "/meta.yaml", meta);
   finish_folder(out, names, fs::path(out).filename().string());
-  std::printf("merged       %zu folders, %zu rows -> %s\n", dirs.size(), merged.rows.size(), out.c_str());
+  std::printf("merged       %zu folders, %zu rows -> %s\n", dirs.size(), merged.rows.size(),
+              out.c_str());
   return 0;
 }
 

@@ -1,5 +1,7 @@
 #include "uneven/bench/summary.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,8 +10,6 @@
 #include <map>
 #include <optional>
 #include <set>
-
-#include <yaml-cpp/yaml.h>
 
 #include "uneven/core/error.hpp"
 #include "uneven/core/stats.hpp"
@@ -35,18 +35,29 @@ std::optional<double> number(const std::vector<std::string>& row, int col) {
 
 }  // namespace
 
-CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants, double settle_s) {
-  const Columns c{runs.column("variant"), runs.column("pair_id"), runs.column("status"),
-                  runs.column("plan_ms"), runs.column("front_end_ms"), runs.column("back_end_ms"),
-                  runs.column("kappa_mean"), runs.column("tracking_error_mean_m"),
-                  runs.column("max_rel_violation"), runs.column("track_ms"), runs.column("duration_s")};
+CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants,
+                   double settle_s) {
+  const Columns c{runs.column("variant"),
+                  runs.column("pair_id"),
+                  runs.column("status"),
+                  runs.column("plan_ms"),
+                  runs.column("front_end_ms"),
+                  runs.column("back_end_ms"),
+                  runs.column("kappa_mean"),
+                  runs.column("tracking_error_mean_m"),
+                  runs.column("max_rel_violation"),
+                  runs.column("track_ms"),
+                  runs.column("duration_s")};
   if (!runs.rows.empty() && (c.variant < 0 || c.pair < 0 || c.status < 0))
     throw InputError("runs.csv: missing the variant, pair_id or status column");
   // Pairs every variant tracked, for the like-for-like columns.
-  std::map<std::string, std::map<std::string, std::pair<double, double>>> tracked;  // pair -> variant -> (err, kappa)
+  std::map<std::string, std::map<std::string, std::pair<double, double>>>
+      tracked;  // pair -> variant -> (err, kappa)
   for (const auto& row : runs.rows) {
     const auto err = number(row, c.track_err), kappa = number(row, c.kappa);
-    if (err && kappa) tracked[row[static_cast<std::size_t>(c.pair)]][row[static_cast<std::size_t>(c.variant)]] = {*err, *kappa};
+    if (err && kappa)
+      tracked[row[static_cast<std::size_t>(c.pair)]][row[static_cast<std::size_t>(c.variant)]] = {
+          *err, *kappa};
   }
   std::set<std::string> common;
   for (const auto& [pair, by_variant] : tracked) {
@@ -58,15 +69,16 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
   CsvTable out;
   out.header = {"variant", "pairs", "success_rate", "plan_success_rate"};
   for (PlanStatus st : kAllStatuses) out.header.push_back(status_name(st));
-  for (const char* h : {"plan_ms_mean", "plan_ms_median", "plan_ms_p95", "plan_ms_mean_all", "front_end_ms_mean",
-                        "back_end_ms_mean", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
-                        "max_rel_violation_max", "common_pairs", "kappa_mean_common",
-                        "tracking_error_mean_common_m", "track_ms_mean", "track_realtime_factor_median"})
+  for (const char* h :
+       {"plan_ms_mean", "plan_ms_median", "plan_ms_p95", "plan_ms_mean_all", "front_end_ms_mean",
+        "back_end_ms_mean", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
+        "max_rel_violation_max", "common_pairs", "kappa_mean_common",
+        "tracking_error_mean_common_m", "track_ms_mean", "track_realtime_factor_median"})
     out.header.push_back(h);
   for (const auto& v : variants) {
     std::map<std::string, int> counts;
-    std::vector<double> plan_ok, plan_all, front_ok, back_ok, kappa_ok, err, viol, kappa_common, err_common, track,
-        realtime;
+    std::vector<double> plan_ok, plan_all, front_ok, back_ok, kappa_ok, err, viol, kappa_common,
+        err_common, track, realtime;
     int pairs = 0, plan_success = 0;
     for (const auto& row : runs.rows) {
       if (row[static_cast<std::size_t>(c.variant)] != v) continue;
@@ -90,7 +102,8 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
       if (const auto tm = number(row, c.track_ms)) {
         track.push_back(*tm);
         // Simulated time: the trajectory plus the settling window (tracking.settle_s).
-        if (const auto d = number(row, c.duration); d && *tm > 0) realtime.push_back((*d + settle_s) * 1000.0 / *tm);
+        if (const auto d = number(row, c.duration); d && *tm > 0)
+          realtime.push_back((*d + settle_s) * 1000.0 / *tm);
       }
       const std::string& pair = row[static_cast<std::size_t>(c.pair)];
       if (common.count(pair)) {
@@ -99,9 +112,10 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
         kappa_common.push_back(e.second);
       }
     }
-    std::vector<std::string> r = {v, std::to_string(pairs),
-                                  fmt(pairs ? static_cast<double>(counts["ok"]) / pairs : 0.0, "%.4f"),
-                                  fmt(pairs ? static_cast<double>(plan_success) / pairs : 0.0, "%.4f")};
+    std::vector<std::string> r = {
+        v, std::to_string(pairs),
+        fmt(pairs ? static_cast<double>(counts["ok"]) / pairs : 0.0, "%.4f"),
+        fmt(pairs ? static_cast<double>(plan_success) / pairs : 0.0, "%.4f")};
     for (PlanStatus st : kAllStatuses) r.push_back(std::to_string(counts[status_name(st)]));
     auto opt = [](const std::vector<double>& x, double value, const char* f = "%.6g") {
       return x.empty() ? std::string() : fmt(value, f);
@@ -179,25 +193,31 @@ Bound read_bound(const YAML::Node& n, const std::string& file, const std::string
     const auto v = kv.second.IsScalar() ? parse_double(kv.second.Scalar()) : std::nullopt;
     if (!v || !std::isfinite(*v))
       throw InputError(at + ": " + what + "." + k + ": expected a finite number");
-    if (k == "min") b.min = *v;
-    else if (k == "max") b.max = *v;
-    else throw InputError(at + ": " + what + ": unknown key '" + k + "' (expected min or max)");
+    if (k == "min")
+      b.min = *v;
+    else if (k == "max")
+      b.max = *v;
+    else
+      throw InputError(at + ": " + what + ": unknown key '" + k + "' (expected min or max)");
   }
   if (!b.min && !b.max) throw InputError(at + ": " + what + ": expected min or max");
   return b;
 }
 
-void judge(CheckOutcome& o, const std::string& who, const std::string& metric, const std::string& text,
-           const Bound& b) {
+void judge(CheckOutcome& o, const std::string& who, const std::string& metric,
+           const std::string& text, const Bound& b) {
   const auto v = parse_double(text);
-  auto line = [&](const char* kind, double bound, bool pass, const std::string& value, const std::string& margin) {
+  auto line = [&](const char* kind, double bound, bool pass, const std::string& value,
+                  const std::string& margin) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "%-28s %-30s %12s %4s %-10.6g %12s  %s\n", who.c_str(), metric.c_str(),
-                  value.c_str(), kind, bound, margin.c_str(), pass ? "PASS" : "FAIL");
+    std::snprintf(buf, sizeof buf, "%-28s %-30s %12s %4s %-10.6g %12s  %s\n", who.c_str(),
+                  metric.c_str(), value.c_str(), kind, bound, margin.c_str(),
+                  pass ? "PASS" : "FAIL");
     o.table += buf;
     pass ? ++o.passed : ++o.failed;
   };
-  for (const auto& [kind, bound] : {std::pair<const char*, std::optional<double>>{"min", b.min}, {"max", b.max}}) {
+  for (const auto& [kind, bound] :
+       {std::pair<const char*, std::optional<double>>{"min", b.min}, {"max", b.max}}) {
     if (!bound) continue;
     if (!v) {
       line(kind, *bound, false, "(none)", "");
@@ -214,9 +234,11 @@ CheckOutcome check_results(const std::string& results, const std::string& thresh
   namespace fs = std::filesystem;
   const bool is_dir = fs::is_directory(results);
   const std::string summary_path = is_dir ? results + "/summary.csv" : results;
-  if (!fs::exists(summary_path)) throw InputError(summary_path + ": no such file (expected a results folder or a summary.csv)");
+  if (!fs::exists(summary_path))
+    throw InputError(summary_path + ": no such file (expected a results folder or a summary.csv)");
   const CsvTable summary = read_csv(summary_path);
-  if (summary.column("variant") < 0) throw InputError(summary_path + ": not a summary (no variant column)");
+  if (summary.column("variant") < 0)
+    throw InputError(summary_path + ": not a summary (no variant column)");
   if (thresholds_path.empty()) throw InputError("uneven check: --thresholds FILE is required");
   YAML::Node root;
   try {
@@ -224,22 +246,24 @@ CheckOutcome check_results(const std::string& results, const std::string& thresh
   } catch (const YAML::BadFile&) {
     throw InputError(thresholds_path + ": cannot open thresholds file");
   } catch (const YAML::ParserException& e) {
-    throw InputError(thresholds_path + ":" + std::to_string(e.mark.line + 1) + ": invalid YAML: " + e.msg);
+    throw InputError(thresholds_path + ":" + std::to_string(e.mark.line + 1) +
+                     ": invalid YAML: " + e.msg);
   }
-  if (!root.IsMap()) throw InputError(thresholds_path + ": expected a mapping of METRIC: {min|max: X}");
+  if (!root.IsMap())
+    throw InputError(thresholds_path + ": expected a mapping of METRIC: {min|max: X}");
 
   CheckOutcome o;
   char head[256];
-  std::snprintf(head, sizeof head, "%-28s %-30s %12s %4s %-10s %12s  %s\n", "variant", "metric", "value", "", "bound",
-                "margin", "result");
+  std::snprintf(head, sizeof head, "%-28s %-30s %12s %4s %-10s %12s  %s\n", "variant", "metric",
+                "value", "", "bound", "margin", "result");
   o.table += head;
   auto metric_column = [&](const std::string& metric, const YAML::Node& at) {
     const int k = summary.column(metric);
     if (k < 0) {
       std::string known;
       for (const auto& h : summary.header) known += (known.empty() ? "" : ", ") + h;
-      throw InputError(thresholds_path + ":" + std::to_string(at.Mark().line + 1) + ": unknown metric '" + metric +
-                       "' (summary columns: " + known + ")");
+      throw InputError(thresholds_path + ":" + std::to_string(at.Mark().line + 1) +
+                       ": unknown metric '" + metric + "' (summary columns: " + known + ")");
     }
     return k;
   };
@@ -256,25 +280,30 @@ CheckOutcome check_results(const std::string& results, const std::string& thresh
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
     if (key == "variants") {
-      if (!kv.second.IsMap()) throw InputError(thresholds_path + ": variants: expected {NAME: {METRIC: ...}}");
+      if (!kv.second.IsMap())
+        throw InputError(thresholds_path + ": variants: expected {NAME: {METRIC: ...}}");
       for (const auto& vk : kv.second) {
         const std::string name = vk.first.Scalar();
         bool found = false;
         for (const auto& row : summary.rows) found = found || row[0] == name;
         if (!found)
-          throw InputError(thresholds_path + ":" + std::to_string(vk.first.Mark().line + 1) + ": variant '" + name +
-                           "' is not in " + summary_path);
-        if (!vk.second.IsMap()) throw InputError(thresholds_path + ": variants." + name + ": expected a mapping");
+          throw InputError(thresholds_path + ":" + std::to_string(vk.first.Mark().line + 1) +
+                           ": variant '" + name + "' is not in " + summary_path);
+        if (!vk.second.IsMap())
+          throw InputError(thresholds_path + ": variants." + name + ": expected a mapping");
         apply(vk.second, &name);
       }
     } else if (key == "rows") {
-      if (!is_dir) throw InputError(thresholds_path + ": rows: thresholds need a results folder (runs.csv)");
+      if (!is_dir)
+        throw InputError(thresholds_path + ": rows: thresholds need a results folder (runs.csv)");
       const CsvTable runs = read_csv(results + "/runs.csv");
-      if (!kv.second.IsMap()) throw InputError(thresholds_path + ": rows: expected {COLUMN: {min|max: X}}");
+      if (!kv.second.IsMap())
+        throw InputError(thresholds_path + ": rows: expected {COLUMN: {min|max: X}}");
       for (const auto& ck : kv.second) {
         const std::string col = ck.first.Scalar();
         const int k = runs.column(col);
-        if (k < 0) throw InputError(thresholds_path + ": rows: unknown column '" + col + "' in runs.csv");
+        if (k < 0)
+          throw InputError(thresholds_path + ": rows: unknown column '" + col + "' in runs.csv");
         const Bound b = read_bound(ck.second, thresholds_path, "rows." + col);
         CheckOutcome rows;
         for (const auto& row : runs.rows)
@@ -286,8 +315,8 @@ CheckOutcome check_results(const std::string& results, const std::string& thresh
         for (const auto& l : split(rows.table, '\n'))
           if (l.find("FAIL") != std::string::npos) o.table += l + "\n";
         char buf[160];
-        std::snprintf(buf, sizeof buf, "%-28s %-30s %d rows pass, %d fail\n", "(every row)", col.c_str(), rows.passed,
-                      rows.failed);
+        std::snprintf(buf, sizeof buf, "%-28s %-30s %d rows pass, %d fail\n", "(every row)",
+                      col.c_str(), rows.passed, rows.failed);
         o.table += buf;
       }
     } else {

@@ -1,32 +1,31 @@
 #include "commands.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
 
+#include "uneven/backend/assess.hpp"
+#include "uneven/bench/record.hpp"
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/csv.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/kinematics.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/path.hpp"
 #include "uneven/core/text.hpp"
+#include "uneven/frontend/front_end.hpp"
 #include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/components.hpp"
 #include "uneven/mapping/query.hpp"
-#include "uneven/backend/assess.hpp"
-#include "uneven/bench/record.hpp"
-#include "uneven/core/kinematics.hpp"
-#include "uneven/frontend/front_end.hpp"
 #include "uneven/terrain/scene.hpp"
 #include "uneven/tracking/reference.hpp"
 #include "uneven/tracking/simulator.hpp"
 #include "uneven/tracking/track.hpp"
-
-#include <chrono>
-#include <ctime>
-#include <filesystem>
 
 namespace uneven::cli {
 namespace {
@@ -67,10 +66,15 @@ void write_query_values(const mapping::TerrainMap& map, const std::vector<Pose2>
 }  // namespace
 
 int run_map(const CommonOptions& common, const MapOptions& o) {
-  if (o.terrain.empty()) throw InputError("uneven map: --terrain FILE is required (a .pcd/.ply cloud or a scenario .yaml)");
-  if (o.rebuild && o.no_rebuild) throw InputError("uneven map: --rebuild and --no-rebuild exclude each other");
-  if (!o.query.empty() && o.out.empty()) throw InputError("uneven map: --query needs --out VALUES.csv");
-  if (o.query.empty() && !o.out.empty()) throw InputError("uneven map: --out needs --query POSES.csv");
+  if (o.terrain.empty())
+    throw InputError(
+        "uneven map: --terrain FILE is required (a .pcd/.ply cloud or a scenario .yaml)");
+  if (o.rebuild && o.no_rebuild)
+    throw InputError("uneven map: --rebuild and --no-rebuild exclude each other");
+  if (!o.query.empty() && o.out.empty())
+    throw InputError("uneven map: --query needs --out VALUES.csv");
+  if (o.query.empty() && !o.out.empty())
+    throw InputError("uneven map: --out needs --query POSES.csv");
   if (!std::isfinite(o.yaw)) throw InputError("uneven map: --yaw must be finite");
   config::Config cfg;
   std::string terrain = o.terrain;
@@ -93,18 +97,20 @@ int run_map(const CommonOptions& common, const MapOptions& o) {
   const auto fr = map.fractions();
   std::printf("terrain      %s (%s, %zu points, %zu used after preprocessing)\n", terrain.c_str(),
               rep.terrain_format.c_str(), rep.points_in_file, rep.points_used);
-  std::printf("grid         %d x %d x %d = %lld cells, x [%g, %g] y [%g, %g] m, %g m, yaw %s %.4f rad\n",
-              g.nx, g.ny, g.nyaw, static_cast<long long>(g.cell_count()), g.x_min, g.x_max(),
-              g.y_min, g.y_max(), g.xy_resolution, g.yaw_periodic ? "ring" : "reference layout",
-              g.yaw_resolution);
+  std::printf(
+      "grid         %d x %d x %d = %lld cells, x [%g, %g] y [%g, %g] m, %g m, yaw %s %.4f rad\n",
+      g.nx, g.ny, g.nyaw, static_cast<long long>(g.cell_count()), g.x_min, g.x_max(), g.y_min,
+      g.y_max(), g.xy_resolution, g.yaw_periodic ? "ring" : "reference layout", g.yaw_resolution);
   if (rep.built)
     std::printf("built        %.3f s on %d threads, cache written in %.3f s\n", rep.build_seconds,
                 rep.threads, rep.write_seconds);
   else
     std::printf("loaded       cache validated and loaded in %.3f s\n", rep.load_seconds);
   std::printf("cloud        loaded, preprocessed and hashed in %.3f s\n", rep.cloud_seconds);
-  std::printf("cells        free %.1f%%, occupied %.1f%%, unknown ground %.1f%%; xy cells free at every yaw %.1f%%\n",
-              100 * fr.free, 100 * fr.occupied, 100 * fr.unknown, 100 * fr.free_columns);
+  std::printf(
+      "cells        free %.1f%%, occupied %.1f%%, unknown ground %.1f%%; xy cells free at every "
+      "yaw %.1f%%\n",
+      100 * fr.free, 100 * fr.occupied, 100 * fr.unknown, 100 * fr.free_columns);
   std::printf("cache        %s (identity %s)\n", rep.cache_path.c_str(), rep.identity.c_str());
   if (!o.query.empty()) {
     const auto poses = read_query_poses(o.query);
@@ -139,7 +145,8 @@ namespace {
 Pose2 parse_pose(const std::string& text, const std::string& flag) {
   const auto parts = split(text, ',');
   if (parts.size() != 3)
-    throw InputError(flag + " '" + text + "': expected X,Y,YAW (three numbers, metres and radians)");
+    throw InputError(flag + " '" + text +
+                     "': expected X,Y,YAW (three numbers, metres and radians)");
   double v[3];
   for (int i = 0; i < 3; ++i) {
     const auto d = parse_double(parts[static_cast<std::size_t>(i)]);
@@ -162,8 +169,9 @@ std::string timestamp() {
 
 /// "(x, y) is outside the map [x0, x1] x [y0, y1]".
 std::string outside_map(double x, double y, const std::array<double, 4>& b) {
-  return "(" + format_double(x) + ", " + format_double(y) + ") is outside the map [" + format_double(b[0]) + ", " +
-         format_double(b[1]) + "] x [" + format_double(b[2]) + ", " + format_double(b[3]) + "]";
+  return "(" + format_double(x) + ", " + format_double(y) + ") is outside the map [" +
+         format_double(b[0]) + ", " + format_double(b[1]) + "] x [" + format_double(b[2]) + ", " +
+         format_double(b[3]) + "]";
 }
 
 void make_folder(const std::string& dir) {
@@ -187,14 +195,19 @@ void write_metrics(const std::string& path, const bench::PairRecord& r) {
 }
 
 void print_tracking(const tracking::TrackingResult& tr) {
-  std::printf("tracking     %s: error mean %.4f m, rmse %.4f m, max %.4f m, cross-track %.4f m, final %.4f m / %.3f rad\n",
-              status_name(tr.status), tr.error_mean_m, tr.error_rmse_m, tr.error_max_m, tr.cross_track_mean_m,
-              tr.final_position_error_m, tr.final_yaw_error_rad);
-  std::printf("simulated    %.2f s in %.3f s wall (%.0fx real time), MPC %.3f ms mean / %.3f ms max per period, constrained %ld, fallbacks %ld\n",
-              tr.simulated_s, tr.wall_s, tr.wall_s > 0 ? tr.simulated_s / tr.wall_s : 0.0, tr.mpc_ms_mean,
-              tr.mpc_ms_max, tr.mpc_constrained, tr.mpc_failures);
+  std::printf(
+      "tracking     %s: error mean %.4f m, rmse %.4f m, max %.4f m, cross-track %.4f m, final %.4f "
+      "m / %.3f rad\n",
+      status_name(tr.status), tr.error_mean_m, tr.error_rmse_m, tr.error_max_m,
+      tr.cross_track_mean_m, tr.final_position_error_m, tr.final_yaw_error_rad);
+  std::printf(
+      "simulated    %.2f s in %.3f s wall (%.0fx real time), MPC %.3f ms mean / %.3f ms max per "
+      "period, constrained %ld, fallbacks %ld\n",
+      tr.simulated_s, tr.wall_s, tr.wall_s > 0 ? tr.simulated_s / tr.wall_s : 0.0, tr.mpc_ms_mean,
+      tr.mpc_ms_max, tr.mpc_constrained, tr.mpc_failures);
   if (tr.unknown_contacts > 0)
-    log::warn(std::to_string(tr.unknown_contacts) + " contact evaluations found too few points (flat ground assumed)");
+    log::warn(std::to_string(tr.unknown_contacts) +
+              " contact evaluations found too few points (flat ground assumed)");
 }
 
 }  // namespace
@@ -203,7 +216,8 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   const bool explicit_pose = !o.start.empty() || !o.goal.empty();
   if (explicit_pose && (o.start.empty() || o.goal.empty()))
     throw InputError("uneven plan: --start and --goal go together");
-  if (explicit_pose && o.pair >= 0) throw InputError("uneven plan: give --pair or --start/--goal, not both");
+  if (explicit_pose && o.pair >= 0)
+    throw InputError("uneven plan: give --pair or --start/--goal, not both");
   const config::Scenario sc = config::load_scenario(o.scenario, common.config_file, common.sets);
   PosePair pair;
   if (explicit_pose) {
@@ -213,7 +227,8 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
         std::abs(wrap_angle(pair.goal.yaw - pair.start.yaw)) < 1e-9)
       throw InputError("uneven plan: --start equals --goal");
     const auto& b = sc.config.mapping.bounds;
-    for (const auto& [name, p] : {std::pair<const char*, Pose2>{"--start", pair.start}, {"--goal", pair.goal}})
+    for (const auto& [name, p] :
+         {std::pair<const char*, Pose2>{"--start", pair.start}, {"--goal", pair.goal}})
       if (p.x < b[0] || p.x > b[1] || p.y < b[2] || p.y > b[3])
         throw InputError(std::string("uneven plan: ") + name + " " + outside_map(p.x, p.y, b));
   }
@@ -225,13 +240,16 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   if (!explicit_pose) {
     std::vector<PosePair> pairs = sc.pairs.list;
     if (sc.pairs.kind == config::PairSource::Kind::kRandom)
-      pairs = mapping::draw_random_pairs(map, sc.pairs.count, sc.pairs.seed, sc.pairs.min_distance_m, sc.path);
-    if (pairs.empty()) throw InputError(sc.path + ": the scenario has no pairs; give --start and --goal");
+      pairs = mapping::draw_random_pairs(map, sc.pairs.count, sc.pairs.seed,
+                                         sc.pairs.min_distance_m, sc.path);
+    if (pairs.empty())
+      throw InputError(sc.path + ": the scenario has no pairs; give --start and --goal");
     const int want = o.pair >= 0 ? o.pair : 0;
-    const auto it = std::find_if(pairs.begin(), pairs.end(), [want](const PosePair& p) { return p.id == want; });
+    const auto it = std::find_if(pairs.begin(), pairs.end(),
+                                 [want](const PosePair& p) { return p.id == want; });
     if (it == pairs.end())
-      throw InputError("uneven plan: --pair " + std::to_string(want) + ": the scenario has pairs 0.." +
-                       std::to_string(pairs.back().id));
+      throw InputError("uneven plan: --pair " + std::to_string(want) +
+                       ": the scenario has pairs 0.." + std::to_string(pairs.back().id));
     pair = *it;
   }
   const tracking::Ground ground(points, sc.config.mapping);
@@ -241,7 +259,8 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   const bench::PairRecord r = bench::evaluate_pair({map, ground, sc.config, *fe}, pair, "default",
                                                    sc.config.bench.pair_timeout_s, &outputs);
 
-  const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-plan-" + timestamp() : o.out;
+  const std::string dir =
+      o.out.empty() ? "results/runs/" + sc.name + "-plan-" + timestamp() : o.out;
   make_folder(dir);
   write_text(dir + "/config.yaml", config::to_yaml(sc.config));
   if (!outputs.path.empty()) {
@@ -253,28 +272,33 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
     }
     write_text(dir + "/path.csv", text);
   }
-  if (outputs.trajectory) write_text(dir + "/trajectory.csv", bench::trajectory_csv(*outputs.trajectory, map));
+  if (outputs.trajectory)
+    write_text(dir + "/trajectory.csv", bench::trajectory_csv(*outputs.trajectory, map));
   if (r.tracked) write_text(dir + "/tracking.csv", bench::tracking_csv(outputs.tracking));
   write_metrics(dir + "/metrics.csv", r);
 
   const auto& p = r.pair;
-  std::printf("pair         %d: (%.3f, %.3f, %.3f) -> (%.3f, %.3f, %.3f)\n", p.id, p.start.x, p.start.y,
-              p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw);
+  std::printf("pair         %d: (%.3f, %.3f, %.3f) -> (%.3f, %.3f, %.3f)\n", p.id, p.start.x,
+              p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw);
   std::printf("status       %s: %s\n", status_name(r.status), r.message.c_str());
   std::printf("time         front end %.1f ms, back end %.1f ms, total %.1f ms\n", r.front_end_ms,
               r.back_end_ms, r.plan_ms);
   if (!outputs.path.empty()) {
     const auto stretches = split_at_cusps(outputs.path);
-    const long reverse = std::count_if(stretches.begin(), stretches.end(), [](const PathSegment& s) { return s.direction < 0; });
-    std::printf("path         %.2f m, %zu stretch%s (%ld reversing, %zu cusp%s)\n", path_length(outputs.path),
-                stretches.size(), stretches.size() == 1 ? "" : "es", reverse, stretches.size() - 1,
-                stretches.size() == 2 ? "" : "s");
+    const long reverse = std::count_if(stretches.begin(), stretches.end(),
+                                       [](const PathSegment& s) { return s.direction < 0; });
+    std::printf("path         %.2f m, %zu stretch%s (%ld reversing, %zu cusp%s)\n",
+                path_length(outputs.path), stretches.size(), stretches.size() == 1 ? "" : "es",
+                reverse, stretches.size() - 1, stretches.size() == 2 ? "" : "s");
   }
   if (r.has_trajectory)
-    std::printf("trajectory   %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m, worst violation %.4f\n",
-                r.length_m, r.duration_s, r.max_vx, r.kappa_mean, r.max_rel_violation);
+    std::printf(
+        "trajectory   %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m, worst violation "
+        "%.4f\n",
+        r.length_m, r.duration_s, r.max_vx, r.kappa_mean, r.max_rel_violation);
   if (r.tracked) print_tracking(outputs.tracking);
-  std::printf("written      %s/{metrics.csv,trajectory.csv,tracking.csv,path.csv,config.yaml}\n", dir.c_str());
+  std::printf("written      %s/{metrics.csv,trajectory.csv,tracking.csv,path.csv,config.yaml}\n",
+              dir.c_str());
   return r.status == PlanStatus::kOk ? 0 : 1;
 }
 
@@ -294,9 +318,11 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
 
   const std::vector<KinematicSample> kin = kinematics_from_poses(poses);
   const backend::Assessment a = backend::assess(kin, map, sc.config);
-  const tracking::Reference ref(kin, sc.config.vehicle.wheelbase_m, sc.config.vehicle.max_steer_rad);
+  const tracking::Reference ref(kin, sc.config.vehicle.wheelbase_m,
+                                sc.config.vehicle.max_steer_rad);
   const tracking::TrackingResult tr =
-      tracking::track(ref, ground.fitter(), sc.config, sc.config.tracking.seed, true, sc.config.bench.pair_timeout_s);
+      tracking::track(ref, ground.fitter(), sc.config, sc.config.tracking.seed, true,
+                      sc.config.bench.pair_timeout_s);
 
   bench::PairRecord r;
   r.variant = "track";
@@ -307,18 +333,20 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   bench::set_assessment(r, a);
   bench::set_tracking(r, tr);
 
-  const std::string dir = o.out.empty() ? "results/runs/" + sc.name + "-track-" + timestamp() : o.out;
+  const std::string dir =
+      o.out.empty() ? "results/runs/" + sc.name + "-track-" + timestamp() : o.out;
   make_folder(dir);
   write_text(dir + "/config.yaml", config::to_yaml(sc.config));
   write_text(dir + "/tracking.csv", bench::tracking_csv(tr));
   write_metrics(dir + "/metrics.csv", r);
-  std::printf("trajectory   %s: %zu samples, %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m\n",
-              o.trajectory.c_str(), poses.size(), a.length_m, a.duration_s, a.max_vx, a.kappa_mean);
-  std::printf("limits       worst relative violation %.4f (%s)\n", a.max_rel_violation(), a.violated().c_str());
+  std::printf(
+      "trajectory   %s: %zu samples, %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m\n",
+      o.trajectory.c_str(), poses.size(), a.length_m, a.duration_s, a.max_vx, a.kappa_mean);
+  std::printf("limits       worst relative violation %.4f (%s)\n", a.max_rel_violation(),
+              a.violated().c_str());
   print_tracking(tr);
   std::printf("written      %s/{metrics.csv,tracking.csv,config.yaml}\n", dir.c_str());
   return tr.status == PlanStatus::kOk ? 0 : 1;
 }
-
 
 }  // namespace uneven::cli

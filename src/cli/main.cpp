@@ -32,11 +32,11 @@ void add_common(CLI::App* app, uneven::cli::CommonOptions& common, Verbosity& v)
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"uneven: trajectory planning and benchmarking for car-like robots on uneven terrain"};
+  CLI::App app{
+      "uneven: trajectory planning and benchmarking for car-like robots on uneven terrain"};
   app.require_subcommand(1);
-  app.set_version_flag("--version",
-                       std::string("uneven ") + uneven::version() + " (commit " +
-                           uneven::git_commit() + ")");
+  app.set_version_flag("--version", std::string("uneven ") + uneven::version() + " (commit " +
+                                        uneven::git_commit() + ")");
   uneven::cli::CommonOptions common;
   Verbosity verbosity;
 
@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
   uneven::cli::SceneOptions scene_opt;
   auto* scene = app.add_subcommand("scene", "Synthetic terrains");
   scene->require_subcommand(1);
-  auto* generate = scene->add_subcommand("generate", "Write a deterministic synthetic terrain cloud");
+  auto* generate =
+      scene->add_subcommand("generate", "Write a deterministic synthetic terrain cloud");
   add_common(generate, common, verbosity);
   generate->add_option("--kind", scene_opt.kind, "hills | crater | ramps | rough | plane")
       ->capture_default_str();
@@ -82,34 +83,45 @@ int main(int argc, char** argv) {
   auto* plan = app.add_subcommand("plan", "Plan one start-goal pair: front end, then back end");
   add_common(plan, common, verbosity);
   plan->add_option("scenario", plan_opt.scenario, "Scenario YAML")->required();
-  plan->add_option("--pair", plan_opt.pair, "Pair id of the scenario (default 0)")->check(CLI::NonNegativeNumber);
+  plan->add_option("--pair", plan_opt.pair, "Pair id of the scenario (default 0)")
+      ->check(CLI::NonNegativeNumber);
   plan->add_option("--start", plan_opt.start, "Start pose X,Y,YAW [m, m, rad]");
   plan->add_option("--goal", plan_opt.goal, "Goal pose X,Y,YAW [m, m, rad]");
-  plan->add_option("--out", plan_opt.out, "Output folder (default results/runs/<scenario>-plan-<time>)");
+  plan->add_option("--out", plan_opt.out,
+                   "Output folder (default results/runs/<scenario>-plan-<time>)");
 
   std::string scenario, out_dir, thresholds, trajectory, shard, ompl_log;
   std::vector<std::string> merge_dirs;
   int jobs = -1;
   bool resume = false, save_traj = false, plots = false;
-  auto* bench = app.add_subcommand("bench", "Run a scenario's pairs through every variant and write metrics (runs.csv, summary.csv)");
+  auto* bench = app.add_subcommand(
+      "bench",
+      "Run a scenario's pairs through every variant and write metrics (runs.csv, summary.csv)");
   add_common(bench, common, verbosity);
   bench->add_option("scenario", scenario, "Scenario YAML (default: scenes/default.yaml)");
   bench->add_option("--out", out_dir, "Results folder");
-  bench->add_option("--jobs", jobs, "Parallel pairs (default bench.jobs; 0 = all cores)")->check(CLI::Range(0, 1024));
+  bench->add_option("--jobs", jobs, "Parallel pairs (default bench.jobs; 0 = all cores)")
+      ->check(CLI::Range(0, 1024));
   bench->add_flag("--resume", resume, "Skip pairs already in --out");
   bench->add_option("--shard", shard, "K/N: run pairs with pair_id mod N == K-1");
   bench->add_flag("--save-trajectories", save_traj, "Write each trajectory");
-  bench->add_flag("--plots", plots, "Make figures (scripts/plot_run.py; implies --save-trajectories)");
-  bench->add_option("--ompl-log", ompl_log, "Also write the run as an OMPL benchmark log (ompl_benchmark_statistics, Planner Arena)");
-  auto* check = app.add_subcommand("check", "Gate a results folder on thresholds: exit 1 when any fails");
+  bench->add_flag("--plots", plots,
+                  "Make figures (scripts/plot_run.py; implies --save-trajectories)");
+  bench->add_option(
+      "--ompl-log", ompl_log,
+      "Also write the run as an OMPL benchmark log (ompl_benchmark_statistics, Planner Arena)");
+  auto* check =
+      app.add_subcommand("check", "Gate a results folder on thresholds: exit 1 when any fails");
   add_common(check, common, verbosity);
   check->add_option("results", out_dir, "Results folder or summary CSV")->required();
   check->add_option("--thresholds", thresholds, "Thresholds YAML");
-  auto* merge = app.add_subcommand("merge", "Merge shard folders into one with a recomputed summary");
+  auto* merge =
+      app.add_subcommand("merge", "Merge shard folders into one with a recomputed summary");
   add_common(merge, common, verbosity);
   merge->add_option("dirs", merge_dirs, "Shard folders")->required();
   merge->add_option("--out", out_dir, "Merged folder");
-  auto* track = app.add_subcommand("track", "Drive a trajectory CSV with the simulated robot and MPC; report its metrics");
+  auto* track = app.add_subcommand(
+      "track", "Drive a trajectory CSV with the simulated robot and MPC; report its metrics");
   add_common(track, common, verbosity);
   track->add_option("scenario", scenario, "Scenario YAML")->required();
   track->add_option("--trajectory", trajectory, "Trajectory CSV (t,x,y,yaw at least)")->required();
@@ -149,7 +161,8 @@ int main(int argc, char** argv) {
     }
     if (check->parsed()) {
       const auto outcome = uneven::bench::check_results(out_dir, thresholds);
-      std::printf("%s%d passed, %d failed\n", outcome.table.c_str(), outcome.passed, outcome.failed);
+      std::printf("%s%d passed, %d failed\n", outcome.table.c_str(), outcome.passed,
+                  outcome.failed);
       return outcome.failed > 0 ? 1 : 0;
     }
     if (merge->parsed()) return uneven::bench::run_merge(merge_dirs, out_dir);

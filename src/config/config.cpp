@@ -71,14 +71,16 @@ void validate(const Config& c) {
                format_double(m.xy_resolution) + ")");
     if (cells > 20000.0)
       fail(c, "mapping.bounds", bounds_text,
-           "at most 20000 cells per axis at mapping.xy_resolution " + format_double(m.xy_resolution));
+           "at most 20000 cells per axis at mapping.xy_resolution " +
+               format_double(m.xy_resolution));
   }
   if (m.yaw_layout == YawLayout::kPeriodic && !(m.yaw_cells >= 4 && m.yaw_cells <= 1024))
     fail(c, "mapping.yaw_cells", std::to_string(m.yaw_cells),
          "an integer in [4, 1024] (the periodic ring has resolution 2 pi / yaw_cells)");
   for (int i = 0; i < 3; ++i)
     if (!(m.ellipsoid[i] > 0.0))
-      fail(c, "mapping.ellipsoid", format_double(m.ellipsoid[i]) + " (axis " + std::to_string(i) + ")",
+      fail(c, "mapping.ellipsoid",
+           format_double(m.ellipsoid[i]) + " (axis " + std::to_string(i) + ")",
            "semi-axes > 0 [m]");
   if (!(m.iterations >= 1 && m.iterations <= 20))
     fail(c, "mapping.iterations", std::to_string(m.iterations), "an integer in [1, 20]");
@@ -93,8 +95,8 @@ void validate(const Config& c) {
          "[x_min, x_max, y_min, y_max, z_min, z_max] with each min < max");
   if (!(m.voxel_leaf_m >= 0.0))
     fail(c, "mapping.voxel_leaf_m", format_double(m.voxel_leaf_m), "a value >= 0 (0 disables)");
-  const double cells = (b[1] - b[0]) / m.xy_resolution * (b[3] - b[2]) / m.xy_resolution *
-                       yaw_cell_count(m);
+  const double cells =
+      (b[1] - b[0]) / m.xy_resolution * (b[3] - b[2]) / m.xy_resolution * yaw_cell_count(m);
   if (cells > 4e8)
     fail(c, "mapping.xy_resolution", format_double(m.xy_resolution),
          "a grid of at most 4e8 cells (this one has " + format_double(cells) + ")");
@@ -102,7 +104,8 @@ void validate(const Config& c) {
   const auto& f = c.frontend;
   if (f.planner == FrontEndKind::kHybridAStar && f.state_space == StateSpaceKind::kReedsShepp)
     fail(c, "frontend.state_space", "reeds_shepp",
-         "dubins with frontend.planner = hybrid_astar (its primitives drive forward; Reeds-Shepp curves are "
+         "dubins with frontend.planner = hybrid_astar (its primitives drive forward; Reeds-Shepp "
+         "curves are "
          "for the OMPL planners)");
   if (!(f.reverse_penalty >= 1.0 && f.reverse_penalty <= 100.0))
     fail(c, "frontend.reverse_penalty", format_double(f.reverse_penalty),
@@ -126,16 +129,20 @@ void validate(const Config& c) {
     fail(c, "frontend.turning_radius_factor", format_double(f.turning_radius_factor),
          "a factor in [1, 5] (the front end may not turn tighter than the vehicle)");
   if (!(f.hybrid_heading_bins >= 8 && f.hybrid_heading_bins <= 1024))
-    fail(c, "frontend.hybrid_heading_bins", std::to_string(f.hybrid_heading_bins), "an integer in [8, 1024]");
+    fail(c, "frontend.hybrid_heading_bins", std::to_string(f.hybrid_heading_bins),
+         "an integer in [8, 1024]");
   require_positive(c, "frontend.hybrid_cell_m", f.hybrid_cell_m);
   require_positive(c, "frontend.hybrid_step_m", f.hybrid_step_m);
-  if (!(f.hybrid_steer_samples >= 3 && f.hybrid_steer_samples % 2 == 1 && f.hybrid_steer_samples <= 31))
+  if (!(f.hybrid_steer_samples >= 3 && f.hybrid_steer_samples % 2 == 1 &&
+        f.hybrid_steer_samples <= 31))
     fail(c, "frontend.hybrid_steer_samples", std::to_string(f.hybrid_steer_samples),
          "an odd integer in [3, 31] (straight ahead is always one of them)");
   if (!(f.hybrid_shot_distance_m >= 0.0))
-    fail(c, "frontend.hybrid_shot_distance_m", format_double(f.hybrid_shot_distance_m), "a value >= 0");
+    fail(c, "frontend.hybrid_shot_distance_m", format_double(f.hybrid_shot_distance_m),
+         "a value >= 0");
   if (!(f.hybrid_max_expansions >= 1))
-    fail(c, "frontend.hybrid_max_expansions", std::to_string(f.hybrid_max_expansions), "an integer >= 1");
+    fail(c, "frontend.hybrid_max_expansions", std::to_string(f.hybrid_max_expansions),
+         "an integer >= 1");
   if (!(f.hybrid_steer_weight >= 0.0))
     fail(c, "frontend.hybrid_steer_weight", format_double(f.hybrid_steer_weight), "a value >= 0");
   if (!(f.hybrid_sigma_weight >= 0.0))
@@ -144,7 +151,8 @@ void validate(const Config& c) {
   const auto& be = c.backend;
   require_positive(c, "backend.piece_length_m", be.piece_length_m);
   if (!(be.yaw_pieces_per_piece >= 1 && be.yaw_pieces_per_piece <= 8))
-    fail(c, "backend.yaw_pieces_per_piece", std::to_string(be.yaw_pieces_per_piece), "an integer in [1, 8]");
+    fail(c, "backend.yaw_pieces_per_piece", std::to_string(be.yaw_pieces_per_piece),
+         "an integer in [1, 8]");
   require_positive(c, "backend.mean_speed_mps", be.mean_speed_mps);
   require_positive(c, "backend.time_factor", be.time_factor);
   if (!(be.boundary_speed_mps >= 0.0 && be.boundary_speed_mps <= c.limits.v_max_mps))
@@ -152,10 +160,12 @@ void validate(const Config& c) {
          "a value in [0, limits.v_max_mps]");
 
   if (!(be.samples_per_piece >= 2 && be.samples_per_piece <= 128))
-    fail(c, "backend.samples_per_piece", std::to_string(be.samples_per_piece), "an integer in [2, 128]");
-  for (const auto& [key, weight] : {std::pair<const char*, double>{"backend.weight_jerk", be.weight_jerk},
-                               {"backend.weight_roughness", be.weight_roughness},
-                               {"backend.weight_time", be.weight_time}})
+    fail(c, "backend.samples_per_piece", std::to_string(be.samples_per_piece),
+         "an integer in [2, 128]");
+  for (const auto& [key, weight] :
+       {std::pair<const char*, double>{"backend.weight_jerk", be.weight_jerk},
+        {"backend.weight_roughness", be.weight_roughness},
+        {"backend.weight_time", be.weight_time}})
     if (!(weight >= 0.0)) fail(c, key, format_double(weight), "a weight >= 0");
   require_positive(c, "backend.curvature_delta", be.curvature_delta);
   require_positive(c, "backend.constraint_tolerance", be.constraint_tolerance);
@@ -163,18 +173,23 @@ void validate(const Config& c) {
   if (!(be.phr_rho_growth >= 1.0))
     fail(c, "backend.phr_rho_growth", format_double(be.phr_rho_growth), "a factor >= 1");
   if (!(be.phr_rho_max >= be.phr_rho_init))
-    fail(c, "backend.phr_rho_max", format_double(be.phr_rho_max), "a value >= backend.phr_rho_init");
+    fail(c, "backend.phr_rho_max", format_double(be.phr_rho_max),
+         "a value >= backend.phr_rho_init");
   if (!(be.max_outer_iterations >= 1))
-    fail(c, "backend.max_outer_iterations", std::to_string(be.max_outer_iterations), "an integer >= 1");
+    fail(c, "backend.max_outer_iterations", std::to_string(be.max_outer_iterations),
+         "an integer >= 1");
   if (!(be.inner_max_evaluations >= 1))
-    fail(c, "backend.inner_max_evaluations", std::to_string(be.inner_max_evaluations), "an integer >= 1");
+    fail(c, "backend.inner_max_evaluations", std::to_string(be.inner_max_evaluations),
+         "an integer >= 1");
   if (!(be.lbfgs_memory >= 1 && be.lbfgs_memory <= 1024))
     fail(c, "backend.lbfgs_memory", std::to_string(be.lbfgs_memory), "an integer in [1, 1024]");
   require_positive(c, "backend.inner_ftol_rel", be.inner_ftol_rel);
   if (!(be.auglag_max_evaluations >= 1))
-    fail(c, "backend.auglag_max_evaluations", std::to_string(be.auglag_max_evaluations), "an integer >= 1");
+    fail(c, "backend.auglag_max_evaluations", std::to_string(be.auglag_max_evaluations),
+         "an integer >= 1");
   if (!(be.dense_refinements >= 0 && be.dense_refinements <= 3))
-    fail(c, "backend.dense_refinements", std::to_string(be.dense_refinements), "an integer in [0, 3]");
+    fail(c, "backend.dense_refinements", std::to_string(be.dense_refinements),
+         "an integer in [0, 3]");
   require_positive(c, "backend.time_limit_s", be.time_limit_s);
 
   const TrackingConfig& tr = c.tracking;
@@ -185,25 +200,31 @@ void validate(const Config& c) {
   if (!(tr.mpc_horizon >= 1 && tr.mpc_horizon <= 200))
     fail(c, "tracking.mpc_horizon", std::to_string(tr.mpc_horizon), "an integer in [1, 200]");
   for (int i = 0; i < 3; ++i)
-    if (!(tr.mpc_q[i] >= 0.0)) fail(c, "tracking.mpc_q", format_double(tr.mpc_q[i]), "weights >= 0");
+    if (!(tr.mpc_q[i] >= 0.0))
+      fail(c, "tracking.mpc_q", format_double(tr.mpc_q[i]), "weights >= 0");
   for (int i = 0; i < 2; ++i) {
     if (!(tr.mpc_r[i] > 0.0)) fail(c, "tracking.mpc_r", format_double(tr.mpc_r[i]), "weights > 0");
-    if (!(tr.mpc_rd[i] >= 0.0)) fail(c, "tracking.mpc_rd", format_double(tr.mpc_rd[i]), "weights >= 0");
+    if (!(tr.mpc_rd[i] >= 0.0))
+      fail(c, "tracking.mpc_rd", format_double(tr.mpc_rd[i]), "weights >= 0");
   }
   require_positive(c, "tracking.mpc_v_max_mps", tr.mpc_v_max_mps);
   require_positive(c, "tracking.mpc_dv_max_mps", tr.mpc_dv_max_mps);
   require_positive(c, "tracking.mpc_dsteer_max_rad", tr.mpc_dsteer_max_rad);
   if (!(tr.mpc_max_iterations >= 1))
-    fail(c, "tracking.mpc_max_iterations", std::to_string(tr.mpc_max_iterations), "an integer >= 1");
+    fail(c, "tracking.mpc_max_iterations", std::to_string(tr.mpc_max_iterations),
+         "an integer >= 1");
   if (!(tr.mpc_max_evaluations >= 1))
-    fail(c, "tracking.mpc_max_evaluations", std::to_string(tr.mpc_max_evaluations), "an integer >= 1");
+    fail(c, "tracking.mpc_max_evaluations", std::to_string(tr.mpc_max_evaluations),
+         "an integer >= 1");
   require_positive(c, "tracking.speed_gain_per_s", tr.speed_gain_per_s);
-  if (!(tr.settle_s >= 0.0)) fail(c, "tracking.settle_s", format_double(tr.settle_s), "a value >= 0");
+  if (!(tr.settle_s >= 0.0))
+    fail(c, "tracking.settle_s", format_double(tr.settle_s), "a value >= 0");
   require_positive(c, "tracking.divergence_m", tr.divergence_m);
-  for (const auto& [key, sd] : {std::pair<const char*, double>{"tracking.noise_position_m", tr.noise_position_m},
-                               {"tracking.noise_yaw_rad", tr.noise_yaw_rad},
-                               {"tracking.noise_speed_mps", tr.noise_speed_mps},
-                               {"tracking.noise_steer_rad", tr.noise_steer_rad}})
+  for (const auto& [key, sd] :
+       {std::pair<const char*, double>{"tracking.noise_position_m", tr.noise_position_m},
+        {"tracking.noise_yaw_rad", tr.noise_yaw_rad},
+        {"tracking.noise_speed_mps", tr.noise_speed_mps},
+        {"tracking.noise_steer_rad", tr.noise_steer_rad}})
     if (!(sd >= 0.0)) fail(c, key, format_double(sd), "a standard deviation >= 0");
   require_positive(c, "bench.pair_timeout_s", c.bench.pair_timeout_s);
 

@@ -83,7 +83,8 @@ PairSource read_pairs(const YAML::Node& n, const std::string& file, const fs::pa
     ps.list = read_pairs_csv(ps.file);
   } else if (kind == "random") {
     ps.kind = PairSource::Kind::kRandom;
-    if (!v.IsMap()) throw InputError(where(file, v) + ": pairs.random: expected {count, seed, min_distance_m}");
+    if (!v.IsMap())
+      throw InputError(where(file, v) + ": pairs.random: expected {count, seed, min_distance_m}");
     detail::reject_duplicate_keys(v, file, "pairs.random");
     bool have_count = false;
     for (const auto& f : v) {
@@ -92,12 +93,14 @@ PairSource read_pairs(const YAML::Node& n, const std::string& file, const fs::pa
       if (k == "count") {
         const long long c = as_int(f.second, file, key);
         if (c < 1 || c > 1000000)
-          throw InputError(where(file, f.second) + ": " + key + ": expected an integer in [1, 1000000]");
+          throw InputError(where(file, f.second) + ": " + key +
+                           ": expected an integer in [1, 1000000]");
         ps.count = static_cast<int>(c);
         have_count = true;
       } else if (k == "seed") {
         const long long s = as_int(f.second, file, key);
-        if (s < 0) throw InputError(where(file, f.second) + ": " + key + ": expected an integer >= 0");
+        if (s < 0)
+          throw InputError(where(file, f.second) + ": " + key + ": expected an integer >= 0");
         ps.seed = static_cast<std::uint64_t>(s);
       } else if (k == "min_distance_m") {
         ps.min_distance_m = as_double(f.second, file, key);
@@ -130,15 +133,16 @@ std::string flow_text(const YAML::Node& n) {
 using Sets = std::vector<std::pair<std::string, std::string>>;
 
 Sets read_set_map(const YAML::Node& n, const std::string& file, const std::string& what) {
-  if (!n.IsMap()) throw InputError(where(file, n) + ": " + what + ": expected a mapping of KEY: VALUE");
+  if (!n.IsMap())
+    throw InputError(where(file, n) + ": " + what + ": expected a mapping of KEY: VALUE");
   detail::reject_duplicate_keys(n, file, what);
   Sets out;
   for (const auto& kv : n) out.emplace_back(kv.first.Scalar(), flow_text(kv.second));
   return out;
 }
 
-Config apply_variant(const Config& base, const Sets& sets, const YAML::Node& node, const std::string& file,
-                     const std::string& name) {
+Config apply_variant(const Config& base, const Sets& sets, const YAML::Node& node,
+                     const std::string& file, const std::string& name) {
   Config c = base;
   try {
     for (const auto& [key, value] : sets) apply_set(c, key + "=" + value);
@@ -146,7 +150,8 @@ Config apply_variant(const Config& base, const Sets& sets, const YAML::Node& nod
   } catch (const InputError& e) {
     throw InputError(where(file, node) + ": variant '" + name + "': " + e.what());
   }
-  for (const auto& [key, value] : sets) c.sources[key] = where(file, node) + " (variant " + name + ")";
+  for (const auto& [key, value] : sets)
+    c.sources[key] = where(file, node) + " (variant " + name + ")";
   return c;
 }
 
@@ -157,11 +162,13 @@ static void check_listed_pairs(const Scenario& sc) {
   const auto& b = sc.config.mapping.bounds;
   const std::string source = sc.pairs.kind == PairSource::Kind::kFile ? sc.pairs.file : sc.path;
   for (const PosePair& p : sc.pairs.list) {
-    for (const auto& [name, q] : {std::pair<const char*, Pose2>{"start", p.start}, {"goal", p.goal}})
+    for (const auto& [name, q] :
+         {std::pair<const char*, Pose2>{"start", p.start}, {"goal", p.goal}})
       if (!(q.x >= b[0] && q.x <= b[1] && q.y >= b[2] && q.y <= b[3]))
-        throw InputError(source + ": pair " + std::to_string(p.id) + ": " + name + " (" + format_double(q.x) + ", " +
-                         format_double(q.y) + ") is outside the map [" + format_double(b[0]) + ", " +
-                         format_double(b[1]) + "] x [" + format_double(b[2]) + ", " + format_double(b[3]) + "]");
+        throw InputError(source + ": pair " + std::to_string(p.id) + ": " + name + " (" +
+                         format_double(q.x) + ", " + format_double(q.y) + ") is outside the map [" +
+                         format_double(b[0]) + ", " + format_double(b[1]) + "] x [" +
+                         format_double(b[2]) + ", " + format_double(b[3]) + "]");
     if (std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y) < 1e-9 &&
         std::abs(wrap_angle(p.goal.yaw - p.start.yaw)) < 1e-9)
       throw InputError(source + ": pair " + std::to_string(p.id) + ": start equals goal");
@@ -185,20 +192,27 @@ static void read_variants(const YAML::Node& root, const std::string& path, Scena
   }
   if (has_listed) {
     if (!listed_node.IsSequence() || listed_node.size() == 0)
-      throw InputError(where(path, listed_node) + ": variants: expected a non-empty list of {name, set}");
+      throw InputError(where(path, listed_node) +
+                       ": variants: expected a non-empty list of {name, set}");
     for (const auto& v : listed_node) {
-      if (!v.IsMap()) throw InputError(where(path, v) + ": variants: each entry is a mapping {name, set}");
+      if (!v.IsMap())
+        throw InputError(where(path, v) + ": variants: each entry is a mapping {name, set}");
       std::string name;
       Sets sets;
       for (const auto& kv : v) {
         const std::string k = kv.first.Scalar();
-        if (k == "name") name = as_string(kv.second, path, "variants.name");
-        else if (k == "set") sets = read_set_map(kv.second, path, "variants.set");
-        else throw InputError(where(path, kv.first) + ": variants: unknown key '" + k + "' (expected name, set)");
+        if (k == "name")
+          name = as_string(kv.second, path, "variants.name");
+        else if (k == "set")
+          sets = read_set_map(kv.second, path, "variants.set");
+        else
+          throw InputError(where(path, kv.first) + ": variants: unknown key '" + k +
+                           "' (expected name, set)");
       }
       if (name.empty()) throw InputError(where(path, v) + ": variants: entry without a name");
       for (const auto& [n, s] : listed)
-        if (n == name) throw InputError(where(path, v) + ": variants: duplicate name '" + name + "'");
+        if (n == name)
+          throw InputError(where(path, v) + ": variants: duplicate name '" + name + "'");
       listed.emplace_back(name, sets);
     }
   }
@@ -210,7 +224,8 @@ static void read_variants(const YAML::Node& root, const std::string& path, Scena
     for (const auto& kv : grid_node) {
       const std::string key = kv.first.Scalar();
       if (!kv.second.IsSequence() || kv.second.size() == 0)
-        throw InputError(where(path, kv.second) + ": grid." + key + ": expected a non-empty list of values");
+        throw InputError(where(path, kv.second) + ": grid." + key +
+                         ": expected a non-empty list of values");
       std::vector<std::pair<std::string, Sets>> next;
       for (const auto& [name, sets] : grid)
         for (const auto& value : kv.second) {
@@ -225,7 +240,8 @@ static void read_variants(const YAML::Node& root, const std::string& path, Scena
   for (const auto& [lname, lsets] : listed)
     for (const auto& [gname, gsets] : grid) {
       Variant v;
-      v.name = lname.empty() ? (gname.empty() ? "default" : gname) : (gname.empty() ? lname : lname + " " + gname);
+      v.name = lname.empty() ? (gname.empty() ? "default" : gname)
+                             : (gname.empty() ? lname : lname + " " + gname);
       v.sets = lsets;
       v.sets.insert(v.sets.end(), gsets.begin(), gsets.end());
       const YAML::Node& node = !gname.empty() ? grid_node : has_listed ? listed_node : root;
@@ -250,7 +266,8 @@ Scenario load_scenario(const std::string& path, const std::string& explicit_conf
     if (k == "name") {
       sc.name = as_string(kv.second, path, "name");
     } else if (k == "terrain") {
-      sc.terrain = resolve(dir, expand_env(as_string(kv.second, path, "terrain"), where(path, kv.second)));
+      sc.terrain =
+          resolve(dir, expand_env(as_string(kv.second, path, "terrain"), where(path, kv.second)));
     } else if (k == "config") {
       scenario_base = resolve(dir, as_string(kv.second, path, "config"));
     } else if (k == "pairs") {
@@ -259,7 +276,8 @@ Scenario load_scenario(const std::string& path, const std::string& explicit_conf
       // read after the configuration is resolved
     } else if (!detail::is_section(k)) {
       throw InputError(where(path, kv.first) + ": unknown key '" + k +
-                       "' (expected name, terrain, config, pairs, variants, grid, or a section: vehicle, limits, "
+                       "' (expected name, terrain, config, pairs, variants, grid, or a section: "
+                       "vehicle, limits, "
                        "mapping, frontend, backend, tracking, bench)");
     }
   }

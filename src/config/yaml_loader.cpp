@@ -25,7 +25,8 @@ YAML::Node load_yaml_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw InputError(path + ": not a readable YAML file" +
-                     (std::filesystem::is_directory(path, ec) ? std::string(" (it is a folder)") : std::string()));
+                     (std::filesystem::is_directory(path, ec) ? std::string(" (it is a folder)")
+                                                              : std::string()));
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open YAML file");
   try {
@@ -43,8 +44,8 @@ void reject_duplicate_keys(const YAML::Node& map, const std::string& file,
   for (const auto& kv : map) {
     const std::string k = kv.first.Scalar();
     if (!seen.insert(k).second)
-      throw InputError(where(file, kv.first) + ": duplicate key '" + (path.empty() ? "" : path + ".") +
-                       k + "'");
+      throw InputError(where(file, kv.first) + ": duplicate key '" +
+                       (path.empty() ? "" : path + ".") + k + "'");
   }
 }
 
@@ -69,8 +70,7 @@ long long as_int(const YAML::Node& node, const std::string& file, const std::str
   if (node.IsScalar()) {
     if (auto v = parse_int(node.Scalar())) return *v;
   }
-  throw InputError(where(file, node) + ": " + key + ": expected an integer, got " +
-                   describe(node));
+  throw InputError(where(file, node) + ": " + key + ": expected an integer, got " + describe(node));
 }
 
 std::string as_string(const YAML::Node& node, const std::string& file, const std::string& key) {
@@ -121,10 +121,13 @@ Param make_bool(std::string key, Access access) {
   Param p{key, nullptr, nullptr};
   p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
     const std::string v = n.IsScalar() ? n.Scalar() : "";
-    if (v == "true") access(c) = true;
-    else if (v == "false") access(c) = false;
-    else throw InputError(where(file, n) + ": " + key + ": expected true or false, got " +
-                          (n.IsScalar() ? "'" + v + "'" : std::string("a non-scalar")));
+    if (v == "true")
+      access(c) = true;
+    else if (v == "false")
+      access(c) = false;
+    else
+      throw InputError(where(file, n) + ": " + key + ": expected true or false, got " +
+                       (n.IsScalar() ? "'" + v + "'" : std::string("a non-scalar")));
   };
   p.get = [access](const Config& c) {
     return std::string(access(const_cast<Config&>(c)) ? "true" : "false");
@@ -152,7 +155,8 @@ Param make_array(std::string key, Access access) {
       throw InputError(where(file, n) + ": " + key + ": expected a list of " + std::to_string(N) +
                        " numbers");
     std::array<double, N> v{};
-    for (size_t i = 0; i < N; ++i) v[i] = as_double(n[i], file, key + "[" + std::to_string(i) + "]");
+    for (size_t i = 0; i < N; ++i)
+      v[i] = as_double(n[i], file, key + "[" + std::to_string(i) + "]");
     access(c) = v;
   };
   p.get = [access](const Config& c) {
@@ -189,7 +193,8 @@ Param make_enum(std::string key, Access access, std::vector<std::pair<std::strin
   return p;
 }
 
-#define UNEVEN_FIELD(path) [](Config & c) -> auto& { return c.path; }
+#define UNEVEN_FIELD(path) \
+  [](Config & c) -> auto& { return c.path; }
 
 const std::vector<Param>& schema() {
   static const std::vector<Param> params = {
@@ -205,17 +210,17 @@ const std::vector<Param>& schema() {
       make_array<4>("mapping.bounds", UNEVEN_FIELD(mapping.bounds)),
       make_double("mapping.xy_resolution", UNEVEN_FIELD(mapping.xy_resolution)),
       make_int("mapping.yaw_cells", UNEVEN_FIELD(mapping.yaw_cells)),
-      make_enum<YawLayout>("mapping.yaw_layout", UNEVEN_FIELD(mapping.yaw_layout),
-                           {{"periodic", YawLayout::kPeriodic},
-                            {"reference", YawLayout::kReference}}),
+      make_enum<YawLayout>(
+          "mapping.yaw_layout", UNEVEN_FIELD(mapping.yaw_layout),
+          {{"periodic", YawLayout::kPeriodic}, {"reference", YawLayout::kReference}}),
       make_array<3>("mapping.ellipsoid", UNEVEN_FIELD(mapping.ellipsoid)),
       make_int("mapping.iterations", UNEVEN_FIELD(mapping.iterations)),
       make_double("mapping.forward_offset_m", UNEVEN_FIELD(mapping.forward_offset_m)),
       make_double("mapping.sigma_scale", UNEVEN_FIELD(mapping.sigma_scale)),
       make_int("mapping.min_points", UNEVEN_FIELD(mapping.min_points)),
-      make_enum<UnknownPolicy>("mapping.unknown_policy", UNEVEN_FIELD(mapping.unknown_policy),
-                               {{"free", UnknownPolicy::kFree},
-                                {"occupied", UnknownPolicy::kOccupied}}),
+      make_enum<UnknownPolicy>(
+          "mapping.unknown_policy", UNEVEN_FIELD(mapping.unknown_policy),
+          {{"free", UnknownPolicy::kFree}, {"occupied", UnknownPolicy::kOccupied}}),
       make_array<6>("mapping.crop_box", UNEVEN_FIELD(mapping.crop_box)),
       make_double("mapping.voxel_leaf_m", UNEVEN_FIELD(mapping.voxel_leaf_m)),
       make_enum<FrontEndKind>("frontend.planner", UNEVEN_FIELD(frontend.planner),
@@ -223,12 +228,12 @@ const std::vector<Param>& schema() {
                                {"informed_rrtstar", FrontEndKind::kInformedRrtStar},
                                {"bitstar", FrontEndKind::kBitStar},
                                {"hybrid_astar", FrontEndKind::kHybridAStar}}),
-      make_enum<OccupancyRule>("frontend.occupancy", UNEVEN_FIELD(frontend.occupancy),
-                               {{"yaw_aware", OccupancyRule::kYawAware},
-                                {"any_yaw", OccupancyRule::kAnyYaw}}),
-      make_enum<StateSpaceKind>("frontend.state_space", UNEVEN_FIELD(frontend.state_space),
-                                {{"dubins", StateSpaceKind::kDubins},
-                                 {"reeds_shepp", StateSpaceKind::kReedsShepp}}),
+      make_enum<OccupancyRule>(
+          "frontend.occupancy", UNEVEN_FIELD(frontend.occupancy),
+          {{"yaw_aware", OccupancyRule::kYawAware}, {"any_yaw", OccupancyRule::kAnyYaw}}),
+      make_enum<StateSpaceKind>(
+          "frontend.state_space", UNEVEN_FIELD(frontend.state_space),
+          {{"dubins", StateSpaceKind::kDubins}, {"reeds_shepp", StateSpaceKind::kReedsShepp}}),
       make_double("frontend.reverse_penalty", UNEVEN_FIELD(frontend.reverse_penalty)),
       make_bool("frontend.require_standstill", UNEVEN_FIELD(frontend.require_standstill)),
       make_seed("frontend.seed", UNEVEN_FIELD(frontend.seed)),
@@ -260,9 +265,9 @@ const std::vector<Param>& schema() {
                                {{"phr", BackendDriver::kPhr}, {"auglag", BackendDriver::kAuglag}}),
       make_enum<TerrainModel>("backend.terrain_model", UNEVEN_FIELD(backend.terrain_model),
                               {{"full", TerrainModel::kFull}, {"flat", TerrainModel::kFlat}}),
-      make_enum<RoughnessCost>("backend.roughness_cost", UNEVEN_FIELD(backend.roughness_cost),
-                               {{"sigma", RoughnessCost::kSigma},
-                                {"sigma_squared", RoughnessCost::kSigmaSquared}}),
+      make_enum<RoughnessCost>(
+          "backend.roughness_cost", UNEVEN_FIELD(backend.roughness_cost),
+          {{"sigma", RoughnessCost::kSigma}, {"sigma_squared", RoughnessCost::kSigmaSquared}}),
       make_int("backend.samples_per_piece", UNEVEN_FIELD(backend.samples_per_piece)),
       make_double("backend.weight_jerk", UNEVEN_FIELD(backend.weight_jerk)),
       make_double("backend.weight_roughness", UNEVEN_FIELD(backend.weight_roughness)),
@@ -320,7 +325,8 @@ std::string section_of(const std::string& key) { return key.substr(0, key.find('
 std::string known_keys_of(const std::string& section) {
   std::string s;
   for (const auto& p : schema())
-    if (section_of(p.key) == section) s += (s.empty() ? "" : ", ") + p.key.substr(section.size() + 1);
+    if (section_of(p.key) == section)
+      s += (s.empty() ? "" : ", ") + p.key.substr(section.size() + 1);
   return s;
 }
 
@@ -360,8 +366,9 @@ void apply_file(Config& config, const std::string& path) {
   for (const auto& kv : root) {
     const std::string section = kv.first.Scalar();
     if (!detail::is_section(section))
-      throw InputError(where(path, kv.first) + ": unknown section '" + section +
-                       "' (expected vehicle, limits, mapping, frontend, backend, tracking or bench)");
+      throw InputError(
+          where(path, kv.first) + ": unknown section '" + section +
+          "' (expected vehicle, limits, mapping, frontend, backend, tracking or bench)");
     detail::apply_section(config, section, kv.second, path);
   }
 }
@@ -369,7 +376,8 @@ void apply_file(Config& config, const std::string& path) {
 void apply_set(Config& config, const std::string& assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError("--set '" + assignment + "': expected KEY=VALUE, e.g. mapping.xy_resolution=0.1");
+    throw InputError("--set '" + assignment +
+                     "': expected KEY=VALUE, e.g. mapping.xy_resolution=0.1");
   const std::string key = trim(assignment.substr(0, eq));
   const std::string value = assignment.substr(eq + 1);
   const Param* p = find_param(key);

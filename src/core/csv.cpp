@@ -22,7 +22,9 @@ NumericRows parse_numeric_csv(const std::string& text, const std::string& source
   for (std::size_t i = 0; i < header.size(); ++i) col[trim(header[i])] = i;
   std::vector<std::size_t> index;
   for (const auto& c : columns) {
-    if (!col.count(c)) throw InputError(source + ":" + std::to_string(li + 1) + ": missing column '" + c + "'" + hint);
+    if (!col.count(c))
+      throw InputError(source + ":" + std::to_string(li + 1) + ": missing column '" + c + "'" +
+                       hint);
     index.push_back(col.at(c));
   }
   NumericRows out;
@@ -39,7 +41,8 @@ NumericRows parse_numeric_csv(const std::string& text, const std::string& source
       const std::string& cell = cells[index[k]];
       const auto d = parse_double(cell);
       if (!d || !std::isfinite(*d))
-        throw InputError(at + ": column '" + columns[k] + "': expected a finite number, got '" + trim(cell) + "'");
+        throw InputError(at + ": column '" + columns[k] + "': expected a finite number, got '" +
+                         trim(cell) + "'");
       row.push_back(*d);
     }
     out.values.push_back(std::move(row));

@@ -15,7 +15,8 @@ std::vector<KinematicSample> sample_kinematics(const Trajectory& tr, double dt) 
   for (int i = 0; i <= n; ++i) {
     const double t = std::min(total, i * dt);
     const Eigen::VectorXd p = tr.xy.eval(t, 0), v = tr.xy.eval(t, 1), acc = tr.xy.eval(t, 2);
-    out.push_back({t, p[0], p[1], tr.yaw.eval(t, 0)[0], v[0], v[1], acc[0], acc[1], tr.yaw.eval(t, 1)[0]});
+    out.push_back(
+        {t, p[0], p[1], tr.yaw.eval(t, 0)[0], v[0], v[1], acc[0], acc[1], tr.yaw.eval(t, 1)[0]});
   }
   return out;
 }
@@ -26,7 +27,8 @@ std::vector<KinematicSample> kinematics_from_poses(const std::vector<TimedPose>&
   if (n < 2) return out;
   std::vector<double> yaw(n);
   yaw[0] = poses[0].yaw;
-  for (std::size_t i = 1; i < n; ++i) yaw[i] = yaw[i - 1] + wrap_angle(poses[i].yaw - poses[i - 1].yaw);
+  for (std::size_t i = 1; i < n; ++i)
+    yaw[i] = yaw[i - 1] + wrap_angle(poses[i].yaw - poses[i - 1].yaw);
   // First derivative of f at i from its neighbours (non-uniform steps allowed).
   auto d1 = [&](auto f, std::size_t i) {
     const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 == n ? i : i + 1;
@@ -36,8 +38,9 @@ std::vector<KinematicSample> kinematics_from_poses(const std::vector<TimedPose>&
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] = d1([&](std::size_t k) { return poses[k].x; }, i);
     vy[i] = d1([&](std::size_t k) { return poses[k].y; }, i);
-    out[i] = {poses[i].t, poses[i].x, poses[i].y, yaw[i], vx[i], vy[i], 0.0, 0.0,
-              d1([&](std::size_t k) { return yaw[k]; }, i)};
+    out[i] = {poses[i].t, poses[i].x, poses[i].y,
+              yaw[i],     vx[i],      vy[i],
+              0.0,        0.0,        d1([&](std::size_t k) { return yaw[k]; }, i)};
   }
   for (std::size_t i = 0; i < n; ++i) {
     out[i].ax = d1([&](std::size_t k) { return vx[k]; }, i);

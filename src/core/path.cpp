@@ -50,7 +50,8 @@ std::vector<PathSegment> split_at_cusps(const Path& path) {
   }
   if (merged.size() > 1 && path_length(merged.front().poses) < kMinStretchM) {
     // A tiny first stretch joins the one after it.
-    merged[1].poses.insert(merged[1].poses.begin(), merged[0].poses.begin(), merged[0].poses.end() - 1);
+    merged[1].poses.insert(merged[1].poses.begin(), merged[0].poses.begin(),
+                           merged[0].poses.end() - 1);
     merged.erase(merged.begin());
   }
   return merged;

@@ -54,8 +54,8 @@ void Progress::draw(std::int64_t done, bool final_line) {
   const double eta = frac > 0.0 ? elapsed * (1.0 - frac) / frac : 0.0;
   char counts[160];
   std::snprintf(counts, sizeof counts, "%lld/%lld (%3.0f%%) %.1fs elapsed, ETA %.1fs",
-                static_cast<long long>(done), static_cast<long long>(total_), 100.0 * frac,
-                elapsed, eta);
+                static_cast<long long>(done), static_cast<long long>(total_), 100.0 * frac, elapsed,
+                eta);
   std::string note = note_.empty() ? "" : ", " + note_;
   if (tty_) {
     constexpr int kWidth = 28;

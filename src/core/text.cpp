@@ -60,8 +60,7 @@ std::string expand_env(const std::string& s, const std::string& what) {
   for (size_t i = 0; i < s.size(); ++i) {
     if (s[i] == '$' && i + 1 < s.size() && s[i + 1] == '{') {
       const size_t close = s.find('}', i + 2);
-      if (close == std::string::npos)
-        throw InputError(what + ": unterminated '${' in '" + s + "'");
+      if (close == std::string::npos) throw InputError(what + ": unterminated '${' in '" + s + "'");
       const std::string body = s.substr(i + 2, close - i - 2);
       const size_t dflt = body.find(":-");
       const std::string name = body.substr(0, dflt);

@@ -20,7 +20,8 @@ struct Candidate {
 
 }  // namespace
 
-DubinsPath::DubinsPath(const Pose2& from, const Pose2& to, double radius) : from_(from), radius_(radius) {
+DubinsPath::DubinsPath(const Pose2& from, const Pose2& to, double radius)
+    : from_(from), radius_(radius) {
   // Normalised problem: start at the origin facing alpha, goal at (d, 0) facing beta.
   const double dx = to.x - from.x, dy = to.y - from.y;
   const double d = std::hypot(dx, dy) / radius;
@@ -65,9 +66,9 @@ DubinsPath::DubinsPath(const Pose2& from, const Pose2& to, double radius) : from
     const double t = mod2pi(-alpha - std::atan2(ca - cb, d + sa - sb) + 0.5 * p);
     c[5] = {true, t, p, mod2pi(beta - alpha - t + p)};
   }
-  static const std::array<Segment, 3> kWords[6] = {{kLeft, kStraight, kLeft},  {kRight, kStraight, kRight},
-                                                   {kLeft, kStraight, kRight}, {kRight, kStraight, kLeft},
-                                                   {kRight, kLeft, kRight},    {kLeft, kRight, kLeft}};
+  static const std::array<Segment, 3> kWords[6] = {
+      {kLeft, kStraight, kLeft},  {kRight, kStraight, kRight}, {kLeft, kStraight, kRight},
+      {kRight, kStraight, kLeft}, {kRight, kLeft, kRight},     {kLeft, kRight, kLeft}};
   double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 6; ++i) {
     if (!c[i].ok) continue;

@@ -3,7 +3,8 @@
 
 namespace uneven::frontend {
 
-std::unique_ptr<FrontEnd> make_front_end(const config::Config& config, const mapping::TerrainMap& map) {
+std::unique_ptr<FrontEnd> make_front_end(const config::Config& config,
+                                         const mapping::TerrainMap& map) {
   if (config.frontend.planner == config::FrontEndKind::kHybridAStar)
     return std::make_unique<HybridAStar>(config, map);
   return std::make_unique<OmplFrontEnd>(config, map);

@@ -2,12 +2,13 @@
 // many heading bins, every primitive sample including its end state checked against the map and
 // its bounds, the analytic Dubins shot keeps the exact goal pose, a lazily updated binary heap
 // (no stale priorities), and a node pool that grows instead of aborting.
+#include "hybrid_astar.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <queue>
 #include <unordered_map>
 
-#include "hybrid_astar.hpp"
 #include "uneven/frontend/dubins.hpp"
 
 namespace uneven::frontend {
@@ -33,8 +34,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 /// Pose after driving arc length `s` forward with curvature `kappa` (exact bicycle kinematics).
 Pose2 drive(const Pose2& p, double kappa, double s) {
-  if (std::abs(kappa) < 1e-9)
-    return {p.x + s * std::cos(p.yaw), p.y + s * std::sin(p.yaw), p.yaw};
+  if (std::abs(kappa) < 1e-9) return {p.x + s * std::cos(p.yaw), p.y + s * std::sin(p.yaw), p.yaw};
   const double yaw = p.yaw + kappa * s;
   return {p.x + (std::sin(yaw) - std::sin(p.yaw)) / kappa,
           p.y - (std::cos(yaw) - std::cos(p.yaw)) / kappa, wrap_angle(yaw)};
@@ -43,7 +43,9 @@ Pose2 drive(const Pose2& p, double kappa, double s) {
 }  // namespace
 
 HybridAStar::HybridAStar(const config::Config& config, const mapping::TerrainMap& map)
-    : config_(config), map_(map), checker_(map, config.frontend.occupancy, config.frontend.require_standstill),
+    : config_(config),
+      map_(map),
+      checker_(map, config.frontend.occupancy, config.frontend.require_standstill),
       radius_m_(turning_radius(config.vehicle) * config.frontend.turning_radius_factor),
       step_m_(config.frontend.check_step_cells * map.spec().xy_resolution) {}
 
@@ -89,7 +91,8 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
 
   std::vector<double> steers;
   const int ns = fc.hybrid_steer_samples;
-  for (int i = 0; i < ns; ++i) steers.push_back(config_.vehicle.max_steer_rad * (2.0 * i / (ns - 1) - 1.0));
+  for (int i = 0; i < ns; ++i)
+    steers.push_back(config_.vehicle.max_steer_rad * (2.0 * i / (ns - 1) - 1.0));
   const int substeps = std::max(1, static_cast<int>(std::ceil(fc.hybrid_step_m / step_m_)));
 
   std::vector<Node> nodes;
@@ -116,7 +119,8 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
     }
     const Pose2 p = n.pose;
     const double g_cost = n.g;
-    if (std::hypot(goal.x - p.x, goal.y - p.y) <= fc.hybrid_shot_distance_m && dubins_shot(p, shot)) {
+    if (std::hypot(goal.x - p.x, goal.y - p.y) <= fc.hybrid_shot_distance_m &&
+        dubins_shot(p, shot)) {
       reached = top.node;
       break;
     }
@@ -133,8 +137,9 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
       const std::int64_t kq = key(q);
       mapping::TerrainSample ts;
       const double sigma = map_.sample(q.x, q.y, q.yaw, ts) ? ts.sigma : 0.0;
-      const double cost = g_cost + fc.hybrid_step_m * (1.0 + fc.hybrid_steer_weight * std::abs(steer) +
-                                                        fc.hybrid_sigma_weight * sigma);
+      const double cost =
+          g_cost + fc.hybrid_step_m * (1.0 + fc.hybrid_steer_weight * std::abs(steer) +
+                                       fc.hybrid_sigma_weight * sigma);
       const auto it = best.find(kq);
       if (it != best.end() && (nodes[it->second].closed || nodes[it->second].g <= cost)) continue;
       nodes.push_back({q, cost, top.node, steer, false});
@@ -159,7 +164,8 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
     const Node& nd = nodes[*it];
     const Pose2 from = nodes[nd.parent].pose;
     const double kappa = std::tan(nd.steer) / config_.vehicle.wheelbase_m;
-    for (int k = 1; k <= substeps; ++k) path.push_back(drive(from, kappa, fc.hybrid_step_m * k / substeps));
+    for (int k = 1; k <= substeps; ++k)
+      path.push_back(drive(from, kappa, fc.hybrid_step_m * k / substeps));
   }
   path.insert(path.end(), shot.begin(), shot.end());
   path.front() = {start.x, start.y, wrap_angle(start.yaw)};

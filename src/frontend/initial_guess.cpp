@@ -30,21 +30,25 @@ ArcProfile arc_profile(bool ramp_start, bool ramp_end, double ramp_fraction) {
   constexpr int kSteps = 512;
   if (!ramp_start && !ramp_end) return {};
   const double rho = std::clamp(ramp_fraction, 1e-3, 0.4);
-  auto smooth = [](double u) { u = std::clamp(u, 0.0, 1.0); return u * u * (3.0 - 2.0 * u); };
+  auto smooth = [](double u) {
+    u = std::clamp(u, 0.0, 1.0);
+    return u * u * (3.0 - 2.0 * u);
+  };
   auto speed = [&](double u) {
     return (ramp_start ? smooth(u / rho) : 1.0) * (ramp_end ? smooth((1.0 - u) / rho) : 1.0);
   };
   ArcProfile p;
   p.s.assign(kSteps + 1, 0.0);
   for (int k = 1; k <= kSteps; ++k)
-    p.s[k] = p.s[k - 1] + 0.5 * (speed((k - 1.0) / kSteps) + speed(static_cast<double>(k) / kSteps));
+    p.s[k] =
+        p.s[k - 1] + 0.5 * (speed((k - 1.0) / kSteps) + speed(static_cast<double>(k) / kSteps));
   for (double& v : p.s) v /= p.s.back();
   return p;
 }
 
 /// The guess for one direction segment; `stop_start` / `stop_goal`: zero velocity there (a cusp).
-InitialGuess guess_for(const Path& path, const config::BackendConfig& be, int direction, bool stop_start,
-                       bool stop_goal) {
+InitialGuess guess_for(const Path& path, const config::BackendConfig& be, int direction,
+                       bool stop_start, bool stop_goal) {
   assert(path.size() >= 2);
   // Cumulative arc length and unwrapped yaw (continuous, so the yaw polynomials never jump 2 pi).
   std::vector<double> s(path.size(), 0.0), yaw(path.size(), path.front().yaw);
@@ -113,7 +117,8 @@ std::vector<InitialGuess> make_initial_guesses(const Path& path, const config::B
     InitialGuess g = guess_for(segments[i].poses, be, segments[i].direction, stop_start, stop_goal);
     // Minimum-jerk rest to rest over L in T peaks at 5.77 L / T^2.
     if (stop_start || stop_goal)
-      g.total_time_s = std::max(g.total_time_s, std::sqrt(5.77 * g.length_m / (0.5 * limits.a_lon_mps2)));
+      g.total_time_s =
+          std::max(g.total_time_s, std::sqrt(5.77 * g.length_m / (0.5 * limits.a_lon_mps2)));
     out.push_back(std::move(g));
   }
   return out;

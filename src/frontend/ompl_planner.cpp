@@ -1,10 +1,12 @@
 // OMPL front ends: RRT*, informed RRT* and BIT* on the Dubins or the Reeds-Shepp state space,
 // with validity from the pose map. Every OMPL type stays in this file.
+#include "ompl_planner.hpp"
+
+#include <ompl/base/MotionValidator.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/MotionValidator.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/datastructures/NearestNeighbors.h>
@@ -17,14 +19,13 @@
 
 #include <array>
 #include <chrono>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <mutex>
 #include <queue>
 #include <unordered_map>
 
-#include "ompl_planner.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/frontend/dubins.hpp"
 
@@ -73,7 +74,8 @@ struct EndpointLines {
   Pose2 start, goal;
   double probability = 0.0;  ///< of a sample on one of the lines instead of a uniform one
   double length_m = 0.0;     ///< how far along the line from the endpoint
-  bool reverse = false;      ///< lines on both sides (Reeds-Shepp), else only where a forward car drives
+  bool reverse =
+      false;  ///< lines on both sides (Reeds-Shepp), else only where a forward car drives
 };
 
 class SeededSe2Sampler : public ob::StateSampler {
@@ -148,7 +150,8 @@ class CurveSampler {
   /// Poses along the curve from a to b at most `step` apart along it: after a, ending exactly at b,
   /// with every cusp (a change of driving direction) as a sample of its own, so that straight
   /// interpolation between neighbours never crosses one. Returns the curve's length [m].
-  virtual double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const = 0;
+  virtual double sample(const Pose2& a, const Pose2& b, double step,
+                        std::vector<CurvePoint>& out) const = 0;
 };
 
 /// RRT* asks for the same curve distance several times in one iteration (nearest to the sample,
@@ -162,7 +165,8 @@ class DistanceMemo {
   double get(const ob::State* a, const ob::State* b, Compute compute) const {
     const auto* sa = a->as<ob::SE2StateSpace::StateType>();
     const auto* sb = b->as<ob::SE2StateSpace::StateType>();
-    const std::array<double, 6> key{sa->getX(), sa->getY(), sa->getYaw(), sb->getX(), sb->getY(), sb->getYaw()};
+    const std::array<double, 6> key{sa->getX(), sa->getY(), sa->getYaw(),
+                                    sb->getX(), sb->getY(), sb->getYaw()};
     std::uint64_t h = 0x9E3779B97F4A7C15ULL;
     for (double v : key) {
       std::uint64_t bits;
@@ -196,7 +200,8 @@ class DubinsSpace : public ob::SE2StateSpace, public CurveSampler {
   double distance(const ob::State* a, const ob::State* b) const override {
     return DubinsPath(pose_of(a), pose_of(b), radius_).length();
   }
-  void interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const override {
+  void interpolate(const ob::State* from, const ob::State* to, double t,
+                   ob::State* state) const override {
     const DubinsPath path(pose_of(from), pose_of(to), radius_);
     set_pose(state, path.at(t * path.length()));
   }
@@ -209,7 +214,8 @@ class DubinsSpace : public ob::SE2StateSpace, public CurveSampler {
     StateSpace::sanityChecks(std::numeric_limits<double>::epsilon(),
                              std::numeric_limits<float>::epsilon(), flags);
   }
-  double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const override {
+  double sample(const Pose2& a, const Pose2& b, double step,
+                std::vector<CurvePoint>& out) const override {
     out.clear();
     const DubinsPath path(a, b, radius_);
     const double len = path.length();
@@ -239,9 +245,11 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
     for (double len : path.length_) (len < 0.0 ? reverse : forward) += std::abs(len);
     return rho_ * (forward + penalty * reverse);
   }
-  double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const override {
+  double sample(const Pose2& a, const Pose2& b, double step,
+                std::vector<CurvePoint>& out) const override {
     out.clear();
-    // Three small allocations per call: keeping them as members measured no gain (100 mountain pairs).
+    // Three small allocations per call: keeping them as members measured no gain (100 mountain
+    // pairs).
     ob::State* from = allocState();
     ob::State* to = allocState();
     ob::State* tmp = allocState();
@@ -285,7 +293,8 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
 /// cost, so OMPL's cost heuristics and informed sampling stay admissible.
 class ReverseWeightedLength : public ob::PathLengthOptimizationObjective {
  public:
-  ReverseWeightedLength(const ob::SpaceInformationPtr& si, const ReedsSheppSpace& space, double penalty)
+  ReverseWeightedLength(const ob::SpaceInformationPtr& si, const ReedsSheppSpace& space,
+                        double penalty)
       : ob::PathLengthOptimizationObjective(si), space_(space), penalty_(penalty) {
     description_ = "Path length, reverse driving weighted by " + std::to_string(penalty);
   }
@@ -304,9 +313,12 @@ class ReverseWeightedLength : public ob::PathLengthOptimizationObjective {
 /// included.
 class CurveValidator : public ob::MotionValidator {
  public:
-  CurveValidator(const ob::SpaceInformationPtr& si, const CurveSampler& curves, const PoseChecker& checker,
-                 double radius, double step)
-      : ob::MotionValidator(si), curves_(curves), checker_(checker), step_(step),
+  CurveValidator(const ob::SpaceInformationPtr& si, const CurveSampler& curves,
+                 const PoseChecker& checker, double radius, double step)
+      : ob::MotionValidator(si),
+        curves_(curves),
+        checker_(checker),
+        step_(step),
         pad_(segment_pad(step, 1.0 / radius)) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     std::pair<ob::State*, double> unused{nullptr, 0.0};
@@ -318,7 +330,8 @@ class CurveValidator : public ob::MotionValidator {
   }
 
  private:
-  bool check(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last_valid) const {
+  bool check(const ob::State* s1, const ob::State* s2,
+             std::pair<ob::State*, double>& last_valid) const {
     const double len = curves_.sample(pose_of(s1), pose_of(s2), step_, points_);
     Pose2 prev = pose_of(s1);
     double prev_s = 0.0;
@@ -424,8 +437,9 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     return {static_cast<int>(std::floor(x / cell_)), static_cast<int>(std::floor(y / cell_))};
   }
   static std::int64_t key(int cx, int cy) {
-    return static_cast<std::int64_t>((static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |
-                                     static_cast<std::uint32_t>(cy));
+    return static_cast<std::int64_t>(
+        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |
+        static_cast<std::uint32_t>(cy));
   }
   void search(const T& q, std::size_t k, double radius, std::vector<T>& out) const {
     out.clear();
@@ -497,7 +511,9 @@ constexpr double kNnCellM = 0.5;
 template <typename Base>
 class Seeded : public Base {
  public:
-  Seeded(const ob::SpaceInformationPtr& si, std::uint32_t seed) : Base(si) { this->rng_.setLocalSeed(seed); }
+  Seeded(const ob::SpaceInformationPtr& si, std::uint32_t seed) : Base(si) {
+    this->rng_.setLocalSeed(seed);
+  }
   void setup() override {
     Base::setup();
     using M = typename Base::Motion;
@@ -507,7 +523,8 @@ class Seeded : public Base {
           return std::make_pair(s->getX(), s->getY());
         },
         kNnCellM);
-    nn->setDistanceFunction([this](const M* a, const M* b) { return this->distanceFunction(a, b); });
+    nn->setDistanceFunction(
+        [this](const M* a, const M* b) { return this->distanceFunction(a, b); });
     this->nn_ = nn;
   }
 };
@@ -528,7 +545,9 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 OmplFrontEnd::OmplFrontEnd(const config::Config& config, const mapping::TerrainMap& map)
-    : config_(config), map_(map), checker_(map, config.frontend.occupancy, config.frontend.require_standstill),
+    : config_(config),
+      map_(map),
+      checker_(map, config.frontend.occupancy, config.frontend.require_standstill),
       radius_m_(turning_radius(config.vehicle) * config.frontend.turning_radius_factor),
       step_m_(config.frontend.check_step_cells * map.spec().xy_resolution) {
   install_log_bridge();
@@ -536,9 +555,12 @@ OmplFrontEnd::OmplFrontEnd(const config::Config& config, const mapping::TerrainM
 
 const char* OmplFrontEnd::name() const {
   switch (config_.frontend.planner) {
-    case config::FrontEndKind::kInformedRrtStar: return "informed_rrtstar";
-    case config::FrontEndKind::kBitStar: return "bitstar";
-    default: return "rrtstar";
+    case config::FrontEndKind::kInformedRrtStar:
+      return "informed_rrtstar";
+    case config::FrontEndKind::kBitStar:
+      return "bitstar";
+    default:
+      return "rrtstar";
   }
 }
 
@@ -580,7 +602,8 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     return checker.valid(s->getX(), s->getY(), s->getYaw());
   });
   // Motions are checked every step_m_ along the curve (a fraction of a grid cell).
-  si->setMotionValidator(std::make_shared<CurveValidator>(si, *curves, checker_, radius_m_, step_m_));
+  si->setMotionValidator(
+      std::make_shared<CurveValidator>(si, *curves, checker_, radius_m_, step_m_));
   si->setStateValidityCheckingResolution(step_m_ / space->getMaximumExtent());
   si->setup();
 
@@ -656,7 +679,8 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     if (ps != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
       result.message = std::string(name()) + ": no path after " + std::to_string(iterations) +
-                       " iterations" + (timed_out ? " (time limit " + std::to_string(fc.time_limit_s) + " s)" : "");
+                       " iterations" +
+                       (timed_out ? " (time limit " + std::to_string(fc.time_limit_s) + " s)" : "");
       result.time_ms = ms_since(t0);
       return result;
     }

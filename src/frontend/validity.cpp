@@ -10,15 +10,19 @@ double turning_radius(const config::VehicleConfig& v) {
   return v.wheelbase_m / std::tan(v.max_steer_rad);
 }
 
-bool PoseChecker::segment_valid(const Pose2& a, const Pose2& b, double pad_xy, double pad_yaw) const {
+bool PoseChecker::segment_valid(const Pose2& a, const Pose2& b, double pad_xy,
+                                double pad_yaw) const {
   const mapping::GridSpec& g = map_.spec();
   const double x0 = std::min(a.x, b.x) - pad_xy, x1 = std::max(a.x, b.x) + pad_xy;
   const double y0 = std::min(a.y, b.y) - pad_xy, y1 = std::max(a.y, b.y) + pad_xy;
-  if (!std::isfinite(x0 + x1 + y0 + y1) || x0 < g.x_min || y0 < g.y_min || x1 > g.x_max() || y1 > g.y_max())
+  if (!std::isfinite(x0 + x1 + y0 + y1) || x0 < g.x_min || y0 < g.y_min || x1 > g.x_max() ||
+      y1 > g.y_max())
     return false;
   const double inv = 1.0 / g.xy_resolution;
-  const int ix0 = static_cast<int>((x0 - g.x_min) * inv), ix1 = std::min(g.nx - 1, static_cast<int>((x1 - g.x_min) * inv));
-  const int iy0 = static_cast<int>((y0 - g.y_min) * inv), iy1 = std::min(g.ny - 1, static_cast<int>((y1 - g.y_min) * inv));
+  const int ix0 = static_cast<int>((x0 - g.x_min) * inv),
+            ix1 = std::min(g.nx - 1, static_cast<int>((x1 - g.x_min) * inv));
+  const int iy0 = static_cast<int>((y0 - g.y_min) * inv),
+            iy1 = std::min(g.ny - 1, static_cast<int>((y1 - g.y_min) * inv));
   if (rule_ == config::OccupancyRule::kAnyYaw) {
     for (int ix = ix0; ix <= ix1; ++ix)
       for (int iy = iy0; iy <= iy1; ++iy)
@@ -29,7 +33,8 @@ bool PoseChecker::segment_valid(const Pose2& a, const Pose2& b, double pad_xy, d
   const double dyaw = wrap_angle(b.yaw - a.yaw);
   const double yaw_lo = a.yaw + std::min(0.0, dyaw) - pad_yaw;
   const double yaw_hi = a.yaw + std::max(0.0, dyaw) + pad_yaw;
-  const int cells = std::min(g.nyaw, static_cast<int>(std::ceil((yaw_hi - yaw_lo) / g.yaw_resolution)) + 1);
+  const int cells =
+      std::min(g.nyaw, static_cast<int>(std::ceil((yaw_hi - yaw_lo) / g.yaw_resolution)) + 1);
   const int k0 = g.yaw_cell(yaw_lo), k_end = g.yaw_cell(yaw_hi);
   for (int ix = ix0; ix <= ix1; ++ix)
     for (int iy = iy0; iy <= iy1; ++iy) {
@@ -58,15 +63,17 @@ std::string why_invalid(const PoseChecker& c, const Pose2& p) {
   char buf[200];
   double along = 0.0;
   if (c.traversable(p.x, p.y, p.yaw) && !c.map().can_stand(p.x, p.y, p.yaw, &along)) {
-    std::snprintf(buf, sizeof buf,
-                  "on ground too steep along its heading to stand still (gravity along the body %.2f m/s^2 > "
-                  "limits.a_lon_mps2; frontend.require_standstill)",
-                  along);
+    std::snprintf(
+        buf, sizeof buf,
+        "on ground too steep along its heading to stand still (gravity along the body %.2f m/s^2 > "
+        "limits.a_lon_mps2; frontend.require_standstill)",
+        along);
     return buf;
   }
   mapping::TerrainSample s;
   c.map().sample(p.x, p.y, p.yaw, s);
-  std::snprintf(buf, sizeof buf, "on non-traversable ground (cos xi %.3f, sigma %.4f)", s.c, s.sigma);
+  std::snprintf(buf, sizeof buf, "on non-traversable ground (cos xi %.3f, sigma %.4f)", s.c,
+                s.sigma);
   return buf;
 }
 }  // namespace

@@ -68,11 +68,13 @@ CacheIdentity make_identity(const std::vector<Point3>& points, const config::Con
   CacheIdentity id;
   id.fields.emplace_back("format", std::to_string(kCacheFormatVersion));
   id.fields.emplace_back("cloud_points", std::to_string(points.size()));
-  id.fields.emplace_back("cloud_hash", hex64(hash_bytes(points.data(), points.size() * sizeof(Point3))));
+  id.fields.emplace_back("cloud_hash",
+                         hex64(hash_bytes(points.data(), points.size() * sizeof(Point3))));
   if (c.mapping.yaw_layout == config::YawLayout::kReference) {
     // yaw_cells is not used by the reference layout; leaving it out keeps equal maps equal.
     for (const char* k : kValueKeys)
-      if (std::string(k) != "mapping.yaw_cells") id.fields.emplace_back(k, config::value_text(c, k));
+      if (std::string(k) != "mapping.yaw_cells")
+        id.fields.emplace_back(k, config::value_text(c, k));
   } else {
     for (const char* k : kValueKeys) id.fields.emplace_back(k, config::value_text(c, k));
   }
@@ -103,7 +105,8 @@ std::size_t payload_offset(std::size_t header_len) {
 std::shared_ptr<const void> map_file(int fd, std::size_t size) {
   void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
   if (p == MAP_FAILED) return nullptr;
-  return std::shared_ptr<const void>(p, [size](const void* q) { ::munmap(const_cast<void*>(q), size); });
+  return std::shared_ptr<const void>(
+      p, [size](const void* q) { ::munmap(const_cast<void*>(q), size); });
 }
 
 }  // namespace
@@ -116,7 +119,7 @@ CacheRead read_cache(const std::string& path, const CacheIdentity& expected) {
     r.message = path + ": no cache file";
     return r;
   }
-  struct stat st{};
+  struct stat st {};
   const bool stat_ok = ::fstat(fd, &st) == 0;
   const std::size_t file_size = stat_ok ? static_cast<std::size_t>(st.st_size) : 0;
   std::shared_ptr<const void> mapping = file_size > 0 ? map_file(fd, file_size) : nullptr;
@@ -146,10 +149,12 @@ CacheRead read_cache(const std::string& path, const CacheIdentity& expected) {
                 std::to_string(kCacheFormatVersion);
     return r;
   }
-  if (!take(&header_len, 4) || header_len > (1u << 20)) return corrupt("truncated or oversized header");
+  if (!take(&header_len, 4) || header_len > (1u << 20))
+    return corrupt("truncated or oversized header");
   std::string header(header_len, '\0');
   std::uint64_t header_hash = 0;
-  if (!take(header.data(), header_len) || !take(&header_hash, 8)) return corrupt("truncated header");
+  if (!take(header.data(), header_len) || !take(&header_hash, 8))
+    return corrupt("truncated header");
   if (hash_bytes(header.data(), header.size()) != header_hash)
     return corrupt("header checksum mismatch");
 
@@ -202,7 +207,8 @@ CacheRead read_cache(const std::string& path, const CacheIdentity& expected) {
   const std::size_t expected_size = offset + cells * sizeof(CellValue) + cells + 8;
   if (file_size != expected_size)
     return corrupt("file is " + std::to_string(file_size) + " bytes, expected " +
-                   std::to_string(expected_size) + (file_size < expected_size ? ": truncated" : ""));
+                   std::to_string(expected_size) +
+                   (file_size < expected_size ? ": truncated" : ""));
   const auto* cell_data = reinterpret_cast<const CellValue*>(base + offset);
   const auto* flag_data = base + offset + cells * sizeof(CellValue);
   std::uint64_t payload_hash = 0;
@@ -227,8 +233,8 @@ void write_cache(const std::string& path, const PoseMap& map, const CacheIdentit
   if (!f) throw RunError(path + ": cannot create cache file " + tmp + ": " + std::strerror(errno));
   const GridSpec& g = map.spec();
   std::string header = identity.text();
-  header += "nx=" + std::to_string(g.nx) + "\nny=" + std::to_string(g.ny) + "\nnyaw=" +
-            std::to_string(g.nyaw) + "\n";
+  header += "nx=" + std::to_string(g.nx) + "\nny=" + std::to_string(g.ny) +
+            "\nnyaw=" + std::to_string(g.nyaw) + "\n";
   char grid[256];
   std::snprintf(grid, sizeof grid, "grid=%.17g %.17g %.17g %.17g %.17g %d\n", g.x_min, g.y_min,
                 g.xy_resolution, g.yaw_min, g.yaw_resolution, g.yaw_periodic ? 1 : 0);

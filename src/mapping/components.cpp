@@ -18,7 +18,8 @@ std::vector<std::int64_t> largest_free_component(const TerrainMap& map) {
   std::vector<std::int64_t> best, current, stack;
   std::int32_t next = 0;
   for (std::int64_t s = 0; s < n; ++s) {
-    if (label[s] >= 0 || !map.column_traversable(static_cast<int>(s / g.ny), static_cast<int>(s % g.ny)))
+    if (label[s] >= 0 ||
+        !map.column_traversable(static_cast<int>(s / g.ny), static_cast<int>(s % g.ny)))
       continue;
     current.clear();
     stack.assign(1, s);
@@ -49,7 +50,8 @@ std::vector<PosePair> draw_random_pairs(const TerrainMap& map, int count, std::u
                                         double min_distance_m, const std::string& source) {
   const std::vector<std::int64_t> comp = largest_free_component(map);
   if (comp.empty())
-    throw InputError(source + ": pairs.random: no xy cell is traversable at every yaw; "
+    throw InputError(source +
+                     ": pairs.random: no xy cell is traversable at every yaw; "
                      "expected some free ground (check limits.c_min, limits.sigma_max and "
                      "mapping.unknown_policy)");
   const GridSpec& g = map.spec();
@@ -96,9 +98,15 @@ void export_ply(const TerrainMap& map, double yaw, const std::string& path) {
   for (int ix = 0; ix < g.nx && ok; ++ix)
     for (int iy = 0; iy < g.ny && ok; ++iy) {
       const CellValue& c = map.pose_map().at(ix, iy, k);
-      const float nz = static_cast<float>(std::sqrt(std::max(0.0, 1.0 - double(c.a) * c.a - double(c.b) * c.b)));
-      const float v[7] = {static_cast<float>(g.x_center(ix)), static_cast<float>(g.y_center(iy)),
-                          c.z, c.a, c.b, nz, c.sigma};
+      const float nz =
+          static_cast<float>(std::sqrt(std::max(0.0, 1.0 - double(c.a) * c.a - double(c.b) * c.b)));
+      const float v[7] = {static_cast<float>(g.x_center(ix)),
+                          static_cast<float>(g.y_center(iy)),
+                          c.z,
+                          c.a,
+                          c.b,
+                          nz,
+                          c.sigma};
       const unsigned char flags[2] = {static_cast<unsigned char>(map.cell_traversable(ix, iy, k)),
                                       static_cast<unsigned char>(map.cell_unknown(ix, iy, k))};
       ok = std::fwrite(v, sizeof v, 1, f) == 1 && std::fwrite(flags, 2, 1, f) == 1;

@@ -72,11 +72,14 @@ PlaneFit PlaneFitter::fit(double x, double y, double yaw, FitWorkspace& ws) cons
     // Ellipsoid membership in body coordinates, strict < 1, over the column's candidates.
     const float qx = static_cast<float>(px - ws.cx), qy = static_cast<float>(py - ws.cy),
                 qz = static_cast<float>(pz);
-    const float r00 = static_cast<float>(xb.x()) * inv_ex, r01 = static_cast<float>(xb.y()) * inv_ex,
+    const float r00 = static_cast<float>(xb.x()) * inv_ex,
+                r01 = static_cast<float>(xb.y()) * inv_ex,
                 r02 = static_cast<float>(xb.z()) * inv_ex;
-    const float r10 = static_cast<float>(yb.x()) * inv_ey, r11 = static_cast<float>(yb.y()) * inv_ey,
+    const float r10 = static_cast<float>(yb.x()) * inv_ey,
+                r11 = static_cast<float>(yb.y()) * inv_ey,
                 r12 = static_cast<float>(yb.z()) * inv_ey;
-    const float r20 = static_cast<float>(zb.x()) * inv_ez, r21 = static_cast<float>(zb.y()) * inv_ez,
+    const float r20 = static_cast<float>(zb.x()) * inv_ez,
+                r21 = static_cast<float>(zb.y()) * inv_ez,
                 r22 = static_cast<float>(zb.z()) * inv_ez;
     const float* __restrict dxs = ws.dx.data();
     const float* __restrict dys = ws.dy.data();
@@ -98,9 +101,15 @@ PlaneFit PlaneFitter::fit(double x, double y, double yaw, FitWorkspace& ws) cons
       const double dy = (static_cast<double>(dys[j]) - qy) * mk;
       const double dz = (static_cast<double>(dzs[j]) - qz) * mk;
       n += mk;
-      sx += dx; sy += dy; sz += dz;
-      sxx += dx * dx; sxy += dx * dy; sxz += dx * dz;
-      syy += dy * dy; syz += dy * dz; szz += dz * dz;
+      sx += dx;
+      sy += dy;
+      sz += dz;
+      sxx += dx * dx;
+      sxy += dx * dy;
+      sxz += dx * dz;
+      syy += dy * dy;
+      syz += dy * dz;
+      szz += dz * dz;
     }
     const int count = static_cast<int>(n + 0.5);
     fit.points = count;

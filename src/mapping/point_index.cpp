@@ -1,9 +1,8 @@
 #include "uneven/mapping/point_index.hpp"
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <nanoflann.hpp>
 
 namespace uneven::mapping {
 

@@ -2,13 +2,12 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <new>
-
-#include <algorithm>
-#include <cmath>
 
 #include "uneven/core/types.hpp"
 

@@ -17,7 +17,8 @@ TerrainMap::TerrainMap(PoseMap map, const config::LimitsConfig& limits,
     const CellValue& v = map_.cells()[i];
     const double c2 = 1.0 - double(v.a) * v.a - double(v.b) * v.b;  // c >= c_min <=> c^2 >= c_min^2
     bool blocked = c2 < c_min2 || v.sigma > limits_.sigma_max;
-    if ((map_.flags()[i] & kUnknown) && unknown_ == config::UnknownPolicy::kOccupied) blocked = true;
+    if ((map_.flags()[i] & kUnknown) && unknown_ == config::UnknownPolicy::kOccupied)
+      blocked = true;
     occupancy_[i] = blocked ? 1 : 0;
     if (blocked) column_blocked_[i / static_cast<std::size_t>(g.nyaw)] = 1;
   }
@@ -89,7 +90,8 @@ bool TerrainMap::sample(double x, double y, double yaw, TerrainSample& s) const 
   return sample(x, y, yaw, std::cos(yaw), std::sin(yaw), s);
 }
 
-bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double sin_yaw, TerrainSample& s) const {
+bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double sin_yaw,
+                        TerrainSample& s) const {
   const GridSpec& g = map_.spec();
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
     return false;
@@ -133,9 +135,11 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
   return true;
 }
 
-bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, double& a, double& b) const {
+bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, double& a,
+                             double& b) const {
   const GridSpec& g = map_.spec();
-  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y)) return false;
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
+    return false;
   const Axis ax = clamp_axis(x, g.x_min, g.xy_resolution, g.nx);
   const Axis ay = clamp_axis(y, g.y_min, g.xy_resolution, g.ny);
   const Axis at = g.yaw_periodic ? ring_axis(yaw, g.yaw_min, g.yaw_resolution, g.nyaw)
@@ -179,7 +183,9 @@ bool TerrainMap::can_stand(double x, double y, double yaw, double* gravity_along
   return along <= limits_.a_lon_mps2;
 }
 
-void terrain_factors(double yaw, TerrainSample& s) { terrain_factors(std::cos(yaw), std::sin(yaw), s); }
+void terrain_factors(double yaw, TerrainSample& s) {
+  terrain_factors(std::cos(yaw), std::sin(yaw), s);
+}
 
 void terrain_factors(double ct, double st, TerrainSample& s) {
   // Floors keep every square root and division finite even for a vertical normal; the
@@ -201,8 +207,8 @@ void terrain_factors(double ct, double st, TerrainSample& s) {
   const Eigen::Vector3d d_sv = s.d_a * st - s.d_b * ct + Eigen::Vector3d(0.0, 0.0, t);
   // 1 - t^2 = c^2 + s'^2 >= c^2 > 0.
   const double q2 = std::max(1.0 - t * t, kMinC2);
-  const Eigen::Vector3d d_q2 = (1.0 - t * t) > kMinC2 ? Eigen::Vector3d(-2.0 * t * d_t)
-                                                       : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d d_q2 =
+      (1.0 - t * t) > kMinC2 ? Eigen::Vector3d(-2.0 * t * d_t) : Eigen::Vector3d::Zero();
   const double q = std::sqrt(q2);
   const Eigen::Vector3d d_q = d_q2 / (2.0 * q);
   s.cos_phi_x = q;

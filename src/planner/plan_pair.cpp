@@ -25,7 +25,8 @@ PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
     return r;
   }
   // One guess per direction of travel (a single one for forward-only front ends).
-  const std::vector<InitialGuess> guesses = frontend::make_initial_guesses(r.front.path, config.backend, config.limits);
+  const std::vector<InitialGuess> guesses =
+      frontend::make_initial_guesses(r.front.path, config.backend, config.limits);
   const auto t2 = std::chrono::steady_clock::now();
   r.back = backend::optimize(guesses, map, config);
   const auto t3 = std::chrono::steady_clock::now();

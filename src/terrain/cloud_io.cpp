@@ -24,7 +24,8 @@ namespace {
 
 std::string lower_extension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -32,22 +33,55 @@ std::string lower_extension(const std::string& path) {
 /// quiet unless the user asked for debug output.
 void quiet_pcl() {
   pcl::console::setVerbosityLevel(log::level() <= log::Level::kDebug ? pcl::console::L_WARN
-                                                                       : pcl::console::L_ALWAYS);
+                                                                     : pcl::console::L_ALWAYS);
 }
 
 /// Reads one coordinate of point `i` whatever its stored type.
 double read_field(const pcl::PCLPointCloud2& c, const pcl::PCLPointField& f, std::size_t i) {
   const std::uint8_t* p = c.data.data() + i * c.point_step + f.offset;
   switch (f.datatype) {
-    case pcl::PCLPointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
-    case pcl::PCLPointField::INT8: { std::int8_t v; std::memcpy(&v, p, 1); return v; }
-    case pcl::PCLPointField::UINT8: { std::uint8_t v; std::memcpy(&v, p, 1); return v; }
-    case pcl::PCLPointField::INT16: { std::int16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::UINT16: { std::uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case pcl::PCLPointField::INT32: { std::int32_t v; std::memcpy(&v, p, 4); return v; }
-    case pcl::PCLPointField::UINT32: { std::uint32_t v; std::memcpy(&v, p, 4); return v; }
-    default: return std::nan("");
+    case pcl::PCLPointField::FLOAT32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::FLOAT64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+    case pcl::PCLPointField::INT8: {
+      std::int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case pcl::PCLPointField::UINT8: {
+      std::uint8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case pcl::PCLPointField::INT16: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::UINT16: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case pcl::PCLPointField::INT32: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case pcl::PCLPointField::UINT32: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    default:
+      return std::nan("");
   }
 }
 
@@ -112,16 +146,29 @@ std::string check_pcd_header(const std::string& path) {
     const auto w = words(line);
     if (w.empty() || w[0][0] == '#') continue;
     const std::vector<std::string> rest(w.begin() + 1, w.end());
-    if (w[0] == "FIELDS") fields = rest;
-    else if (w[0] == "SIZE") sizes = rest;
-    else if (w[0] == "TYPE") types = rest;
-    else if (w[0] == "COUNT") counts = rest;
-    else if (w[0] == "WIDTH") { if (rest.size() != 1 || !to_count(rest[0], width)) throw bad("bad WIDTH"); have_width = true; }
-    else if (w[0] == "HEIGHT") { if (rest.size() != 1 || !to_count(rest[0], height)) throw bad("bad HEIGHT"); }
-    else if (w[0] == "POINTS") { if (rest.size() != 1 || !to_count(rest[0], points)) throw bad("bad POINTS"); have_points = true; }
-    else if (w[0] == "DATA") { if (rest.size() != 1) throw bad("bad DATA line"); data = rest[0]; }
-    else if (w[0] == "VERSION" || w[0] == "VIEWPOINT") continue;
-    else throw bad("unknown header line '" + line.substr(0, 40) + "'");
+    if (w[0] == "FIELDS")
+      fields = rest;
+    else if (w[0] == "SIZE")
+      sizes = rest;
+    else if (w[0] == "TYPE")
+      types = rest;
+    else if (w[0] == "COUNT")
+      counts = rest;
+    else if (w[0] == "WIDTH") {
+      if (rest.size() != 1 || !to_count(rest[0], width)) throw bad("bad WIDTH");
+      have_width = true;
+    } else if (w[0] == "HEIGHT") {
+      if (rest.size() != 1 || !to_count(rest[0], height)) throw bad("bad HEIGHT");
+    } else if (w[0] == "POINTS") {
+      if (rest.size() != 1 || !to_count(rest[0], points)) throw bad("bad POINTS");
+      have_points = true;
+    } else if (w[0] == "DATA") {
+      if (rest.size() != 1) throw bad("bad DATA line");
+      data = rest[0];
+    } else if (w[0] == "VERSION" || w[0] == "VIEWPOINT")
+      continue;
+    else
+      throw bad("unknown header line '" + line.substr(0, 40) + "'");
   }
   if (fields.empty()) throw bad("no FIELDS line");
   if (sizes.size() != fields.size() || types.size() != fields.size())
@@ -137,7 +184,8 @@ std::string check_pcd_header(const std::string& path) {
       throw bad("SIZE of field '" + fields[i] + "' must be 1, 2, 4 or 8");
     if (types[i] != "F" && types[i] != "I" && types[i] != "U")
       throw bad("TYPE of field '" + fields[i] + "' must be F, I or U");
-    if (types[i] == "F" && size != 4 && size != 8) throw bad("float field '" + fields[i] + "' must have SIZE 4 or 8");
+    if (types[i] == "F" && size != 4 && size != 8)
+      throw bad("float field '" + fields[i] + "' must have SIZE 4 or 8");
     if (!counts.empty() && (!to_count(counts[i], count) || count == 0 || count > 4096))
       throw bad("bad COUNT of field '" + fields[i] + "'");
     step += size * count;
@@ -199,8 +247,8 @@ std::string check_ply_header(const std::string& path) {
         continue;
       }
       static const std::pair<const char*, int> kSizes[] = {
-          {"char", 1}, {"uchar", 1}, {"int8", 1}, {"uint8", 1}, {"short", 2}, {"ushort", 2},
-          {"int16", 2}, {"uint16", 2}, {"int", 4}, {"uint", 4}, {"int32", 4}, {"uint32", 4},
+          {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+          {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
           {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
       int size = 0;
       for (const auto& [name, s] : kSizes)
@@ -225,7 +273,8 @@ std::string check_ply_header(const std::string& path) {
 bool write_ply(const Cloud& cloud, const std::string& path, bool ascii) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return false;
-  bool ok = std::fprintf(f, "ply\nformat %s 1.0\ncomment written by uneven\nelement vertex %zu\n"
+  bool ok = std::fprintf(f,
+                         "ply\nformat %s 1.0\ncomment written by uneven\nelement vertex %zu\n"
                          "property float x\nproperty float y\nproperty float z\nend_header\n",
                          ascii ? "ascii" : "binary_little_endian", cloud.points.size()) > 0;
   for (const auto& p : cloud.points) {

@@ -46,8 +46,8 @@ Cloud preprocess(const Cloud& cloud, const config::MappingConfig& m, const std::
     for (int k = 0; k < 3; ++k) voxels *= std::floor((hi[k] - lo[k]) / m.voxel_leaf_m) + 1.0;
     if (voxels > static_cast<double>(std::numeric_limits<std::int32_t>::max()))
       throw InputError(source + ": mapping.voxel_leaf_m = " + format_double(m.voxel_leaf_m) +
-                       " is too small for a cloud spanning " + format_double(hi[0] - lo[0]) + " x " +
-                       format_double(hi[1] - lo[1]) + " x " + format_double(hi[2] - lo[2]) +
+                       " is too small for a cloud spanning " + format_double(hi[0] - lo[0]) +
+                       " x " + format_double(hi[1] - lo[1]) + " x " + format_double(hi[2] - lo[2]) +
                        " m (more than 2^31 voxels); expected a larger leaf or a tighter "
                        "mapping.crop_box");
     pcl::VoxelGrid<pcl::PointXYZ> grid;

@@ -57,8 +57,8 @@ SceneSurface::SceneSurface(const SceneOptions& o) : options_(o) {
       // Gravel patches: centres and radii.
       const int n = 4 + static_cast<int>(o.size_m * o.size_m / 10.0);
       for (int i = 0; i < n; ++i)
-        bumps_.push_back({rng.uniform(-half, half), rng.uniform(-half, half), rng.uniform(0.015, 0.04),
-                          rng.uniform(0.3, 0.8)});
+        bumps_.push_back({rng.uniform(-half, half), rng.uniform(-half, half),
+                          rng.uniform(0.015, 0.04), rng.uniform(0.3, 0.8)});
       break;
     }
     case SceneKind::kRamps: {

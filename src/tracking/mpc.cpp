@@ -1,12 +1,11 @@
 #include "uneven/tracking/mpc.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <vector>
-
-#include <Eigen/Cholesky>
 #include <nlopt.hpp>
+#include <vector>
 
 #include "uneven/core/types.hpp"
 
@@ -16,9 +15,9 @@ namespace uneven::tracking {
 /// |D dU + d| <= delta_max, where dU stacks the N input deviations (v, steer).
 struct MpcController::Qp {
   int n = 0, horizon = 0;
-  Eigen::MatrixXd gamma;  // 3N x 2N: state errors from input deviations
-  Eigen::VectorXd free;   // 3N: state errors with zero deviation
-  Eigen::MatrixXd h;      // 2N x 2N
+  Eigen::MatrixXd gamma;                        // 3N x 2N: state errors from input deviations
+  Eigen::VectorXd free;                         // 3N: state errors with zero deviation
+  Eigen::MatrixXd h;                            // 2N x 2N
   Eigen::VectorXd g, du, lo, hi, d, delta_max;  // d: input changes of the feed-forward
   Eigen::VectorXd q_diag, rd_diag, r_diag;
   Eigen::LLT<Eigen::MatrixXd> llt, kkt_llt;
@@ -128,7 +127,9 @@ struct MpcController::Qp {
 };
 
 MpcController::MpcController(const config::Config& config)
-    : qp_(std::make_unique<Qp>()), cfg_(config.tracking), wheelbase_(config.vehicle.wheelbase_m),
+    : qp_(std::make_unique<Qp>()),
+      cfg_(config.tracking),
+      wheelbase_(config.vehicle.wheelbase_m),
       max_steer_(config.vehicle.max_steer_rad) {
   Qp& q = *qp_;
   const int N = cfg_.mpc_horizon;
@@ -201,7 +202,8 @@ MpcCommand MpcController::solve(double x, double y, double yaw, double t, const 
     A(0, 2) = -r.v * s * dt;
     A(1, 2) = r.v * c * dt;
     Eigen::Matrix<double, 3, 2> B;
-    B << c * dt, 0.0, s * dt, 0.0, tn / L * dt, r.v / (L * std::cos(r.steer) * std::cos(r.steer)) * dt;
+    B << c * dt, 0.0, s * dt, 0.0, tn / L * dt,
+        r.v / (L * std::cos(r.steer) * std::cos(r.steer)) * dt;
     const Eigen::Vector3d residual(r.x + r.v * c * dt - r1.x, r.y + r.v * s * dt - r1.y,
                                    r.yaw + r.v * tn / L * dt - r1.yaw);
     // Row block k + 1 from row block k.
@@ -267,7 +269,8 @@ MpcCommand MpcController::solve(double x, double y, double yaw, double t, const 
   cmd.steer = std::clamp(q.refs[0].steer + q.du[1], -max_steer_, max_steer_);
   // Feed-forward acceleration of the reference (the plan's own later inputs are re-planned).
   cmd.accel = (q.refs[1].v - q.refs[0].v) / dt;
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   stats_.total_ms += ms;
   stats_.max_ms = std::max(stats_.max_ms, ms);
   return cmd;

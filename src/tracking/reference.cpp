@@ -30,7 +30,8 @@ ReferenceState Reference::at(double t) const {
   const std::size_t n = t_.size();
   if (t <= 0.0) return {x_[0], y_[0], yaw_[0], v_[0], steer_[0]};
   if (t >= t_.back()) return {x_[n - 1], y_[n - 1], yaw_[n - 1], 0.0, 0.0};
-  const std::size_t i = static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
   const double s = (t - t_[i]) / (t_[i + 1] - t_[i]);
   auto lerp = [s, i](const std::vector<double>& f) { return f[i] + s * (f[i + 1] - f[i]); };
   return {lerp(x_), lerp(y_), lerp(yaw_), lerp(v_), lerp(steer_)};
@@ -45,7 +46,8 @@ double Reference::distance_to_path(double x, double y, double t, double window_s
   for (; a < b; ++a) {
     const double ex = x_[a + 1] - x_[a], ey = y_[a + 1] - y_[a];
     const double len2 = ex * ex + ey * ey;
-    const double s = len2 > 0.0 ? std::clamp(((x - x_[a]) * ex + (y - y_[a]) * ey) / len2, 0.0, 1.0) : 0.0;
+    const double s =
+        len2 > 0.0 ? std::clamp(((x - x_[a]) * ex + (y - y_[a]) * ey) / len2, 0.0, 1.0) : 0.0;
     best = std::min(best, std::hypot(x - x_[a] - s * ex, y - y_[a] - s * ey));
   }
   return best;
@@ -58,14 +60,16 @@ std::vector<TimedPose> parse_trajectory_csv(const std::string& text, const std::
     const auto& v = rows.values[i];
     const std::string at = source + ":" + std::to_string(rows.lines[i]);
     if (!poses.empty() && !(v[0] > poses.back().t))
-      throw InputError(at + ": column 't': times must increase strictly (" + format_double(v[0]) + " after " +
-                       format_double(poses.back().t) + ")");
+      throw InputError(at + ": column 't': times must increase strictly (" + format_double(v[0]) +
+                       " after " + format_double(poses.back().t) + ")");
     if (std::abs(v[1]) > 1e7 || std::abs(v[2]) > 1e7 || std::abs(v[0]) > 1e7)
-      throw InputError(at + ": coordinates or time beyond 1e7: not a trajectory in metres and seconds");
+      throw InputError(at +
+                       ": coordinates or time beyond 1e7: not a trajectory in metres and seconds");
     poses.push_back({v[0], v[1], v[2], v[3]});
   }
   if (poses.size() < 2)
-    throw InputError(source + ": " + std::to_string(poses.size()) + " trajectory rows; at least two are needed");
+    throw InputError(source + ": " + std::to_string(poses.size()) +
+                     " trajectory rows; at least two are needed");
   return poses;
 }
 

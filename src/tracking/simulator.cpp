@@ -21,11 +21,14 @@ config::MappingConfig contact_fit(config::MappingConfig m) {
 }  // namespace
 
 Ground::Ground(const std::vector<Point3>& points, const config::MappingConfig& mapping)
-    : index_(std::make_unique<mapping::PointIndex>(points, std::max(0.05, 0.5 * mapping.ellipsoid[0]))),
+    : index_(std::make_unique<mapping::PointIndex>(points,
+                                                   std::max(0.05, 0.5 * mapping.ellipsoid[0]))),
       fitter_(std::make_unique<mapping::PlaneFitter>(*index_, contact_fit(mapping))) {}
 
 Simulator::Simulator(const mapping::PlaneFitter& ground, const config::Config& config)
-    : ground_(ground), vehicle_(config.vehicle), limits_(config.limits),
+    : ground_(ground),
+      vehicle_(config.vehicle),
+      limits_(config.limits),
       substeps_(config.tracking.sim_substeps) {}
 
 Contact Simulator::contact(double x, double y, double yaw) {
@@ -61,13 +64,16 @@ void Simulator::step(VehicleState& s, const MotorCommand& u, double dt) {
   const double max_steer = vehicle_.max_steer_rad, max_rate = vehicle_.max_steer_rate_radps;
   for (int i = 0; i < substeps_; ++i) {
     const Contact c = contact(s.x, s.y, s.yaw);
-    const double accel = std::clamp(u.accel, -limits_.a_lon_mps2, limits_.a_lon_mps2) - kGravity * c.sin_vphi_x;
+    const double accel =
+        std::clamp(u.accel, -limits_.a_lon_mps2, limits_.a_lon_mps2) - kGravity * c.sin_vphi_x;
     const double v0 = s.v;
     s.v = std::clamp(s.v + accel * h, -limits_.v_max_mps, limits_.v_max_mps);
     // First-order lag towards the setpoint; without lag the servo moves as fast as its rate allows.
     const double target = std::clamp(u.steer_setpoint, -max_steer, max_steer);
-    const double rate = vehicle_.steer_lag_s > 0.0 ? (target - s.steer) / vehicle_.steer_lag_s : (target - s.steer) / h;
-    s.steer = std::clamp(s.steer + std::clamp(rate, -max_rate, max_rate) * h, -max_steer, max_steer);
+    const double rate = vehicle_.steer_lag_s > 0.0 ? (target - s.steer) / vehicle_.steer_lag_s
+                                                   : (target - s.steer) / h;
+    s.steer =
+        std::clamp(s.steer + std::clamp(rate, -max_rate, max_rate) * h, -max_steer, max_steer);
     // Trapezoidal speed over the substep; yaw at the midpoint.
     const double v = 0.5 * (v0 + s.v);
     const double yaw_rate = v * std::tan(s.steer) / vehicle_.wheelbase_m * c.cos_xi;

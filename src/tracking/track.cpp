@@ -48,8 +48,9 @@ TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
       r.error_max_m = std::max(r.error_max_m, tc.divergence_m);
       r.status = PlanStatus::kTrackingDiverged;
       char buf[160];
-      std::snprintf(buf, sizeof buf, "tracking error %.3f m exceeds tracking.divergence_m %.3g m at t = %.2f s",
-                    err, tc.divergence_m, t);
+      std::snprintf(buf, sizeof buf,
+                    "tracking error %.3f m exceeds tracking.divergence_m %.3g m at t = %.2f s", err,
+                    tc.divergence_m, t);
       r.message = buf;
       r.final_position_error_m = err;
       break;
@@ -61,21 +62,25 @@ TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
     ++run;
     r.final_position_error_m = err;
     r.final_yaw_error_rad = std::abs(wrap_angle(s.yaw - rt.yaw));
-    if (keep_log) r.log.push_back({t, s.x, s.y, c.z, wrap_angle(s.yaw), s.v, s.steer, rt.x, rt.y, err});
+    if (keep_log)
+      r.log.push_back({t, s.x, s.y, c.z, wrap_angle(s.yaw), s.v, s.steer, rt.x, rt.y, err});
     if (i == total_ticks) break;
     if (i % 100 == 99 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() > max_wall_s) {
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() >
+            max_wall_s) {
       r.status = PlanStatus::kTimeout;
       char buf[128];
-      std::snprintf(buf, sizeof buf, "tracking stopped at t = %.2f s: the pair's %.3g s wall-clock budget ran out",
+      std::snprintf(buf, sizeof buf,
+                    "tracking stopped at t = %.2f s: the pair's %.3g s wall-clock budget ran out",
                     t, max_wall_s);
       r.message = buf;
       break;
     }
 
     // Control: the MPC plans in the plane from the measured pose.
-    const MpcCommand cmd = mpc.solve(s.x + noise(tc.noise_position_m), s.y + noise(tc.noise_position_m),
-                                     s.yaw + noise(tc.noise_yaw_rad), t, ref, prev_v, prev_steer);
+    const MpcCommand cmd =
+        mpc.solve(s.x + noise(tc.noise_position_m), s.y + noise(tc.noise_position_m),
+                  s.yaw + noise(tc.noise_yaw_rad), t, ref, prev_v, prev_steer);
     prev_v = cmd.v;
     prev_steer = cmd.steer;
     // The robot's drive converts the planar commands with its measured attitude: body speed
@@ -86,7 +91,8 @@ TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
     const double steer_set =
         std::atan(std::tan(cmd.steer) * c.cos_phi_x / c.cos_xi) + noise(tc.noise_steer_rad);
     MotorCommand u;
-    u.accel = cmd.accel / c.cos_phi_x + tc.speed_gain_per_s * (v_set - s.v) + kGravity * c.sin_vphi_x;
+    u.accel =
+        cmd.accel / c.cos_phi_x + tc.speed_gain_per_s * (v_set - s.v) + kGravity * c.sin_vphi_x;
     u.steer_setpoint = steer_set;
     sim.step(s, u, dt);
   }
@@ -104,7 +110,8 @@ TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (r.status == PlanStatus::kOk) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "tracked: mean error %.4f m, max %.4f m", r.error_mean_m, r.error_max_m);
+    std::snprintf(buf, sizeof buf, "tracked: mean error %.4f m, max %.4f m", r.error_mean_m,
+                  r.error_max_m);
     r.message = buf;
   }
   return r;

@@ -32,7 +32,8 @@ inline Path s_path() {
 
 /// A map of a plane z = tan(alpha) x over [-half, half]^2.
 inline mapping::TerrainMap plane_map(double alpha, double half, double res = 0.05) {
-  const auto pts = sample_surface([alpha](double x, double) { return std::tan(alpha) * x; }, half + 0.5, 0.02);
+  const auto pts =
+      sample_surface([alpha](double x, double) { return std::tan(alpha) * x; }, half + 0.5, 0.02);
   config::MappingConfig m;
   m.bounds = {-half, half, -half, half};
   m.xy_resolution = res;

@@ -40,7 +40,8 @@ TEST(Minco, InterpolatesWithC4JoinsAndBoundaryConditions) {
   const PiecewiseQuintic p = as_poly(s.minco);
   for (int order = 0; order < 3; ++order) {
     EXPECT_LT((p.eval(0.0, order) - s.head.row(order).transpose()).norm(), 1e-9) << order;
-    EXPECT_LT((p.eval(p.total_duration(), order) - s.tail.row(order).transpose()).norm(), 1e-8) << order;
+    EXPECT_LT((p.eval(p.total_duration(), order) - s.tail.row(order).transpose()).norm(), 1e-8)
+        << order;
   }
   double t = 0.0;
   for (int i = 0; i < 6; ++i) {
@@ -49,7 +50,8 @@ TEST(Minco, InterpolatesWithC4JoinsAndBoundaryConditions) {
     for (int order = 0; order <= 4; ++order) {
       const double e = 1e-7;
       // Left and right limits agree at the join.
-      EXPECT_NEAR((p.eval(t - e, order) - p.eval(t + e, order)).norm(), 0.0, 1e-4 * (1 + order * order))
+      EXPECT_NEAR((p.eval(t - e, order) - p.eval(t + e, order)).norm(), 0.0,
+                  1e-4 * (1 + order * order))
           << "join " << i << " order " << order;
     }
   }
@@ -87,14 +89,17 @@ TEST(Minco, GradientsMatchFiniteDifferences) {
       Eigen::MatrixXd p = s.inner, m = s.inner;
       p(d, i) += h;
       m(d, i) -= h;
-      const double fd = (cost(s, p, s.t, w, nullptr, nullptr) - cost(s, m, s.t, w, nullptr, nullptr)) / (2 * h);
+      const double fd =
+          (cost(s, p, s.t, w, nullptr, nullptr) - cost(s, m, s.t, w, nullptr, nullptr)) / (2 * h);
       EXPECT_NEAR(gq(d, i), fd, 1e-5 * std::max(1.0, std::abs(fd)));
     }
   for (int i = 0; i < s.t.size(); ++i) {
     Eigen::VectorXd p = s.t, m = s.t;
     p[i] += h;
     m[i] -= h;
-    const double fd = (cost(s, s.inner, p, w, nullptr, nullptr) - cost(s, s.inner, m, w, nullptr, nullptr)) / (2 * h);
+    const double fd =
+        (cost(s, s.inner, p, w, nullptr, nullptr) - cost(s, s.inner, m, w, nullptr, nullptr)) /
+        (2 * h);
     EXPECT_NEAR(gt[i], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "duration " << i;
   }
 }

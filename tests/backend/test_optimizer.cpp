@@ -18,7 +18,8 @@ config::Config test_config() {
 TEST(Optimizer, StraightFlatCaseHasASymmetricSpeedProfile) {
   const mapping::TerrainMap map = test::plane_map(0.0, 2.0);
   config::Config cfg = test_config();
-  const InitialGuess guess = frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend);
+  const InitialGuess guess =
+      frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend);
   const BackendResult r = optimize(guess, map, cfg);
   ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
   const auto& a = r.assessment;
@@ -31,7 +32,8 @@ TEST(Optimizer, StraightFlatCaseHasASymmetricSpeedProfile) {
   // Symmetric in time: speed at t equals speed at T - t.
   const double T = r.trajectory.duration();
   for (double f : {0.05, 0.2, 0.35}) {
-    const double v1 = r.trajectory.xy.eval(f * T, 1).norm(), v2 = r.trajectory.xy.eval((1 - f) * T, 1).norm();
+    const double v1 = r.trajectory.xy.eval(f * T, 1).norm(),
+                 v2 = r.trajectory.xy.eval((1 - f) * T, 1).norm();
     EXPECT_NEAR(v1, v2, 0.01) << f;
   }
   // Ends where asked.
@@ -48,7 +50,8 @@ Path reverse_path(Eigen::Vector2d a, Eigen::Vector2d b) {
 TEST(Optimizer, ReversingStraightIsTheMirrorOfDrivingForward) {
   const mapping::TerrainMap map = test::plane_map(0.0, 2.0);
   const config::Config cfg = test_config();
-  const auto guesses = frontend::make_initial_guesses(reverse_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend, cfg.limits);
+  const auto guesses = frontend::make_initial_guesses(reverse_path({-1.5, 0.0}, {1.5, 0.0}),
+                                                      cfg.backend, cfg.limits);
   ASSERT_EQ(guesses.size(), 1u);
   EXPECT_EQ(guesses[0].direction, -1);
   const BackendResult r = optimize(guesses, map, cfg);
@@ -61,10 +64,13 @@ TEST(Optimizer, ReversingStraightIsTheMirrorOfDrivingForward) {
   for (std::size_t i = 1; i + 1 < dense.size(); ++i) ASSERT_LT(dense[i].vx, 0.0) << dense[i].t;
   const double T = r.trajectory.duration();
   for (double f : {0.05, 0.2, 0.35})
-    EXPECT_NEAR(r.trajectory.xy.eval(f * T, 1).norm(), r.trajectory.xy.eval((1 - f) * T, 1).norm(), 0.01);
+    EXPECT_NEAR(r.trajectory.xy.eval(f * T, 1).norm(), r.trajectory.xy.eval((1 - f) * T, 1).norm(),
+                0.01);
   // Forward over the same line takes about the same time (the problem is direction-agnostic;
   // both solves stop at the residual tolerance, not at the exact optimum: 2.2 % apart measured).
-  const BackendResult fwd = optimize(frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend), map, cfg);
+  const BackendResult fwd = optimize(
+      frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend), map,
+      cfg);
   ASSERT_EQ(fwd.status, PlanStatus::kOk) << fwd.message;
   EXPECT_NEAR(T, fwd.trajectory.duration(), 0.05 * T);
 }
@@ -91,7 +97,8 @@ TEST(Optimizer, CuspStopsAndJoinsTheSegmentsContinuously) {
   EXPECT_NEAR(xy.eval(t_cusp, 0).x(), 0.5, 1e-6);
   EXPECT_LT(xy.eval(t_cusp - 1e-9, 1).norm(), 1e-6);
   EXPECT_LT(xy.eval(t_cusp + 1e-9, 1).norm(), 1e-6);
-  EXPECT_NEAR(r.trajectory.yaw.eval(t_cusp - 1e-9, 0)[0], r.trajectory.yaw.eval(t_cusp + 1e-9, 0)[0], 1e-6);
+  EXPECT_NEAR(r.trajectory.yaw.eval(t_cusp - 1e-9, 0)[0],
+              r.trajectory.yaw.eval(t_cusp + 1e-9, 0)[0], 1e-6);
   // Forward before the cusp, reverse after it; ends at x = -0.5.
   const auto dense = dense_samples(r.trajectory, map);
   for (const auto& d : dense) {
@@ -113,7 +120,8 @@ TEST(Optimizer, FullModelRespectsBodyFrameLimitsOnASlopeWhereFlatDoesNot) {
   const mapping::TerrainMap map = test::plane_map(0.35, 2.0);
   config::Config cfg = test_config();
   cfg.limits.a_lon_mps2 = 4.0;
-  const InitialGuess guess = frontend::make_initial_guess(test::straight_path({-1.5, 0.1}, {1.5, 0.1}), cfg.backend);
+  const InitialGuess guess =
+      frontend::make_initial_guess(test::straight_path({-1.5, 0.1}, {1.5, 0.1}), cfg.backend);
   const BackendResult full = optimize(guess, map, cfg);
   ASSERT_EQ(full.status, PlanStatus::kOk) << full.message;
   EXPECT_LE(full.assessment.viol_speed, 0.02);
@@ -134,10 +142,12 @@ TEST(Optimizer, LimitsThatCannotBeMetGiveAStatus) {
   config::Config cfg = test_config();
   cfg.limits.a_lon_mps2 = 2.0;
   cfg.backend.max_outer_iterations = 4;
-  const InitialGuess guess = frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend);
+  const InitialGuess guess =
+      frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend);
   const BackendResult r = optimize(guess, map, cfg);
   EXPECT_NE(r.status, PlanStatus::kOk);
-  EXPECT_TRUE(r.status == PlanStatus::kInfeasible || r.status == PlanStatus::kNotConverged) << r.message;
+  EXPECT_TRUE(r.status == PlanStatus::kInfeasible || r.status == PlanStatus::kNotConverged)
+      << r.message;
   EXPECT_GT(r.assessment.viol_lon, 0.02);
   EXPECT_FALSE(r.message.empty());
 }
@@ -146,7 +156,8 @@ TEST(Optimizer, AuglagDriverAlsoSolvesTheFlatCase) {
   const mapping::TerrainMap map = test::plane_map(0.0, 2.0);
   config::Config cfg = test_config();
   cfg.backend.driver = config::BackendDriver::kAuglag;
-  const InitialGuess guess = frontend::make_initial_guess(test::straight_path({-1.0, 0.0}, {1.0, 0.2}), cfg.backend);
+  const InitialGuess guess =
+      frontend::make_initial_guess(test::straight_path({-1.0, 0.0}, {1.0, 0.2}), cfg.backend);
   const BackendResult r = optimize(guess, map, cfg);
   ASSERT_TRUE(r.has_trajectory) << r.message;
   EXPECT_LE(r.assessment.max_rel_violation(), 0.02) << r.message;

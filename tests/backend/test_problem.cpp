@@ -39,13 +39,16 @@ void check_gradient(TrajectoryProblem& p, const std::vector<double>& x, const Pe
     std::vector<double> xp = x, xm = x;
     xp[i] += h;
     xm[i] -= h;
-    const double fd = (p.evaluate(xp.data(), nullptr, pen) - p.evaluate(xm.data(), nullptr, pen)) / (2 * h);
-    EXPECT_NEAR(g[i], fd, 1e-4 * std::max(1.0, std::abs(fd))) << "variable " << i << " of " << x.size();
+    const double fd =
+        (p.evaluate(xp.data(), nullptr, pen) - p.evaluate(xm.data(), nullptr, pen)) / (2 * h);
+    EXPECT_NEAR(g[i], fd, 1e-4 * std::max(1.0, std::abs(fd)))
+        << "variable " << i << " of " << x.size();
   }
 }
 
 TEST_F(ProblemTest, TimeMapIsC1AndInvertible) {
-  for (double t : {0.2, 0.9, 1.0, 1.7, 25.0}) EXPECT_NEAR(time_from_tau(tau_from_time(t)), t, 1e-12);
+  for (double t : {0.2, 0.9, 1.0, 1.7, 25.0})
+    EXPECT_NEAR(time_from_tau(tau_from_time(t)), t, 1e-12);
   for (double tau : {-2.0, -1e-3, 0.0, 1e-3, 3.0}) {
     const double h = 1e-6;
     EXPECT_NEAR(dtime_dtau(tau), (time_from_tau(tau + h) - time_from_tau(tau - h)) / (2 * h), 1e-6);

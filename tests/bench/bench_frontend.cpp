@@ -20,10 +20,10 @@
 
 using namespace uneven;
 
-
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENARIO.yaml [--pairs N] [--planners a,b] [--set K=V]...\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCENARIO.yaml [--pairs N] [--planners a,b] [--set K=V]...\n",
+                 argv[0]);
     return 2;
   }
   std::string scenario = argv[1];
@@ -31,10 +31,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> planners = {"rrtstar", "informed_rrtstar", "bitstar", "hybrid_astar"};
   std::vector<std::string> sets;
   for (int i = 2; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc) pairs_override = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--planners") && i + 1 < argc) planners = split(argv[++i], ',');
-    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) sets.push_back(argv[++i]);
-    else { std::fprintf(stderr, "unknown argument %s\n", argv[i]); return 2; }
+    if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc)
+      pairs_override = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--planners") && i + 1 < argc)
+      planners = split(argv[++i], ',');
+    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc)
+      sets.push_back(argv[++i]);
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", argv[i]);
+      return 2;
+    }
   }
   log::set_level(log::Level::kWarn);
   try {
@@ -45,7 +51,8 @@ int main(int argc, char** argv) {
                             sc.config.mapping.unknown_policy);
     const int count = pairs_override > 0 ? pairs_override : std::max(1, sc.pairs.count);
     const auto pairs = sc.pairs.kind == config::PairSource::Kind::kRandom
-                           ? mapping::draw_random_pairs(map, count, sc.pairs.seed, sc.pairs.min_distance_m, scenario)
+                           ? mapping::draw_random_pairs(map, count, sc.pairs.seed,
+                                                        sc.pairs.min_distance_m, scenario)
                            : sc.pairs.list;
     std::printf("scenario %s: %zu pairs\n", sc.name.c_str(), pairs.size());
     std::printf("%-17s %8s %10s %10s %10s %10s %10s %10s %8s\n", "front end", "success", "mean ms",
@@ -62,15 +69,16 @@ int main(int argc, char** argv) {
       const double clearance = 2.0 * frontend::turning_radius(cfg.vehicle);
       const auto& gs = map.spec();
       auto near_border = [&](const Pose2& q) {
-        return q.x - gs.x_min < clearance || gs.x_max() - q.x < clearance || q.y - gs.y_min < clearance ||
-               gs.y_max() - q.y < clearance;
+        return q.x - gs.x_min < clearance || gs.x_max() - q.x < clearance ||
+               q.y - gs.y_min < clearance || gs.y_max() - q.y < clearance;
       };
       std::string failures;
       std::vector<std::pair<double, std::string>> slowest;  // (ms, description) of ok pairs
       for (const auto& p : pairs) {
         const bool border = near_border(p.start) || near_border(p.goal);
         border_pairs += border;
-        const auto r = fe->plan(p.start, p.goal, cfg.frontend.seed * 1000003ULL + static_cast<std::uint64_t>(p.id));
+        const auto r = fe->plan(p.start, p.goal,
+                                cfg.frontend.seed * 1000003ULL + static_cast<std::uint64_t>(p.id));
         if (r.status == PlanStatus::kOk) {
           ++ok;
           times.push_back(r.time_ms);
@@ -79,28 +87,36 @@ int main(int argc, char** argv) {
           reverses.push_back(reverse_length(r.path));
           if (frontend::first_invalid_pose(checker, r.path, 0.005) >= 0) ++invalid;
           char line[200];
-          std::snprintf(line, sizeof line, "  slow pair %d: %.1f ms, first solution %.1f ms, %lld iterations, %.2f m\n",
-                        p.id, r.time_ms, r.first_solution_ms, r.iterations, r.length_m);
+          std::snprintf(
+              line, sizeof line,
+              "  slow pair %d: %.1f ms, first solution %.1f ms, %lld iterations, %.2f m\n", p.id,
+              r.time_ms, r.first_solution_ms, r.iterations, r.length_m);
           slowest.emplace_back(r.time_ms, line);
         } else {
           border_failures += border;
           if (failures.size() < 1600) {
             char poses[160];
-            std::snprintf(poses, sizeof poses, " [(%.2f, %.2f, %.2f) -> (%.2f, %.2f, %.2f)]%s", p.start.x,
-                          p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw, border ? " near the border" : "");
-            failures += "  pair " + std::to_string(p.id) + ": " + status_name(r.status) + " " + r.message + poses + "\n";
+            std::snprintf(poses, sizeof poses, " [(%.2f, %.2f, %.2f) -> (%.2f, %.2f, %.2f)]%s",
+                          p.start.x, p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw,
+                          border ? " near the border" : "");
+            failures += "  pair " + std::to_string(p.id) + ": " + status_name(r.status) + " " +
+                        r.message + poses + "\n";
           }
         }
       }
       const int interior = static_cast<int>(pairs.size()) - border_pairs;
       const int interior_failures = static_cast<int>(pairs.size()) - ok - border_failures;
-      std::printf("%-17s %7.1f%% %10.2f %10.2f %10.2f %10.2f %10.2f %10.2f %8d   interior pairs %d: %.1f%%\n",
-                  name.c_str(), 100.0 * ok / pairs.size(), mean_of(times), quantile_of(times, 0.5),
-                  quantile_of(times, 0.95), quantile_of(firsts, 0.5), mean_of(lengths), mean_of(reverses), invalid, interior,
-                  interior > 0 ? 100.0 * (interior - interior_failures) / interior : 0.0);
+      std::printf(
+          "%-17s %7.1f%% %10.2f %10.2f %10.2f %10.2f %10.2f %10.2f %8d   interior pairs %d: "
+          "%.1f%%\n",
+          name.c_str(), 100.0 * ok / pairs.size(), mean_of(times), quantile_of(times, 0.5),
+          quantile_of(times, 0.95), quantile_of(firsts, 0.5), mean_of(lengths), mean_of(reverses),
+          invalid, interior,
+          interior > 0 ? 100.0 * (interior - interior_failures) / interior : 0.0);
       std::fputs(failures.c_str(), stdout);
       std::sort(slowest.rbegin(), slowest.rend());
-      for (std::size_t i = 0; i < std::min<std::size_t>(3, slowest.size()); ++i) std::fputs(slowest[i].second.c_str(), stdout);
+      for (std::size_t i = 0; i < std::min<std::size_t>(3, slowest.size()); ++i)
+        std::fputs(slowest[i].second.c_str(), stdout);
     }
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -20,10 +20,10 @@
 
 using namespace uneven;
 
-
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENARIO.yaml [--pairs N] [--set K=V]... [--csv FILE]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCENARIO.yaml [--pairs N] [--set K=V]... [--csv FILE]\n",
+                 argv[0]);
     return 2;
   }
   const std::string scenario = argv[1];
@@ -31,10 +31,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   std::string csv;
   for (int i = 2; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc) pairs_override = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) sets.push_back(argv[++i]);
-    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc) csv = argv[++i];
-    else { std::fprintf(stderr, "unknown argument %s\n", argv[i]); return 2; }
+    if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc)
+      pairs_override = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc)
+      sets.push_back(argv[++i]);
+    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc)
+      csv = argv[++i];
+    else {
+      std::fprintf(stderr, "unknown argument %s\n", argv[i]);
+      return 2;
+    }
   }
   log::set_level(log::Level::kWarn);
   try {
@@ -45,19 +51,22 @@ int main(int argc, char** argv) {
                                   sc.config.mapping.unknown_policy);
     const int count = pairs_override > 0 ? pairs_override : std::max(1, sc.pairs.count);
     const auto pairs = sc.pairs.kind == config::PairSource::Kind::kRandom
-                           ? mapping::draw_random_pairs(map, count, sc.pairs.seed, sc.pairs.min_distance_m, scenario)
+                           ? mapping::draw_random_pairs(map, count, sc.pairs.seed,
+                                                        sc.pairs.min_distance_m, scenario)
                            : sc.pairs.list;
     const auto fe = frontend::make_front_end(sc.config, map);
     std::ofstream out;
     if (!csv.empty()) {
       out.open(csv);
-      out << "pair_id,status,front_end_ms,back_end_ms,plan_ms,kappa_mean,duration_s,max_rel_violation,evaluations,outer,message\n";
+      out << "pair_id,status,front_end_ms,back_end_ms,plan_ms,kappa_mean,duration_s,max_rel_"
+             "violation,evaluations,outer,message\n";
     }
     std::map<std::string, int> counts;
     std::vector<double> plan, front, back, kappa, duration, viol;
     int path_found = 0;
     for (const auto& p : pairs) {
-      const planner::PairPlan r = planner::plan_pair(*fe, map, sc.config, p, planner::pair_seed(sc.config, p.id));
+      const planner::PairPlan r =
+          planner::plan_pair(*fe, map, sc.config, p, planner::pair_seed(sc.config, p.id));
       ++counts[status_name(r.status)];
       if (r.front.status == PlanStatus::kOk) ++path_found;
       if (r.status == PlanStatus::kOk) {
@@ -71,22 +80,27 @@ int main(int argc, char** argv) {
       if (out) {
         std::string msg = r.message;
         std::replace(msg.begin(), msg.end(), ',', ';');
-        out << p.id << "," << status_name(r.status) << "," << r.front_end_ms << "," << r.back_end_ms << ","
-            << r.plan_ms << "," << r.back.assessment.kappa_mean << "," << r.back.total_time_s << "," << r.back.assessment.max_rel_violation()
-            << "," << r.back.evaluations << "," << r.back.outer_iterations << "," << msg << "\n";
+        out << p.id << "," << status_name(r.status) << "," << r.front_end_ms << "," << r.back_end_ms
+            << "," << r.plan_ms << "," << r.back.assessment.kappa_mean << "," << r.back.total_time_s
+            << "," << r.back.assessment.max_rel_violation() << "," << r.back.evaluations << ","
+            << r.back.outer_iterations << "," << msg << "\n";
       }
     }
     const double n = static_cast<double>(pairs.size());
-    std::printf("%s: %zu pairs, path found %d; statuses:", sc.name.c_str(), pairs.size(), path_found);
+    std::printf("%s: %zu pairs, path found %d; statuses:", sc.name.c_str(), pairs.size(),
+                path_found);
     for (const auto& [k, v] : counts) std::printf(" %s %d", k.c_str(), v);
-    std::printf("\n  success %.1f%% of pairs, %.1f%% of pairs with a path\n", 100.0 * counts["ok"] / n,
-                path_found ? 100.0 * counts["ok"] / path_found : 0.0);
-    std::printf("  plan ms    mean %.1f  median %.1f  p95 %.1f\n", mean_of(plan), quantile_of(plan, 0.5), quantile_of(plan, 0.95));
-    std::printf("  front ms   mean %.1f  median %.1f  p95 %.1f\n", mean_of(front), quantile_of(front, 0.5), quantile_of(front, 0.95));
-    std::printf("  back ms    mean %.1f  median %.1f  p95 %.1f\n", mean_of(back), quantile_of(back, 0.5), quantile_of(back, 0.95));
+    std::printf("\n  success %.1f%% of pairs, %.1f%% of pairs with a path\n",
+                100.0 * counts["ok"] / n, path_found ? 100.0 * counts["ok"] / path_found : 0.0);
+    std::printf("  plan ms    mean %.1f  median %.1f  p95 %.1f\n", mean_of(plan),
+                quantile_of(plan, 0.5), quantile_of(plan, 0.95));
+    std::printf("  front ms   mean %.1f  median %.1f  p95 %.1f\n", mean_of(front),
+                quantile_of(front, 0.5), quantile_of(front, 0.95));
+    std::printf("  back ms    mean %.1f  median %.1f  p95 %.1f\n", mean_of(back),
+                quantile_of(back, 0.5), quantile_of(back, 0.95));
     std::printf("  trajectory duration mean %.2f s\n", mean_of(duration));
-    std::printf("  kappa_mean %.3f 1/m   worst dense violation (trajectories returned) %.4f\n", mean_of(kappa),
-                viol.empty() ? 0.0 : *std::max_element(viol.begin(), viol.end()));
+    std::printf("  kappa_mean %.3f 1/m   worst dense violation (trajectories returned) %.4f\n",
+                mean_of(kappa), viol.empty() ? 0.0 : *std::max_element(viol.begin(), viol.end()));
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

@@ -21,7 +21,8 @@ class BenchCli : public ::testing::Test {
  protected:
   void SetUp() override {
     setenv("XDG_CACHE_HOME", t_.file("cache").c_str(), 1);
-    const auto r = run_uneven("scene generate --kind hills --seed 2 --size 4.5 --density 400 --out " + t_.file("h.pcd"));
+    const auto r = run_uneven(
+        "scene generate --kind hills --seed 2 --size 4.5 --density 400 --out " + t_.file("h.pcd"));
     ASSERT_EQ(r.status, 0) << r.err;
     write_scenario(6);
   }
@@ -32,9 +33,11 @@ class BenchCli : public ::testing::Test {
                // Iteration budgets decide; the clocks are safety nets that must not fire even
                // under sanitizers on a loaded machine (they would make rows differ between runs).
                "frontend: {max_iterations: 1500, time_limit_s: 600}\nbackend: {time_limit_s: 600}\n"
-               "pairs:\n  random: {count: " + std::to_string(pairs) + ", seed: 3, min_distance_m: 1.5}\n"
-               "variants:\n  - {name: full, set: {backend.terrain_model: full}}\n"
-               "  - {name: flat, set: {backend.terrain_model: flat}}\n");
+               "pairs:\n  random: {count: " +
+                   std::to_string(pairs) +
+                   ", seed: 3, min_distance_m: 1.5}\n"
+                   "variants:\n  - {name: full, set: {backend.terrain_model: full}}\n"
+                   "  - {name: flat, set: {backend.terrain_model: flat}}\n");
   }
   std::string scenario() const { return t_.file("s.yaml"); }
   std::string dir(const std::string& name) const { return t_.file(name); }
@@ -67,6 +70,5 @@ inline int shell(const std::string& cmd) {
   const int rc = std::system(cmd.c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
 }
-
 
 }  // namespace uneven

@@ -20,7 +20,8 @@ using test::TempDir;
 std::string corpus_dir() { return test::source_dir() + "/tests/corpus/bad_input"; }
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (std::size_t i = s.find(from); i != std::string::npos; i = s.find(from, i + to.size())) s.replace(i, from.size(), to);
+  for (std::size_t i = s.find(from); i != std::string::npos; i = s.find(from, i + to.size()))
+    s.replace(i, from.size(), to);
   return s;
 }
 
@@ -36,7 +37,9 @@ TEST(BadInput, EveryCorpusCaseGivesItsMessageAndExitStatus) {
     const std::string args = replace_all(replace_all(f[1], "{c}", corpus_dir()), "{t}", t.path());
     const auto r = run_uneven(args);
     EXPECT_EQ(r.status, std::stoi(f[2])) << f[0] << ": " << args << "\n" << r.err;
-    EXPECT_NE((r.err + r.out).find(f[3]), std::string::npos) << f[0] << ": expected '" << f[3] << "'\n" << r.err;
+    EXPECT_NE((r.err + r.out).find(f[3]), std::string::npos)
+        << f[0] << ": expected '" << f[3] << "'\n"
+        << r.err;
     // Input errors are one clear line, never a crash or a stack trace.
     if (r.status == 2) {
       EXPECT_NE(r.err.find("[error] "), std::string::npos) << f[0];
@@ -69,20 +72,25 @@ TEST(BadInput, DamagedCachesAreNamedAndRebuilt) {
       {"truncated", bytes.substr(0, 1000), "", "corrupt cache (file is 1000 bytes, expected"},
       {"flipped", flipped, "", "corrupt cache (data checksum mismatch)"},
       {"version", version, "", "cache format version 7, expected 1"},
-      {"parameters", bytes, " --set mapping.iterations=3", "cache built from other inputs: mapping.iterations was 2, now 3"},
+      {"parameters", bytes, " --set mapping.iterations=3",
+       "cache built from other inputs: mapping.iterations was 2, now 3"},
       {"empty", "", "", "corrupt cache"},
   };
   for (const auto& c : cases) {
     const std::string path = t.file(std::string(c.name) + ".map");
     test::write_text(path, c.content);
-    auto r = run_uneven("map --terrain " + terrain + grid + c.extra + " --cache " + path + " --no-rebuild");
+    auto r = run_uneven("map --terrain " + terrain + grid + c.extra + " --cache " + path +
+                        " --no-rebuild");
     EXPECT_EQ(r.status, 2) << c.name;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(path), std::string::npos) << c.name << ": names the file";
     r = run_uneven("map --terrain " + terrain + grid + c.extra + " --cache " + path);
     EXPECT_EQ(r.status, 0) << c.name << r.err;
     EXPECT_NE(r.err.find("rebuilding"), std::string::npos) << c.name << ": " << r.err;
-    EXPECT_EQ(run_uneven("map --quiet --terrain " + terrain + grid + c.extra + " --cache " + path + " --no-rebuild").status, 0)
+    EXPECT_EQ(run_uneven("map --quiet --terrain " + terrain + grid + c.extra + " --cache " + path +
+                         " --no-rebuild")
+                  .status,
+              0)
         << c.name << ": the rebuilt cache is valid";
   }
 }
@@ -90,8 +98,8 @@ TEST(BadInput, DamagedCachesAreNamedAndRebuilt) {
 TEST(Faults, TwoProcessesBuildingTheSameCacheLeaveOneValidCache) {
   TempDir t;
   const std::string terrain = corpus_dir() + "/small_hills.pcd";
-  const std::string cmd = "map --quiet --terrain " + terrain + " --set 'mapping.bounds=[-1, 1, -1, 1]' --cache " +
-                          t.file("shared.map");
+  const std::string cmd = "map --quiet --terrain " + terrain +
+                          " --set 'mapping.bounds=[-1, 1, -1, 1]' --cache " + t.file("shared.map");
   for (int round = 0; round < 3; ++round) {
     std::filesystem::remove(t.file("shared.map"));
     test::RunResult a, b;
@@ -104,7 +112,8 @@ TEST(Faults, TwoProcessesBuildingTheSameCacheLeaveOneValidCache) {
     EXPECT_EQ(run_uneven(cmd + " --no-rebuild").status, 0) << "round " << round;
     // No temporary files left beside it.
     int files = 0;
-    for (const auto& e : std::filesystem::directory_iterator(t.path())) files += e.path().extension() == ".map" ? 1 : 0;
+    for (const auto& e : std::filesystem::directory_iterator(t.path()))
+      files += e.path().extension() == ".map" ? 1 : 0;
     EXPECT_EQ(files, 1);
   }
 }
@@ -116,8 +125,9 @@ TEST(Faults, AFullDiskIsReportedNotSilent) {
   const std::string scenario = test::source_dir() + "/scenes/default.yaml";
   ASSERT_EQ(run_uneven("map --quiet --terrain " + scenario).status, 0);
   // 4 KiB: room for config.yaml, pairs.csv and meta.yaml, not for the 20 rows of runs.csv.
-  const std::string cmd = "trap '' XFSZ; ulimit -f 4; '" + std::string(UNEVEN_BINARY) + "' bench " + scenario +
-                          " --quiet --out " + t.file("out") + " >" + t.file("o") + " 2>" + t.file("e");
+  const std::string cmd = "trap '' XFSZ; ulimit -f 4; '" + std::string(UNEVEN_BINARY) + "' bench " +
+                          scenario + " --quiet --out " + t.file("out") + " >" + t.file("o") +
+                          " 2>" + t.file("e");
   const int rc = std::system(("bash -c \"" + replace_all(cmd, "\"", "\\\"") + "\"").c_str());
   ASSERT_TRUE(WIFEXITED(rc));
   const std::string err = read_text(t.file("e"));
@@ -132,12 +142,13 @@ TEST(Faults, AFullDiskIsReportedNotSilent) {
 TEST(Faults, ARunawayOptimisationIsStoppedByItsBudgetAndTheBatchGoesOn) {
   TempDir t;
   setenv("XDG_CACHE_HOME", t.file("cache").c_str(), 1);
-  const auto r = run_uneven("bench " + test::source_dir() + "/scenes/default.yaml --quiet --out " + t.file("out") +
-                            " --set backend.time_limit_s=0.001 --set 'pairs_unused=1'");
+  const auto r =
+      run_uneven("bench " + test::source_dir() + "/scenes/default.yaml --quiet --out " +
+                 t.file("out") + " --set backend.time_limit_s=0.001 --set 'pairs_unused=1'");
   // (an unknown --set key is an input error: checked first)
   EXPECT_EQ(r.status, 2);
-  const auto ok = run_uneven("bench " + test::source_dir() + "/scenes/default.yaml --quiet --out " + t.file("out") +
-                             " --set backend.time_limit_s=0.001");
+  const auto ok = run_uneven("bench " + test::source_dir() + "/scenes/default.yaml --quiet --out " +
+                             t.file("out") + " --set backend.time_limit_s=0.001");
   ASSERT_EQ(ok.status, 0) << ok.err;
   const std::string runs = read_text(t.file("out/runs.csv"));
   EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 21);  // header + 20 pairs

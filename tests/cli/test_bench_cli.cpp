@@ -11,10 +11,14 @@ TEST_F(BenchCli, WritesTheResultsFolderWithOneRowPerPairAndVariant) {
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   const std::string runs = read_text(dir("run") + "/runs.csv");
   const auto lines = split(runs, '\n');
-  EXPECT_EQ(lines[0].rfind("variant,pair_id,sx,sy,syaw,gx,gy,gyaw,status,front_end_ms,back_end_ms,plan_ms,", 0), 0u);
-  for (const char* col : {",length_m,", ",duration_s,", ",kappa_mean,", ",kappa_max,", ",max_vx,", ",max_ax,",
-                          ",max_ay,", ",min_cos_xi,", ",max_sigma,", ",max_rel_violation,", ",tracking_error_mean_m,",
-                          ",tracking_error_max_m,", ",tracking_error_rmse_m,", ",solver_iterations,"})
+  EXPECT_EQ(
+      lines[0].rfind(
+          "variant,pair_id,sx,sy,syaw,gx,gy,gyaw,status,front_end_ms,back_end_ms,plan_ms,", 0),
+      0u);
+  for (const char* col :
+       {",length_m,", ",duration_s,", ",kappa_mean,", ",kappa_max,", ",max_vx,", ",max_ax,",
+        ",max_ay,", ",min_cos_xi,", ",max_sigma,", ",max_rel_violation,", ",tracking_error_mean_m,",
+        ",tracking_error_max_m,", ",tracking_error_rmse_m,", ",solver_iterations,"})
     EXPECT_NE(lines[0].find(col), std::string::npos) << col;
   EXPECT_EQ(comparable_rows(dir("run") + "/runs.csv").size(), 12u);
   EXPECT_EQ(runs.find("nan"), std::string::npos);
@@ -24,19 +28,23 @@ TEST_F(BenchCli, WritesTheResultsFolderWithOneRowPerPairAndVariant) {
   EXPECT_NE(summary.find("\nflat,6,"), std::string::npos) << summary;
   EXPECT_EQ(split(read_text(dir("run") + "/pairs.csv"), '\n')[0], "pair_id,sx,sy,syaw,gx,gy,gyaw");
   const std::string meta = read_text(dir("run") + "/meta.yaml");
-  for (const char* key : {"git_commit:", "host:", "cpu:", "frontend_seed:", "identity:", "start_time:", "end_time:"})
+  for (const char* key :
+       {"git_commit:", "host:", "cpu:", "frontend_seed:", "identity:", "start_time:", "end_time:"})
     EXPECT_NE(meta.find(key), std::string::npos) << key;
   EXPECT_NE(read_text(dir("run") + "/report.md").find("| full |"), std::string::npos);
   // The resolved configuration is a loadable base configuration.
-  const auto plan = run_uneven("plan " + scenario() + " --quiet --config " + dir("run") + "/config.yaml --out " + dir("p"));
+  const auto plan = run_uneven("plan " + scenario() + " --quiet --config " + dir("run") +
+                               "/config.yaml --out " + dir("p"));
   EXPECT_NE(plan.status, 2) << plan.err;
   // A trajectory per returned plan, in the format uneven track reads.
   bool any = false;
   for (const auto& e : std::filesystem::directory_iterator(dir("run") + "/trajectories")) {
     any = true;
-    const auto tr = run_uneven("track " + scenario() + " --quiet --trajectory " + e.path().string() + " --out " + dir("tr"));
+    const auto tr = run_uneven("track " + scenario() + " --quiet --trajectory " +
+                               e.path().string() + " --out " + dir("tr"));
     EXPECT_NE(tr.status, 2) << tr.err;
-    EXPECT_NE(read_text(dir("tr") + "/metrics.csv").find("tracking_error_mean_m"), std::string::npos);
+    EXPECT_NE(read_text(dir("tr") + "/metrics.csv").find("tracking_error_mean_m"),
+              std::string::npos);
     break;
   }
   EXPECT_TRUE(any);
@@ -48,8 +56,10 @@ TEST_F(BenchCli, WritesTheResultsFolderWithOneRowPerPairAndVariant) {
 
 TEST_F(BenchCli, CheckPassesFailsAndNamesUnknownMetrics) {
   ASSERT_EQ(bench(dir("run")).status, 0);
-  write_text(dir("pass.yaml"), "pairs: {min: 6}\nmax_rel_violation_max: {max: 10}\n"
-                               "variants:\n  full: {success_rate: {min: 0}}\nrows:\n  max_rel_violation: {max: 10}\n");
+  write_text(
+      dir("pass.yaml"),
+      "pairs: {min: 6}\nmax_rel_violation_max: {max: 10}\n"
+      "variants:\n  full: {success_rate: {min: 0}}\nrows:\n  max_rel_violation: {max: 10}\n");
   auto r = run_uneven("check " + dir("run") + " --thresholds " + dir("pass.yaml"));
   EXPECT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("PASS"), std::string::npos);
@@ -85,15 +95,19 @@ TEST_F(BenchCli, PlotsWriteNonEmptyFiguresAndTheReportLinksThem) {
   int profiles = 0, tracking = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir("run") + "/figures")) {
     const std::string n = e.path().filename().string();
-    if (n.find("_profiles.png") != std::string::npos && is_png(e.path().string(), 10000)) ++profiles;
-    if (n.find("_tracking.png") != std::string::npos && is_png(e.path().string(), 10000)) ++tracking;
+    if (n.find("_profiles.png") != std::string::npos && is_png(e.path().string(), 10000))
+      ++profiles;
+    if (n.find("_tracking.png") != std::string::npos && is_png(e.path().string(), 10000))
+      ++tracking;
   }
   EXPECT_EQ(profiles, 1);
   EXPECT_EQ(tracking, 1);
-  EXPECT_NE(read_text(dir("run") + "/report.md").find("](figures/trajectories.png)"), std::string::npos);
+  EXPECT_NE(read_text(dir("run") + "/report.md").find("](figures/trajectories.png)"),
+            std::string::npos);
   // The mapping figures, straight from the scenario.
-  const int rc = shell("/usr/bin/python3 '" + test::source_dir() + "/scripts/plot_mapping.py' " + scenario() +
-                       " --uneven '" + UNEVEN_BINARY + "' --out " + dir("map") + " >/dev/null");
+  const int rc =
+      shell("/usr/bin/python3 '" + test::source_dir() + "/scripts/plot_mapping.py' " + scenario() +
+            " --uneven '" + UNEVEN_BINARY + "' --out " + dir("map") + " >/dev/null");
   EXPECT_EQ(rc, 0);
   EXPECT_TRUE(is_png(dir("map") + "/mapping_yaw.png", 10000));
   EXPECT_TRUE(is_png(dir("map") + "/mapping_vs_yaw.png", 10000));
@@ -108,14 +122,16 @@ TEST_F(BenchCli, OmplLogIsReadByOmplsOwnParser) {
   EXPECT_NE(log.find("\n6 runs\n"), std::string::npos);
   const std::string parser = "/usr/bin/ompl_benchmark_statistics";
   if (!std::filesystem::exists(parser)) {
-    if (std::getenv("CI")) FAIL() << parser << " missing (package ompl-demos, scripts/install_deps.sh)";
+    if (std::getenv("CI"))
+      FAIL() << parser << " missing (package ompl-demos, scripts/install_deps.sh)";
     GTEST_SKIP() << parser << " not installed (ompl-demos)";
   }
   ASSERT_EQ(shell(parser + " " + dir("run.log") + " -d " + dir("b.db") + " >/dev/null"), 0);
   // Every row is a run of its variant's planner configuration.
   ASSERT_EQ(shell("/usr/bin/python3 -c \"import sqlite3,sys; c=sqlite3.connect('" + dir("b.db") +
                   "'); n=c.execute('select count(*) from runs').fetchone()[0]; "
-                  "p=c.execute('select count(*) from plannerConfigs').fetchone()[0]; sys.exit(0 if (n, p) == (12, 2) else 1)\""),
+                  "p=c.execute('select count(*) from plannerConfigs').fetchone()[0]; sys.exit(0 if "
+                  "(n, p) == (12, 2) else 1)\""),
             0);
 }
 
@@ -153,8 +169,10 @@ TEST(Check, TheCommittedBaselinePassesTheCiThresholdsAndAWorseResultFails) {
 }
 
 TEST_F(BenchCli, BadScenarioVariantsAreInputErrors) {
-  write_text(scenario(), "terrain: h.pcd\nmapping: {bounds: [-2, 2, -2, 2], yaw_cells: 16}\n"
-                         "pairs: {random: {count: 2, seed: 1}}\nvariants:\n  - {name: a, set: {backend.nosuch: 1}}\n");
+  write_text(
+      scenario(),
+      "terrain: h.pcd\nmapping: {bounds: [-2, 2, -2, 2], yaw_cells: 16}\n"
+      "pairs: {random: {count: 2, seed: 1}}\nvariants:\n  - {name: a, set: {backend.nosuch: 1}}\n");
   auto r = bench(dir("x"));
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("variant 'a'"), std::string::npos) << r.err;
@@ -162,7 +180,8 @@ TEST_F(BenchCli, BadScenarioVariantsAreInputErrors) {
   write_text(scenario(), "terrain: h.pcd\ngrid: {backend.weight_time: []}\n");
   r = bench(dir("y"));
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("grid.backend.weight_time: expected a non-empty list"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("grid.backend.weight_time: expected a non-empty list"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace

@@ -16,9 +16,11 @@ TEST_F(BenchFaults, JobsShardsAndMergeGiveTheSameRows) {
     ASSERT_EQ(bench(dir("s" + std::to_string(k)), "--shard " + std::to_string(k) + "/3").status, 0);
   const auto s1 = comparable_rows(dir("s1") + "/runs.csv");
   EXPECT_EQ(s1.size(), 4u);  // pair ids 0 and 3 for both variants
-  const auto m = run_uneven("merge " + dir("s1") + " " + dir("s2") + " " + dir("s3") + " --out " + dir("merged"));
+  const auto m = run_uneven("merge " + dir("s1") + " " + dir("s2") + " " + dir("s3") + " --out " +
+                            dir("merged"));
   ASSERT_EQ(m.status, 0) << m.err;
-  EXPECT_EQ(comparable_rows(dir("merged") + "/runs.csv"), comparable_rows(dir("one") + "/runs.csv"));
+  EXPECT_EQ(comparable_rows(dir("merged") + "/runs.csv"),
+            comparable_rows(dir("one") + "/runs.csv"));
   EXPECT_NE(read_text(dir("merged") + "/summary.csv").find("\nfull,6,"), std::string::npos);
   // Overlapping shards are refused.
   const auto overlap = run_uneven("merge " + dir("s1") + " " + dir("one") + " --out " + dir("bad"));
@@ -28,12 +30,14 @@ TEST_F(BenchFaults, JobsShardsAndMergeGiveTheSameRows) {
 }
 
 TEST_F(BenchFaults, BenchWithoutArgumentsRunsTheDefaultScenario) {
-  const int rc = shell("cd '" + test::source_dir() + "' && '" + std::string(UNEVEN_BINARY) + "' bench --quiet --out " +
-                       dir("default") + " >" + dir("o.txt") + " 2>" + dir("e.txt"));
+  const int rc =
+      shell("cd '" + test::source_dir() + "' && '" + std::string(UNEVEN_BINARY) +
+            "' bench --quiet --out " + dir("default") + " >" + dir("o.txt") + " 2>" + dir("e.txt"));
   ASSERT_EQ(rc, 0) << read_text(dir("e.txt"));
   EXPECT_EQ(comparable_rows(dir("default") + "/runs.csv").size(), 20u);
   EXPECT_NE(read_text(dir("default") + "/summary.csv").find("\ndefault,20,"), std::string::npos);
-  EXPECT_NE(read_text(dir("default") + "/meta.yaml").find("scenes/default.yaml"), std::string::npos);
+  EXPECT_NE(read_text(dir("default") + "/meta.yaml").find("scenes/default.yaml"),
+            std::string::npos);
 }
 
 TEST_F(BenchFaults, ResumeAfterAKillOrACutRowLosesAndDuplicatesNothing) {
@@ -43,8 +47,8 @@ TEST_F(BenchFaults, ResumeAfterAKillOrACutRowLosesAndDuplicatesNothing) {
   ASSERT_EQ(expected.size(), 28u);
 
   // SIGKILL part-way, then resume.
-  shell("timeout -s KILL 2 '" + std::string(UNEVEN_BINARY) + "' bench " + scenario() + " --quiet --jobs 2 --out " +
-        dir("killed") + " >/dev/null 2>&1");
+  shell("timeout -s KILL 2 '" + std::string(UNEVEN_BINARY) + "' bench " + scenario() +
+        " --quiet --jobs 2 --out " + dir("killed") + " >/dev/null 2>&1");
   const auto r = bench(dir("killed"), "--resume --jobs 2");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(comparable_rows(dir("killed") + "/runs.csv"), expected);
@@ -53,7 +57,8 @@ TEST_F(BenchFaults, ResumeAfterAKillOrACutRowLosesAndDuplicatesNothing) {
   const std::string path = dir("full") + "/runs.csv";
   const std::string text = read_text(path);
   write_text(path, text.substr(0, text.size() - 25));
-  const auto cut = run_uneven("bench " + scenario() + " --out " + dir("full") + " --resume --jobs 2");
+  const auto cut =
+      run_uneven("bench " + scenario() + " --out " + dir("full") + " --resume --jobs 2");
   ASSERT_EQ(cut.status, 0) << cut.err;
   EXPECT_NE(cut.err.find("dropped an incomplete last row"), std::string::npos) << cut.err;
   EXPECT_EQ(comparable_rows(path), expected);
@@ -67,10 +72,12 @@ TEST_F(BenchFaults, ResumeAfterAKillOrACutRowLosesAndDuplicatesNothing) {
 TEST_F(BenchFaults, SigintFinishesTheRowsInFlightAndPrintsHowToResume) {
   write_scenario(14);
   const std::string out = dir("int");
-  const int rc = shell("timeout --preserve-status -s INT 1 '" + std::string(UNEVEN_BINARY) + "' bench " + scenario() +
-                       " --jobs 2 --out " + out + " >" + dir("o.txt") + " 2>" + dir("e.txt"));
+  const int rc =
+      shell("timeout --preserve-status -s INT 1 '" + std::string(UNEVEN_BINARY) + "' bench " +
+            scenario() + " --jobs 2 --out " + out + " >" + dir("o.txt") + " 2>" + dir("e.txt"));
   const std::string err = read_text(dir("e.txt"));
-  if (rc == 0) GTEST_SKIP() << "the batch finished before the signal (machine faster than expected)";
+  if (rc == 0)
+    GTEST_SKIP() << "the batch finished before the signal (machine faster than expected)";
   EXPECT_EQ(rc, 130) << err;
   EXPECT_NE(err.find("resume with: uneven bench"), std::string::npos) << err;
   EXPECT_TRUE(std::filesystem::exists(out + "/summary.csv"));

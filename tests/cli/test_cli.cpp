@@ -62,8 +62,12 @@ TEST(Cli, SceneThenMapThenQueryAndExport) {
 
 TEST(Cli, StaleCacheWarnsAndRebuildsOrRefuses) {
   TempDir t;
-  ASSERT_EQ(run_uneven("scene generate --kind plane --size 2.5 --density 400 --out " + t.file("p.pcd")).status, 0);
-  const std::string base = "map --terrain " + t.file("p.pcd") + " " + kSmallMap + " --cache " + t.file("p.map");
+  ASSERT_EQ(
+      run_uneven("scene generate --kind plane --size 2.5 --density 400 --out " + t.file("p.pcd"))
+          .status,
+      0);
+  const std::string base =
+      "map --terrain " + t.file("p.pcd") + " " + kSmallMap + " --cache " + t.file("p.map");
   ASSERT_EQ(run_uneven(base).status, 0);
   auto r = run_uneven(base + " --set mapping.iterations=3 --no-rebuild");
   EXPECT_EQ(r.status, 2);
@@ -100,13 +104,15 @@ TEST(Cli, BadInputExitsTwoWithAMessage) {
 /// A small scenario: a 4 x 4 m plane tilted by 0.1 rad with a steep hill at (1, 1).
 std::string small_scenario(const TempDir& t) {
   const std::string cloud = t.file("p.pcd");
-  if (run_uneven("scene generate --kind plane --tilt 0.1 --size 4.6 --density 400 --out " + cloud).status != 0)
+  if (run_uneven("scene generate --kind plane --tilt 0.1 --size 4.6 --density 400 --out " + cloud)
+          .status != 0)
     return "";
-  test::write_text(t.file("s.yaml"),
-                   "name: small\nterrain: p.pcd\nmapping:\n  bounds: [-2, 2, -2, 2]\n  yaw_cells: 32\n"
-                   // Budgets decide, not the clock (sanitizer builds are slow).
-                   "frontend:\n  time_limit_s: 300\nbackend:\n  time_limit_s: 300\n"
-                   "pairs:\n  list:\n    - {start: [-1.5, -1.0, 0.2], goal: [1.5, 0.5, 0.3]}\n");
+  test::write_text(
+      t.file("s.yaml"),
+      "name: small\nterrain: p.pcd\nmapping:\n  bounds: [-2, 2, -2, 2]\n  yaw_cells: 32\n"
+      // Budgets decide, not the clock (sanitizer builds are slow).
+      "frontend:\n  time_limit_s: 300\nbackend:\n  time_limit_s: 300\n"
+      "pairs:\n  list:\n    - {start: [-1.5, -1.0, 0.2], goal: [1.5, 0.5, 0.3]}\n");
   return t.file("s.yaml");
 }
 
@@ -121,7 +127,8 @@ TEST(Cli, PlanWritesTrajectoryAndMetrics) {
   EXPECT_EQ(traj.rfind("t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n", 0), 0u);
   EXPECT_GT(std::count(traj.begin(), traj.end(), '\n'), 100);
   const std::string metrics = test::read_text(t.file("out/metrics.csv"));
-  EXPECT_NE(metrics.find("\ndefault,0,-1.500000,-1.000000,0.200000,1.500000,0.500000,0.300000,ok,"), std::string::npos)
+  EXPECT_NE(metrics.find("\ndefault,0,-1.500000,-1.000000,0.200000,1.500000,0.500000,0.300000,ok,"),
+            std::string::npos)
       << metrics;
   // Explicit poses.
   r = run_uneven("plan " + sc + " --start=-1.5,0,0 --goal=1.5,0.2,0 --out " + t.file("out2"));
@@ -151,7 +158,8 @@ TEST(Cli, PlanInputErrorsAndOutcomes) {
   r = run_uneven("plan " + sc + " --start=-1,0,0 --goal=1.95,0,3.14159 --out " + t.file("o3"));
   EXPECT_EQ(r.status, 1) << r.out << r.err;
   const std::string metrics = test::read_text(t.file("o3/metrics.csv"));
-  EXPECT_TRUE(metrics.find(",no_path,") != std::string::npos || metrics.find(",invalid_goal,") != std::string::npos ||
+  EXPECT_TRUE(metrics.find(",no_path,") != std::string::npos ||
+              metrics.find(",invalid_goal,") != std::string::npos ||
               metrics.find(",timeout,") != std::string::npos)
       << metrics;
 }

@@ -46,8 +46,9 @@ TEST(Config, UnknownKeyNamesFileLineAndKey) {
   TempDir t;
   write_text(t.file("c.yaml"), "mapping:\n  xy_resolution: 0.1\n  xy_resolutoin: 0.1\n");
   Config c;
-  expect_input_error([&] { apply_file(c, t.file("c.yaml")); },
-                     {t.file("c.yaml") + ":3:", "unknown key 'mapping.xy_resolutoin'", "xy_resolution"});
+  expect_input_error(
+      [&] { apply_file(c, t.file("c.yaml")); },
+      {t.file("c.yaml") + ":3:", "unknown key 'mapping.xy_resolutoin'", "xy_resolution"});
 }
 
 TEST(Config, WrongTypeNamesFileLineAndKey) {
@@ -69,7 +70,8 @@ TEST(Config, DuplicateKeysAreRejected) {
   TempDir t;
   write_text(t.file("c.yaml"), "limits:\n  c_min: 0.8\n  c_min: 0.9\n");
   Config c;
-  expect_input_error([&] { apply_file(c, t.file("c.yaml")); }, {":3:", "duplicate key 'limits.c_min'"});
+  expect_input_error([&] { apply_file(c, t.file("c.yaml")); },
+                     {":3:", "duplicate key 'limits.c_min'"});
 }
 
 TEST(Config, SyntaxErrorAndMissingFile) {
@@ -89,7 +91,8 @@ TEST(Config, SetOverridesAndIsStrict) {
   EXPECT_DOUBLE_EQ(c.mapping.bounds[3], 3.0);
   EXPECT_EQ(c.mapping.yaw_layout, YawLayout::kReference);
   EXPECT_EQ(c.sources.at("mapping.xy_resolution"), "--set");
-  expect_input_error([&] { apply_set(c, "mapping.nope=1"); }, {"--set mapping.nope", "unknown key"});
+  expect_input_error([&] { apply_set(c, "mapping.nope=1"); },
+                     {"--set mapping.nope", "unknown key"});
   expect_input_error([&] { apply_set(c, "limits.c_min=abc"); }, {"limits.c_min", "finite number"});
   expect_input_error([&] { apply_set(c, "no_equals"); }, {"KEY=VALUE"});
 }
@@ -133,7 +136,8 @@ TEST(Scenario, PairsFromCsvAndRandom) {
   const Scenario s = load_scenario(t.file("s.yaml"), "", {});
   ASSERT_EQ(s.pairs.list.size(), 2u);
   EXPECT_DOUBLE_EQ(s.pairs.list[1].goal.x, 2.0);
-  write_text(t.file("r.yaml"), "terrain: t.pcd\npairs:\n  random: {count: 10, seed: 3, min_distance_m: 2}\n");
+  write_text(t.file("r.yaml"),
+             "terrain: t.pcd\npairs:\n  random: {count: 10, seed: 3, min_distance_m: 2}\n");
   const Scenario r = load_scenario(t.file("r.yaml"), "", {});
   EXPECT_EQ(r.pairs.kind, PairSource::Kind::kRandom);
   EXPECT_EQ(r.pairs.count, 10);
@@ -143,15 +147,19 @@ TEST(Scenario, PairsFromCsvAndRandom) {
 TEST(Scenario, StrictErrors) {
   TempDir t;
   write_text(t.file("a.yaml"), "terrain: t.pcd\nplanner: fast\n");
-  expect_input_error([&] { load_scenario(t.file("a.yaml"), "", {}); }, {":2:", "unknown key 'planner'"});
+  expect_input_error([&] { load_scenario(t.file("a.yaml"), "", {}); },
+                     {":2:", "unknown key 'planner'"});
   write_text(t.file("b.yaml"), "name: x\n");
   expect_input_error([&] { load_scenario(t.file("b.yaml"), "", {}); }, {"missing key 'terrain'"});
   write_text(t.file("c.yaml"), "terrain: t.pcd\npairs:\n  random: {seed: 1}\n");
   expect_input_error([&] { load_scenario(t.file("c.yaml"), "", {}); }, {"missing key 'count'"});
-  write_text(t.file("d.yaml"), "terrain: t.pcd\npairs:\n  list:\n    - {start: [0, 0], goal: [1, 1, 0]}\n");
-  expect_input_error([&] { load_scenario(t.file("d.yaml"), "", {}); }, {":4:", "pairs.list[0].start", "[x, y, yaw]"});
+  write_text(t.file("d.yaml"),
+             "terrain: t.pcd\npairs:\n  list:\n    - {start: [0, 0], goal: [1, 1, 0]}\n");
+  expect_input_error([&] { load_scenario(t.file("d.yaml"), "", {}); },
+                     {":4:", "pairs.list[0].start", "[x, y, yaw]"});
   write_text(t.file("e.yaml"), "terrain: t.pcd\nmapping:\n  voxel_leaf_m: -1\n");
-  expect_input_error([&] { load_scenario(t.file("e.yaml"), "", {}); }, {t.file("e.yaml") + ":3:", "mapping.voxel_leaf_m"});
+  expect_input_error([&] { load_scenario(t.file("e.yaml"), "", {}); },
+                     {t.file("e.yaml") + ":3:", "mapping.voxel_leaf_m"});
 }
 
 TEST(PairsCsv, RejectsMissingColumnsAndBadValues) {

@@ -80,7 +80,8 @@ TEST_P(FrontEndTest, FindsAValidPathAroundTheHill) {
   for (std::size_t i = 1; i < r.path.size(); ++i) {
     const double ds = std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
     if (ds < 1e-4) continue;
-    EXPECT_LE(std::abs(wrap_angle(r.path[i].yaw - r.path[i - 1].yaw)) / ds, kappa_max * 1.05 + 1e-3);
+    EXPECT_LE(std::abs(wrap_angle(r.path[i].yaw - r.path[i - 1].yaw)) / ds,
+              kappa_max * 1.05 + 1e-3);
     // Heading agrees with the direction of travel (no reversing).
     const double dir = std::atan2(r.path[i].y - r.path[i - 1].y, r.path[i].x - r.path[i - 1].x);
     EXPECT_LT(std::abs(wrap_angle(dir - r.path[i].yaw)), 0.2);
@@ -121,10 +122,14 @@ INSTANTIATE_TEST_SUITE_P(AllFrontEnds, FrontEndTest,
                                            config::FrontEndKind::kHybridAStar),
                          [](const auto& param_info) {
                            switch (param_info.param) {
-                             case config::FrontEndKind::kRrtStar: return std::string("rrtstar");
-                             case config::FrontEndKind::kInformedRrtStar: return std::string("informed_rrtstar");
-                             case config::FrontEndKind::kBitStar: return std::string("bitstar");
-                             default: return std::string("hybrid_astar");
+                             case config::FrontEndKind::kRrtStar:
+                               return std::string("rrtstar");
+                             case config::FrontEndKind::kInformedRrtStar:
+                               return std::string("informed_rrtstar");
+                             case config::FrontEndKind::kBitStar:
+                               return std::string("bitstar");
+                             default:
+                               return std::string("hybrid_astar");
                            }
                          });
 
@@ -132,7 +137,8 @@ TEST(FrontEndSeeds, SameSeedSamePathDifferentSeedDifferentPath) {
   const mapping::TerrainMap map = obstacle_map(false);
   const auto fe = make_front_end(planner_config(config::FrontEndKind::kRrtStar), map);
   const Pose2 start{-2.0, -0.1, 0.0}, goal{2.0, 0.2, 0.3};
-  const auto a = fe->plan(start, goal, 11), b = fe->plan(start, goal, 11), c = fe->plan(start, goal, 12);
+  const auto a = fe->plan(start, goal, 11), b = fe->plan(start, goal, 11),
+             c = fe->plan(start, goal, 12);
   ASSERT_EQ(a.status, PlanStatus::kOk);
   ASSERT_EQ(c.status, PlanStatus::kOk);
   ASSERT_EQ(a.path.size(), b.path.size());
@@ -151,7 +157,8 @@ int reversing_steps(const Path& path) {
   int n = 0;
   for (std::size_t i = 1; i < path.size(); ++i) {
     const double mid = path[i - 1].yaw + 0.5 * wrap_angle(path[i].yaw - path[i - 1].yaw);
-    n += (path[i].x - path[i - 1].x) * std::cos(mid) + (path[i].y - path[i - 1].y) * std::sin(mid) < -1e-9;
+    n += (path[i].x - path[i - 1].x) * std::cos(mid) + (path[i].y - path[i - 1].y) * std::sin(mid) <
+         -1e-9;
   }
   return n;
 }
@@ -184,7 +191,8 @@ TEST(ReedsShepp, ReversesOutOfABorderAForwardCarCannotLeave) {
   for (std::size_t i = 1; i < r.path.size(); ++i) {
     const double ds = std::hypot(r.path[i].x - r.path[i - 1].x, r.path[i].y - r.path[i - 1].y);
     if (ds > 1e-4) {
-      EXPECT_LE(std::abs(wrap_angle(r.path[i].yaw - r.path[i - 1].yaw)) / ds, kappa_max * 1.05 + 1e-3);
+      EXPECT_LE(std::abs(wrap_angle(r.path[i].yaw - r.path[i - 1].yaw)) / ds,
+                kappa_max * 1.05 + 1e-3);
     }
   }
   // Same seed, same path; another seed, another path.
@@ -193,7 +201,8 @@ TEST(ReedsShepp, ReversesOutOfABorderAForwardCarCannotLeave) {
   for (std::size_t i = 0; i < r.path.size(); ++i) EXPECT_EQ(again.path[i].x, r.path[i].x);
   ASSERT_EQ(other.status, PlanStatus::kOk);
   bool differs = other.path.size() != r.path.size();
-  for (std::size_t i = 0; !differs && i < r.path.size(); ++i) differs = other.path[i].x != r.path[i].x;
+  for (std::size_t i = 0; !differs && i < r.path.size(); ++i)
+    differs = other.path[i].x != r.path[i].x;
   EXPECT_TRUE(differs);
 }
 
@@ -213,7 +222,8 @@ TEST(ReedsShepp, AReversePenaltyMakesTheCarPreferDrivingForward) {
   for (int q = 0; q < 12; ++q) {
     const Pose2 start{-2.0, rng.uniform(-2.0, 2.0), rng.uniform(-kPi, kPi)};
     const Pose2 goal{2.0, rng.uniform(-2.0, 2.0), rng.uniform(-kPi, kPi)};
-    const FrontEndResult a = plain_fe->plan(start, goal, 100 + q), b = weighted_fe->plan(start, goal, 100 + q);
+    const FrontEndResult a = plain_fe->plan(start, goal, 100 + q),
+                         b = weighted_fe->plan(start, goal, 100 + q);
     ASSERT_EQ(a.status, PlanStatus::kOk) << a.message;
     ASSERT_EQ(b.status, PlanStatus::kOk) << b.message;
     EXPECT_EQ(first_invalid_pose(checker, b.path, 0.005), -1);
@@ -234,15 +244,16 @@ TEST(ReedsShepp, ACuspIsAStopThatSteepGroundAlongTheBodyCannotHold) {
   const mapping::TerrainMap map = test::plane_map(0.61, 2.0);
   const PoseChecker checker(map, config::OccupancyRule::kYawAware);
   ASSERT_TRUE(checker.valid(0.0, 0.0, 0.0));
-  EXPECT_FALSE(checker.can_stop({0.0, 0.0, 0.0}));       // facing up the slope
-  EXPECT_FALSE(checker.can_stop({0.0, 0.0, kPi}));       // facing down it
-  EXPECT_TRUE(checker.can_stop({0.0, 0.0, kPi / 2}));    // across it
-  EXPECT_FALSE(checker.can_stop({9.0, 0.0, kPi / 2}));   // off the map
+  EXPECT_FALSE(checker.can_stop({0.0, 0.0, 0.0}));      // facing up the slope
+  EXPECT_FALSE(checker.can_stop({0.0, 0.0, kPi}));      // facing down it
+  EXPECT_TRUE(checker.can_stop({0.0, 0.0, kPi / 2}));   // across it
+  EXPECT_FALSE(checker.can_stop({9.0, 0.0, kPi / 2}));  // off the map
   double along = 0.0;
   map.can_stand(0.0, 0.0, kPi / 4, &along);  // half-way round: the slope along the body is smaller
   // x_b = the heading projected onto the plane along its normal: sin vphi_x =
   // sin a cos a cos psi / sqrt(cos^2 psi cos^2 a + sin^2 psi).
-  const double ca = std::cos(0.61), sa = std::sin(0.61), cp = std::cos(kPi / 4), sp = std::sin(kPi / 4);
+  const double ca = std::cos(0.61), sa = std::sin(0.61), cp = std::cos(kPi / 4),
+               sp = std::sin(kPi / 4);
   EXPECT_NEAR(along, 9.81 * sa * ca * cp / std::sqrt(cp * cp * ca * ca + sp * sp), 0.05);
   EXPECT_TRUE(map.can_stand(0.0, 0.0, kPi / 4));
 }
@@ -268,7 +279,8 @@ TEST(FrontEndStandstill, EveryPoseMustBeOneWhereTheRobotCanStand) {
     const FrontEndResult across = fe->plan({-0.5, -1.0, kPi / 2}, {0.5, 1.0, kPi / 2}, 7);
     ASSERT_EQ(across.status, PlanStatus::kOk) << across.message;
     if (rule) {
-      for (const Pose2& p : across.path) EXPECT_TRUE(map.can_stand(p.x, p.y, p.yaw)) << p.x << " " << p.yaw;
+      for (const Pose2& p : across.path)
+        EXPECT_TRUE(map.can_stand(p.x, p.y, p.yaw)) << p.x << " " << p.yaw;
     }
     const FrontEndResult up = fe->plan({0.0, -1.0, 0.0}, {0.0, 1.0, kPi / 2}, 7);
     EXPECT_EQ(up.status, rule ? PlanStatus::kInvalidStart : PlanStatus::kOk) << up.message;
@@ -286,8 +298,9 @@ TEST(FrontEndSampling, EndpointLinesReachAGoalAtTheEndOfACorridorInFewerIteratio
   config::MappingConfig m;
   m.bounds = {-2.0, 2.0, -2.0, 2.0};
   m.yaw_cells = 32;
-  const mapping::TerrainMap map(mapping::build_pose_map(test::sample_surface(height, 2.5, 0.02), m, 0, false),
-                                config::LimitsConfig{}, m.unknown_policy);
+  const mapping::TerrainMap map(
+      mapping::build_pose_map(test::sample_surface(height, 2.5, 0.02), m, 0, false),
+      config::LimitsConfig{}, m.unknown_policy);
   config::Config cfg;
   const Pose2 start{-1.5, -1.5, 0.0}, goal{1.5, 0.0, 0.0};
   long long iterations[2] = {0, 0};
@@ -303,7 +316,8 @@ TEST(FrontEndSampling, EndpointLinesReachAGoalAtTheEndOfACorridorInFewerIteratio
       iterations[bias > 0.0] += r.iterations;
     }
   }
-  std::printf("iterations over 6 seeds: uniform %lld, endpoint lines %lld\n", iterations[0], iterations[1]);
+  std::printf("iterations over 6 seeds: uniform %lld, endpoint lines %lld\n", iterations[0],
+              iterations[1]);
   EXPECT_LT(iterations[1], iterations[0] / 2);
 }
 
@@ -388,17 +402,21 @@ TEST(InitialGuess, ReverseSegmentsPointAgainstTheHeadingAndStopAtCusps) {
   EXPECT_DOUBLE_EQ(g[1].xy.back().x(), 0.4);
   // Towards the cusp the waypoints close up as a robot that brakes to rest would be spaced in
   // equal time steps (the first stretch stops at its end, the second starts from rest).
-  const auto gap = [](const InitialGuess& q, std::size_t i) { return std::abs(q.xy[i + 1].x() - q.xy[i].x()); };
+  const auto gap = [](const InitialGuess& q, std::size_t i) {
+    return std::abs(q.xy[i + 1].x() - q.xy[i].x());
+  };
   const std::size_t m0 = g[0].xy.size() - 1, m1 = g[1].xy.size() - 1;
   EXPECT_LT(gap(g[0], m0 - 1), 0.5 * gap(g[0], 0));
   EXPECT_LT(gap(g[1], 0), 0.5 * gap(g[1], m1 - 1));
-  for (std::size_t i = 0; i + 1 < g[0].xy.size(); ++i) EXPECT_GT(g[0].xy[i + 1].x(), g[0].xy[i].x());
+  for (std::size_t i = 0; i + 1 < g[0].xy.size(); ++i)
+    EXPECT_GT(g[0].xy[i + 1].x(), g[0].xy[i].x());
   // A forward path gives exactly the single guess, its waypoints uniform in arc length.
   path.resize(101);
   const auto f = make_initial_guesses(path, be, config::LimitsConfig{});
   ASSERT_EQ(f.size(), 1u);
   EXPECT_NEAR(f[0].goal_velocity.x(), 0.05, 1e-12);
-  for (std::size_t i = 0; i + 1 < f[0].xy.size(); ++i) EXPECT_NEAR(gap(f[0], i), gap(f[0], 0), 1e-9);
+  for (std::size_t i = 0; i + 1 < f[0].xy.size(); ++i)
+    EXPECT_NEAR(gap(f[0], i), gap(f[0], 0), 1e-9);
 }
 
 TEST(InitialGuess, WaypointsByArcLengthAndUnwrappedYaw) {
@@ -441,7 +459,8 @@ TEST(Dubins, LengthsMatchOmplAndEndpointsAreExact) {
   for (int i = 0; i < 20000; ++i) {
     const Pose2 p{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-kPi, kPi)};
     Pose2 q{rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-kPi, kPi)};
-    if (i % 4 == 0) q = {p.x + rng.uniform(-0.3, 0.3), p.y + rng.uniform(-0.3, 0.3), q.yaw};  // close poses
+    if (i % 4 == 0)
+      q = {p.x + rng.uniform(-0.3, 0.3), p.y + rng.uniform(-0.3, 0.3), q.yaw};  // close poses
     a->setXY(p.x, p.y);
     a->setYaw(p.yaw);
     b->setXY(q.x, q.y);

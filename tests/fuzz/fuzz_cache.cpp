@@ -40,7 +40,8 @@ const Tiny& tiny() {
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   if (const char* out = std::getenv("UNEVEN_FUZZ_WRITE_SEED")) {
-    const auto map = uneven::mapping::build_pose_map(tiny().points, tiny().config.mapping, 1, false);
+    const auto map =
+        uneven::mapping::build_pose_map(tiny().points, tiny().config.mapping, 1, false);
     uneven::mapping::write_cache(out, map, tiny().identity);
     std::exit(0);
   }

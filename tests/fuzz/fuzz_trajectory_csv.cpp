@@ -15,8 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const uneven::tracking::Reference ref(kin, 0.26, 0.5);
     for (double t : {0.0, 0.5 * ref.duration(), ref.duration() + 1.0}) {
       const auto r = ref.at(t);
-      if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.yaw) || !std::isfinite(r.v) ||
-          !std::isfinite(r.steer))
+      if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.yaw) ||
+          !std::isfinite(r.v) || !std::isfinite(r.steer))
         __builtin_trap();
     }
   } catch (const uneven::InputError&) {

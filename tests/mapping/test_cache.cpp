@@ -23,7 +23,8 @@ struct Fixture {
 
 Fixture make_fixture() {
   Fixture f;
-  f.points = test::sample_surface([](double x, double y) { return 0.1 * x + 0.05 * y * y; }, 1.2, 0.03);
+  f.points =
+      test::sample_surface([](double x, double y) { return 0.1 * x + 0.05 * y * y; }, 1.2, 0.03);
   f.config.mapping = test::small_grid();
   f.config.mapping.yaw_cells = 8;
   f.map = build_pose_map(f.points, f.config.mapping, 0, false);
@@ -76,7 +77,8 @@ TEST(Cache, StaleParametersAndOtherCloudAreNamed) {
   other = f.config;
   other.mapping.unknown_policy = config::UnknownPolicy::kFree;
   other.limits.c_min = 0.9;
-  EXPECT_EQ(read_cache(t.file("m.map"), make_identity(f.points, other)).status, CacheStatus::kValid);
+  EXPECT_EQ(read_cache(t.file("m.map"), make_identity(f.points, other)).status,
+            CacheStatus::kValid);
 }
 
 TEST(Cache, TruncationFlippedBytesAndVersionAreDetected) {

@@ -32,7 +32,8 @@ void check_scene(const std::string& cloud_path, const std::string& fixture_path)
     const auto f = split(lines[i], ',');
     ASSERT_EQ(f.size(), 7u) << fixture_path << ":" << i + 1;
     const int ix = std::stoi(f[0]), iy = std::stoi(f[1]), k = std::stoi(f[2]);
-    const double z = std::stod(f[3]), sigma = std::stod(f[4]), a = std::stod(f[5]), b = std::stod(f[6]);
+    const double z = std::stod(f[3]), sigma = std::stod(f[4]), a = std::stod(f[5]),
+                 b = std::stod(f[6]);
     const CellValue& v = map.at(ix, iy, k);
     ++total;
     const double dz = std::abs(v.z - z);

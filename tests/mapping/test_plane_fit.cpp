@@ -16,7 +16,8 @@ TEST(PlaneFit, TiltedPlaneGivesTheClosedFormNormalAndHeight) {
   // position of the jittered samples inside the ellipsoid (about spacing / sqrt(n) = 1e-3 m in
   // x, i.e. tan(alpha) * 1e-3 in z).
   const double alpha = 0.35;
-  const auto pts = test::sample_surface([&](double x, double) { return std::tan(alpha) * x; }, 1.0, 0.01);
+  const auto pts =
+      test::sample_surface([&](double x, double) { return std::tan(alpha) * x; }, 1.0, 0.01);
   const PointIndex index(pts, 0.1);
   config::MappingConfig m;
   const PlaneFitter fitter(index, m);
@@ -29,7 +30,8 @@ TEST(PlaneFit, TiltedPlaneGivesTheClosedFormNormalAndHeight) {
     EXPECT_LT(f.sigma, 1e-6);
     // The query point is shifted by forward_offset * (x_b.x, x_b.y) from (0.1, -0.2).
     const Eigen::Vector3d zb(-std::sin(alpha), 0.0, std::cos(alpha));
-    const Eigen::Vector3d yb = zb.cross(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0)).normalized();
+    const Eigen::Vector3d yb =
+        zb.cross(Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0)).normalized();
     const Eigen::Vector3d xb = yb.cross(zb);
     const double px = 0.1 + 0.12 * xb.x();
     EXPECT_NEAR(f.z, std::tan(alpha) * px, 2e-3) << yaw;

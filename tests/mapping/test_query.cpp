@@ -106,7 +106,8 @@ TEST_F(QueryTest, FactorsMatchTheBodyFrame) {
     const double yaw = rng.uniform(-kPi, kPi);
     ASSERT_TRUE(map_->sample(rng.uniform(-0.9, 0.9), rng.uniform(-0.9, 0.9), yaw, s));
     const Eigen::Vector3d zb(s.a, s.b, s.c);
-    const Eigen::Vector3d xyaw(std::cos(yaw), std::sin(yaw), 0), yyaw(-std::sin(yaw), std::cos(yaw), 0);
+    const Eigen::Vector3d xyaw(std::cos(yaw), std::sin(yaw), 0),
+        yyaw(-std::sin(yaw), std::cos(yaw), 0);
     const Eigen::Vector3d yb = zb.cross(xyaw).normalized();
     const Eigen::Vector3d xb = yb.cross(zb);
     EXPECT_NEAR(s.cos_phi_x, xb.dot(xyaw), 1e-9);
@@ -145,10 +146,11 @@ TEST(Factors, VerticalNormalStaysFinite) {
 
 TEST(Traversability, SteepAndRoughCellsAreBlocked) {
   // A plane steeper than acos(c_min) = 36.9 degrees on the left half, level on the right.
-  const auto pts = test::sample_surface([](double x, double) { return x < 0 ? -0.9 * x : 0.0; }, 1.5, 0.02);
+  const auto pts =
+      test::sample_surface([](double x, double) { return x < 0 ? -0.9 * x : 0.0; }, 1.5, 0.02);
   auto m = test::small_grid();
   const TerrainMap map(build_pose_map(pts, m, 0, false), config::LimitsConfig{}, m.unknown_policy);
-  EXPECT_FALSE(map.traversable(-0.6, 0.0, 0.0));   // 42 degrees
+  EXPECT_FALSE(map.traversable(-0.6, 0.0, 0.0));  // 42 degrees
   EXPECT_TRUE(map.traversable(0.6, 0.0, 1.0));
   EXPECT_FALSE(map.traversable_any_yaw(-0.6, 0.3));
   const auto comp = largest_free_component(map);
@@ -164,7 +166,8 @@ TEST(Traversability, UnknownPolicy) {
     if (p.x > 0) right.push_back(p);
   auto m = test::small_grid();
   m.unknown_policy = config::UnknownPolicy::kOccupied;
-  const TerrainMap occ(build_pose_map(right, m, 0, false), config::LimitsConfig{}, m.unknown_policy);
+  const TerrainMap occ(build_pose_map(right, m, 0, false), config::LimitsConfig{},
+                       m.unknown_policy);
   const TerrainMap fre(build_pose_map(right, m, 0, false), config::LimitsConfig{},
                        config::UnknownPolicy::kFree);
   EXPECT_FALSE(occ.traversable(-0.7, 0.0, 0.0));

@@ -34,7 +34,8 @@ Cloud small_cloud() {
 
 std::string ascii_pcd(const std::string& points_line, const std::string& body, int n) {
   return "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
-         std::to_string(n) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n" + points_line + "\nDATA ascii\n" + body;
+         std::to_string(n) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\n" + points_line +
+         "\nDATA ascii\n" + body;
 }
 
 TEST(CloudIo, RoundTripsAllFormats) {
@@ -59,9 +60,10 @@ TEST(CloudIo, RoundTripsAllFormats) {
 
 TEST(CloudIo, ReadsExtraFieldsAndDoubles) {
   TempDir t;
-  write_text(t.file("n.pcd"),
-             "VERSION 0.7\nFIELDS x y z normal_x intensity\nSIZE 8 8 8 4 4\nTYPE F F F F F\n"
-             "COUNT 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1.5 2.5 3.5 0 9\n-1 -2 -3 0 9\n");
+  write_text(
+      t.file("n.pcd"),
+      "VERSION 0.7\nFIELDS x y z normal_x intensity\nSIZE 8 8 8 4 4\nTYPE F F F F F\n"
+      "COUNT 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1.5 2.5 3.5 0 9\n-1 -2 -3 0 9\n");
   const Cloud c = load_cloud(t.file("n.pcd"));
   ASSERT_EQ(c.points.size(), 2u);
   EXPECT_FLOAT_EQ(c.points[0].z, 3.5f);
@@ -70,10 +72,11 @@ TEST(CloudIo, ReadsExtraFieldsAndDoubles) {
 
 TEST(CloudIo, PlyFacesAreIgnored) {
   TempDir t;
-  write_text(t.file("m.ply"),
-             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
-             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
-             "0 0 0\n1 0 0\n0 1 0.5\n3 0 1 2\n");
+  write_text(
+      t.file("m.ply"),
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0.5\n3 0 1 2\n");
   const Cloud c = load_cloud(t.file("m.ply"));
   ASSERT_EQ(c.points.size(), 3u);
   EXPECT_FLOAT_EQ(c.points[2].z, 0.5f);
@@ -128,8 +131,11 @@ TEST(Preprocess, CropVoxelAndMapAreaChecks) {
   m.bounds = {-1, 1, -1, 1};
   Cloud c;
   // Four points in one 1 cm voxel, one far away.
-  c.points = {{0.001f, 0.001f, 0.0f}, {0.002f, 0.002f, 0.0f}, {0.003f, 0.001f, 0.0f},
-              {0.004f, 0.004f, 0.0f}, {50.0f, 50.0f, 0.0f}};
+  c.points = {{0.001f, 0.001f, 0.0f},
+              {0.002f, 0.002f, 0.0f},
+              {0.003f, 0.001f, 0.0f},
+              {0.004f, 0.004f, 0.0f},
+              {50.0f, 50.0f, 0.0f}};
   PreprocessReport rep;
   const Cloud out = preprocess(c, m, "test", &rep);
   EXPECT_EQ(rep.after_voxel, 2u);

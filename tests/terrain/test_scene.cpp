@@ -53,8 +53,7 @@ TEST(Scene, PlaneHasTheRequestedTilt) {
   o.tilt_rad = 0.3;
   o.size_m = 2.0;
   o.density = 100.0;
-  for (const auto& p : generate_scene(o).points)
-    EXPECT_NEAR(p.z, std::tan(0.3) * p.x, 1e-5);
+  for (const auto& p : generate_scene(o).points) EXPECT_NEAR(p.z, std::tan(0.3) * p.x, 1e-5);
 }
 
 TEST(Scene, KindsDifferAndBadOptionsAreRejected) {
@@ -66,7 +65,8 @@ TEST(Scene, KindsDifferAndBadOptionsAreRejected) {
   o.kind = SceneKind::kHills;
   const Cloud hills = generate_scene(o);
   double diff = 0.0;
-  for (size_t i = 0; i < crater.points.size(); ++i) diff += std::abs(crater.points[i].z - hills.points[i].z);
+  for (size_t i = 0; i < crater.points.size(); ++i)
+    diff += std::abs(crater.points[i].z - hills.points[i].z);
   EXPECT_GT(diff, 1.0);
   EXPECT_THROW(parse_scene_kind("moon"), InputError);
   o.size_m = -1.0;

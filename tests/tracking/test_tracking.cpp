@@ -30,7 +30,8 @@ std::vector<Point3> plane_points(double tilt) {
 /// A smooth drive: speed ramps 0.05 -> v_cruise in 1 s, holds, ramps down; curvature follows
 /// kappa(t). Integrated finely, returned as time-stamped poses every 0.01 s.
 template <typename Kappa>
-std::vector<TimedPose> drive(double v_cruise, double duration, Kappa kappa, double x0 = -2.0, double y0 = -1.0) {
+std::vector<TimedPose> drive(double v_cruise, double duration, Kappa kappa, double x0 = -2.0,
+                             double y0 = -1.0) {
   std::vector<TimedPose> poses;
   double x = x0, y = y0, yaw = 0.0;
   const double h = 0.001;
@@ -103,7 +104,8 @@ TEST(Tracking, FeasibleTrajectoryOnFlatGroundIsTrackedWithinACentimetre) {
   config::Config c = flat_config();
   const Ground ground(plane_points(0.0), c.mapping);
   const auto poses = drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
-  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m, c.vehicle.max_steer_rad);
+  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
+                                c.vehicle.max_steer_rad);
   const auto r = tracking::track(ref, ground.fitter(), c, 1, true);
   EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
   EXPECT_LT(r.error_mean_m, 0.01);
@@ -122,7 +124,8 @@ TEST(Tracking, ReversingIsTrackedAsWellAsDrivingForward) {
   const Ground ground(plane_points(0.0), c.mapping);
   auto poses = drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
   for (TimedPose& p : poses) p.yaw += kPi;
-  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m, c.vehicle.max_steer_rad);
+  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
+                                c.vehicle.max_steer_rad);
   EXPECT_LT(ref.at(4.0).v, -0.3);
   const auto r = tracking::track(ref, ground.fitter(), c, 1, true);
   EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
@@ -139,8 +142,10 @@ TEST(Tracking, TooFastReferenceDivergesAndCountsAtTheBound) {
   config::Config c = flat_config();
   c.tracking.divergence_m = 0.3;
   const Ground ground(plane_points(0.0), c.mapping);
-  const auto poses = drive(1.0, 6.0, [](double) { return 0.0; }, -2.8, 0.0);  // twice v_max
-  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m, c.vehicle.max_steer_rad);
+  const auto poses = drive(
+      1.0, 6.0, [](double) { return 0.0; }, -2.8, 0.0);  // twice v_max
+  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
+                                c.vehicle.max_steer_rad);
   const auto r = tracking::track(ref, ground.fitter(), c, 1);
   EXPECT_EQ(r.status, PlanStatus::kTrackingDiverged);
   EXPECT_NE(r.message.find("exceeds tracking.divergence_m"), std::string::npos) << r.message;
@@ -155,8 +160,10 @@ TEST(Tracking, SameSeedSameNumbersDifferentSeedDifferentNoise) {
   c.tracking.noise_steer_rad = 0.01;
   const Ground ground(plane_points(0.1), c.mapping);
   const auto poses = drive(0.4, 5.0, [](double t) { return 0.8 * std::cos(t); });
-  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m, c.vehicle.max_steer_rad);
-  const auto a = tracking::track(ref, ground.fitter(), c, 7), b = tracking::track(ref, ground.fitter(), c, 7),
+  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
+                                c.vehicle.max_steer_rad);
+  const auto a = tracking::track(ref, ground.fitter(), c, 7),
+             b = tracking::track(ref, ground.fitter(), c, 7),
              d = tracking::track(ref, ground.fitter(), c, 8);
   EXPECT_EQ(a.error_mean_m, b.error_mean_m);
   EXPECT_EQ(a.error_max_m, b.error_max_m);
@@ -195,15 +202,18 @@ TEST(TrajectoryCsv, BadInputIsRejectedWithFileLineAndColumn) {
     return std::string("no error");
   };
   EXPECT_EQ(error_of(""), "traj.csv: empty file (expected a header with at least t,x,y,yaw)");
-  EXPECT_EQ(error_of("t,x,y\n0,0,0\n"), "traj.csv:1: missing column 'yaw' (expected a header with at least t,x,y,yaw)");
+  EXPECT_EQ(error_of("t,x,y\n0,0,0\n"),
+            "traj.csv:1: missing column 'yaw' (expected a header with at least t,x,y,yaw)");
   EXPECT_EQ(error_of("t,x,y,yaw\n0,0,0,0\n0,1,0,0\n"),
             "traj.csv:3: column 't': times must increase strictly (0 after 0)");
   EXPECT_EQ(error_of("t,x,y,yaw\n0,0,0,0\n0.1,nan,0,0\n"),
             "traj.csv:3: column 'x': expected a finite number, got 'nan'");
-  EXPECT_EQ(error_of("t,x,y,yaw\n0,0,0,0\n"), "traj.csv: 1 trajectory rows; at least two are needed");
+  EXPECT_EQ(error_of("t,x,y,yaw\n0,0,0,0\n"),
+            "traj.csv: 1 trajectory rows; at least two are needed");
   EXPECT_EQ(error_of("t,x,y,yaw\n0,0,0\n"), "traj.csv:2: expected 4 fields, got 3");
   // Extra columns and any order are fine (the format `uneven plan` writes).
-  const auto p = tracking::parse_trajectory_csv("yaw,t,y,x,v\n0.5,0,2,1,9\n0.6,0.1,2.1,1.1,9\n", "t.csv");
+  const auto p =
+      tracking::parse_trajectory_csv("yaw,t,y,x,v\n0.5,0,2,1,9\n0.6,0.1,2.1,1.1,9\n", "t.csv");
   ASSERT_EQ(p.size(), 2u);
   EXPECT_EQ(p[1].x, 1.1);
   EXPECT_EQ(p[1].yaw, 0.6);

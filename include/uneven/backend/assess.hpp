@@ -13,7 +13,8 @@ namespace uneven::backend {
 
 struct Assessment {
   double duration_s = 0.0, length_m = 0.0;
-  double kappa_mean = 0.0, kappa_max = 0.0;  ///< |omega_z / v_x| over samples with |v_x| > 0.05 [1/m]
+  double kappa_mean = 0.0,
+         kappa_max = 0.0;  ///< |omega_z / v_x| over samples with |v_x| > 0.05 [1/m]
   double max_vx = 0.0, max_ax = 0.0, max_ay = 0.0;  ///< body frame, gravity included [m/s, m/s^2]
   double min_cos_xi = 1.0, max_sigma = 0.0;
   double nonholonomic_max_mps = 0.0;  ///< max |x' sin(yaw) - y' cos(yaw)|
@@ -29,10 +30,11 @@ struct Assessment {
 
 /// One dense sample: the trajectory's state and its terrain-coupled quantities (full model).
 struct DenseSample {
-  double t, x, y, z, yaw;          ///< [s, m, m, m, rad]; yaw wrapped to [-pi, pi)
-  double vx, ax, ay, kappa;        ///< body frame: signed speed (< 0 reversing), accelerations (gravity included), curvature
+  double t, x, y, z, yaw;    ///< [s, m, m, m, rad]; yaw wrapped to [-pi, pi)
+  double vx, ax, ay, kappa;  ///< body frame: signed speed (< 0 reversing), accelerations (gravity
+                             ///< included), curvature
   double cos_xi, sigma;
-  double nonholonomic;             ///< x' sin(yaw) - y' cos(yaw) [m/s]
+  double nonholonomic;  ///< x' sin(yaw) - y' cos(yaw) [m/s]
   bool on_map;
 };
 

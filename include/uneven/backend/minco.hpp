@@ -14,7 +14,9 @@ class BandedLu {
  public:
   void resize(int n, int lower, int upper);
   double& at(int i, int j) { return band_[static_cast<std::size_t>((upper_ + i - j) * n_ + j)]; }
-  double at(int i, int j) const { return band_[static_cast<std::size_t>((upper_ + i - j) * n_ + j)]; }
+  double at(int i, int j) const {
+    return band_[static_cast<std::size_t>((upper_ + i - j) * n_ + j)];
+  }
   void set_zero();
   void factorize();
   /// Solves A X = B in place (B: n x k).

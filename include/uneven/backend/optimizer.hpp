@@ -21,11 +21,11 @@ struct BackendResult {
   std::string message;
   bool has_trajectory = false;  ///< the best accepted iterate (also for kNotConverged, kInfeasible)
   Trajectory trajectory;
-  Assessment assessment;        ///< dense resampling of `trajectory`
-  int outer_iterations = 0;     ///< PHR outer iterations (AUGLAG: 1)
-  int evaluations = 0;          ///< objective evaluations
+  Assessment assessment;     ///< dense resampling of `trajectory`
+  int outer_iterations = 0;  ///< PHR outer iterations (AUGLAG: 1)
+  int evaluations = 0;       ///< objective evaluations
   double time_ms = 0.0;
-  double residual = 0.0;        ///< final normalised constraint residual at the samples
+  double residual = 0.0;  ///< final normalised constraint residual at the samples
   double cost_jerk = 0.0, cost_roughness = 0.0, total_time_s = 0.0;
 };
 

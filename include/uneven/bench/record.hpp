@@ -31,7 +31,8 @@ struct PairRecord {
   int solver_iterations = 0, solver_evaluations = 0;
   bool tracked = false;
   double tracking_error_mean_m = 0, tracking_error_max_m = 0, tracking_error_rmse_m = 0,
-         cross_track_mean_m = 0, final_position_error_m = 0, final_yaw_error_rad = 0, mpc_ms_mean = 0;
+         cross_track_mean_m = 0, final_position_error_m = 0, final_yaw_error_rad = 0,
+         mpc_ms_mean = 0;
 };
 
 /// Fills the trajectory columns of `r` from a dense assessment (and sets has_trajectory).
@@ -80,9 +81,9 @@ struct CsvTable {
   std::vector<std::vector<std::string>> rows;
   int column(const std::string& name) const;  ///< -1 when absent
 };
-/// Strict reader of unquoted CSV: a missing file is empty; a row whose field count differs is an InputError
-/// naming the file and line, except an unterminated last line (a write cut by a kill), which is
-/// dropped and reported through `dropped_partial`.
+/// Strict reader of unquoted CSV: a missing file is empty; a row whose field count differs is an
+/// InputError naming the file and line, except an unterminated last line (a write cut by a kill),
+/// which is dropped and reported through `dropped_partial`.
 CsvTable read_csv(const std::string& path, bool* dropped_partial = nullptr);
 /// Free text made safe for an unquoted CSV field (commas become ';', line breaks spaces).
 std::string csv_text(const std::string& s);

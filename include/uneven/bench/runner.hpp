@@ -14,10 +14,10 @@ struct BenchOptions {
   int jobs = -1;                  ///< -1: bench.jobs
   bool resume = false;
   int shard_index = 1, shard_count = 1;  ///< --shard K/N
-  bool save_trajectories = false;  ///< also tracking logs and map.ply (the base map at yaw 0)
-  bool plots = false;              ///< implies save_trajectories; runs scripts/plot_run.py
-  std::string ompl_log;            ///< also write the run as an OMPL benchmark log here
-  std::string command_line;       ///< for meta.yaml and the resume hint
+  bool save_trajectories = false;        ///< also tracking logs and map.ply (the base map at yaw 0)
+  bool plots = false;                    ///< implies save_trajectories; runs scripts/plot_run.py
+  std::string ompl_log;                  ///< also write the run as an OMPL benchmark log here
+  std::string command_line;              ///< for meta.yaml and the resume hint
 };
 
 /// Parses "K/N" (1 <= K <= N). Throws InputError.

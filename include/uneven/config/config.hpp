@@ -1,8 +1,8 @@
 #pragma once
 /// The resolved configuration of every stage: one struct per section of configs/default.yaml.
 ///
-/// The member defaults here are the documented defaults; configs/default.yaml states the same values
-/// with comments (a test keeps the two equal). Stages take their section by const reference.
+/// The member defaults here are the documented defaults; configs/default.yaml states the same
+/// values with comments (a test keeps the two equal). Stages take their section by const reference.
 /// Units are SI and radians throughout.
 #include <array>
 #include <cstdint>
@@ -14,10 +14,10 @@ namespace uneven::config {
 
 /// Car-like robot geometry (bicycle model at the rear axle).
 struct VehicleConfig {
-  double wheelbase_m = 0.26;            ///< rear to front axle [m]
-  double max_steer_rad = 0.5;           ///< |delta| limit [rad]
-  double max_steer_rate_radps = 1.5;    ///< |d delta / dt| limit [rad/s]
-  double steer_lag_s = 0.05;            ///< first-order steering lag time constant [s]
+  double wheelbase_m = 0.26;          ///< rear to front axle [m]
+  double max_steer_rad = 0.5;         ///< |delta| limit [rad]
+  double max_steer_rate_radps = 1.5;  ///< |d delta / dt| limit [rad/s]
+  double steer_lag_s = 0.05;          ///< first-order steering lag time constant [s]
 };
 
 /// Limits shared by traversability, front end, back end and simulator (one source of truth).
@@ -59,30 +59,35 @@ enum class StateSpaceKind { kDubins, kReedsShepp };
 /// the time limit is a safety net that yields a `timeout` outcome.
 struct FrontendConfig {
   FrontEndKind planner = FrontEndKind::kRrtStar;
-  OccupancyRule occupancy = OccupancyRule::kYawAware;  ///< kAnyYaw: the authors' rule
+  OccupancyRule occupancy = OccupancyRule::kYawAware;    ///< kAnyYaw: the authors' rule
   StateSpaceKind state_space = StateSpaceKind::kDubins;  ///< OMPL planners only
-  double reverse_penalty = 1.0;      ///< reeds_shepp: cost factor of reverse arc length (1 = shortest path)
-  bool require_standstill = true;    ///< every path pose one where the motor holds the robot still (g |sin vphi_x| <= a_lon)
-  std::uint64_t seed = 1;            ///< combined with the pair id: one RNG stream per pair
-  int max_iterations = 5000;         ///< sampling planners: iterations before "no path"
-  int refine_iterations = 0;         ///< sampling planners: iterations after the first solution
-  double time_limit_s = 10.0;        ///< safety net per query [s]
-  double range_m = 5.0;              ///< sampling planners: longest tree edge [m]
-  double goal_bias = 0.1;            ///< sampling planners: probability of sampling the goal
-  bool direct_curve = true;          ///< OMPL planners: the shortest curve start-goal, when valid, is the path
-  double endpoint_bias = 0.1;        ///< RRT*: probability of a sample on the start's or goal's heading line
-  double rewire_factor = 0.3;        ///< RRT*: scales the number of neighbours rewired
-  double check_step_cells = 0.25;    ///< motion check step, in mapping.xy_resolution cells
-  double turning_radius_factor = 1.2;  ///< front-end turning radius / the vehicle's minimum: room for a smooth trajectory to follow a Dubins path
-  bool simplify = true;              ///< greedy shortcutting of the path (deterministic)
-  int hybrid_heading_bins = 72;      ///< hybrid A*: closed-set heading bins over 2 pi
-  double hybrid_cell_m = 0.1;        ///< hybrid A*: closed-set xy cell [m]
-  double hybrid_step_m = 0.15;       ///< hybrid A*: primitive arc length [m]
-  int hybrid_steer_samples = 5;      ///< hybrid A*: steering angles in [-max, max] (odd)
+  double reverse_penalty =
+      1.0;  ///< reeds_shepp: cost factor of reverse arc length (1 = shortest path)
+  bool require_standstill = true;  ///< every path pose one where the motor holds the robot still (g
+                                   ///< |sin vphi_x| <= a_lon)
+  std::uint64_t seed = 1;          ///< combined with the pair id: one RNG stream per pair
+  int max_iterations = 5000;       ///< sampling planners: iterations before "no path"
+  int refine_iterations = 0;       ///< sampling planners: iterations after the first solution
+  double time_limit_s = 10.0;      ///< safety net per query [s]
+  double range_m = 5.0;            ///< sampling planners: longest tree edge [m]
+  double goal_bias = 0.1;          ///< sampling planners: probability of sampling the goal
+  bool direct_curve =
+      true;  ///< OMPL planners: the shortest curve start-goal, when valid, is the path
+  double endpoint_bias =
+      0.1;  ///< RRT*: probability of a sample on the start's or goal's heading line
+  double rewire_factor = 0.3;           ///< RRT*: scales the number of neighbours rewired
+  double check_step_cells = 0.25;       ///< motion check step, in mapping.xy_resolution cells
+  double turning_radius_factor = 1.2;   ///< front-end turning radius / the vehicle's minimum: room
+                                        ///< for a smooth trajectory to follow a Dubins path
+  bool simplify = true;                 ///< greedy shortcutting of the path (deterministic)
+  int hybrid_heading_bins = 72;         ///< hybrid A*: closed-set heading bins over 2 pi
+  double hybrid_cell_m = 0.1;           ///< hybrid A*: closed-set xy cell [m]
+  double hybrid_step_m = 0.15;          ///< hybrid A*: primitive arc length [m]
+  int hybrid_steer_samples = 5;         ///< hybrid A*: steering angles in [-max, max] (odd)
   double hybrid_shot_distance_m = 2.0;  ///< hybrid A*: try the Dubins shot within this [m]
   int hybrid_max_expansions = 200000;   ///< hybrid A*: node expansions before "no path"
-  double hybrid_steer_weight = 0.5;  ///< hybrid A*: cost per metre per radian of steering
-  double hybrid_sigma_weight = 10.0; ///< hybrid A*: cost per metre per unit of sigma
+  double hybrid_steer_weight = 0.5;     ///< hybrid A*: cost per metre per radian of steering
+  double hybrid_sigma_weight = 10.0;    ///< hybrid A*: cost per metre per unit of sigma
 };
 
 enum class BackendDriver { kPhr, kAuglag };
@@ -100,22 +105,24 @@ struct BackendConfig {
   BackendDriver driver = BackendDriver::kPhr;
   TerrainModel terrain_model = TerrainModel::kFull;  ///< kFlat: dynamics as on level ground
   RoughnessCost roughness_cost = RoughnessCost::kSigma;
-  int samples_per_piece = 12;        ///< constraint samples K per x-y piece (K + 1 points)
-  double weight_jerk = 1.0;          ///< weight of the jerk energy
-  double weight_roughness = 10.0;    ///< rho_ter: weight of the roughness integral
-  double weight_time = 500.0;        ///< rho_T: weight of the total time [1/s]
-  double curvature_delta = 0.0025;   ///< delta in (w^2 - kmax^2 v^2) / (kmax^2 (v^2 + delta)) [m^2/s^2]
+  int samples_per_piece = 12;      ///< constraint samples K per x-y piece (K + 1 points)
+  double weight_jerk = 1.0;        ///< weight of the jerk energy
+  double weight_roughness = 10.0;  ///< rho_ter: weight of the roughness integral
+  double weight_time = 500.0;      ///< rho_T: weight of the total time [1/s]
+  double curvature_delta =
+      0.0025;  ///< delta in (w^2 - kmax^2 v^2) / (kmax^2 (v^2 + delta)) [m^2/s^2]
   double constraint_tolerance = 1e-3;  ///< converged when every normalised residual is below
-  double phr_rho_init = 1000.0;       ///< PHR: initial penalty
-  double phr_rho_growth = 2.0;       ///< PHR: penalty factor per outer iteration
-  double phr_rho_max = 10000.0;       ///< PHR: penalty cap
-  int max_outer_iterations = 20;     ///< PHR outer iterations
-  int inner_max_evaluations = 100;   ///< L-BFGS evaluations per outer iteration (PHR)
-  int lbfgs_memory = 16;             ///< L-BFGS stored corrections
-  double inner_ftol_rel = 1e-6;      ///< PHR: L-BFGS stops when the relative change of the objective is below
-  int auglag_max_evaluations = 3000; ///< AUGLAG: total evaluations
-  int dense_refinements = 2;         ///< re-solves with twice the samples after a dense violation
-  double time_limit_s = 2.0;         ///< safety net per query [s]
+  double phr_rho_init = 1000.0;        ///< PHR: initial penalty
+  double phr_rho_growth = 2.0;         ///< PHR: penalty factor per outer iteration
+  double phr_rho_max = 10000.0;        ///< PHR: penalty cap
+  int max_outer_iterations = 20;       ///< PHR outer iterations
+  int inner_max_evaluations = 100;     ///< L-BFGS evaluations per outer iteration (PHR)
+  int lbfgs_memory = 16;               ///< L-BFGS stored corrections
+  double inner_ftol_rel =
+      1e-6;  ///< PHR: L-BFGS stops when the relative change of the objective is below
+  int auglag_max_evaluations = 3000;  ///< AUGLAG: total evaluations
+  int dense_refinements = 2;          ///< re-solves with twice the samples after a dense violation
+  double time_limit_s = 2.0;          ///< safety net per query [s]
 };
 
 enum class MpcSolver { kAdmm, kSlsqp };
@@ -123,32 +130,35 @@ enum class MpcSolver { kAdmm, kSlsqp };
 /// Tracking benchmark (DESIGN.md section 5, CONTRACT.md section 10): the simulated robot reads
 /// `vehicle` and `limits`; these keys set the controller, the integration and the metric.
 struct TrackingConfig {
-  double sim_dt_s = 0.01;            ///< control and metric period (100 Hz) [s]
-  int sim_substeps = 2;              ///< integration substeps per period [-]
-  double mpc_dt_s = 0.02;            ///< MPC prediction step [s]
-  int mpc_horizon = 30;              ///< MPC prediction steps [-]
+  double sim_dt_s = 0.01;                          ///< control and metric period (100 Hz) [s]
+  int sim_substeps = 2;                            ///< integration substeps per period [-]
+  double mpc_dt_s = 0.02;                          ///< MPC prediction step [s]
+  int mpc_horizon = 30;                            ///< MPC prediction steps [-]
   std::array<double, 3> mpc_q{100.0, 100.0, 2.0};  ///< state error weights (x, y, yaw)
-  std::array<double, 2> mpc_r{0.01, 0.01};         ///< input weights (speed, steering), from feed-forward
-  std::array<double, 2> mpc_rd{0.01, 100.0};       ///< input change weights (speed, steering)
-  double mpc_v_max_mps = 0.8;        ///< |v| bound of the controller's commands [m/s]
-  double mpc_dv_max_mps = 0.2;       ///< |change of v| per MPC step [m/s]
-  double mpc_dsteer_max_rad = 0.03;  ///< |change of steering| per MPC step [rad]
-  MpcSolver mpc_solver = MpcSolver::kAdmm;  ///< constrained QPs: admm (OSQP iteration) | slsqp (NLopt)
-  int mpc_max_iterations = 400;      ///< admm: iterations per control period [-]
-  int mpc_max_evaluations = 100;     ///< slsqp: evaluations per control period [-]
-  double speed_gain_per_s = 10.0;    ///< robot's speed loop: acceleration per m/s of speed error [1/s]
-  double settle_s = 1.0;             ///< the metric runs this long after the trajectory ends [s]
-  double divergence_m = 1.0;         ///< error beyond this stops the run as tracking_diverged [m]
-  double noise_position_m = 0.0;     ///< localisation noise, standard deviation [m]
-  double noise_yaw_rad = 0.0;        ///< localisation noise, standard deviation [rad]
-  double noise_speed_mps = 0.0;      ///< actuator noise on the speed command, standard deviation [m/s]
-  double noise_steer_rad = 0.0;      ///< actuator noise on the steering command, standard deviation [rad]
-  std::uint64_t seed = 1;            ///< noise stream, combined with the pair id
+  std::array<double, 2> mpc_r{0.01, 0.01};  ///< input weights (speed, steering), from feed-forward
+  std::array<double, 2> mpc_rd{0.01, 100.0};  ///< input change weights (speed, steering)
+  double mpc_v_max_mps = 0.8;                 ///< |v| bound of the controller's commands [m/s]
+  double mpc_dv_max_mps = 0.2;                ///< |change of v| per MPC step [m/s]
+  double mpc_dsteer_max_rad = 0.03;           ///< |change of steering| per MPC step [rad]
+  MpcSolver mpc_solver =
+      MpcSolver::kAdmm;           ///< constrained QPs: admm (OSQP iteration) | slsqp (NLopt)
+  int mpc_max_iterations = 400;   ///< admm: iterations per control period [-]
+  int mpc_max_evaluations = 100;  ///< slsqp: evaluations per control period [-]
+  double speed_gain_per_s =
+      10.0;                       ///< robot's speed loop: acceleration per m/s of speed error [1/s]
+  double settle_s = 1.0;          ///< the metric runs this long after the trajectory ends [s]
+  double divergence_m = 1.0;      ///< error beyond this stops the run as tracking_diverged [m]
+  double noise_position_m = 0.0;  ///< localisation noise, standard deviation [m]
+  double noise_yaw_rad = 0.0;     ///< localisation noise, standard deviation [rad]
+  double noise_speed_mps = 0.0;   ///< actuator noise on the speed command, standard deviation [m/s]
+  double noise_steer_rad =
+      0.0;                 ///< actuator noise on the steering command, standard deviation [rad]
+  std::uint64_t seed = 1;  ///< noise stream, combined with the pair id
 };
 
 /// Batch settings.
 struct BenchConfig {
-  int jobs = 0;  ///< worker threads; 0 = all cores
+  int jobs = 0;                  ///< worker threads; 0 = all cores
   double pair_timeout_s = 60.0;  ///< wall-clock safety net per pair (planning + tracking) [s]
 };
 

@@ -1,8 +1,9 @@
 #pragma once
 /// Strict loading of configuration files and `--set` overrides.
 ///
-/// Every leaf of a file is a `section.key` of configs/default.yaml; an unknown key, a duplicate key,
-/// a wrong type or an out-of-range value throws InputError with "file:line:col: key: expected ...".
+/// Every leaf of a file is a `section.key` of configs/default.yaml; an unknown key, a duplicate
+/// key, a wrong type or an out-of-range value throws InputError with "file:line:col: key: expected
+/// ...".
 #include <cstdint>
 #include <string>
 #include <vector>

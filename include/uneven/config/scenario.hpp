@@ -13,11 +13,11 @@ namespace uneven::config {
 struct PairSource {
   enum class Kind { kNone, kList, kFile, kRandom };
   Kind kind = Kind::kNone;
-  std::vector<PosePair> list;    ///< kList, and kFile once read
-  std::string file;              ///< kFile: resolved path of the CSV
-  int count = 0;                 ///< kRandom: number of pairs
-  std::uint64_t seed = 1;        ///< kRandom: RNG seed
-  double min_distance_m = 3.0;   ///< kRandom: minimum start-goal distance [m]
+  std::vector<PosePair> list;   ///< kList, and kFile once read
+  std::string file;             ///< kFile: resolved path of the CSV
+  int count = 0;                ///< kRandom: number of pairs
+  std::uint64_t seed = 1;       ///< kRandom: RNG seed
+  double min_distance_m = 3.0;  ///< kRandom: minimum start-goal distance [m]
 };
 
 /// One configuration of a sweep: a name and the keys it sets over the scenario's configuration.
@@ -28,11 +28,11 @@ struct Variant {
 };
 
 struct Scenario {
-  std::string path;          ///< the scenario file as given
-  std::string name;          ///< `name:`, default the file stem
-  std::string terrain;       ///< resolved terrain cloud path
-  std::string base_config;   ///< the configuration file applied under the scenario's overrides
-  Config config;             ///< fully resolved and validated
+  std::string path;         ///< the scenario file as given
+  std::string name;         ///< `name:`, default the file stem
+  std::string terrain;      ///< resolved terrain cloud path
+  std::string base_config;  ///< the configuration file applied under the scenario's overrides
+  Config config;            ///< fully resolved and validated
   PairSource pairs;
   /// `variants:` (a list of {name, set: {KEY: VALUE}}) and/or `grid:` ({KEY: [v1, v2, ...]}, the
   /// cartesian product, combined with each listed variant). Without either: one variant

@@ -9,9 +9,9 @@ namespace uneven {
 
 /// Planar kinematics at one instant: what the terrain-coupled quantities are computed from.
 struct KinematicSample {
-  double t, x, y, yaw;     ///< [s, m, m, rad], yaw unwrapped
-  double vx, vy, ax, ay;   ///< world-frame velocity and acceleration [m/s, m/s^2]
-  double yaw_rate;         ///< [rad/s]
+  double t, x, y, yaw;    ///< [s, m, m, rad], yaw unwrapped
+  double vx, vy, ax, ay;  ///< world-frame velocity and acceleration [m/s, m/s^2]
+  double yaw_rate;        ///< [rad/s]
 };
 
 /// Exact derivatives of the polynomials every `dt` seconds and at the end.

@@ -18,21 +18,36 @@ enum class PlanStatus {
 };
 
 /// Every status, in the order of the enum (summary columns, enum tables).
-constexpr PlanStatus kAllStatuses[] = {PlanStatus::kOk,           PlanStatus::kInvalidStart, PlanStatus::kInvalidGoal,
-                                       PlanStatus::kNoPath,       PlanStatus::kNotConverged, PlanStatus::kInfeasible,
-                                       PlanStatus::kTrackingDiverged, PlanStatus::kTimeout,  PlanStatus::kError};
+constexpr PlanStatus kAllStatuses[] = {PlanStatus::kOk,
+                                       PlanStatus::kInvalidStart,
+                                       PlanStatus::kInvalidGoal,
+                                       PlanStatus::kNoPath,
+                                       PlanStatus::kNotConverged,
+                                       PlanStatus::kInfeasible,
+                                       PlanStatus::kTrackingDiverged,
+                                       PlanStatus::kTimeout,
+                                       PlanStatus::kError};
 
 inline const char* status_name(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kOk: return "ok";
-    case PlanStatus::kInvalidStart: return "invalid_start";
-    case PlanStatus::kInvalidGoal: return "invalid_goal";
-    case PlanStatus::kNoPath: return "no_path";
-    case PlanStatus::kNotConverged: return "not_converged";
-    case PlanStatus::kInfeasible: return "infeasible";
-    case PlanStatus::kTrackingDiverged: return "tracking_diverged";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kError: return "error";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kInvalidStart:
+      return "invalid_start";
+    case PlanStatus::kInvalidGoal:
+      return "invalid_goal";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kNotConverged:
+      return "not_converged";
+    case PlanStatus::kInfeasible:
+      return "infeasible";
+    case PlanStatus::kTrackingDiverged:
+      return "tracking_diverged";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kError:
+      return "error";
   }
   return "error";
 }

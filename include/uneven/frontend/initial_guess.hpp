@@ -18,7 +18,8 @@ InitialGuess make_initial_guess(const Path& path, const config::BackendConfig& b
 /// limits.a_lon_mps2, sqrt(5.77 L / (a_lon / 2)): the mean-speed rule alone would ask 30 m/s^2 of
 /// a 3 cm manoeuvre, a start L-BFGS cannot leave. A forward-only path gives the single guess of
 /// make_initial_guess.
-std::vector<InitialGuess> make_initial_guesses(const Path& path, const config::BackendConfig& backend,
+std::vector<InitialGuess> make_initial_guesses(const Path& path,
+                                               const config::BackendConfig& backend,
                                                const config::LimitsConfig& limits);
 
 }  // namespace uneven::frontend

@@ -58,7 +58,7 @@ struct ObtainOptions {
 struct ObtainReport {
   bool built = false;
   std::string cache_path;
-  std::string identity;       ///< hex identity hash
+  std::string identity;  ///< hex identity hash
   std::string terrain_format;
   std::size_t points_in_file = 0, points_used = 0, dropped_nonfinite = 0;
   double cloud_seconds = 0.0;  ///< load, preprocess and hash

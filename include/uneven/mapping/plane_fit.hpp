@@ -15,7 +15,7 @@ struct PlaneFit {
   double z = 0.0;      ///< mean height of the points of the last ellipsoid [m]
   double sigma = 0.0;  ///< sigma_scale * l0 / (l0 + l1 + l2); 1 for a degenerate (1-point) fit
   double a = 0.0, b = 0.0, c = 1.0;  ///< unit body normal, c >= 0
-  int points = 0;      ///< points in the last ellipsoid
+  int points = 0;                    ///< points in the last ellipsoid
   bool unknown = false;  ///< too few points: values are the flat default at the query height
 };
 
@@ -23,7 +23,7 @@ struct PlaneFit {
 struct FitWorkspace {
   std::vector<float> dx, dy, dz;  ///< candidate points relative to the column centre
   std::vector<float> mask;
-  double cx = 0.0, cy = 0.0;      ///< column centre the candidates are relative to
+  double cx = 0.0, cy = 0.0;  ///< column centre the candidates are relative to
 };
 
 /// Fits with the parameters of `m`. Thread-safe with one workspace per thread.

@@ -51,7 +51,7 @@ struct CellValue {
 /// Why a cell has no plane fit.
 enum CellFlag : std::uint8_t {
   kFitted = 0,
-  kUnknown = 1,     ///< fewer than mapping.min_points points (or a rank-deficient fit)
+  kUnknown = 1,  ///< fewer than mapping.min_points points (or a rank-deficient fit)
 };
 
 /// A contiguous view of cells or flags.

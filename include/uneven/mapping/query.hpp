@@ -14,7 +14,7 @@ namespace uneven::mapping {
 /// respect to (x [m], y [m], yaw [rad]). Angles: phi_* between a body axis and its horizontal
 /// heading, vphi_* the elevation of a body axis above the horizontal plane, xi the inclination.
 struct TerrainSample {
-  double z = 0.0, sigma = 0.0;      ///< height [m], roughness [-]
+  double z = 0.0, sigma = 0.0;       ///< height [m], roughness [-]
   double a = 0.0, b = 0.0, c = 1.0;  ///< unit body normal z_b
   double cos_phi_x = 1.0, cos_phi_y = 1.0;
   double sin_vphi_x = 0.0, sin_vphi_y = 0.0;
@@ -45,7 +45,8 @@ class TerrainMap {
   /// untouched, when (x, y) is off the map or not finite.
   bool sample(double x, double y, double yaw, TerrainSample& out) const;
   /// The same with cos(yaw) and sin(yaw) given.
-  bool sample(double x, double y, double yaw, double cos_yaw, double sin_yaw, TerrainSample& out) const;
+  bool sample(double x, double y, double yaw, double cos_yaw, double sin_yaw,
+              TerrainSample& out) const;
 
   /// The back end's traversability constraints on the interpolated values at the pose:
   /// sigma <= sigma_max and c >= c_min (only the channels they need; no gradients), and with
@@ -73,7 +74,7 @@ class TerrainMap {
 
   struct Fractions {
     double free = 0.0, occupied = 0.0, unknown = 0.0;  ///< over all cells
-    double free_columns = 0.0;  ///< xy cells free at every yaw
+    double free_columns = 0.0;                         ///< xy cells free at every yaw
   };
   Fractions fractions() const;
 
@@ -86,7 +87,7 @@ class TerrainMap {
   PoseMap map_;
   config::LimitsConfig limits_;
   config::UnknownPolicy unknown_;
-  std::vector<std::uint8_t> occupancy_;      // per cell, 1 = blocked
+  std::vector<std::uint8_t> occupancy_;       // per cell, 1 = blocked
   std::vector<std::uint8_t> column_blocked_;  // per (ix, iy)
 };
 

@@ -42,7 +42,7 @@ struct PreprocessReport {
 /// Crop box, then voxel-grid centroids (mapping.crop_box, mapping.voxel_leaf_m), as the authors
 /// preprocess. Throws InputError (naming `source`) when nothing is left or no point lies inside
 /// mapping.bounds, and when the voxel grid would overflow PCL's index range.
-Cloud preprocess(const Cloud& cloud, const config::MappingConfig& mapping, const std::string& source,
-                 PreprocessReport* report = nullptr);
+Cloud preprocess(const Cloud& cloud, const config::MappingConfig& mapping,
+                 const std::string& source, PreprocessReport* report = nullptr);
 
 }  // namespace uneven::terrain

@@ -13,9 +13,9 @@ enum class SceneKind { kHills, kCrater, kRamps, kRough, kPlane };
 struct SceneOptions {
   SceneKind kind = SceneKind::kHills;
   std::uint64_t seed = 1;
-  double size_m = 10.5;     ///< edge of the square, centred at the origin [m]
-  double density = 400.0;   ///< points per square metre [1/m^2]
-  double tilt_rad = 0.0;    ///< plane: slope angle about the y axis (z rises with x) [rad]
+  double size_m = 10.5;    ///< edge of the square, centred at the origin [m]
+  double density = 400.0;  ///< points per square metre [1/m^2]
+  double tilt_rad = 0.0;   ///< plane: slope angle about the y axis (z rises with x) [rad]
 };
 
 /// Parses "hills", "crater", ...; throws InputError listing the kinds.
@@ -33,7 +33,9 @@ class SceneSurface {
   double gravel(double x, double y) const;
 
  private:
-  struct Bump { double x, y, h, w; };
+  struct Bump {
+    double x, y, h, w;
+  };
   SceneOptions options_;
   std::vector<Bump> bumps_;
 };

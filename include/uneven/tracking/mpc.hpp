@@ -9,9 +9,8 @@
 /// |v|, |steer| and of their change per step, warm-started from the previous period; or `slsqp`,
 /// NLopt's SLSQP with the box bounds and the change bounds as linear inequalities (measured about
 /// 20x slower per constrained QP, README "Tracking").
-#include <memory>
-
 #include <Eigen/Core>
+#include <memory>
 
 #include "uneven/config/config.hpp"
 #include "uneven/tracking/reference.hpp"

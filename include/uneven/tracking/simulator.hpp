@@ -42,7 +42,7 @@ struct Contact {
   double sin_vphi_x = 0.0;  ///< sine of the pitch of the body x axis (> 0 nose up)
   double cos_xi = 1.0;      ///< cosine of the inclination
   double sigma = 0.0;
-  bool known = true;        ///< false: too few points under the pose (flat ground assumed)
+  bool known = true;  ///< false: too few points under the pose (flat ground assumed)
 };
 
 /// What the drive receives: motor acceleration and steering setpoint.

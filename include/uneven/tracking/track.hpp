@@ -22,14 +22,14 @@ struct TrackingResult {
   PlanStatus status = PlanStatus::kOk;  ///< kOk, kTrackingDiverged or kTimeout
   std::string message;
   double error_mean_m = 0.0, error_rmse_m = 0.0, error_max_m = 0.0;  ///< time-indexed, 100 Hz
-  double cross_track_mean_m = 0.0;   ///< distance to the reference path, mean over the ticks run
+  double cross_track_mean_m = 0.0;  ///< distance to the reference path, mean over the ticks run
   double final_position_error_m = 0.0, final_yaw_error_rad = 0.0;  ///< at the last tick
-  int ticks = 0;                     ///< control periods simulated (fewer after divergence)
-  int unknown_contacts = 0;          ///< contact evaluations without ground (flat assumed)
+  int ticks = 0;             ///< control periods simulated (fewer after divergence)
+  int unknown_contacts = 0;  ///< contact evaluations without ground (flat assumed)
   long mpc_constrained = 0, mpc_failures = 0;
   double mpc_ms_mean = 0.0, mpc_ms_max = 0.0;  ///< controller solve time per period
   double wall_s = 0.0, simulated_s = 0.0;
-  std::vector<TrackSample> log;      ///< every control period, when asked for
+  std::vector<TrackSample> log;  ///< every control period, when asked for
 };
 
 /// Drives from the reference's start pose (at its start speed and steering) from t = 0 to the
