@@ -144,16 +144,25 @@ add_library(uneven_tracking
 target_link_libraries(uneven_tracking PUBLIC uneven_mapping uneven_core uneven_config
                       PRIVATE uneven_warnings NLopt::nlopt)
 
-add_library(uneven_planner src/planner/plan_pair.cpp)
-target_link_libraries(uneven_planner PUBLIC uneven_frontend uneven_backend PRIVATE uneven_warnings)
+# Metrics: the per-pair record, runs.csv/summary.csv and the per-pair output files.
+add_library(uneven_metrics src/metrics/record.cpp src/metrics/summary.cpp)
+target_link_libraries(uneven_metrics PUBLIC uneven_backend uneven_tracking uneven_mapping uneven_core
+                      PRIVATE uneven_warnings)
 
-add_library(uneven_bench src/bench/record.cpp src/bench/summary.cpp src/bench/runner.cpp)
-target_link_libraries(uneven_bench PUBLIC uneven_planner uneven_tracking
+# Pipeline: the world of a scenario, and one pair through every stage.
+add_library(uneven_pipeline src/pipeline/world.cpp src/pipeline/plan_pair.cpp
+            src/pipeline/evaluate.cpp)
+target_link_libraries(uneven_pipeline PUBLIC uneven_metrics uneven_frontend uneven_backend
+                      uneven_tracking PRIVATE uneven_warnings)
+
+# Bench: batches (tasks, threads, resume, shards, results folder), merge and the check gate.
+add_library(uneven_bench src/bench/runner.cpp src/bench/check.cpp)
+target_link_libraries(uneven_bench PUBLIC uneven_pipeline
                       PRIVATE uneven_warnings yaml-cpp Threads::Threads)
 target_compile_definitions(uneven_bench PRIVATE UNEVEN_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 
 add_executable(uneven src/cli/main.cpp src/cli/commands.cpp)
-target_link_libraries(uneven PRIVATE uneven_bench uneven_planner uneven_tracking uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
+target_link_libraries(uneven PRIVATE uneven_bench uneven_pipeline uneven_metrics uneven_tracking uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
                       uneven_warnings CLI11::CLI11 Threads::Threads)
 set_target_properties(uneven PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
@@ -175,10 +184,10 @@ endif()
 # Benchmarks, run on demand (scripts/), not part of the test suite.
 if(UNEVEN_BUILD_BENCHMARKS)
   add_executable(bench_frontend tests/bench/bench_frontend.cpp)
-  target_link_libraries(bench_frontend PRIVATE uneven_backend uneven_frontend uneven_mapping uneven_config uneven_core
+  target_link_libraries(bench_frontend PRIVATE uneven_pipeline uneven_backend uneven_frontend uneven_mapping uneven_config uneven_core
                         uneven_warnings)
 
   add_executable(bench_planner tests/bench/bench_planner.cpp)
-  target_link_libraries(bench_planner PRIVATE uneven_planner uneven_mapping uneven_config uneven_core
+  target_link_libraries(bench_planner PRIVATE uneven_pipeline uneven_mapping uneven_config uneven_core
                         uneven_warnings)
 endif()

@@ -20,8 +20,6 @@
 #include <set>
 #include <thread>
 
-#include "uneven/bench/record.hpp"
-#include "uneven/bench/summary.hpp"
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/error.hpp"
@@ -30,11 +28,17 @@
 #include "uneven/core/text.hpp"
 #include "uneven/core/version.hpp"
 #include "uneven/frontend/front_end.hpp"
-#include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/components.hpp"
+#include "uneven/metrics/record.hpp"
+#include "uneven/metrics/summary.hpp"
+#include "uneven/pipeline/evaluate.hpp"
+#include "uneven/pipeline/world.hpp"
 
 namespace uneven::bench {
 namespace fs = std::filesystem;
+using metrics::CsvTable;
+using metrics::PairRecord;
+using metrics::read_csv;
 namespace {
 
 std::atomic<bool> g_interrupted{false};
@@ -91,13 +95,10 @@ std::string yaml_quote(const std::string& s) {
   return out + "\"";
 }
 
-/// The map and ground of one mapping configuration (variants that only change the planner
-/// share them).
+/// The world of one mapping configuration (variants that only change the planner share it).
 struct MapBundle {
   std::string signature;
-  std::unique_ptr<mapping::TerrainMap> map;
-  std::unique_ptr<tracking::Ground> ground;
-  std::string identity, cache_path;
+  std::unique_ptr<pipeline::World> world;
 };
 
 std::string mapping_signature(const config::Config& c) {
@@ -193,18 +194,21 @@ void write_report(const std::string& dir, const CsvTable& summary, const std::st
   s += "Written by `uneven bench` on " + now_text() + " (commit " + git_commit() +
        "). Definitions: README, \"Metrics\".\n\n";
   s += "## Outcomes\n\n" +
-       markdown_table(summary,
-                      {"variant", "pairs", "success_rate", "plan_success_rate", "ok", "no_path",
-                       "not_converged", "infeasible", "tracking_diverged", "timeout", "error"}) +
+       metrics::markdown_table(
+           summary, {"variant", "pairs", "success_rate", "plan_success_rate", "ok", "no_path",
+                     "not_converged", "infeasible", "tracking_diverged", "timeout", "error"}) +
        "\n## Planning time (ok pairs) [ms]\n\n" +
-       markdown_table(summary, {"variant", "plan_ms_mean", "plan_ms_median", "plan_ms_p95",
+       metrics::markdown_table(summary,
+                               {"variant", "plan_ms_mean", "plan_ms_median", "plan_ms_p95",
                                 "front_end_ms_mean", "back_end_ms_mean", "plan_ms_mean_all"}) +
        "\n## Tracking simulation\n\n" +
-       markdown_table(summary, {"variant", "track_ms_mean", "track_realtime_factor_median"}) +
+       metrics::markdown_table(summary,
+                               {"variant", "track_ms_mean", "track_realtime_factor_median"}) +
        "\n## Trajectory quality\n\n" +
-       markdown_table(summary, {"variant", "kappa_mean", "tracking_error_mean_m",
-                                "tracking_error_p95_m", "max_rel_violation_max", "common_pairs",
-                                "kappa_mean_common", "tracking_error_mean_common_m"}) +
+       metrics::markdown_table(
+           summary, {"variant", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
+                     "max_rel_violation_max", "common_pairs", "kappa_mean_common",
+                     "tracking_error_mean_common_m"}) +
        "\nFiles: `runs.csv` (one row per pair and variant), `summary.csv`, `pairs.csv`, "
        "`config.yaml`, "
        "`variants.yaml`, `meta.yaml`.\n" +
@@ -216,8 +220,8 @@ void finish_folder(const std::string& dir, const std::vector<std::string>& names
                    const std::string& scenario) {
   const CsvTable runs = read_csv(dir + "/runs.csv");
   const config::Config config = config::load_config(dir + "/config.yaml", {});
-  const CsvTable summary = summarize(runs, names, config.tracking.settle_s);
-  write_csv(dir + "/summary.csv", summary);
+  const CsvTable summary = metrics::summarize(runs, names, config.tracking.settle_s);
+  metrics::write_csv(dir + "/summary.csv", summary);
   write_report(dir, summary, scenario);
 }
 
@@ -322,16 +326,10 @@ int run_bench(const BenchOptions& o) {
       if (m->signature == sig) return *m;
     auto m = std::make_unique<MapBundle>();
     m->signature = sig;
-    mapping::ObtainOptions oo;
-    oo.jobs = jobs;
-    mapping::ObtainReport rep;
-    std::vector<Point3> points;
-    mapping::PoseMap pm = mapping::obtain_map(sc.terrain, c, oo, &rep, &points);
-    m->map =
-        std::make_unique<mapping::TerrainMap>(std::move(pm), c.limits, c.mapping.unknown_policy);
-    m->ground = std::make_unique<tracking::Ground>(points, c.mapping);
-    m->identity = rep.identity;
-    m->cache_path = rep.cache_path;
+    pipeline::WorldOptions wo;
+    wo.jobs = jobs;
+    m->world = std::make_unique<pipeline::World>(sc.terrain, c, wo);
+    const mapping::ObtainReport& rep = m->world->report();
     log::info("map          " + std::string(rep.built ? "built" : "loaded") + " " + rep.cache_path);
     maps.push_back(std::move(m));
     return *maps.back();
@@ -340,20 +338,7 @@ int run_bench(const BenchOptions& o) {
   std::vector<const MapBundle*> variant_maps;
   for (const auto& v : sc.variants) variant_maps.push_back(&map_for(v.config));
 
-  std::vector<PosePair> pairs;
-  switch (sc.pairs.kind) {
-    case config::PairSource::Kind::kRandom:
-      pairs = mapping::draw_random_pairs(*base.map, sc.pairs.count, sc.pairs.seed,
-                                         sc.pairs.min_distance_m, sc.path);
-      break;
-    case config::PairSource::Kind::kList:
-    case config::PairSource::Kind::kFile:
-      pairs = sc.pairs.list;
-      break;
-    case config::PairSource::Kind::kNone:
-      throw InputError(sc.path + ": the scenario has no pairs (add pairs: list, file or random)");
-  }
-  if (pairs.empty()) throw InputError(sc.path + ": the scenario's pair list is empty");
+  const std::vector<PosePair> pairs = pipeline::scenario_pairs(sc, *base.world);
 
   // The folder: fresh, or resumed when it holds the same configuration.
   const std::string config_text = config::to_yaml(sc.config);
@@ -385,7 +370,7 @@ int run_bench(const BenchOptions& o) {
       log::warn(runs_path +
                 ": dropped an incomplete last row (the previous run was killed while writing it)");
     }
-    if (!runs.rows.empty() && runs.header != record_columns())
+    if (!runs.rows.empty() && runs.header != metrics::record_columns())
       throw InputError("--resume: " + runs_path + " has other columns than this version writes");
     const int cv = runs.column("variant"), cp = runs.column("pair_id");
     for (const auto& r : runs.rows)
@@ -407,7 +392,7 @@ int run_bench(const BenchOptions& o) {
   if (save_trajectories) {
     fs::create_directories(dir + "/trajectories");
     fs::create_directories(dir + "/tracking");
-    mapping::export_ply(*base.map, 0.0, dir + "/map.ply");
+    mapping::export_ply(base.world->map(), 0.0, dir + "/map.ply");
   }
   const std::string started = now_text();
   auto write_meta = [&](const std::string& ended, bool interrupted) {
@@ -426,8 +411,8 @@ int run_bench(const BenchOptions& o) {
         "\ncaches:\n";
     for (std::size_t i = 0; i < sc.variants.size(); ++i)
       m += "  - variant: " + yaml_quote(sc.variants[i].name) +
-           "\n    identity: " + variant_maps[i]->identity +
-           "\n    path: " + yaml_quote(variant_maps[i]->cache_path) + "\n";
+           "\n    identity: " + variant_maps[i]->world->report().identity +
+           "\n    path: " + yaml_quote(variant_maps[i]->world->report().cache_path) + "\n";
     write_file(dir + "/meta.yaml", m);
   };
   write_meta("", false);
@@ -454,7 +439,7 @@ int run_bench(const BenchOptions& o) {
   if (!runs) throw RunError(runs_path + ": cannot open for writing");
   if (std::ftell(runs) == 0) {
     std::string header;
-    for (const auto& c : record_columns()) header += (header.empty() ? "" : ",") + c;
+    for (const auto& c : metrics::record_columns()) header += (header.empty() ? "" : ",") + c;
     header += "\n";
     std::fputs(header.c_str(), runs);
     std::fflush(runs);
@@ -483,28 +468,30 @@ int run_bench(const BenchOptions& o) {
       const Task& t = tasks[i];
       const config::Variant& v = sc.variants[t.variant];
       const MapBundle& m = *variant_maps[t.variant];
-      PairRecord rec;
-      PairOutputs outputs;
-      outputs.keep = save_trajectories;
+      pipeline::PairOutcome outcome;
+      PairRecord& rec = outcome.record;
       try {
         auto& fe = front_ends[t.variant];
-        if (!fe) fe = frontend::make_front_end(v.config, *m.map);
-        rec = evaluate_pair({*m.map, *m.ground, v.config, *fe}, *t.pair, v.name,
-                            v.config.bench.pair_timeout_s, &outputs);
+        if (!fe) fe = frontend::make_front_end(v.config, m.world->map());
+        pipeline::PairOptions po;
+        po.variant = v.name;
+        po.deadline_s = v.config.bench.pair_timeout_s;
+        po.keep_outputs = save_trajectories;
+        outcome = pipeline::evaluate_pair(*m.world, v.config, *fe, *t.pair, po);
       } catch (const std::exception& e) {
-        rec = PairRecord{};
+        outcome = pipeline::PairOutcome{};
         rec.variant = v.name;
         rec.pair = *t.pair;
         rec.status = PlanStatus::kError;
         rec.message = std::string("unexpected error: ") + e.what();
       }
-      if (save_trajectories && outputs.trajectory) {
+      if (save_trajectories && outcome.trajectory) {
         try {
           write_file(dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id),
-                     trajectory_csv(*outputs.trajectory, *m.map));
-          if (!outputs.tracking.log.empty())
+                     metrics::trajectory_csv(*outcome.trajectory, m.world->map()));
+          if (!outcome.tracking.log.empty())
             write_file(dir + "/tracking/" + trajectory_name(t.variant, t.pair->id),
-                       tracking_csv(outputs.tracking));
+                       metrics::tracking_csv(outcome.tracking));
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(write_mutex);
           if (write_error.empty()) write_error = e.what();
@@ -512,7 +499,7 @@ int run_bench(const BenchOptions& o) {
         }
       }
       if (rec.status != PlanStatus::kOk) ++not_ok;
-      const std::string line = to_csv_row(rec);
+      const std::string line = metrics::to_csv_row(rec);
       {
         std::lock_guard<std::mutex> lock(write_mutex);
         if (std::fputs(line.c_str(), runs) < 0 || std::fflush(runs) != 0) {
@@ -562,9 +549,10 @@ int run_bench(const BenchOptions& o) {
     finish_folder(dir, names, sc.name);  // report.md with the figure links
   }
   const CsvTable summary = read_csv(dir + "/summary.csv");
-  std::printf("%s", markdown_table(summary, {"variant", "pairs", "success_rate", "plan_ms_mean",
-                                             "plan_ms_p95", "kappa_mean", "tracking_error_mean_m"})
-                        .c_str());
+  std::printf(
+      "%s", metrics::markdown_table(summary, {"variant", "pairs", "success_rate", "plan_ms_mean",
+                                              "plan_ms_p95", "kappa_mean", "tracking_error_mean_m"})
+                .c_str());
   return 0;
 }
 
@@ -608,7 +596,7 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
       merged.rows.push_back(r);
     }
   }
-  if (merged.header.empty()) merged.header = record_columns();
+  if (merged.header.empty()) merged.header = metrics::record_columns();
   const std::vector<std::string> names = variant_names(dirs[0] + "/variants.yaml");
   const int cv = merged.column("variant"), cp = merged.column("pair_id");
   auto rank = [&](const std::string& v) {
@@ -629,7 +617,7 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
   write_file(out + "/config.yaml", config_text);
   write_file(out + "/variants.yaml", variants_text);
   write_file(out + "/pairs.csv", pairs_csv_text);
-  write_csv(out + "/runs.csv", merged);
+  metrics::write_csv(out + "/runs.csv", merged);
   std::string meta = "merged_from:\n";
   for (const auto& d : dirs) meta += "  - " + yaml_quote(d) + "\n";
   meta += "merged_at: " + now_text() + "\ngit_commit: " + yaml_quote(git_commit()) + "\n";

@@ -9,7 +9,6 @@
 #include <fstream>
 
 #include "uneven/backend/assess.hpp"
-#include "uneven/bench/record.hpp"
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/csv.hpp"
@@ -22,6 +21,9 @@
 #include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/components.hpp"
 #include "uneven/mapping/query.hpp"
+#include "uneven/metrics/record.hpp"
+#include "uneven/pipeline/evaluate.hpp"
+#include "uneven/pipeline/world.hpp"
 #include "uneven/terrain/scene.hpp"
 #include "uneven/tracking/reference.hpp"
 #include "uneven/tracking/simulator.hpp"
@@ -85,14 +87,14 @@ int run_map(const CommonOptions& common, const MapOptions& o) {
   } else {
     cfg = config::load_config(common.config_file, common.sets);
   }
-  mapping::ObtainOptions opt;
-  opt.cache_path = o.cache;
-  opt.rebuild = o.rebuild;
-  opt.no_rebuild = o.no_rebuild;
-  opt.jobs = o.jobs >= 0 ? o.jobs : cfg.bench.jobs;
-  mapping::ObtainReport rep;
-  mapping::PoseMap pm = mapping::obtain_map(terrain, cfg, opt, &rep);
-  const mapping::TerrainMap map(std::move(pm), cfg.limits, cfg.mapping.unknown_policy);
+  pipeline::WorldOptions wo;
+  wo.cache_path = o.cache;
+  wo.rebuild = o.rebuild;
+  wo.no_rebuild = o.no_rebuild;
+  wo.jobs = o.jobs >= 0 ? o.jobs : cfg.bench.jobs;
+  const pipeline::World world(terrain, cfg, wo);
+  const mapping::TerrainMap& map = world.map();
+  const mapping::ObtainReport& rep = world.report();
   const auto& g = map.spec();
   const auto fr = map.fractions();
   std::printf("terrain      %s (%s, %zu points, %zu used after preprocessing)\n", terrain.c_str(),
@@ -188,10 +190,10 @@ void write_text(const std::string& path, const std::string& text) {
   if (!out) throw RunError(path + ": write failed (disk full?)");
 }
 
-void write_metrics(const std::string& path, const bench::PairRecord& r) {
+void write_metrics(const std::string& path, const metrics::PairRecord& r) {
   std::string header;
-  for (const auto& c : bench::record_columns()) header += (header.empty() ? "" : ",") + c;
-  write_text(path, header + "\n" + bench::to_csv_row(r));
+  for (const auto& c : metrics::record_columns()) header += (header.empty() ? "" : ",") + c;
+  write_text(path, header + "\n" + metrics::to_csv_row(r));
 }
 
 void print_tracking(const tracking::TrackingResult& tr) {
@@ -232,18 +234,14 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
       if (p.x < b[0] || p.x > b[1] || p.y < b[2] || p.y > b[3])
         throw InputError(std::string("uneven plan: ") + name + " " + outside_map(p.x, p.y, b));
   }
-  mapping::ObtainOptions oo;
-  oo.jobs = sc.config.bench.jobs;
-  std::vector<Point3> points;
-  mapping::PoseMap pm = mapping::obtain_map(sc.terrain, sc.config, oo, nullptr, &points);
-  const mapping::TerrainMap map(std::move(pm), sc.config.limits, sc.config.mapping.unknown_policy);
+  pipeline::WorldOptions wo;
+  wo.jobs = sc.config.bench.jobs;
+  const pipeline::World world(sc.terrain, sc.config, wo);
+  const mapping::TerrainMap& map = world.map();
   if (!explicit_pose) {
-    std::vector<PosePair> pairs = sc.pairs.list;
-    if (sc.pairs.kind == config::PairSource::Kind::kRandom)
-      pairs = mapping::draw_random_pairs(map, sc.pairs.count, sc.pairs.seed,
-                                         sc.pairs.min_distance_m, sc.path);
-    if (pairs.empty())
+    if (sc.pairs.kind == config::PairSource::Kind::kNone)
       throw InputError(sc.path + ": the scenario has no pairs; give --start and --goal");
+    const std::vector<PosePair> pairs = pipeline::scenario_pairs(sc, world);
     const int want = o.pair >= 0 ? o.pair : 0;
     const auto it = std::find_if(pairs.begin(), pairs.end(),
                                  [want](const PosePair& p) { return p.id == want; });
@@ -252,12 +250,12 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
                        ": the scenario has pairs 0.." + std::to_string(pairs.back().id));
     pair = *it;
   }
-  const tracking::Ground ground(points, sc.config.mapping);
   const auto fe = frontend::make_front_end(sc.config, map);
-  bench::PairOutputs outputs;
-  outputs.keep = true;
-  const bench::PairRecord r = bench::evaluate_pair({map, ground, sc.config, *fe}, pair, "default",
-                                                   sc.config.bench.pair_timeout_s, &outputs);
+  pipeline::PairOptions po;
+  po.deadline_s = sc.config.bench.pair_timeout_s;
+  po.keep_outputs = true;
+  const pipeline::PairOutcome outputs = pipeline::evaluate_pair(world, sc.config, *fe, pair, po);
+  const metrics::PairRecord& r = outputs.record;
 
   const std::string dir =
       o.out.empty() ? "results/runs/" + sc.name + "-plan-" + timestamp() : o.out;
@@ -273,8 +271,8 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
     write_text(dir + "/path.csv", text);
   }
   if (outputs.trajectory)
-    write_text(dir + "/trajectory.csv", bench::trajectory_csv(*outputs.trajectory, map));
-  if (r.tracked) write_text(dir + "/tracking.csv", bench::tracking_csv(outputs.tracking));
+    write_text(dir + "/trajectory.csv", metrics::trajectory_csv(*outputs.trajectory, map));
+  if (r.tracked) write_text(dir + "/tracking.csv", metrics::tracking_csv(outputs.tracking));
   write_metrics(dir + "/metrics.csv", r);
 
   const auto& p = r.pair;
@@ -309,35 +307,33 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   const TimedPose& s0 = poses.front();
   if (s0.x < b[0] || s0.x > b[1] || s0.y < b[2] || s0.y > b[3])
     throw InputError(o.trajectory + ": the first sample " + outside_map(s0.x, s0.y, b));
-  mapping::ObtainOptions oo;
-  oo.jobs = sc.config.bench.jobs;
-  std::vector<Point3> points;
-  mapping::PoseMap pm = mapping::obtain_map(sc.terrain, sc.config, oo, nullptr, &points);
-  const mapping::TerrainMap map(std::move(pm), sc.config.limits, sc.config.mapping.unknown_policy);
-  const tracking::Ground ground(points, sc.config.mapping);
+  pipeline::WorldOptions wo;
+  wo.jobs = sc.config.bench.jobs;
+  const pipeline::World world(sc.terrain, sc.config, wo);
+  const mapping::TerrainMap& map = world.map();
 
   const std::vector<KinematicSample> kin = kinematics_from_poses(poses);
   const backend::Assessment a = backend::assess(kin, map, sc.config);
   const tracking::Reference ref(kin, sc.config.vehicle.wheelbase_m,
                                 sc.config.vehicle.max_steer_rad);
   const tracking::TrackingResult tr =
-      tracking::track(ref, ground.fitter(), sc.config, sc.config.tracking.seed, true,
+      tracking::track(ref, world.ground().fitter(), sc.config, sc.config.tracking.seed, true,
                       sc.config.bench.pair_timeout_s);
 
-  bench::PairRecord r;
+  metrics::PairRecord r;
   r.variant = "track";
   r.pair.start = {poses.front().x, poses.front().y, poses.front().yaw};
   r.pair.goal = {poses.back().x, poses.back().y, poses.back().yaw};
   r.status = tr.status;
   r.message = tr.message;
-  bench::set_assessment(r, a);
-  bench::set_tracking(r, tr);
+  metrics::set_assessment(r, a);
+  metrics::set_tracking(r, tr);
 
   const std::string dir =
       o.out.empty() ? "results/runs/" + sc.name + "-track-" + timestamp() : o.out;
   make_folder(dir);
   write_text(dir + "/config.yaml", config::to_yaml(sc.config));
-  write_text(dir + "/tracking.csv", bench::tracking_csv(tr));
+  write_text(dir + "/tracking.csv", metrics::tracking_csv(tr));
   write_metrics(dir + "/metrics.csv", r);
   std::printf(
       "trajectory   %s: %zu samples, %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m\n",

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "commands.hpp"
+#include "uneven/bench/check.hpp"
 #include "uneven/bench/runner.hpp"
-#include "uneven/bench/summary.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/version.hpp"

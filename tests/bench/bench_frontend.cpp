@@ -12,11 +12,11 @@
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/path.hpp"
+#include "uneven/core/random.hpp"
 #include "uneven/core/stats.hpp"
 #include "uneven/core/text.hpp"
 #include "uneven/frontend/front_end.hpp"
-#include "uneven/mapping/cache.hpp"
-#include "uneven/mapping/components.hpp"
+#include "uneven/pipeline/world.hpp"
 
 using namespace uneven;
 
@@ -44,16 +44,13 @@ int main(int argc, char** argv) {
   }
   log::set_level(log::Level::kWarn);
   try {
-    const config::Scenario sc = config::load_scenario(scenario, "", sets);
-    mapping::ObtainOptions oo;
-    oo.progress = false;
-    mapping::TerrainMap map(mapping::obtain_map(sc.terrain, sc.config, oo), sc.config.limits,
-                            sc.config.mapping.unknown_policy);
-    const int count = pairs_override > 0 ? pairs_override : std::max(1, sc.pairs.count);
-    const auto pairs = sc.pairs.kind == config::PairSource::Kind::kRandom
-                           ? mapping::draw_random_pairs(map, count, sc.pairs.seed,
-                                                        sc.pairs.min_distance_m, scenario)
-                           : sc.pairs.list;
+    config::Scenario sc = config::load_scenario(scenario, "", sets);
+    if (pairs_override > 0) sc.pairs.count = pairs_override;
+    pipeline::WorldOptions wo;
+    wo.progress = false;
+    const pipeline::World world(sc.terrain, sc.config, wo);
+    const mapping::TerrainMap& map = world.map();
+    const std::vector<PosePair> pairs = pipeline::scenario_pairs(sc, world);
     std::printf("scenario %s: %zu pairs\n", sc.name.c_str(), pairs.size());
     std::printf("%-17s %8s %10s %10s %10s %10s %10s %10s %8s\n", "front end", "success", "mean ms",
                 "median ms", "p95 ms", "first ms", "length m", "reverse m", "invalid");
@@ -77,8 +74,7 @@ int main(int argc, char** argv) {
       for (const auto& p : pairs) {
         const bool border = near_border(p.start) || near_border(p.goal);
         border_pairs += border;
-        const auto r = fe->plan(p.start, p.goal,
-                                cfg.frontend.seed * 1000003ULL + static_cast<std::uint64_t>(p.id));
+        const auto r = fe->plan(p.start, p.goal, pair_stream_seed(cfg.frontend.seed, p.id));
         if (r.status == PlanStatus::kOk) {
           ++ok;
           times.push_back(r.time_ms);

@@ -14,9 +14,8 @@
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/stats.hpp"
-#include "uneven/mapping/cache.hpp"
-#include "uneven/mapping/components.hpp"
-#include "uneven/planner/plan_pair.hpp"
+#include "uneven/pipeline/plan_pair.hpp"
+#include "uneven/pipeline/world.hpp"
 
 using namespace uneven;
 
@@ -44,16 +43,13 @@ int main(int argc, char** argv) {
   }
   log::set_level(log::Level::kWarn);
   try {
-    const config::Scenario sc = config::load_scenario(scenario, "", sets);
-    mapping::ObtainOptions oo;
-    oo.progress = false;
-    const mapping::TerrainMap map(mapping::obtain_map(sc.terrain, sc.config, oo), sc.config.limits,
-                                  sc.config.mapping.unknown_policy);
-    const int count = pairs_override > 0 ? pairs_override : std::max(1, sc.pairs.count);
-    const auto pairs = sc.pairs.kind == config::PairSource::Kind::kRandom
-                           ? mapping::draw_random_pairs(map, count, sc.pairs.seed,
-                                                        sc.pairs.min_distance_m, scenario)
-                           : sc.pairs.list;
+    config::Scenario sc = config::load_scenario(scenario, "", sets);
+    if (pairs_override > 0) sc.pairs.count = pairs_override;
+    pipeline::WorldOptions wo;
+    wo.progress = false;
+    const pipeline::World world(sc.terrain, sc.config, wo);
+    const mapping::TerrainMap& map = world.map();
+    const std::vector<PosePair> pairs = pipeline::scenario_pairs(sc, world);
     const auto fe = frontend::make_front_end(sc.config, map);
     std::ofstream out;
     if (!csv.empty()) {
@@ -65,8 +61,8 @@ int main(int argc, char** argv) {
     std::vector<double> plan, front, back, kappa, duration, viol;
     int path_found = 0;
     for (const auto& p : pairs) {
-      const planner::PairPlan r =
-          planner::plan_pair(*fe, map, sc.config, p, planner::pair_seed(sc.config, p.id));
+      const pipeline::PairPlan r =
+          pipeline::plan_pair(*fe, map, sc.config, p, pipeline::pair_seed(sc.config, p.id));
       ++counts[status_name(r.status)];
       if (r.front.status == PlanStatus::kOk) ++path_found;
       if (r.status == PlanStatus::kOk) {

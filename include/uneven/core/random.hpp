@@ -28,4 +28,10 @@ class Rng {
   std::mt19937_64 engine_;
 };
 
+/// The RNG seed of one pair of a run: the configured seed mixed with the pair id, so every pair
+/// has its own stream whatever the order or thread it runs in (CONTRACT.md section 9).
+inline std::uint64_t pair_stream_seed(std::uint64_t seed, int pair_id) {
+  return seed * 1000003ULL + static_cast<std::uint64_t>(pair_id);
+}
+
 }  // namespace uneven

@@ -1,6 +1,6 @@
 #pragma once
 /// One benchmark row: a pair through front end, back end and tracking (CONTRACT.md sections 7
-/// and 8), and the CSV form of `runs.csv`.
+/// and 8), the CSV form of `runs.csv`, and the per-pair output files.
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,12 +11,11 @@
 #include "uneven/core/status.hpp"
 #include "uneven/core/trajectory.hpp"
 #include "uneven/core/types.hpp"
-#include "uneven/frontend/front_end.hpp"
 #include "uneven/mapping/query.hpp"
 #include "uneven/tracking/simulator.hpp"
 #include "uneven/tracking/track.hpp"
 
-namespace uneven::bench {
+namespace uneven::metrics {
 
 struct PairRecord {
   std::string variant;
@@ -39,29 +38,6 @@ struct PairRecord {
 void set_assessment(PairRecord& r, const backend::Assessment& a);
 /// Fills the tracking columns of `r` (and sets tracked) unless the run timed out.
 void set_tracking(PairRecord& r, const tracking::TrackingResult& t);
-
-/// What one evaluation produced besides the row (kept only when asked for).
-struct PairOutputs {
-  bool keep = false;
-  Path path;                             ///< the front end's path (when found)
-  std::optional<Trajectory> trajectory;  ///< the back end's trajectory (when returned)
-  tracking::TrackingResult tracking;
-};
-
-/// Everything a pair needs, shared read-only between workers (the front end is per worker).
-struct PairContext {
-  const mapping::TerrainMap& map;
-  const tracking::Ground& ground;
-  const config::Config& config;
-  const frontend::FrontEnd& front_end;
-};
-
-/// Plans the pair, assesses the trajectory densely and tracks every returned trajectory (also
-/// those that did not converge, so variants compare on the same pairs). `ok` that diverges in
-/// tracking becomes tracking_diverged. `deadline_s` is the wall-clock safety net of the whole
-/// pair. Never throws for planning outcomes.
-PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std::string& variant,
-                         double deadline_s, PairOutputs* outputs = nullptr);
 
 /// The trajectory densely sampled (0.01 s) as `t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma`, the
 /// format `uneven track` reads (times strictly increasing).
@@ -88,4 +64,4 @@ CsvTable read_csv(const std::string& path, bool* dropped_partial = nullptr);
 /// Free text made safe for an unquoted CSV field (commas become ';', line breaks spaces).
 std::string csv_text(const std::string& s);
 
-}  // namespace uneven::bench
+}  // namespace uneven::metrics

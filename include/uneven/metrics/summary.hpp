@@ -1,12 +1,12 @@
 #pragma once
 /// Per-variant summaries of runs.csv (the paper's Table II, one row per configuration;
-/// CONTRACT.md section 7) and the regression gate on them.
+/// CONTRACT.md section 7), and the CSV tables they are read from and written as.
 #include <string>
 #include <vector>
 
-#include "uneven/bench/record.hpp"
+#include "uneven/metrics/record.hpp"
 
-namespace uneven::bench {
+namespace uneven::metrics {
 
 /// One summary row per variant, in `variants` order (variants without rows get zero counts).
 /// Timings and kappa over ok rows; plan_ms_mean_all over rows that reached the planner;
@@ -21,15 +21,4 @@ void write_csv(const std::string& path, const CsvTable& table);
 /// The summary as a Markdown table (for report.md and the terminal).
 std::string markdown_table(const CsvTable& table, const std::vector<std::string>& columns);
 
-struct CheckOutcome {
-  int passed = 0, failed = 0;
-  std::string table;  ///< printable report, one line per threshold
-};
-
-/// Compares a results folder's summary.csv (and runs.csv for `rows:` thresholds) with a
-/// thresholds YAML: `METRIC: {min: X}` / `{max: X}` for every variant, `variants: {NAME:
-/// {METRIC: ...}}` for one, `rows: {COLUMN: {...}}` for every row that has the column.
-/// Throws InputError for unknown metrics or variants and malformed files.
-CheckOutcome check_results(const std::string& results, const std::string& thresholds_path);
-
-}  // namespace uneven::bench
+}  // namespace uneven::metrics

@@ -1,13 +1,14 @@
-#include "uneven/planner/plan_pair.hpp"
+#include "uneven/pipeline/plan_pair.hpp"
 
 #include <chrono>
 
+#include "uneven/core/random.hpp"
 #include "uneven/frontend/initial_guess.hpp"
 
-namespace uneven::planner {
+namespace uneven::pipeline {
 
 std::uint64_t pair_seed(const config::Config& config, int pair_id) {
-  return config.frontend.seed * 1000003ULL + static_cast<std::uint64_t>(pair_id);
+  return pair_stream_seed(config.frontend.seed, pair_id);
 }
 
 PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
@@ -37,4 +38,4 @@ PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
   return r;
 }
 
-}  // namespace uneven::planner
+}  // namespace uneven::pipeline

@@ -1,4 +1,4 @@
-#include "uneven/bench/record.hpp"
+#include "uneven/metrics/record.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,9 +9,8 @@
 #include "uneven/core/error.hpp"
 #include "uneven/core/kinematics.hpp"
 #include "uneven/core/text.hpp"
-#include "uneven/planner/plan_pair.hpp"
 
-namespace uneven::bench {
+namespace uneven::metrics {
 
 void set_assessment(PairRecord& r, const backend::Assessment& a) {
   r.has_trajectory = true;
@@ -39,52 +38,6 @@ void set_tracking(PairRecord& r, const tracking::TrackingResult& t) {
   r.final_position_error_m = t.final_position_error_m;
   r.final_yaw_error_rad = t.final_yaw_error_rad;
   r.mpc_ms_mean = t.mpc_ms_mean;
-}
-
-PairRecord evaluate_pair(const PairContext& ctx, const PosePair& pair, const std::string& variant,
-                         double deadline_s, PairOutputs* outputs) {
-  PairRecord r;
-  r.variant = variant;
-  r.pair = pair;
-  const planner::PairPlan plan = planner::plan_pair(ctx.front_end, ctx.map, ctx.config, pair,
-                                                    planner::pair_seed(ctx.config, pair.id));
-  r.status = plan.status;
-  r.message = plan.message;
-  r.planned = true;
-  r.front_end_ms = plan.front_end_ms;
-  r.back_end_ms = plan.back_end_ms;
-  r.plan_ms = plan.plan_ms;
-  if (outputs && outputs->keep) outputs->path = plan.front.path;
-  if (!plan.back.has_trajectory) return r;
-
-  set_assessment(r, plan.back.assessment);
-  r.solver_iterations = plan.back.outer_iterations;
-  r.solver_evaluations = plan.back.evaluations;
-  if (outputs && outputs->keep) outputs->trajectory = plan.back.trajectory;
-
-  const auto t0 = std::chrono::steady_clock::now();
-  const tracking::Reference ref(
-      sample_kinematics(plan.back.trajectory, ctx.config.tracking.sim_dt_s),
-      ctx.config.vehicle.wheelbase_m, ctx.config.vehicle.max_steer_rad);
-  const double left_s = std::max(0.0, deadline_s - plan.plan_ms / 1000.0);
-  tracking::TrackingResult tr =
-      tracking::track(ref, ctx.ground.fitter(), ctx.config,
-                      ctx.config.tracking.seed * 1000003ULL + static_cast<std::uint64_t>(pair.id),
-                      outputs && outputs->keep, left_s);
-  r.track_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  if (tr.status == PlanStatus::kTimeout) {
-    r.status = PlanStatus::kTimeout;
-    r.message = tr.message;
-  } else {
-    set_tracking(r, tr);
-    if (tr.status == PlanStatus::kTrackingDiverged && r.status == PlanStatus::kOk) {
-      r.status = PlanStatus::kTrackingDiverged;
-      r.message = tr.message;
-    }
-  }
-  if (outputs) outputs->tracking = std::move(tr);
-  return r;
 }
 
 std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map) {
@@ -237,4 +190,4 @@ CsvTable read_csv(const std::string& path, bool* dropped_partial) {
   return t;
 }
 
-}  // namespace uneven::bench
+}  // namespace uneven::metrics

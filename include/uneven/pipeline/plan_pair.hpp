@@ -6,7 +6,7 @@
 #include "uneven/config/config.hpp"
 #include "uneven/frontend/front_end.hpp"
 
-namespace uneven::planner {
+namespace uneven::pipeline {
 
 struct PairPlan {
   PlanStatus status = PlanStatus::kError;  ///< the first stage that failed, else the back end's
@@ -25,4 +25,4 @@ PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
 /// The per-pair seed of a run: mixes the configured seed and the pair id.
 std::uint64_t pair_seed(const config::Config& config, int pair_id);
 
-}  // namespace uneven::planner
+}  // namespace uneven::pipeline

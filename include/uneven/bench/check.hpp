@@ -1,0 +1,18 @@
+#pragma once
+/// `uneven check`: the regression gate of a results folder's summary against thresholds.
+#include <string>
+
+namespace uneven::bench {
+
+struct CheckOutcome {
+  int passed = 0, failed = 0;
+  std::string table;  ///< printable report, one line per threshold
+};
+
+/// Compares a results folder's summary.csv (and runs.csv for `rows:` thresholds) with a
+/// thresholds YAML: `METRIC: {min: X}` / `{max: X}` for every variant, `variants: {NAME:
+/// {METRIC: ...}}` for one, `rows: {COLUMN: {...}}` for every row that has the column.
+/// Throws InputError for unknown metrics or variants and malformed files.
+CheckOutcome check_results(const std::string& results, const std::string& thresholds_path);
+
+}  // namespace uneven::bench

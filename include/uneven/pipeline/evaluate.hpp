@@ -1,0 +1,40 @@
+#pragma once
+/// One pair through the whole pipeline: front end, initial guess, back end, dense assessment
+/// and tracking. `uneven plan`, `uneven bench` and the benchmark programs all call this.
+#include <optional>
+#include <string>
+
+#include "uneven/config/config.hpp"
+#include "uneven/core/path.hpp"
+#include "uneven/core/trajectory.hpp"
+#include "uneven/core/types.hpp"
+#include "uneven/frontend/front_end.hpp"
+#include "uneven/metrics/record.hpp"
+#include "uneven/pipeline/world.hpp"
+#include "uneven/tracking/track.hpp"
+
+namespace uneven::pipeline {
+
+struct PairOptions {
+  std::string variant = "default";  ///< the row's variant name
+  double deadline_s = 60.0;  ///< safety net of the whole pair (planning and tracking) [s]
+  bool keep_outputs = false;  ///< keep the path, the trajectory and the tracking log
+};
+
+/// What one evaluation produced: the row, and with keep_outputs the data behind it.
+struct PairOutcome {
+  metrics::PairRecord record;
+  Path path;                             ///< the front end's path (when found)
+  std::optional<Trajectory> trajectory;  ///< the back end's trajectory (when returned)
+  tracking::TrackingResult tracking;     ///< the tracking run (its log only with keep_outputs)
+};
+
+/// Plans the pair on `world` with `front_end` (made for world.map() and `config`), assesses the
+/// trajectory densely and tracks every returned trajectory (also those that did not converge,
+/// so variants compare on the same pairs); `ok` that diverges in tracking becomes
+/// tracking_diverged. Never throws for planning outcomes.
+PairOutcome evaluate_pair(const World& world, const config::Config& config,
+                          const frontend::FrontEnd& front_end, const PosePair& pair,
+                          const PairOptions& options);
+
+}  // namespace uneven::pipeline

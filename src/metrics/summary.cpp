@@ -1,0 +1,179 @@
+#include "uneven/metrics/summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "uneven/core/error.hpp"
+#include "uneven/core/stats.hpp"
+#include "uneven/core/text.hpp"
+
+namespace uneven::metrics {
+namespace {
+
+std::string fmt(double v, const char* f = "%.6g") {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+struct Columns {
+  int variant, pair, status, plan, front, back, kappa, track_err, viol, track_ms, duration;
+};
+
+std::optional<double> number(const std::vector<std::string>& row, int col) {
+  if (col < 0 || trim(row[static_cast<std::size_t>(col)]).empty()) return std::nullopt;
+  return parse_double(row[static_cast<std::size_t>(col)]);
+}
+
+}  // namespace
+
+CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants,
+                   double settle_s) {
+  const Columns c{runs.column("variant"),
+                  runs.column("pair_id"),
+                  runs.column("status"),
+                  runs.column("plan_ms"),
+                  runs.column("front_end_ms"),
+                  runs.column("back_end_ms"),
+                  runs.column("kappa_mean"),
+                  runs.column("tracking_error_mean_m"),
+                  runs.column("max_rel_violation"),
+                  runs.column("track_ms"),
+                  runs.column("duration_s")};
+  if (!runs.rows.empty() && (c.variant < 0 || c.pair < 0 || c.status < 0))
+    throw InputError("runs.csv: missing the variant, pair_id or status column");
+  // Pairs every variant tracked, for the like-for-like columns.
+  std::map<std::string, std::map<std::string, std::pair<double, double>>>
+      tracked;  // pair -> variant -> (err, kappa)
+  for (const auto& row : runs.rows) {
+    const auto err = number(row, c.track_err), kappa = number(row, c.kappa);
+    if (err && kappa)
+      tracked[row[static_cast<std::size_t>(c.pair)]][row[static_cast<std::size_t>(c.variant)]] = {
+          *err, *kappa};
+  }
+  std::set<std::string> common;
+  for (const auto& [pair, by_variant] : tracked) {
+    bool all = true;
+    for (const auto& v : variants) all = all && by_variant.count(v);
+    if (all) common.insert(pair);
+  }
+
+  CsvTable out;
+  out.header = {"variant", "pairs", "success_rate", "plan_success_rate"};
+  for (PlanStatus st : kAllStatuses) out.header.push_back(status_name(st));
+  for (const char* h :
+       {"plan_ms_mean", "plan_ms_median", "plan_ms_p95", "plan_ms_mean_all", "front_end_ms_mean",
+        "back_end_ms_mean", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
+        "max_rel_violation_max", "common_pairs", "kappa_mean_common",
+        "tracking_error_mean_common_m", "track_ms_mean", "track_realtime_factor_median"})
+    out.header.push_back(h);
+  for (const auto& v : variants) {
+    std::map<std::string, int> counts;
+    std::vector<double> plan_ok, plan_all, front_ok, back_ok, kappa_ok, err, viol, kappa_common,
+        err_common, track, realtime;
+    int pairs = 0, plan_success = 0;
+    for (const auto& row : runs.rows) {
+      if (row[static_cast<std::size_t>(c.variant)] != v) continue;
+      ++pairs;
+      const std::string& st = row[static_cast<std::size_t>(c.status)];
+      ++counts[st];
+      const bool ok = st == "ok";
+      if (const auto x = number(row, c.plan)) {
+        plan_all.push_back(*x);
+        if (ok) plan_ok.push_back(*x);
+      }
+      if (ok) {
+        if (const auto x = number(row, c.front)) front_ok.push_back(*x);
+        if (const auto x = number(row, c.back)) back_ok.push_back(*x);
+        if (const auto x = number(row, c.kappa)) kappa_ok.push_back(*x);
+      }
+      const auto vi = number(row, c.viol);
+      if (vi) viol.push_back(*vi);
+      if ((ok || st == "tracking_diverged") && vi && *vi <= 0.02) ++plan_success;
+      if (const auto x = number(row, c.track_err)) err.push_back(*x);
+      if (const auto tm = number(row, c.track_ms)) {
+        track.push_back(*tm);
+        // Simulated time: the trajectory plus the settling window (tracking.settle_s).
+        if (const auto d = number(row, c.duration); d && *tm > 0)
+          realtime.push_back((*d + settle_s) * 1000.0 / *tm);
+      }
+      const std::string& pair = row[static_cast<std::size_t>(c.pair)];
+      if (common.count(pair)) {
+        const auto& e = tracked[pair][v];
+        err_common.push_back(e.first);
+        kappa_common.push_back(e.second);
+      }
+    }
+    std::vector<std::string> r = {
+        v, std::to_string(pairs),
+        fmt(pairs ? static_cast<double>(counts["ok"]) / pairs : 0.0, "%.4f"),
+        fmt(pairs ? static_cast<double>(plan_success) / pairs : 0.0, "%.4f")};
+    for (PlanStatus st : kAllStatuses) r.push_back(std::to_string(counts[status_name(st)]));
+    auto opt = [](const std::vector<double>& x, double value, const char* f = "%.6g") {
+      return x.empty() ? std::string() : fmt(value, f);
+    };
+    r.push_back(opt(plan_ok, mean_of(plan_ok), "%.3f"));
+    r.push_back(opt(plan_ok, quantile_of(plan_ok, 0.5), "%.3f"));
+    r.push_back(opt(plan_ok, quantile_of(plan_ok, 0.95), "%.3f"));
+    r.push_back(opt(plan_all, mean_of(plan_all), "%.3f"));
+    r.push_back(opt(front_ok, mean_of(front_ok), "%.3f"));
+    r.push_back(opt(back_ok, mean_of(back_ok), "%.3f"));
+    r.push_back(opt(kappa_ok, mean_of(kappa_ok)));
+    r.push_back(opt(err, mean_of(err)));
+    r.push_back(opt(err, quantile_of(err, 0.95)));
+    r.push_back(opt(viol, viol.empty() ? 0.0 : *std::max_element(viol.begin(), viol.end())));
+    r.push_back(std::to_string(common.size()));
+    r.push_back(opt(kappa_common, mean_of(kappa_common)));
+    r.push_back(opt(err_common, mean_of(err_common)));
+    r.push_back(opt(track, mean_of(track), "%.3f"));
+    r.push_back(opt(realtime, quantile_of(realtime, 0.5), "%.1f"));
+    out.rows.push_back(std::move(r));
+  }
+  return out;
+}
+
+void write_csv(const std::string& path, const CsvTable& table) {
+  std::string text;
+  auto line = [&text](const std::vector<std::string>& cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i) text += (i ? "," : "") + csv_text(cells[i]);
+    text += "\n";
+  };
+  line(table.header);
+  for (const auto& r : table.rows) line(r);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw RunError(path + ": cannot create file");
+    out << text;
+    out.flush();
+    if (!out) throw RunError(path + ": write failed (disk full?)");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw RunError(path + ": cannot move into place: " + ec.message());
+}
+
+std::string markdown_table(const CsvTable& table, const std::vector<std::string>& columns) {
+  std::string s = "|";
+  for (const auto& c : columns) s += " " + c + " |";
+  s += "\n|";
+  for (std::size_t i = 0; i < columns.size(); ++i) s += "---|";
+  s += "\n";
+  for (const auto& r : table.rows) {
+    s += "|";
+    for (const auto& c : columns) {
+      const int k = table.column(c);
+      s += " " + (k >= 0 ? r[static_cast<std::size_t>(k)] : std::string()) + " |";
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace uneven::metrics

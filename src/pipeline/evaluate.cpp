@@ -1,0 +1,59 @@
+#include "uneven/pipeline/evaluate.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "uneven/core/kinematics.hpp"
+#include "uneven/core/random.hpp"
+#include "uneven/pipeline/plan_pair.hpp"
+#include "uneven/tracking/reference.hpp"
+
+namespace uneven::pipeline {
+
+PairOutcome evaluate_pair(const World& world, const config::Config& config,
+                          const frontend::FrontEnd& front_end, const PosePair& pair,
+                          const PairOptions& options) {
+  PairOutcome out;
+  metrics::PairRecord& r = out.record;
+  r.variant = options.variant;
+  r.pair = pair;
+  const PairPlan plan =
+      plan_pair(front_end, world.map(), config, pair, pair_seed(config, pair.id));
+  r.status = plan.status;
+  r.message = plan.message;
+  r.planned = true;
+  r.front_end_ms = plan.front_end_ms;
+  r.back_end_ms = plan.back_end_ms;
+  r.plan_ms = plan.plan_ms;
+  if (options.keep_outputs) out.path = plan.front.path;
+  if (!plan.back.has_trajectory) return out;
+
+  metrics::set_assessment(r, plan.back.assessment);
+  r.solver_iterations = plan.back.outer_iterations;
+  r.solver_evaluations = plan.back.evaluations;
+  if (options.keep_outputs) out.trajectory = plan.back.trajectory;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const tracking::Reference ref(sample_kinematics(plan.back.trajectory, config.tracking.sim_dt_s),
+                                config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
+  const double left_s = std::max(0.0, options.deadline_s - plan.plan_ms / 1000.0);
+  out.tracking = tracking::track(ref, world.ground().fitter(), config,
+                                 pair_stream_seed(config.tracking.seed, pair.id),
+                                 options.keep_outputs, left_s);
+  const tracking::TrackingResult& tr = out.tracking;
+  r.track_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (tr.status == PlanStatus::kTimeout) {
+    r.status = PlanStatus::kTimeout;
+    r.message = tr.message;
+  } else {
+    metrics::set_tracking(r, tr);
+    if (tr.status == PlanStatus::kTrackingDiverged && r.status == PlanStatus::kOk) {
+      r.status = PlanStatus::kTrackingDiverged;
+      r.message = tr.message;
+    }
+  }
+  return out;
+}
+
+}  // namespace uneven::pipeline
