@@ -82,6 +82,7 @@ add_library(uneven_core
   src/core/trajectory.cpp
   src/core/kinematics.cpp
   src/core/csv.cpp
+  src/core/frame.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(uneven_core PUBLIC include)
 target_link_libraries(uneven_core PUBLIC Eigen3::Eigen PRIVATE uneven_warnings spdlog::spdlog

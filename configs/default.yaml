@@ -18,7 +18,8 @@ limits:                        # one source of truth: traversability, planner an
   sigma_max: 0.05              # maximum surface variation, on the mapping.sigma_scale scale [-]
 
 mapping:
-  bounds: [-5, 5, -5, 5]       # grid area [x_min, x_max, y_min, y_max] [m]; whole cells
+  bounds: auto                 # map area [x_min, x_max, y_min, y_max] in the cloud's frame [m], whole cells; auto = the cloud's xy extent after cropping
+  origin: auto                 # local frame origin [x, y, z] in the cloud's frame [m]; auto = xy centre of the cloud rounded to 1 m, z centre rounded to 10 m
   xy_resolution: 0.05          # grid cell edge [m]
   yaw_cells: 63                # periodic yaw ring of N cells, resolution 2 pi / N [rad]
   yaw_layout: periodic         # periodic | reference (the authors' 64 cells of 0.1 rad over 2 pi + 0.05)
@@ -28,7 +29,7 @@ mapping:
   sigma_scale: 3               # sigma = scale * l0 / (l0 + l1 + l2); 3 maps it onto [0, 1] [-]
   min_points: 3                # fewer points in the ellipsoid = unknown ground [-]
   unknown_policy: occupied     # free | occupied: traversability of unknown ground
-  crop_box: [-10000, 10000, -10000, 10000, -10000, 10000]  # keep points inside [x0,x1,y0,y1,z0,z1] [m]
+  crop_box: auto               # keep points inside [x0, x1, y0, y1, z0, z1] in the cloud's frame [m]; auto = the bounds plus a plane fit's reach, any z (no crop with auto bounds)
   voxel_leaf_m: 0.01           # voxel-grid leaf (centroids); 0 disables the filter [m]
 
 frontend:                      # the initial path (DESIGN.md section 3)

@@ -14,7 +14,8 @@ limits:
   sigma_max: 0.05
 
 mapping:
-  bounds: [-5, 5, -5, 5]
+  bounds: [-5, 5, -5, 5]       # the authors' fixed 10 m square (their numbers stay comparable)
+  origin: [0, 0, 0]            # their frame as it is
   xy_resolution: 0.05
   yaw_layout: reference        # 64 cells of 0.1 rad starting at -(pi + 0.025): not a true ring
   ellipsoid: [0.2, 0.1, 0.1]

@@ -3,6 +3,9 @@
 # (non-timing metrics only); the committed baseline is results/baselines/ci/.
 name: ci
 terrain: hills.pcd
+# The 10 m area the committed baseline was measured on (the default, auto, would map all 10.5 m
+# of the cloud and draw other pairs).
+mapping: {bounds: [-5, 5, -5, 5]}
 pairs:
   random: {count: 20, seed: 2, min_distance_m: 3.0}
 variants:

@@ -83,8 +83,9 @@ def read_map_ply(path):
     end = data.index(b"end_header\n") + len(b"end_header\n")
     header = data[:end].decode()
     count = int([l for l in header.splitlines() if l.startswith("element vertex")][0].split()[2])
-    rec = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("nx", "<f4"), ("ny", "<f4"), ("nz", "<f4"),
-                    ("sigma", "<f4"), ("traversable", "u1"), ("unknown", "u1")])
+    types = {"float": "<f4", "double": "<f8", "uchar": "u1"}
+    rec = np.dtype([(l.split()[2], types[l.split()[1]]) for l in header.splitlines()
+                    if l.startswith("property ")])
     v = np.frombuffer(data, dtype=rec, count=count, offset=end)
     xs, ys = np.unique(v["x"]), np.unique(v["y"])
     ix = np.searchsorted(xs, v["x"])

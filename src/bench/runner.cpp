@@ -331,6 +331,8 @@ int run_bench(const BenchOptions& o) {
     m->world = std::make_unique<pipeline::World>(sc.terrain, c, wo);
     const mapping::ObtainReport& rep = m->world->report();
     log::info("map          " + std::string(rep.built ? "built" : "loaded") + " " + rep.cache_path);
+    for (const auto& line : m->world->describe()) log::debug(line);
+    for (const auto& w : m->world->warnings()) log::warn(w);
     maps.push_back(std::move(m));
     return *maps.back();
   };
@@ -392,7 +394,7 @@ int run_bench(const BenchOptions& o) {
   if (save_trajectories) {
     fs::create_directories(dir + "/trajectories");
     fs::create_directories(dir + "/tracking");
-    mapping::export_ply(base.world->map(), 0.0, dir + "/map.ply");
+    mapping::export_ply(base.world->map(), base.world->frame(), 0.0, dir + "/map.ply");
   }
   const std::string started = now_text();
   auto write_meta = [&](const std::string& ended, bool interrupted) {
@@ -487,11 +489,12 @@ int run_bench(const BenchOptions& o) {
       }
       if (save_trajectories && outcome.trajectory) {
         try {
-          write_file(dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id),
-                     metrics::trajectory_csv(*outcome.trajectory, m.world->map()));
+          write_file(
+              dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id),
+              metrics::trajectory_csv(*outcome.trajectory, m.world->map(), m.world->frame()));
           if (!outcome.tracking.log.empty())
             write_file(dir + "/tracking/" + trajectory_name(t.variant, t.pair->id),
-                       metrics::tracking_csv(outcome.tracking));
+                       metrics::tracking_csv(outcome.tracking, m.world->frame()));
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(write_mutex);
           if (write_error.empty()) write_error = e.what();

@@ -32,6 +32,28 @@
 namespace uneven::cli {
 namespace {
 
+/// Three comma-separated finite numbers; `what` says what was expected in the error.
+std::array<double, 3> parse_triple(const std::string& text, const std::string& flag,
+                                   const std::string& what) {
+  const auto parts = split(text, ',');
+  if (parts.size() != 3)
+    throw InputError(flag + " '" + text + "': expected " + what);
+  std::array<double, 3> v{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto d = parse_double(parts[i]);
+    if (!d || !std::isfinite(*d))
+      throw InputError(flag + " '" + text + "': '" + trim(parts[i]) + "' is not a finite number");
+    v[i] = *d;
+  }
+  return v;
+}
+
+/// "X,Y,YAW" in the cloud's frame (metres and radians).
+Pose2 parse_pose(const std::string& text, const std::string& flag) {
+  const auto v = parse_triple(text, flag, "X,Y,YAW (three numbers, metres and radians)");
+  return {v[0], v[1], v[2]};
+}
+
 /// Reads `x,y,yaw` rows (header required, any column order, extra columns ignored).
 std::vector<Pose2> read_query_poses(const std::string& path) {
   std::vector<Pose2> poses;
@@ -40,21 +62,26 @@ std::vector<Pose2> read_query_poses(const std::string& path) {
   return poses;
 }
 
-void write_query_values(const mapping::TerrainMap& map, const std::vector<Pose2>& poses,
+/// Values of the map at poses given in the cloud's frame; positions and heights written in it.
+void write_query_values(const pipeline::World& world, const std::vector<Pose2>& poses,
                         const std::string& path) {
+  const mapping::TerrainMap& map = world.map();
+  const TerrainFrame& frame = world.frame();
   std::ofstream out(path);
   if (!out) throw RunError(path + ": cannot create output file");
   out << "x,y,yaw,z,zb_x,zb_y,zb_z,sigma,traversable,in_map\n";
   int off = 0;
   char buf[512];
-  for (const auto& p : poses) {
+  for (const auto& w : poses) {
+    const Pose2 p = frame.to_local(w);
     mapping::TerrainSample s;
     if (!map.sample(p.x, p.y, p.yaw, s)) {
       ++off;
-      std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,,,,,,0,0\n", p.x, p.y, p.yaw);
+      std::snprintf(buf, sizeof buf, "%.12g,%.12g,%.9g,,,,,,0,0\n", w.x, w.y, w.yaw);
     } else {
-      std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g,%.7g,%.7g,%.7g,%.7g,%.7g,%d,1\n", p.x, p.y,
-                    p.yaw, s.z, s.a, s.b, s.c, s.sigma, map.traversable(p.x, p.y, p.yaw) ? 1 : 0);
+      std::snprintf(buf, sizeof buf, "%.12g,%.12g,%.9g,%.10g,%.7g,%.7g,%.7g,%.7g,%d,1\n", w.x, w.y,
+                    w.yaw, frame.world_z(s.z), s.a, s.b, s.c, s.sigma,
+                    map.traversable(p.x, p.y, p.yaw) ? 1 : 0);
     }
     out << buf;
   }
@@ -95,32 +122,17 @@ int run_map(const CommonOptions& common, const MapOptions& o) {
   const pipeline::World world(terrain, cfg, wo);
   const mapping::TerrainMap& map = world.map();
   const mapping::ObtainReport& rep = world.report();
-  const auto& g = map.spec();
-  const auto fr = map.fractions();
-  std::printf("terrain      %s (%s, %zu points, %zu used after preprocessing)\n", terrain.c_str(),
-              rep.terrain_format.c_str(), rep.points_in_file, rep.points_used);
-  std::printf(
-      "grid         %d x %d x %d = %lld cells, x [%g, %g] y [%g, %g] m, %g m, yaw %s %.4f rad\n",
-      g.nx, g.ny, g.nyaw, static_cast<long long>(g.cell_count()), g.x_min, g.x_max(), g.y_min,
-      g.y_max(), g.xy_resolution, g.yaw_periodic ? "ring" : "reference layout", g.yaw_resolution);
-  if (rep.built)
-    std::printf("built        %.3f s on %d threads, cache written in %.3f s\n", rep.build_seconds,
-                rep.threads, rep.write_seconds);
-  else
-    std::printf("loaded       cache validated and loaded in %.3f s\n", rep.load_seconds);
-  std::printf("cloud        loaded, preprocessed and hashed in %.3f s\n", rep.cloud_seconds);
-  std::printf(
-      "cells        free %.1f%%, occupied %.1f%%, unknown ground %.1f%%; xy cells free at every "
-      "yaw %.1f%%\n",
-      100 * fr.free, 100 * fr.occupied, 100 * fr.unknown, 100 * fr.free_columns);
-  std::printf("cache        %s (identity %s)\n", rep.cache_path.c_str(), rep.identity.c_str());
+  (void)map;
+  (void)rep;
+  for (const auto& line : world.describe()) std::printf("%s\n", line.c_str());
+  for (const auto& w : world.warnings()) log::warn(w);
   if (!o.query.empty()) {
     const auto poses = read_query_poses(o.query);
-    write_query_values(map, poses, o.out);
+    write_query_values(world, poses, o.out);
     std::printf("query        %zu poses -> %s\n", poses.size(), o.out.c_str());
   }
   if (!o.export_ply.empty()) {
-    mapping::export_ply(map, o.yaw, o.export_ply);
+    mapping::export_ply(map, world.frame(), o.yaw, o.export_ply);
     std::printf("export       yaw %g rad -> %s\n", o.yaw, o.export_ply.c_str());
   }
   return 0;
@@ -134,31 +146,30 @@ int run_scene_generate(const CommonOptions&, const SceneOptions& o) {
   so.size_m = o.size_m;
   so.density = o.density;
   so.tilt_rad = o.tilt_rad;
+  if (!std::isfinite(o.rotate_rad)) throw InputError("--rotate: expected a finite angle [rad]");
   const terrain::Cloud cloud = terrain::generate_scene(so);
-  terrain::save_cloud(cloud, o.out, o.ascii);
+  if (o.origin.empty() && o.rotate_rad == 0.0) {
+    terrain::save_cloud(cloud, o.out, o.ascii);
+  } else {
+    // A georeferenced copy for tests and examples: rotated about the scene's centre, then
+    // shifted, computed and written in double precision.
+    const std::array<double, 3> shift = o.origin.empty()
+                                            ? std::array<double, 3>{}
+                                            : parse_triple(o.origin, "--origin", "X,Y,Z (three numbers, metres)");
+    const double c = std::cos(o.rotate_rad), s = std::sin(o.rotate_rad);
+    terrain::WorldCloud world;
+    world.points.reserve(cloud.points.size());
+    for (const Point3& p : cloud.points)
+      world.points.push_back(
+          {shift[0] + c * p.x - s * p.y, shift[1] + s * p.x + c * p.y, shift[2] + p.z});
+    terrain::save_cloud(world, o.out, o.ascii);
+  }
   std::printf("scene        %s, seed %llu, %.2f x %.2f m, %zu points -> %s\n", o.kind.c_str(),
               o.seed, o.size_m, o.size_m, cloud.points.size(), o.out.c_str());
   return 0;
 }
 
 namespace {
-
-/// "X,Y,YAW" with three finite numbers.
-Pose2 parse_pose(const std::string& text, const std::string& flag) {
-  const auto parts = split(text, ',');
-  if (parts.size() != 3)
-    throw InputError(flag + " '" + text +
-                     "': expected X,Y,YAW (three numbers, metres and radians)");
-  double v[3];
-  for (int i = 0; i < 3; ++i) {
-    const auto d = parse_double(parts[static_cast<std::size_t>(i)]);
-    if (!d || !std::isfinite(*d))
-      throw InputError(flag + " '" + text + "': '" + trim(parts[static_cast<std::size_t>(i)]) +
-                       "' is not a finite number");
-    v[i] = *d;
-  }
-  return {v[0], v[1], v[2]};
-}
 
 std::string timestamp() {
   const std::time_t now = std::time(nullptr);
@@ -169,11 +180,11 @@ std::string timestamp() {
   return buf;
 }
 
-/// "(x, y) is outside the map [x0, x1] x [y0, y1]".
-std::string outside_map(double x, double y, const std::array<double, 4>& b) {
-  return "(" + format_double(x) + ", " + format_double(y) + ") is outside the map [" +
-         format_double(b[0]) + ", " + format_double(b[1]) + "] x [" + format_double(b[2]) + ", " +
-         format_double(b[3]) + "]";
+/// "(x, y) is outside the map [x0, x1] x [y0, y1] (the cloud spans ...)", cloud frame.
+std::string outside_map(double x, double y, const pipeline::World& world) {
+  return "(" + format_double(x) + ", " + format_double(y) + ") is outside the map " +
+         area_text(world.frame().bounds) + " (the cloud spans " +
+         world.report().cropped_extent.text() + ")";
 }
 
 void make_folder(const std::string& dir) {
@@ -228,17 +239,17 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
     if (std::hypot(pair.goal.x - pair.start.x, pair.goal.y - pair.start.y) < 1e-9 &&
         std::abs(wrap_angle(pair.goal.yaw - pair.start.yaw)) < 1e-9)
       throw InputError("uneven plan: --start equals --goal");
-    const auto& b = sc.config.mapping.bounds;
-    for (const auto& [name, p] :
-         {std::pair<const char*, Pose2>{"--start", pair.start}, {"--goal", pair.goal}})
-      if (p.x < b[0] || p.x > b[1] || p.y < b[2] || p.y > b[3])
-        throw InputError(std::string("uneven plan: ") + name + " " + outside_map(p.x, p.y, b));
   }
   pipeline::WorldOptions wo;
   wo.jobs = sc.config.bench.jobs;
   const pipeline::World world(sc.terrain, sc.config, wo);
   const mapping::TerrainMap& map = world.map();
-  if (!explicit_pose) {
+  if (explicit_pose) {
+    for (const auto& [name, p] :
+         {std::pair<const char*, Pose2>{"--start", pair.start}, {"--goal", pair.goal}})
+      if (!world.frame().contains_world(p.x, p.y))
+        throw InputError(std::string("uneven plan: ") + name + " " + outside_map(p.x, p.y, world));
+  } else {
     if (sc.pairs.kind == config::PairSource::Kind::kNone)
       throw InputError(sc.path + ": the scenario has no pairs; give --start and --goal");
     const std::vector<PosePair> pairs = pipeline::scenario_pairs(sc, world);
@@ -261,18 +272,11 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
       o.out.empty() ? "results/runs/" + sc.name + "-plan-" + timestamp() : o.out;
   make_folder(dir);
   write_text(dir + "/config.yaml", config::to_yaml(sc.config));
-  if (!outputs.path.empty()) {
-    std::string text = "x,y,yaw\n";
-    char buf[128];
-    for (const auto& p : outputs.path) {
-      std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f\n", p.x, p.y, p.yaw);
-      text += buf;
-    }
-    write_text(dir + "/path.csv", text);
-  }
+  const TerrainFrame& frame = world.frame();
+  if (!outputs.path.empty()) write_text(dir + "/path.csv", metrics::path_csv(outputs.path, frame));
   if (outputs.trajectory)
-    write_text(dir + "/trajectory.csv", metrics::trajectory_csv(*outputs.trajectory, map));
-  if (r.tracked) write_text(dir + "/tracking.csv", metrics::tracking_csv(outputs.tracking));
+    write_text(dir + "/trajectory.csv", metrics::trajectory_csv(*outputs.trajectory, map, frame));
+  if (r.tracked) write_text(dir + "/tracking.csv", metrics::tracking_csv(outputs.tracking, frame));
   write_metrics(dir + "/metrics.csv", r);
 
   const auto& p = r.pair;
@@ -303,16 +307,22 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
 int run_track(const CommonOptions& common, const TrackOptions& o) {
   const config::Scenario sc = config::load_scenario(o.scenario, common.config_file, common.sets);
   const std::vector<TimedPose> poses = tracking::read_trajectory_csv(o.trajectory);
-  const auto& b = sc.config.mapping.bounds;
-  const TimedPose& s0 = poses.front();
-  if (s0.x < b[0] || s0.x > b[1] || s0.y < b[2] || s0.y > b[3])
-    throw InputError(o.trajectory + ": the first sample " + outside_map(s0.x, s0.y, b));
   pipeline::WorldOptions wo;
   wo.jobs = sc.config.bench.jobs;
   const pipeline::World world(sc.terrain, sc.config, wo);
   const mapping::TerrainMap& map = world.map();
+  const TerrainFrame& frame = world.frame();
+  const TimedPose& s0 = poses.front();
+  if (!frame.contains_world(s0.x, s0.y))
+    throw InputError(o.trajectory + ": the first sample " + outside_map(s0.x, s0.y, world));
+  // The trajectory is in the cloud's frame; differences are taken in the local one.
+  std::vector<TimedPose> local = poses;
+  for (TimedPose& p : local) {
+    p.x -= frame.origin[0];
+    p.y -= frame.origin[1];
+  }
 
-  const std::vector<KinematicSample> kin = kinematics_from_poses(poses);
+  const std::vector<KinematicSample> kin = kinematics_from_poses(local);
   const backend::Assessment a = backend::assess(kin, map, sc.config);
   const tracking::Reference ref(kin, sc.config.vehicle.wheelbase_m,
                                 sc.config.vehicle.max_steer_rad);
@@ -333,7 +343,7 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
       o.out.empty() ? "results/runs/" + sc.name + "-track-" + timestamp() : o.out;
   make_folder(dir);
   write_text(dir + "/config.yaml", config::to_yaml(sc.config));
-  write_text(dir + "/tracking.csv", metrics::tracking_csv(tr));
+  write_text(dir + "/tracking.csv", metrics::tracking_csv(tr, frame));
   write_metrics(dir + "/metrics.csv", r);
   std::printf(
       "trajectory   %s: %zu samples, %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m\n",

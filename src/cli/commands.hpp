@@ -25,6 +25,8 @@ struct SceneOptions {
   std::string kind = "hills";
   unsigned long long seed = 1;
   double size_m = 10.5, density = 400.0, tilt_rad = 0.0;
+  std::string origin;       ///< "X,Y,Z": shift into a georeferenced frame (doubles written)
+  double rotate_rad = 0.0;  ///< rotation about the scene centre before the shift
   std::string out;
   bool ascii = false;
 };

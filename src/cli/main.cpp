@@ -76,6 +76,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   generate->add_option("--tilt", scene_opt.tilt_rad, "Plane slope about the y axis [rad]")
       ->capture_default_str();
+  generate->add_option("--origin", scene_opt.origin,
+                       "Write in a georeferenced frame: X,Y,Z added to every point [m] "
+                       "(coordinates then stored as doubles)");
+  generate
+      ->add_option("--rotate", scene_opt.rotate_rad,
+                   "Rotate the scene about its centre before --origin [rad]")
+      ->capture_default_str();
   generate->add_option("--out", scene_opt.out, "Output file: .pcd or .ply")->required();
   generate->add_flag("--ascii", scene_opt.ascii, "Write ASCII instead of binary");
 

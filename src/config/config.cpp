@@ -1,5 +1,6 @@
 #include "uneven/config/config.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "uneven/core/error.hpp"
@@ -14,6 +15,11 @@ int yaw_cell_count(const MappingConfig& m) {
 
 double yaw_resolution(const MappingConfig& m) {
   return m.yaw_layout == YawLayout::kReference ? 0.1 : kTwoPi / m.yaw_cells;
+}
+
+double plane_fit_reach(const MappingConfig& m) {
+  const double axis = std::max({m.ellipsoid[0], m.ellipsoid[1], m.ellipsoid[2]});
+  return axis + std::abs(m.forward_offset_m) + m.xy_resolution;
 }
 
 double yaw_origin(const MappingConfig& m) {
@@ -37,6 +43,30 @@ void require_positive(const Config& c, const std::string& key, double v) {
   if (!(v > 0.0)) fail(c, key, format_double(v), "a value > 0");
 }
 
+void validate_bounds(const Config& c, const std::array<double, 4>& b) {
+  const MappingConfig& m = c.mapping;
+  const std::string bounds_text = "[" + format_double(b[0]) + ", " + format_double(b[1]) + ", " +
+                                  format_double(b[2]) + ", " + format_double(b[3]) + "]";
+  if (!(b[1] > b[0] && b[3] > b[2]))
+    fail(c, "mapping.bounds", bounds_text, "x_min < x_max and y_min < y_max (an area > 0)");
+  for (int axis = 0; axis < 2; ++axis) {
+    const double cells = (b[2 * axis + 1] - b[2 * axis]) / m.xy_resolution;
+    if (std::abs(cells - std::round(cells)) > 1e-6 * std::max(1.0, cells))
+      fail(c, "mapping.bounds", bounds_text,
+           "extents that are whole multiples of mapping.xy_resolution (" +
+               format_double(m.xy_resolution) + ")");
+    if (cells > 20000.0)
+      fail(c, "mapping.bounds", bounds_text,
+           "at most 20000 cells per axis at mapping.xy_resolution " +
+               format_double(m.xy_resolution));
+  }
+  const double cells =
+      (b[1] - b[0]) / m.xy_resolution * (b[3] - b[2]) / m.xy_resolution * yaw_cell_count(m);
+  if (cells > 4e8)
+    fail(c, "mapping.xy_resolution", format_double(m.xy_resolution),
+         "a grid of at most 4e8 cells (this one has " + format_double(cells) + ")");
+}
+
 }  // namespace
 
 void validate(const Config& c) {
@@ -58,22 +88,7 @@ void validate(const Config& c) {
 
   const auto& m = c.mapping;
   require_positive(c, "mapping.xy_resolution", m.xy_resolution);
-  const auto& b = m.bounds;
-  const std::string bounds_text = "[" + format_double(b[0]) + ", " + format_double(b[1]) + ", " +
-                                  format_double(b[2]) + ", " + format_double(b[3]) + "]";
-  if (!(b[1] > b[0] && b[3] > b[2]))
-    fail(c, "mapping.bounds", bounds_text, "x_min < x_max and y_min < y_max (an area > 0)");
-  for (int axis = 0; axis < 2; ++axis) {
-    const double cells = (b[2 * axis + 1] - b[2 * axis]) / m.xy_resolution;
-    if (std::abs(cells - std::round(cells)) > 1e-6 * std::max(1.0, cells))
-      fail(c, "mapping.bounds", bounds_text,
-           "extents that are whole multiples of mapping.xy_resolution (" +
-               format_double(m.xy_resolution) + ")");
-    if (cells > 20000.0)
-      fail(c, "mapping.bounds", bounds_text,
-           "at most 20000 cells per axis at mapping.xy_resolution " +
-               format_double(m.xy_resolution));
-  }
+  if (m.bounds) validate_bounds(c, *m.bounds);
   if (m.yaw_layout == YawLayout::kPeriodic && !(m.yaw_cells >= 4 && m.yaw_cells <= 1024))
     fail(c, "mapping.yaw_cells", std::to_string(m.yaw_cells),
          "an integer in [4, 1024] (the periodic ring has resolution 2 pi / yaw_cells)");
@@ -89,17 +104,16 @@ void validate(const Config& c) {
   require_positive(c, "mapping.sigma_scale", m.sigma_scale);
   if (!(m.min_points >= 1))
     fail(c, "mapping.min_points", std::to_string(m.min_points), "an integer >= 1");
+  if (m.origin)
+    for (double v : *m.origin)
+      if (!(std::abs(v) <= 1e8))
+        fail(c, "mapping.origin", format_double(v), "auto or [x, y, z] with |values| <= 1e8 [m]");
   const auto& cb = m.crop_box;
-  if (!(cb[1] > cb[0] && cb[3] > cb[2] && cb[5] > cb[4]))
-    fail(c, "mapping.crop_box", "[" + format_double(cb[0]) + ", ...]",
+  if (cb && !((*cb)[1] > (*cb)[0] && (*cb)[3] > (*cb)[2] && (*cb)[5] > (*cb)[4]))
+    fail(c, "mapping.crop_box", "[" + format_double((*cb)[0]) + ", ...]",
          "[x_min, x_max, y_min, y_max, z_min, z_max] with each min < max");
   if (!(m.voxel_leaf_m >= 0.0))
     fail(c, "mapping.voxel_leaf_m", format_double(m.voxel_leaf_m), "a value >= 0 (0 disables)");
-  const double cells =
-      (b[1] - b[0]) / m.xy_resolution * (b[3] - b[2]) / m.xy_resolution * yaw_cell_count(m);
-  if (cells > 4e8)
-    fail(c, "mapping.xy_resolution", format_double(m.xy_resolution),
-         "a grid of at most 4e8 cells (this one has " + format_double(cells) + ")");
 
   const auto& f = c.frontend;
   if (f.planner == FrontEndKind::kHybridAStar && f.state_space == StateSpaceKind::kReedsShepp)

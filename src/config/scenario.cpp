@@ -157,18 +157,11 @@ Config apply_variant(const Config& base, const Sets& sets, const YAML::Node& nod
 
 }  // namespace
 
-/// Listed pairs (list or file) must lie on the map and differ: an input error, not a row.
+/// Listed pairs (list or file) must differ: an input error, not a row. Whether they lie on the
+/// map is checked once the map area is known (pipeline::scenario_pairs).
 static void check_listed_pairs(const Scenario& sc) {
-  const auto& b = sc.config.mapping.bounds;
   const std::string source = sc.pairs.kind == PairSource::Kind::kFile ? sc.pairs.file : sc.path;
   for (const PosePair& p : sc.pairs.list) {
-    for (const auto& [name, q] :
-         {std::pair<const char*, Pose2>{"start", p.start}, {"goal", p.goal}})
-      if (!(q.x >= b[0] && q.x <= b[1] && q.y >= b[2] && q.y <= b[3]))
-        throw InputError(source + ": pair " + std::to_string(p.id) + ": " + name + " (" +
-                         format_double(q.x) + ", " + format_double(q.y) + ") is outside the map [" +
-                         format_double(b[0]) + ", " + format_double(b[1]) + "] x [" +
-                         format_double(b[2]) + ", " + format_double(b[3]) + "]");
     if (std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y) < 1e-9 &&
         std::abs(wrap_angle(p.goal.yaw - p.start.yaw)) < 1e-9)
       throw InputError(source + ": pair " + std::to_string(p.id) + ": start equals goal");

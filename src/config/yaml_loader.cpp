@@ -168,6 +168,33 @@ Param make_array(std::string key, Access access) {
   return p;
 }
 
+/// A list of N numbers or the word `auto` (stored as an empty optional).
+template <size_t N, typename Access>
+Param make_auto_array(std::string key, Access access) {
+  Param p{key, nullptr, nullptr};
+  p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
+    if (n.IsScalar() && n.Scalar() == "auto") {
+      access(c).reset();
+      return;
+    }
+    if (!n.IsSequence() || n.size() != N)
+      throw InputError(where(file, n) + ": " + key + ": expected auto or a list of " +
+                       std::to_string(N) + " numbers");
+    std::array<double, N> v{};
+    for (size_t i = 0; i < N; ++i)
+      v[i] = as_double(n[i], file, key + "[" + std::to_string(i) + "]");
+    access(c) = v;
+  };
+  p.get = [access](const Config& c) {
+    const auto& v = access(const_cast<Config&>(c));
+    if (!v) return std::string("auto");
+    std::string s = "[";
+    for (size_t i = 0; i < N; ++i) s += (i ? ", " : "") + format_double((*v)[i]);
+    return s + "]";
+  };
+  return p;
+}
+
 template <typename E, typename Access>
 Param make_enum(std::string key, Access access, std::vector<std::pair<std::string, E>> names) {
   Param p{key, nullptr, nullptr};
@@ -207,7 +234,8 @@ const std::vector<Param>& schema() {
       make_double("limits.a_lat_mps2", UNEVEN_FIELD(limits.a_lat_mps2)),
       make_double("limits.c_min", UNEVEN_FIELD(limits.c_min)),
       make_double("limits.sigma_max", UNEVEN_FIELD(limits.sigma_max)),
-      make_array<4>("mapping.bounds", UNEVEN_FIELD(mapping.bounds)),
+      make_auto_array<4>("mapping.bounds", UNEVEN_FIELD(mapping.bounds)),
+      make_auto_array<3>("mapping.origin", UNEVEN_FIELD(mapping.origin)),
       make_double("mapping.xy_resolution", UNEVEN_FIELD(mapping.xy_resolution)),
       make_int("mapping.yaw_cells", UNEVEN_FIELD(mapping.yaw_cells)),
       make_enum<YawLayout>(
@@ -221,7 +249,7 @@ const std::vector<Param>& schema() {
       make_enum<UnknownPolicy>(
           "mapping.unknown_policy", UNEVEN_FIELD(mapping.unknown_policy),
           {{"free", UnknownPolicy::kFree}, {"occupied", UnknownPolicy::kOccupied}}),
-      make_array<6>("mapping.crop_box", UNEVEN_FIELD(mapping.crop_box)),
+      make_auto_array<6>("mapping.crop_box", UNEVEN_FIELD(mapping.crop_box)),
       make_double("mapping.voxel_leaf_m", UNEVEN_FIELD(mapping.voxel_leaf_m)),
       make_enum<FrontEndKind>("frontend.planner", UNEVEN_FIELD(frontend.planner),
                               {{"rrtstar", FrontEndKind::kRrtStar},

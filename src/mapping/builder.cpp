@@ -17,8 +17,12 @@ namespace uneven::mapping {
 
 PoseMap build_pose_map(const std::vector<Point3>& points, const config::MappingConfig& m, int jobs,
                        bool progress, BuildStats* stats) {
+  return build_pose_map(points, GridSpec::from_config(m), m, jobs, progress, stats);
+}
+
+PoseMap build_pose_map(const std::vector<Point3>& points, const GridSpec& spec,
+                       const config::MappingConfig& m, int jobs, bool progress, BuildStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
-  const GridSpec spec = GridSpec::from_config(m);
   PoseMap map(spec);
   // Buckets of about half the ellipsoid's long axis keep the column gather tight.
   const PointIndex index(points, std::max(0.05, 0.5 * m.ellipsoid[0]));

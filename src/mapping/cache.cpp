@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cassert>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,13 +34,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Parameters whose change changes the stored values. unknown_policy is applied at query time,
-/// so it is not part of the identity.
-const char* const kValueKeys[] = {
-    "mapping.bounds",           "mapping.xy_resolution", "mapping.yaw_cells",
-    "mapping.yaw_layout",       "mapping.ellipsoid",     "mapping.iterations",
-    "mapping.forward_offset_m", "mapping.sigma_scale",   "mapping.min_points",
-    "mapping.crop_box",         "mapping.voxel_leaf_m"};
+template <std::size_t N>
+std::string list_text(const std::array<double, N>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < N; ++i) s += (i ? ", " : "") + format_double(v[i]);
+  return s + "]";
+}
 
 std::map<std::string, std::string> parse_fields(const std::string& text) {
   std::map<std::string, std::string> out;
@@ -64,21 +64,40 @@ std::string CacheIdentity::text() const {
   return s;
 }
 
-CacheIdentity make_identity(const std::vector<Point3>& points, const config::Config& c) {
+CacheIdentity make_identity(const std::vector<Point3>& points, const config::MappingConfig& m,
+                            const TerrainFrame& frame) {
   CacheIdentity id;
-  id.fields.emplace_back("format", std::to_string(kCacheFormatVersion));
-  id.fields.emplace_back("cloud_points", std::to_string(points.size()));
-  id.fields.emplace_back("cloud_hash",
-                         hex64(hash_bytes(points.data(), points.size() * sizeof(Point3))));
-  if (c.mapping.yaw_layout == config::YawLayout::kReference) {
-    // yaw_cells is not used by the reference layout; leaving it out keeps equal maps equal.
-    for (const char* k : kValueKeys)
-      if (std::string(k) != "mapping.yaw_cells")
-        id.fields.emplace_back(k, config::value_text(c, k));
-  } else {
-    for (const char* k : kValueKeys) id.fields.emplace_back(k, config::value_text(c, k));
-  }
+  auto add = [&id](const char* key, const std::string& value) {
+    id.fields.emplace_back(key, value);
+  };
+  add("format", std::to_string(kCacheFormatVersion));
+  add("cloud_points", std::to_string(points.size()));
+  add("cloud_hash", hex64(hash_bytes(points.data(), points.size() * sizeof(Point3))));
+  // The frame as resolved: an inferred area or origin is identified by its values.
+  add("mapping.origin", list_text(frame.origin));
+  add("mapping.bounds", list_text(frame.bounds));
+  add("mapping.crop_box", list_text(frame.crop_box));
+  add("mapping.xy_resolution", format_double(m.xy_resolution));
+  if (m.yaw_layout == config::YawLayout::kReference)
+    add("mapping.yaw_layout", "reference");  // 64 fixed cells: yaw_cells does not apply
+  else
+    add("mapping.yaw_cells", std::to_string(m.yaw_cells));
+  add("mapping.ellipsoid", list_text(m.ellipsoid));
+  add("mapping.iterations", std::to_string(m.iterations));
+  add("mapping.forward_offset_m", format_double(m.forward_offset_m));
+  add("mapping.sigma_scale", format_double(m.sigma_scale));
+  add("mapping.min_points", std::to_string(m.min_points));
+  add("mapping.voxel_leaf_m", format_double(m.voxel_leaf_m));
   return id;
+}
+
+TerrainFrame frame_of(const config::MappingConfig& m) {
+  assert(m.bounds && "frame_of needs explicit mapping.bounds");
+  TerrainFrame f;
+  f.bounds = *m.bounds;
+  if (m.origin) f.origin = *m.origin;
+  if (m.crop_box) f.crop_box = *m.crop_box;
+  return f;
 }
 
 std::string default_cache_path(const CacheIdentity& identity) {
@@ -277,10 +296,19 @@ PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
   ObtainReport rep;
   auto t0 = std::chrono::steady_clock::now();
   terrain::LoadReport load;
-  const terrain::Cloud raw = terrain::load_cloud(terrain_path, &load);
+  terrain::PreparedCloud prepared;
   terrain::PreprocessReport pre;
-  const terrain::Cloud cloud = terrain::preprocess(raw, c.mapping, terrain_path, &pre);
-  const CacheIdentity identity = make_identity(cloud.points, c);
+  {
+    const terrain::WorldCloud raw = terrain::load_cloud(terrain_path, &load);
+    prepared = terrain::preprocess(raw, c.mapping, terrain_path, &pre);
+  }  // the double-precision copy is released before the build
+  const terrain::Cloud& cloud = prepared.cloud;
+  const TerrainFrame& frame = prepared.frame;
+  const CacheIdentity identity = make_identity(cloud.points, c.mapping, frame);
+  rep.frame = frame;
+  rep.cloud_extent = pre.input_extent;
+  rep.cropped_extent = pre.cropped_extent;
+  rep.points_cropped = pre.after_crop;
   rep.cloud_seconds = seconds_since(t0);
   rep.terrain_format = load.format;
   rep.points_in_file = load.points_in_file;
@@ -306,7 +334,8 @@ PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
   }
   if (need_build) {
     BuildStats stats;
-    map = build_pose_map(cloud.points, c.mapping, options.jobs, options.progress, &stats);
+    map = build_pose_map(cloud.points, GridSpec::from_config(c.mapping, frame.local_bounds()),
+                         c.mapping, options.jobs, options.progress, &stats);
     rep.build_seconds = stats.seconds;
     rep.threads = stats.threads;
     rep.built = true;

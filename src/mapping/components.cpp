@@ -82,14 +82,16 @@ std::vector<PosePair> draw_random_pairs(const TerrainMap& map, int count, std::u
   return pairs;
 }
 
-void export_ply(const TerrainMap& map, double yaw, const std::string& path) {
+void export_ply(const TerrainMap& map, const TerrainFrame& frame, double yaw,
+                const std::string& path) {
   const GridSpec& g = map.spec();
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw RunError(path + ": cannot create file: " + std::strerror(errno));
   const long long n = static_cast<long long>(g.nx) * g.ny;
+  // Positions in the cloud's frame as doubles (UTM coordinates), the values as floats.
   std::fprintf(f,
                "ply\nformat binary_little_endian 1.0\ncomment uneven pose map at yaw %.6f rad\n"
-               "element vertex %lld\nproperty float x\nproperty float y\nproperty float z\n"
+               "element vertex %lld\nproperty double x\nproperty double y\nproperty double z\n"
                "property float nx\nproperty float ny\nproperty float nz\nproperty float sigma\n"
                "property uchar traversable\nproperty uchar unknown\nend_header\n",
                yaw, n);
@@ -100,16 +102,13 @@ void export_ply(const TerrainMap& map, double yaw, const std::string& path) {
       const CellValue& c = map.pose_map().at(ix, iy, k);
       const float nz =
           static_cast<float>(std::sqrt(std::max(0.0, 1.0 - double(c.a) * c.a - double(c.b) * c.b)));
-      const float v[7] = {static_cast<float>(g.x_center(ix)),
-                          static_cast<float>(g.y_center(iy)),
-                          c.z,
-                          c.a,
-                          c.b,
-                          nz,
-                          c.sigma};
+      const double xyz[3] = {frame.world_x(g.x_center(ix)), frame.world_y(g.y_center(iy)),
+                             frame.world_z(c.z)};
+      const float v[4] = {c.a, c.b, nz, c.sigma};
       const unsigned char flags[2] = {static_cast<unsigned char>(map.cell_traversable(ix, iy, k)),
                                       static_cast<unsigned char>(map.cell_unknown(ix, iy, k))};
-      ok = std::fwrite(v, sizeof v, 1, f) == 1 && std::fwrite(flags, 2, 1, f) == 1;
+      ok = std::fwrite(xyz, sizeof xyz, 1, f) == 1 && std::fwrite(v, sizeof v, 1, f) == 1 &&
+           std::fwrite(flags, 2, 1, f) == 1;
     }
   ok = std::fclose(f) == 0 && ok;
   if (!ok) throw RunError(path + ": write failed: " + std::strerror(errno));

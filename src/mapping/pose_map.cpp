@@ -14,12 +14,17 @@
 namespace uneven::mapping {
 
 GridSpec GridSpec::from_config(const config::MappingConfig& m) {
+  assert(m.bounds && "GridSpec::from_config(m) needs explicit mapping.bounds");
+  return from_config(m, *m.bounds);
+}
+
+GridSpec GridSpec::from_config(const config::MappingConfig& m, const std::array<double, 4>& b) {
   GridSpec g;
-  g.x_min = m.bounds[0];
-  g.y_min = m.bounds[2];
+  g.x_min = b[0];
+  g.y_min = b[2];
   g.xy_resolution = m.xy_resolution;
-  g.nx = static_cast<int>(std::lround((m.bounds[1] - m.bounds[0]) / m.xy_resolution));
-  g.ny = static_cast<int>(std::lround((m.bounds[3] - m.bounds[2]) / m.xy_resolution));
+  g.nx = static_cast<int>(std::lround((b[1] - b[0]) / m.xy_resolution));
+  g.ny = static_cast<int>(std::lround((b[3] - b[2]) / m.xy_resolution));
   g.nyaw = config::yaw_cell_count(m);
   g.yaw_min = config::yaw_origin(m);
   g.yaw_resolution = config::yaw_resolution(m);

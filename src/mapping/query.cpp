@@ -27,17 +27,26 @@ TerrainMap::TerrainMap(PoseMap map, const config::LimitsConfig& limits,
 TerrainMap::Fractions TerrainMap::fractions() const {
   Fractions f;
   const std::size_t n = occupancy_.size();
-  std::size_t occupied = 0, unknown = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    occupied += occupancy_[i];
-    unknown += (map_.flags()[i] & kUnknown) ? 1 : 0;
+  const int nyaw = map_.spec().nyaw;
+  std::size_t blocked = 0, unknown = 0, ground_cols = 0;
+  for (std::size_t col = 0; col < n / static_cast<std::size_t>(nyaw); ++col) {
+    bool ground = false;
+    for (int k = 0; k < nyaw; ++k) {
+      const std::size_t i = col * static_cast<std::size_t>(nyaw) + static_cast<std::size_t>(k);
+      const bool u = (map_.flags()[i] & kUnknown) != 0;
+      unknown += u;
+      blocked += !u && occupancy_[i];
+      ground = ground || !u;
+    }
+    ground_cols += ground;
   }
   std::size_t free_cols = 0;
   for (auto b : column_blocked_) free_cols += b == 0;
-  f.occupied = double(occupied) / double(n);
-  f.free = 1.0 - f.occupied;
+  f.blocked = double(blocked) / double(n);
   f.unknown = double(unknown) / double(n);
+  f.free = 1.0 - f.blocked - f.unknown;
   f.free_columns = double(free_cols) / double(column_blocked_.size());
+  f.ground_columns = double(ground_cols) / double(column_blocked_.size());
   return f;
 }
 

@@ -40,7 +40,8 @@ void set_tracking(PairRecord& r, const tracking::TrackingResult& t) {
   r.mpc_ms_mean = t.mpc_ms_mean;
 }
 
-std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map) {
+std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map,
+                           const TerrainFrame& frame) {
   std::string text = "t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n";
   char buf[256], last_t[32] = "";
   for (const auto& d : backend::dense_samples(trajectory, map)) {
@@ -49,19 +50,32 @@ std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainM
     if (std::strcmp(t, last_t) == 0)
       continue;  // the end sample can fall within 1e-6 s of the last tick
     std::memcpy(last_t, t, sizeof t);
-    std::snprintf(buf, sizeof buf, "%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t, d.x,
-                  d.y, d.z, d.yaw, d.vx, d.ax, d.ay, d.kappa, d.cos_xi, d.sigma);
+    std::snprintf(buf, sizeof buf, "%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", t,
+                  frame.world_x(d.x), frame.world_y(d.y), frame.world_z(d.z), d.yaw, d.vx, d.ax,
+                  d.ay, d.kappa, d.cos_xi, d.sigma);
     text += buf;
   }
   return text;
 }
 
-std::string tracking_csv(const tracking::TrackingResult& tr) {
+std::string path_csv(const Path& path, const TerrainFrame& frame) {
+  std::string text = "x,y,yaw\n";
+  char buf[128];
+  for (const auto& p : path) {
+    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f\n", frame.world_x(p.x), frame.world_y(p.y),
+                  p.yaw);
+    text += buf;
+  }
+  return text;
+}
+
+std::string tracking_csv(const tracking::TrackingResult& tr, const TerrainFrame& frame) {
   std::string text = "t,x,y,z,yaw,v,steer,ref_x,ref_y,error\n";
   char buf[256];
   for (const auto& s : tr.log) {
-    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t, s.x,
-                  s.y, s.z, s.yaw, s.v, s.steer, s.ref_x, s.ref_y, s.error);
+    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", s.t,
+                  frame.world_x(s.x), frame.world_y(s.y), frame.world_z(s.z), s.yaw, s.v, s.steer,
+                  frame.world_x(s.ref_x), frame.world_y(s.ref_y), s.error);
     text += buf;
   }
   return text;

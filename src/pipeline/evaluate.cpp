@@ -17,8 +17,8 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   metrics::PairRecord& r = out.record;
   r.variant = options.variant;
   r.pair = pair;
-  const PairPlan plan =
-      plan_pair(front_end, world.map(), config, pair, pair_seed(config, pair.id));
+  const PairPlan plan = plan_pair(front_end, world.map(), config, world.frame().to_local(pair),
+                                  pair_seed(config, pair.id));
   r.status = plan.status;
   r.message = plan.message;
   r.planned = true;

@@ -1,13 +1,32 @@
 #include "uneven/pipeline/world.hpp"
 
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <unordered_set>
+
 #include "uneven/core/error.hpp"
+#include "uneven/core/text.hpp"
 #include "uneven/mapping/components.hpp"
 
 namespace uneven::pipeline {
+namespace {
+
+std::string printf_text(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string printf_text(const char* format, ...) {
+  char buf[1024];
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(buf, sizeof buf, format, args);
+  va_end(args);
+  return buf;
+}
+
+}  // namespace
 
 World::World(const std::string& terrain_path, const config::Config& config,
              const WorldOptions& options)
-    : terrain_path_(terrain_path) {
+    : terrain_path_(terrain_path), mapping_(config.mapping) {
   mapping::ObtainOptions oo;
   oo.cache_path = options.cache_path;
   oo.rebuild = options.rebuild;
@@ -19,19 +38,127 @@ World::World(const std::string& terrain_path, const config::Config& config,
   map_ = std::make_unique<mapping::TerrainMap>(std::move(pm), config.limits,
                                                config.mapping.unknown_policy);
   ground_ = std::make_unique<tracking::Ground>(points, config.mapping);
+
+  // Density over the map cells that hold points, so that a cloud covering part of its map is not
+  // taken for a thin one.
+  const mapping::GridSpec& g = map_->spec();
+  std::unordered_set<std::int64_t> cells_with_points;
+  std::size_t inside = 0;
+  for (const Point3& p : points) {
+    if (!g.contains(p.x, p.y)) continue;
+    ++inside;
+    const int ix = std::min(g.nx - 1, static_cast<int>((p.x - g.x_min) / g.xy_resolution));
+    const int iy = std::min(g.ny - 1, static_cast<int>((p.y - g.y_min) / g.xy_resolution));
+    cells_with_points.insert(static_cast<std::int64_t>(ix) * g.ny + iy);
+  }
+  const double cell_area = g.xy_resolution * g.xy_resolution;
+  coverage_.ground_share = map_->fractions().ground_columns;
+  coverage_.density_per_m2 = cells_with_points.empty()
+                                 ? 0.0
+                                 : static_cast<double>(inside) /
+                                       (static_cast<double>(cells_with_points.size()) * cell_area);
+  coverage_.points_per_fit =
+      coverage_.density_per_m2 * kPi * config.mapping.ellipsoid[0] * config.mapping.ellipsoid[1];
+  const Extent3& e = report_.cropped_extent;
+  const double cloud_area = std::max(1e-12, e.size(0) * e.size(1));
+  coverage_.map_share_of_cloud = (g.x_max() - g.x_min) * (g.y_max() - g.y_min) / cloud_area;
+}
+
+std::vector<std::string> World::describe() const {
+  const mapping::ObtainReport& rep = report_;
+  const TerrainFrame& f = frame();
+  const mapping::GridSpec& g = map_->spec();
+  const auto fr = map_->fractions();
+  std::vector<std::string> lines;
+  lines.push_back(
+      printf_text("terrain      %s (%s, %zu points, %zu inside the crop box, %zu used "
+                  "after the voxel grid)",
+                  terrain_path_.c_str(), rep.terrain_format.c_str(), rep.points_in_file,
+                  rep.points_cropped, rep.points_used));
+  lines.push_back("cloud        " + rep.cloud_extent.text() + ", " +
+                  printf_text("%.0f points/m^2 where it has points (about %.0f per plane fit)",
+                              coverage_.density_per_m2, coverage_.points_per_fit));
+  lines.push_back("map          " + area_text(f.bounds) + " m" +
+                  (f.bounds_auto ? " (auto: the cloud's extent)" : "") + ", origin [" +
+                  format_double(f.origin[0]) + ", " + format_double(f.origin[1]) + ", " +
+                  format_double(f.origin[2]) + "]" + (f.origin_auto ? " (auto)" : ""));
+  lines.push_back(printf_text("grid         %d x %d x %d = %lld cells, %g m, yaw %s %.4f rad", g.nx,
+                              g.ny, g.nyaw, static_cast<long long>(g.cell_count()), g.xy_resolution,
+                              g.yaw_periodic ? "ring" : "reference layout", g.yaw_resolution));
+  if (rep.built)
+    lines.push_back(printf_text("built        %.3f s on %d threads, cache written in %.3f s",
+                                rep.build_seconds, rep.threads, rep.write_seconds));
+  else
+    lines.push_back(
+        printf_text("loaded       cache validated and loaded in %.3f s", rep.load_seconds));
+  lines.push_back(
+      printf_text("cloud time   loaded, preprocessed and hashed in %.3f s", rep.cloud_seconds));
+  lines.push_back(printf_text(
+      "coverage     %.1f%% of the xy cells have ground; cells free %.1f%%, blocked %.1f%%, "
+      "unknown %.1f%% (counted as %s); xy cells free at every yaw %.1f%%",
+      100 * coverage_.ground_share, 100 * fr.free, 100 * fr.blocked, 100 * fr.unknown,
+      mapping_.unknown_policy == config::UnknownPolicy::kFree ? "free" : "blocked",
+      100 * fr.free_columns));
+  lines.push_back("cache        " + rep.cache_path + " (identity " + rep.identity + ")");
+  return lines;
+}
+
+std::vector<std::string> World::warnings() const {
+  std::vector<std::string> w;
+  const TerrainFrame& f = frame();
+  const std::string where = terrain_path_ + ": ";
+  if (coverage_.ground_share < 0.5)
+    w.push_back(where +
+                printf_text("only %.0f%% of the map's xy cells have ground under a plane "
+                            "fit (map ",
+                            100 * coverage_.ground_share) +
+                area_text(f.bounds) + ", cloud " + report_.cropped_extent.text() +
+                "); the rest is unknown ground (mapping.unknown_policy). " +
+                (f.bounds_auto ? "The cloud covers its extent sparsely or in patches"
+                               : "Set mapping.bounds to the scanned area, or auto"));
+  const double need = 2.0 * std::max(3, mapping_.min_points);
+  if (coverage_.points_per_fit < need)
+    w.push_back(where +
+                printf_text("the cloud has %.0f points/m^2 after the voxel grid: about %.1f "
+                            "points per plane-fit ellipsoid (mapping.ellipsoid %g x %g m), too "
+                            "few for mapping.min_points = %d (expected at least %.0f). Enlarge "
+                            "mapping.ellipsoid, lower mapping.voxel_leaf_m or use a denser cloud",
+                            coverage_.density_per_m2, coverage_.points_per_fit,
+                            mapping_.ellipsoid[0], mapping_.ellipsoid[1], mapping_.min_points,
+                            need));
+  if (!f.bounds_auto && coverage_.map_share_of_cloud < 0.5)
+    w.push_back(where +
+                printf_text("the map covers %.0f%% of the cloud's xy extent (map ",
+                            100 * coverage_.map_share_of_cloud) +
+                area_text(f.bounds) + ", cloud " + report_.cropped_extent.text() +
+                "); set mapping.bounds: auto to map all of it");
+  return w;
 }
 
 std::vector<PosePair> scenario_pairs(const config::Scenario& sc, const World& world) {
+  const TerrainFrame& frame = world.frame();
   std::vector<PosePair> pairs;
   switch (sc.pairs.kind) {
     case config::PairSource::Kind::kRandom:
       pairs = mapping::draw_random_pairs(world.map(), sc.pairs.count, sc.pairs.seed,
                                          sc.pairs.min_distance_m, sc.path);
+      for (PosePair& p : pairs) p = frame.to_world(p);
       break;
     case config::PairSource::Kind::kList:
-    case config::PairSource::Kind::kFile:
+    case config::PairSource::Kind::kFile: {
       pairs = sc.pairs.list;
+      const std::string source =
+          sc.pairs.kind == config::PairSource::Kind::kFile ? sc.pairs.file : sc.path;
+      for (const PosePair& p : pairs)
+        for (const auto& [name, q] :
+             {std::pair<const char*, Pose2>{"start", p.start}, {"goal", p.goal}})
+          if (!frame.contains_world(q.x, q.y))
+            throw InputError(source + ": pair " + std::to_string(p.id) + ": " + name + " (" +
+                             format_double(q.x) + ", " + format_double(q.y) +
+                             ") is outside the map " + area_text(frame.bounds) +
+                             " (the cloud spans " + world.report().cropped_extent.text() + ")");
       break;
+    }
     case config::PairSource::Kind::kNone:
       throw InputError(sc.path + ": the scenario has no pairs (add pairs: list, file or random)");
   }

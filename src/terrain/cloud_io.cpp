@@ -1,4 +1,5 @@
-// Cloud loading and saving through PCL. PCL is confined to this file and preprocess.cpp.
+// Cloud loading and saving through PCL (and a reader of text point lists). PCL is confined to
+// this file and preprocess.cpp.
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -270,28 +272,153 @@ std::string check_ply_header(const std::string& path) {
   return format == "ascii" ? "ply (ascii)" : "ply (" + format + ")";
 }
 
-bool write_ply(const Cloud& cloud, const std::string& path, bool ascii) {
+/// Writes x y z vertices as `float` or `double` properties (T), 9 or 17 significant digits in
+/// ASCII so the values re-load exactly.
+template <typename T, typename Points>
+bool write_ply(const Points& points, const std::string& path, bool ascii) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) return false;
-  bool ok = std::fprintf(f,
-                         "ply\nformat %s 1.0\ncomment written by uneven\nelement vertex %zu\n"
-                         "property float x\nproperty float y\nproperty float z\nend_header\n",
-                         ascii ? "ascii" : "binary_little_endian", cloud.points.size()) > 0;
-  for (const auto& p : cloud.points) {
+  const char* type = sizeof(T) == 8 ? "double" : "float";
+  bool ok =
+      std::fprintf(f,
+                   "ply\nformat %s 1.0\ncomment written by uneven\nelement vertex %zu\n"
+                   "property %s x\nproperty %s y\nproperty %s z\nend_header\n",
+                   ascii ? "ascii" : "binary_little_endian", points.size(), type, type, type) > 0;
+  for (const auto& p : points) {
     if (!ok) break;
     if (ascii) {
-      ok = std::fprintf(f, "%.9g %.9g %.9g\n", p.x, p.y, p.z) > 0;
+      ok = std::fprintf(f, sizeof(T) == 8 ? "%.17g %.17g %.17g\n" : "%.9g %.9g %.9g\n",
+                        static_cast<double>(p.x), static_cast<double>(p.y),
+                        static_cast<double>(p.z)) > 0;
     } else {
-      const float v[3] = {p.x, p.y, p.z};
+      const T v[3] = {static_cast<T>(p.x), static_cast<T>(p.y), static_cast<T>(p.z)};
       ok = std::fwrite(v, sizeof v, 1, f) == 1;
     }
   }
   return std::fclose(f) == 0 && ok;
 }
 
+/// A text point list: x y z [more columns] per line, separated by spaces, tabs or commas; an
+/// optional header line naming the columns (x, y and z are then found by name); '#' and '//'
+/// lines are comments. Every data line must have the same number of fields.
+WorldCloud load_text_cloud(const std::string& path, LoadReport& rep) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open terrain file for reading");
+  WorldCloud cloud;
+  std::string line;
+  std::size_t line_no = 0, fields = 0;
+  int cx = 0, cy = 1, cz = 2;
+  bool header_seen = false, data_seen = false;
+  std::vector<std::string> cells;
+  // Comma- (or semicolon-) separated when the line has one, else runs of blanks separate.
+  auto split_fields = [&](const std::string& text) {
+    cells.clear();
+    const bool delimited = text.find_first_of(",;") != std::string::npos;
+    std::string cell;
+    bool in_cell = false;
+    for (char ch : text) {
+      const bool blank = ch == ' ' || ch == '\t' || ch == '\r';
+      if (delimited ? (ch == ',' || ch == ';') : blank) {
+        if (delimited || in_cell) cells.push_back(cell);
+        cell.clear();
+        in_cell = false;
+      } else if (!blank) {
+        cell.push_back(ch);
+        in_cell = true;
+      }
+    }
+    if (in_cell || (delimited && !cell.empty())) cells.push_back(cell);
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#' || line.compare(first, 2, "//") == 0)
+      continue;
+    split_fields(line.substr(first));
+    const std::string where = path + ":" + std::to_string(line_no);
+    std::vector<double> v(cells.size());
+    bool numeric = cells.size() >= 3;
+    for (std::size_t i = 0; i < cells.size() && numeric; ++i) {
+      char* end = nullptr;
+      v[i] = std::strtod(cells[i].c_str(), &end);
+      numeric = !cells[i].empty() && end && *end == '\0';
+    }
+    if (!numeric) {
+      if (data_seen || header_seen)
+        throw InputError(where + ": expected numbers x y z [more columns] (" +
+                         std::to_string(fields ? fields : 3) + " fields), got '" +
+                         line.substr(0, 60) + "'");
+      // The header: find x, y and z by name.
+      header_seen = true;
+      cx = cy = cz = -1;
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        std::string n = cells[i];
+        std::transform(n.begin(), n.end(), n.begin(),
+                       [](unsigned char c) { return std::tolower(c); });
+        if (n == "x" || n == "//x") cx = static_cast<int>(i);
+        if (n == "y") cy = static_cast<int>(i);
+        if (n == "z") cz = static_cast<int>(i);
+      }
+      if (cx < 0 || cy < 0 || cz < 0)
+        throw InputError(where + ": the header line names no x, y and z columns ('" +
+                         line.substr(0, 60) + "')");
+      fields = cells.size();
+      continue;
+    }
+    if (!data_seen && !header_seen) fields = cells.size();
+    if (cells.size() != fields)
+      throw InputError(where + ": " + std::to_string(cells.size()) + " fields, expected " +
+                       std::to_string(fields) + " as on the first data line");
+    data_seen = true;
+    ++rep.points_in_file;
+    const double x = v[static_cast<std::size_t>(cx)], y = v[static_cast<std::size_t>(cy)],
+                 z = v[static_cast<std::size_t>(cz)];
+    cloud.points.push_back({x, y, z});
+  }
+  if (!data_seen) throw InputError(path + ": the point list has zero points");
+  rep.format = "text (" + std::to_string(fields) + " columns)";
+  return cloud;
+}
+
+/// Output files are created by fopen or PCL; a missing folder would otherwise surface as PCL's
+/// "Error during open!" without the path.
+void check_output_folder(const std::string& path) {
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw InputError(path + ": cannot write the cloud: the folder " + parent.string() +
+                     " does not exist");
+}
+
+/// Drops non-finite and absurd points (beyond 1e8 m: not terrain in any map frame) with a
+/// warning, and records the extent of the rest.
+WorldCloud keep_finite(WorldCloud cloud, const std::string& path, LoadReport& rep,
+                       LoadReport* report) {
+  const std::size_t n = cloud.points.size();
+  std::size_t kept = 0;
+  for (const WorldPoint& p : cloud.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || std::abs(p.x) > 1e8 ||
+        std::abs(p.y) > 1e8 || std::abs(p.z) > 1e8) {
+      ++rep.dropped_nonfinite;
+      continue;
+    }
+    cloud.points[kept++] = p;
+    rep.extent.add(p.x, p.y, p.z);
+  }
+  cloud.points.resize(kept);
+  if (cloud.points.empty())
+    throw InputError(path + ": all " + std::to_string(n) +
+                     " points have non-finite (NaN/Inf) or huge (> 1e8 m) coordinates");
+  if (rep.dropped_nonfinite > 0)
+    log::warn(path + ": dropped " + std::to_string(rep.dropped_nonfinite) + " of " +
+              std::to_string(n) + " points with non-finite or huge coordinates");
+  if (report) *report = rep;
+  return cloud;
+}
+
 }  // namespace
 
-Cloud load_cloud(const std::string& path, LoadReport* report) {
+WorldCloud load_cloud(const std::string& path, LoadReport* report) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path + ": terrain file not found");
   if (!fs::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
@@ -304,6 +431,10 @@ Cloud load_cloud(const std::string& path, LoadReport* report) {
   const std::string ext = lower_extension(path);
   pcl::PCLPointCloud2 blob;
   LoadReport rep;
+  if (ext == ".xyz" || ext == ".txt" || ext == ".csv") {
+    WorldCloud text = load_text_cloud(path, rep);
+    return keep_finite(std::move(text), path, rep, report);
+  }
   if (ext == ".pcd") {
     rep.format = "pcd (" + check_pcd_header(path) + ")";
     pcl::PCDReader reader;
@@ -327,7 +458,9 @@ Cloud load_cloud(const std::string& path, LoadReport* report) {
     }
     if (rc < 0) throw InputError(path + ": malformed or truncated PLY data (" + rep.format + ")");
   } else {
-    throw InputError(path + ": unknown terrain format '" + ext + "' (expected .pcd or .ply)");
+    throw InputError(path + ": unknown terrain format '" + ext +
+                     "' (expected .pcd, .ply or a text point list .xyz/.txt/.csv; LAS/LAZ: "
+                     "convert first, e.g. with PDAL or CloudCompare)");
   }
 
   const pcl::PCLPointField* fx = nullptr;
@@ -346,47 +479,72 @@ Cloud load_cloud(const std::string& path, LoadReport* report) {
                      " bytes for " + std::to_string(n) + " points)");
   rep.points_in_file = n;
 
-  Cloud cloud;
+  WorldCloud cloud;
   cloud.points.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = read_field(blob, *fx, i), y = read_field(blob, *fy, i),
-                 z = read_field(blob, *fz, i);
-    // Coordinates beyond 1e7 m are not terrain in any map frame; treated like non-finite ones.
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z) || std::abs(x) > 1e7 ||
-        std::abs(y) > 1e7 || std::abs(z) > 1e7) {
-      ++rep.dropped_nonfinite;
-      continue;
-    }
-    cloud.points.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)});
-  }
-  if (cloud.points.empty())
-    throw InputError(path + ": all " + std::to_string(n) +
-                     " points have non-finite (NaN/Inf) or huge (> 1e7 m) coordinates");
-  if (rep.dropped_nonfinite > 0)
-    log::warn(path + ": dropped " + std::to_string(rep.dropped_nonfinite) + " of " +
-              std::to_string(n) + " points with non-finite or huge coordinates");
-  if (report) *report = rep;
-  return cloud;
+  for (std::size_t i = 0; i < n; ++i)
+    cloud.points.push_back(
+        {read_field(blob, *fx, i), read_field(blob, *fy, i), read_field(blob, *fz, i)});
+  return keep_finite(std::move(cloud), path, rep, report);
 }
 
 void save_cloud(const Cloud& cloud, const std::string& path, bool ascii) {
   quiet_pcl();
-  pcl::PointCloud<pcl::PointXYZ> pc;
-  pc.resize(cloud.points.size());
-  for (std::size_t i = 0; i < cloud.points.size(); ++i)
-    pc[i] = pcl::PointXYZ(cloud.points[i].x, cloud.points[i].y, cloud.points[i].z);
-  pc.width = static_cast<std::uint32_t>(cloud.points.size());
-  pc.height = 1;
-  pc.is_dense = true;
+  check_output_folder(path);
   const std::string ext = lower_extension(path);
   int rc = -1;
   if (ext == ".pcd") {
+    pcl::PointCloud<pcl::PointXYZ> pc;
+    pc.resize(cloud.points.size());
+    for (std::size_t i = 0; i < cloud.points.size(); ++i)
+      pc[i] = pcl::PointXYZ(cloud.points[i].x, cloud.points[i].y, cloud.points[i].z);
+    pc.width = static_cast<std::uint32_t>(cloud.points.size());
+    pc.height = 1;
+    pc.is_dense = true;
     pcl::PCDWriter w;
     rc = ascii ? w.writeASCII(path, pc, 9) : w.writeBinary(path, pc);
   } else if (ext == ".ply") {
     // Written directly: PCL's PLY writer prints ASCII floats with 6 digits (points would not
     // re-load equal) and adds a camera block its own reader warns about.
-    rc = write_ply(cloud, path, ascii) ? 0 : -1;
+    rc = write_ply<float>(cloud.points, path, ascii) ? 0 : -1;
+  } else {
+    throw InputError(path + ": unknown output format '" + ext + "' (expected .pcd or .ply)");
+  }
+  if (rc < 0) throw RunError(path + ": could not write the cloud");
+}
+
+void save_cloud(const WorldCloud& cloud, const std::string& path, bool ascii) {
+  quiet_pcl();
+  check_output_folder(path);
+  const std::string ext = lower_extension(path);
+  int rc = -1;
+  if (ext == ".pcd") {
+    // x y z as 8-byte floats: PCL's point types are single precision, so the blob is built here.
+    pcl::PCLPointCloud2 blob;
+    const char* names[3] = {"x", "y", "z"};
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      pcl::PCLPointField f;
+      f.name = names[k];
+      f.offset = 8 * k;
+      f.datatype = pcl::PCLPointField::FLOAT64;
+      f.count = 1;
+      blob.fields.push_back(f);
+    }
+    blob.point_step = 24;
+    blob.width = static_cast<std::uint32_t>(cloud.points.size());
+    blob.height = 1;
+    blob.row_step = blob.point_step * blob.width;
+    blob.is_dense = true;
+    blob.data.resize(static_cast<std::size_t>(blob.row_step));
+    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+      const double v[3] = {cloud.points[i].x, cloud.points[i].y, cloud.points[i].z};
+      std::memcpy(blob.data.data() + i * 24, v, 24);
+    }
+    pcl::PCDWriter w;
+    rc = ascii
+             ? w.writeASCII(path, blob, Eigen::Vector4f::Zero(), Eigen::Quaternionf::Identity(), 17)
+             : w.writeBinary(path, blob);
+  } else if (ext == ".ply") {
+    rc = write_ply<double>(cloud.points, path, ascii) ? 0 : -1;
   } else {
     throw InputError(path + ": unknown output format '" + ext + "' (expected .pcd or .ply)");
   }

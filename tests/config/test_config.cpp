@@ -39,7 +39,8 @@ TEST(Config, ReferenceProfileHasTheAuthorsSettings) {
   EXPECT_EQ(c.mapping.unknown_policy, UnknownPolicy::kFree);
   EXPECT_EQ(c.mapping.min_points, 1);
   EXPECT_EQ(yaw_cell_count(c.mapping), 64);
-  EXPECT_DOUBLE_EQ(c.mapping.crop_box[4], -0.01);
+  ASSERT_TRUE(c.mapping.crop_box);
+  EXPECT_DOUBLE_EQ((*c.mapping.crop_box)[4], -0.01);
 }
 
 TEST(Config, UnknownKeyNamesFileLineAndKey) {
@@ -88,7 +89,8 @@ TEST(Config, SetOverridesAndIsStrict) {
   apply_set(c, "mapping.bounds=[-2, 2, -3, 3]");
   apply_set(c, "mapping.yaw_layout=reference");
   EXPECT_DOUBLE_EQ(c.mapping.xy_resolution, 0.1);
-  EXPECT_DOUBLE_EQ(c.mapping.bounds[3], 3.0);
+  ASSERT_TRUE(c.mapping.bounds);
+  EXPECT_DOUBLE_EQ((*c.mapping.bounds)[3], 3.0);
   EXPECT_EQ(c.mapping.yaw_layout, YawLayout::kReference);
   EXPECT_EQ(c.sources.at("mapping.xy_resolution"), "--set");
   expect_input_error([&] { apply_set(c, "mapping.nope=1"); },

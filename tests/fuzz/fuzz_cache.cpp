@@ -30,7 +30,8 @@ const Tiny& tiny() {
     x.config.mapping.yaw_cells = 4;
     x.config.mapping.ellipsoid = {0.06, 0.04, 0.04};
     x.config.mapping.forward_offset_m = 0.0;
-    x.identity = uneven::mapping::make_identity(x.points, x.config);
+    x.identity = uneven::mapping::make_identity(x.points, x.config.mapping,
+                                                uneven::mapping::frame_of(x.config.mapping));
     return x;
   }();
   return t;

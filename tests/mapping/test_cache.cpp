@@ -28,7 +28,7 @@ Fixture make_fixture() {
   f.config.mapping = test::small_grid();
   f.config.mapping.yaw_cells = 8;
   f.map = build_pose_map(f.points, f.config.mapping, 0, false);
-  f.identity = make_identity(f.points, f.config);
+  f.identity = make_identity(f.points, f.config.mapping, frame_of(f.config.mapping));
   return f;
 }
 
@@ -65,20 +65,24 @@ TEST(Cache, StaleParametersAndOtherCloudAreNamed) {
   write_cache(t.file("m.map"), f.map, f.identity);
   config::Config other = f.config;
   other.mapping.iterations = 3;
-  CacheRead r = read_cache(t.file("m.map"), make_identity(f.points, other));
+  CacheRead r =
+      read_cache(t.file("m.map"), make_identity(f.points, other.mapping, frame_of(other.mapping)));
   EXPECT_EQ(r.status, CacheStatus::kStale);
   EXPECT_NE(r.message.find("mapping.iterations was 2, now 3"), std::string::npos) << r.message;
   auto moved = f.points;
   moved[10].z += 0.01f;
-  r = read_cache(t.file("m.map"), make_identity(moved, f.config));
+  r = read_cache(t.file("m.map"),
+                 make_identity(moved, f.config.mapping, frame_of(f.config.mapping)));
   EXPECT_EQ(r.status, CacheStatus::kStale);
   EXPECT_NE(r.message.find("cloud_hash"), std::string::npos) << r.message;
   // The unknown policy and limits are applied at query time: not part of the identity.
   other = f.config;
   other.mapping.unknown_policy = config::UnknownPolicy::kFree;
   other.limits.c_min = 0.9;
-  EXPECT_EQ(read_cache(t.file("m.map"), make_identity(f.points, other)).status,
-            CacheStatus::kValid);
+  EXPECT_EQ(
+      read_cache(t.file("m.map"), make_identity(f.points, other.mapping, frame_of(other.mapping)))
+          .status,
+      CacheStatus::kValid);
 }
 
 TEST(Cache, TruncationFlippedBytesAndVersionAreDetected) {

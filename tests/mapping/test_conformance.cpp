@@ -20,7 +20,7 @@ void check_scene(const std::string& cloud_path, const std::string& fixture_path)
   config::Config c;
   config::apply_file(c, test::source_dir() + "/configs/reference.yaml");
   const terrain::Cloud cloud =
-      terrain::preprocess(terrain::load_cloud(cloud_path), c.mapping, cloud_path);
+      terrain::preprocess(terrain::load_cloud(cloud_path), c.mapping, cloud_path).cloud;
   const PoseMap map = build_pose_map(cloud.points, c.mapping, 0, false);
   ASSERT_EQ(map.spec().nx, 200);
   ASSERT_EQ(map.spec().nyaw, 64);

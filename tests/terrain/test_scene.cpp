@@ -23,7 +23,7 @@ TEST(Scene, EveryKindRoundTripsInBothFormats) {
       for (bool ascii : {false, true}) {
         const std::string path = t.file(name + (ascii ? "_a" : "_b") + ext);
         save_cloud(c, path, ascii);
-        const Cloud back = load_cloud(path);
+        const WorldCloud back = load_cloud(path);
         ASSERT_EQ(back.points.size(), c.points.size()) << path;
         for (size_t i = 0; i < c.points.size(); ++i) {
           ASSERT_EQ(back.points[i].x, c.points[i].x) << path;

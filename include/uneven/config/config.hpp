@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,18 +35,25 @@ enum class UnknownPolicy { kFree, kOccupied };
 
 /// Terrain pose mapping construction (DESIGN.md section 2.1) and cloud preprocessing.
 struct MappingConfig {
-  std::array<double, 4> bounds{-5.0, 5.0, -5.0, 5.0};  ///< [x_min, x_max, y_min, y_max] [m]
-  double xy_resolution = 0.05;                         ///< grid cell edge [m]
-  int yaw_cells = 63;                                  ///< periodic ring size; resolution 2 pi / N
-  YawLayout yaw_layout = YawLayout::kPeriodic;         ///< kReference: 64 cells of 0.1 rad
-  std::array<double, 3> ellipsoid{0.2, 0.1, 0.1};      ///< semi-axes in the body frame [m]
-  int iterations = 2;                                  ///< plane-fit refinements per cell
-  double forward_offset_m = 0.12;                      ///< query shift along the heading [m]
-  double sigma_scale = 3.0;                            ///< sigma = scale * l0 / (l0 + l1 + l2)
-  int min_points = 3;                                  ///< fewer points in the ellipsoid = unknown
+  /// Map area in the cloud's frame, [x_min, x_max, y_min, y_max] [m]; empty = auto: the cloud's
+  /// xy extent after cropping, widened to whole cells on the cloud frame's resolution lattice.
+  std::optional<std::array<double, 4>> bounds;
+  /// Cloud-frame position of the local frame's origin [x, y, z] [m]; empty = auto: the centre
+  /// of the cropped cloud's xy extent rounded to 1 m, and its z centre rounded to 10 m.
+  std::optional<std::array<double, 3>> origin;
+  double xy_resolution = 0.05;                     ///< grid cell edge [m]
+  int yaw_cells = 63;                              ///< periodic ring size; resolution 2 pi / N
+  YawLayout yaw_layout = YawLayout::kPeriodic;     ///< kReference: 64 cells of 0.1 rad
+  std::array<double, 3> ellipsoid{0.2, 0.1, 0.1};  ///< semi-axes in the body frame [m]
+  int iterations = 2;                              ///< plane-fit refinements per cell
+  double forward_offset_m = 0.12;                  ///< query shift along the heading [m]
+  double sigma_scale = 3.0;                        ///< sigma = scale * l0 / (l0 + l1 + l2)
+  int min_points = 3;                              ///< fewer points in the ellipsoid = unknown
   UnknownPolicy unknown_policy = UnknownPolicy::kOccupied;  ///< traversability of unknown cells
-  /// Points outside are dropped before mapping: [x_min, x_max, y_min, y_max, z_min, z_max] [m].
-  std::array<double, 6> crop_box{-1e4, 1e4, -1e4, 1e4, -1e4, 1e4};
+  /// Points outside are dropped before mapping, cloud frame: [x_min, x_max, y_min, y_max, z_min,
+  /// z_max] [m]; empty = auto: explicit bounds widened by a plane fit's reach, unbounded in z
+  /// (no crop when the bounds are auto too).
+  std::optional<std::array<double, 6>> crop_box;
   double voxel_leaf_m = 0.01;  ///< voxel-grid leaf (centroids); 0 disables the filter [m]
 };
 
@@ -173,6 +181,10 @@ struct Config {
   /// Where each key was last set ("file:line" or "--set"), for error messages. Not a parameter.
   std::map<std::string, std::string> sources;
 };
+
+/// How far outside the map area a cloud point can still change a cell [m]: the ellipsoid's
+/// largest semi-axis plus the forward offset and one cell (the auto crop box's margin).
+double plane_fit_reach(const MappingConfig& m);
 
 /// Number of yaw cells of the layout in force.
 int yaw_cell_count(const MappingConfig& m);

@@ -18,5 +18,9 @@ struct BuildStats {
 /// Shows a progress bar on a terminal when `progress` is set.
 PoseMap build_pose_map(const std::vector<Point3>& points, const config::MappingConfig& m, int jobs,
                        bool progress, BuildStats* stats = nullptr);
+/// The same over the grid `spec` (local frame).
+PoseMap build_pose_map(const std::vector<Point3>& points, const GridSpec& spec,
+                       const config::MappingConfig& m, int jobs, bool progress,
+                       BuildStats* stats = nullptr);
 
 }  // namespace uneven::mapping

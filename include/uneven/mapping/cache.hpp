@@ -25,8 +25,11 @@ struct CacheIdentity {
   std::string text() const;
 };
 
-/// Identity of the map built from `points` (already preprocessed) with `m`.
-CacheIdentity make_identity(const std::vector<Point3>& points, const config::Config& c);
+/// Identity of the map built from `points` (preprocessed, local frame) with the mapping options
+/// `m` in the resolved `frame` (origin, map area and crop box, whether given or inferred).
+/// unknown_policy is applied at query time and is not part of it.
+CacheIdentity make_identity(const std::vector<Point3>& points, const config::MappingConfig& m,
+                            const TerrainFrame& frame);
 
 enum class CacheStatus { kValid, kMissing, kStale, kCorrupt, kVersion };
 
@@ -43,6 +46,10 @@ CacheRead read_cache(const std::string& path, const CacheIdentity& expected);
 /// Writes to a temporary file in the same folder, then renames it into place, so readers and
 /// concurrent writers never see a half-written cache. Throws RunError on I/O failure.
 void write_cache(const std::string& path, const PoseMap& map, const CacheIdentity& identity);
+
+/// The frame of a map built without a cloud (tests, tools): the explicit mapping.bounds, the
+/// explicit origin or 0, the explicit crop box or none.
+TerrainFrame frame_of(const config::MappingConfig& m);
 
 /// `${XDG_CACHE_HOME:-$HOME/.cache}/uneven/<identity hash>.map`.
 std::string default_cache_path(const CacheIdentity& identity);
@@ -61,8 +68,12 @@ struct ObtainReport {
   std::string identity;  ///< hex identity hash
   std::string terrain_format;
   std::size_t points_in_file = 0, points_used = 0, dropped_nonfinite = 0;
-  double cloud_seconds = 0.0;  ///< load, preprocess and hash
-  double load_seconds = 0.0;   ///< cache validation and load (when loaded)
+  std::size_t points_cropped = 0;  ///< inside the crop box, before the voxel grid
+  TerrainFrame frame;              ///< origin, map area and crop box in force
+  Extent3 cloud_extent;            ///< the cloud as read, its own frame
+  Extent3 cropped_extent;          ///< inside the crop box, its own frame
+  double cloud_seconds = 0.0;      ///< load, preprocess and hash
+  double load_seconds = 0.0;       ///< cache validation and load (when loaded)
   double build_seconds = 0.0;
   double write_seconds = 0.0;
   int threads = 1;
@@ -70,8 +81,8 @@ struct ObtainReport {
 
 /// Loads the terrain, then loads the matching cache or builds (and writes) the map. A stale or
 /// corrupt cache is rebuilt with a warning naming what differs; with `no_rebuild` it throws
-/// InputError instead. `points`, when given, receives the preprocessed cloud (the simulator's
-/// ground truth).
+/// InputError instead. `points`, when given, receives the preprocessed cloud in the local frame
+/// (the simulator's ground truth).
 PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
                    const ObtainOptions& options, ObtainReport* report = nullptr,
                    std::vector<Point3>* points = nullptr);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "uneven/core/frame.hpp"
 #include "uneven/core/types.hpp"
 #include "uneven/mapping/query.hpp"
 
@@ -20,8 +21,10 @@ std::vector<std::int64_t> largest_free_component(const TerrainMap& map);
 std::vector<PosePair> draw_random_pairs(const TerrainMap& map, int count, std::uint64_t seed,
                                         double min_distance_m, const std::string& source);
 
-/// Writes the map at one yaw as a binary PLY point cloud: one vertex per xy cell with x y z,
-/// normal nx ny nz, sigma, traversable (0/1) and unknown (0/1). Throws RunError on failure.
-void export_ply(const TerrainMap& map, double yaw, const std::string& path);
+/// Writes the map at one yaw as a binary PLY point cloud: one vertex per xy cell with x y z in
+/// the cloud's frame (doubles), normal nx ny nz, sigma (floats), traversable (0/1) and unknown
+/// (0/1). Throws RunError on failure.
+void export_ply(const TerrainMap& map, const TerrainFrame& frame, double yaw,
+                const std::string& path);
 
 }  // namespace uneven::mapping

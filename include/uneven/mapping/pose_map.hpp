@@ -37,6 +37,11 @@ struct GridSpec {
   /// The yaw cell containing `yaw` (any real angle).
   int yaw_cell(double yaw) const;
 
+  /// The grid of `m` over `local_bounds` ([x_min, x_max, y_min, y_max] in the local frame [m]).
+  static GridSpec from_config(const config::MappingConfig& m,
+                              const std::array<double, 4>& local_bounds);
+  /// The grid of `m` over its explicit mapping.bounds taken as local (origin 0); asserts that
+  /// the bounds are given (tests and tools that build maps without a cloud frame).
   static GridSpec from_config(const config::MappingConfig& m);
 };
 

@@ -72,9 +72,12 @@ class TerrainMap {
   }
   bool cell_unknown(int ix, int iy, int k) const { return map_.flag(ix, iy, k) & kUnknown; }
 
+  /// Shares of all cells: known free + known blocked + unknown = 1 (unknown cells count as
+  /// free or blocked per mapping.unknown_policy in traversability, not here).
   struct Fractions {
-    double free = 0.0, occupied = 0.0, unknown = 0.0;  ///< over all cells
-    double free_columns = 0.0;                         ///< xy cells free at every yaw
+    double free = 0.0, blocked = 0.0, unknown = 0.0;
+    double free_columns = 0.0;    ///< xy cells traversable at every yaw
+    double ground_columns = 0.0;  ///< xy cells with ground (a plane fit) at some yaw: coverage
   };
   Fractions fractions() const;
 

@@ -7,6 +7,7 @@
 
 #include "uneven/backend/assess.hpp"
 #include "uneven/config/config.hpp"
+#include "uneven/core/frame.hpp"
 #include "uneven/core/path.hpp"
 #include "uneven/core/status.hpp"
 #include "uneven/core/trajectory.hpp"
@@ -39,12 +40,18 @@ void set_assessment(PairRecord& r, const backend::Assessment& a);
 /// Fills the tracking columns of `r` (and sets tracked) unless the run timed out.
 void set_tracking(PairRecord& r, const tracking::TrackingResult& t);
 
-/// The trajectory densely sampled (0.01 s) as `t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma`, the
-/// format `uneven track` reads (times strictly increasing).
-std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map);
+/// The trajectory (local frame) densely sampled (0.01 s) as
+/// `t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma` in the cloud's frame, the format `uneven track`
+/// reads (times strictly increasing).
+std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map,
+                           const TerrainFrame& frame);
 
-/// A tracking run's log as `t,x,y,z,yaw,v,steer,ref_x,ref_y,error` (one row per control period).
-std::string tracking_csv(const tracking::TrackingResult& result);
+/// A tracking run's log (local frame) as `t,x,y,z,yaw,v,steer,ref_x,ref_y,error` in the cloud's
+/// frame (one row per control period).
+std::string tracking_csv(const tracking::TrackingResult& result, const TerrainFrame& frame);
+
+/// A path (local frame) as `x,y,yaw` in the cloud's frame.
+std::string path_csv(const Path& path, const TerrainFrame& frame);
 
 /// The columns of runs.csv, in order.
 const std::vector<std::string>& record_columns();

@@ -17,19 +17,21 @@ namespace uneven::pipeline {
 
 struct PairOptions {
   std::string variant = "default";  ///< the row's variant name
-  double deadline_s = 60.0;  ///< safety net of the whole pair (planning and tracking) [s]
-  bool keep_outputs = false;  ///< keep the path, the trajectory and the tracking log
+  double deadline_s = 60.0;         ///< safety net of the whole pair (planning and tracking) [s]
+  bool keep_outputs = false;        ///< keep the path, the trajectory and the tracking log
 };
 
 /// What one evaluation produced: the row, and with keep_outputs the data behind it.
 struct PairOutcome {
   metrics::PairRecord record;
+  // In the local frame (World::frame() maps them to the cloud's; the metrics writers do).
   Path path;                             ///< the front end's path (when found)
   std::optional<Trajectory> trajectory;  ///< the back end's trajectory (when returned)
   tracking::TrackingResult tracking;     ///< the tracking run (its log only with keep_outputs)
 };
 
-/// Plans the pair on `world` with `front_end` (made for world.map() and `config`), assesses the
+/// Plans the pair (given in the cloud's frame, as the row records it; planned in the local frame)
+/// on `world` with `front_end` (made for world.map() and `config`), assesses the
 /// trajectory densely and tracks every returned trajectory (also those that did not converge,
 /// so variants compare on the same pairs); `ok` that diverges in tracking becomes
 /// tracking_diverged. Never throws for planning outcomes.

@@ -1,0 +1,1 @@
+LASF not really
