@@ -86,6 +86,18 @@ std::string cpu_model() {
   return "unknown";
 }
 
+/// "[a, b, c]" with enough digits for UTM coordinates.
+template <std::size_t N>
+std::string list_text(const std::array<double, N>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < N; ++i) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.10g", v[i]);
+    s += (i ? ", " : "") + std::string(buf);
+  }
+  return s + "]";
+}
+
 std::string yaml_quote(const std::string& s) {
   std::string out = "\"";
   for (char ch : s) {
@@ -397,6 +409,9 @@ int run_bench(const BenchOptions& o) {
     mapping::export_ply(base.world->map(), base.world->frame(), 0.0, dir + "/map.ply");
   }
   const std::string started = now_text();
+  // The local frame of the base map: every pose in the folder is in the cloud's frame, this
+  // origin is what the planner subtracted (CONTRACT.md section 12).
+  const TerrainFrame& frame = base.world->frame();
   auto write_meta = [&](const std::string& ended, bool interrupted) {
     std::string m =
         "uneven_version: " + yaml_quote(version()) + "\ngit_commit: " + yaml_quote(git_commit()) +
@@ -410,6 +425,7 @@ int run_bench(const BenchOptions& o) {
         "/" + std::to_string(o.shard_count) + "\"" + "\njobs: " + std::to_string(jobs) +
         "\nresumed: " + (o.resume ? "true" : "false") + "\nstart_time: " + started +
         "\nend_time: " + ended + "\ninterrupted: " + (interrupted ? "true" : "false") +
+        "\norigin: " + list_text(frame.origin) + "\nmap_bounds: " + list_text(frame.bounds) +
         "\ncaches:\n";
     for (std::size_t i = 0; i < sc.variants.size(); ++i)
       m += "  - variant: " + yaml_quote(sc.variants[i].name) +

@@ -36,8 +36,7 @@ namespace {
 std::array<double, 3> parse_triple(const std::string& text, const std::string& flag,
                                    const std::string& what) {
   const auto parts = split(text, ',');
-  if (parts.size() != 3)
-    throw InputError(flag + " '" + text + "': expected " + what);
+  if (parts.size() != 3) throw InputError(flag + " '" + text + "': expected " + what);
   std::array<double, 3> v{};
   for (std::size_t i = 0; i < 3; ++i) {
     const auto d = parse_double(parts[i]);
@@ -153,9 +152,9 @@ int run_scene_generate(const CommonOptions&, const SceneOptions& o) {
   } else {
     // A georeferenced copy for tests and examples: rotated about the scene's centre, then
     // shifted, computed and written in double precision.
-    const std::array<double, 3> shift = o.origin.empty()
-                                            ? std::array<double, 3>{}
-                                            : parse_triple(o.origin, "--origin", "X,Y,Z (three numbers, metres)");
+    const std::array<double, 3> shift =
+        o.origin.empty() ? std::array<double, 3>{}
+                         : parse_triple(o.origin, "--origin", "X,Y,Z (three numbers, metres)");
     const double c = std::cos(o.rotate_rad), s = std::sin(o.rotate_rad);
     terrain::WorldCloud world;
     world.points.reserve(cloud.points.size());

@@ -17,8 +17,7 @@ std::string coordinate(double v) {
 std::string Extent3::text() const {
   if (empty()) return "(no points)";
   return "x [" + coordinate(lo[0]) + ", " + coordinate(hi[0]) + "], y [" + coordinate(lo[1]) +
-         ", " + coordinate(hi[1]) + "], z [" + coordinate(lo[2]) + ", " + coordinate(hi[2]) +
-         "] m";
+         ", " + coordinate(hi[1]) + "], z [" + coordinate(lo[2]) + ", " + coordinate(hi[2]) + "] m";
 }
 
 std::string area_text(const std::array<double, 4>& b) {

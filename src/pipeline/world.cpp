@@ -39,27 +39,36 @@ World::World(const std::string& terrain_path, const config::Config& config,
                                                config.mapping.unknown_policy);
   ground_ = std::make_unique<tracking::Ground>(points, config.mapping);
 
-  // Density over the map cells that hold points, so that a cloud covering part of its map is not
-  // taken for a thin one.
+  // Density over the blocks that hold points, so that a cloud covering part of its map is not
+  // taken for a thin one; blocks of a few ellipsoids hold enough points to count even a sparse
+  // cloud (cells of 5 cm would hold one point each).
   const mapping::GridSpec& g = map_->spec();
-  std::unordered_set<std::int64_t> cells_with_points;
+  const double block =
+      std::max(0.5, 4.0 * std::max(config.mapping.ellipsoid[0], config.mapping.ellipsoid[1]));
+  const auto bx = static_cast<std::int64_t>(std::ceil((g.x_max() - g.x_min) / block));
+  std::unordered_set<std::int64_t> blocks_with_points;
   std::size_t inside = 0;
   for (const Point3& p : points) {
     if (!g.contains(p.x, p.y)) continue;
     ++inside;
-    const int ix = std::min(g.nx - 1, static_cast<int>((p.x - g.x_min) / g.xy_resolution));
-    const int iy = std::min(g.ny - 1, static_cast<int>((p.y - g.y_min) / g.xy_resolution));
-    cells_with_points.insert(static_cast<std::int64_t>(ix) * g.ny + iy);
+    const auto ix = static_cast<std::int64_t>((p.x - g.x_min) / block);
+    const auto iy = static_cast<std::int64_t>((p.y - g.y_min) / block);
+    blocks_with_points.insert(iy * bx + ix);
   }
-  const double cell_area = g.xy_resolution * g.xy_resolution;
+  // Blocks on the map's border are cut by it: their area is what lies inside.
+  double covered_area = 0.0;
+  for (const std::int64_t b : blocks_with_points) {
+    const double x0 = g.x_min + static_cast<double>(b % bx) * block;
+    const double y0 = g.y_min + static_cast<double>(b / bx) * block;
+    covered_area += (std::min(x0 + block, g.x_max()) - x0) * (std::min(y0 + block, g.y_max()) - y0);
+  }
+  coverage_.density_per_m2 = covered_area > 0.0 ? static_cast<double>(inside) / covered_area : 0.0;
   coverage_.ground_share = map_->fractions().ground_columns;
-  coverage_.density_per_m2 = cells_with_points.empty()
-                                 ? 0.0
-                                 : static_cast<double>(inside) /
-                                       (static_cast<double>(cells_with_points.size()) * cell_area);
   coverage_.points_per_fit =
       coverage_.density_per_m2 * kPi * config.mapping.ellipsoid[0] * config.mapping.ellipsoid[1];
-  const Extent3& e = report_.cropped_extent;
+  // Against the whole cloud unless the user cropped it: an automatic crop box only drops what the
+  // chosen map area cannot use.
+  const Extent3& e = report_.frame.crop_auto ? report_.cloud_extent : report_.cropped_extent;
   const double cloud_area = std::max(1e-12, e.size(0) * e.size(1));
   coverage_.map_share_of_cloud = (g.x_max() - g.x_min) * (g.y_max() - g.y_min) / cloud_area;
 }
@@ -130,7 +139,8 @@ std::vector<std::string> World::warnings() const {
     w.push_back(where +
                 printf_text("the map covers %.0f%% of the cloud's xy extent (map ",
                             100 * coverage_.map_share_of_cloud) +
-                area_text(f.bounds) + ", cloud " + report_.cropped_extent.text() +
+                area_text(f.bounds) + ", cloud " +
+                (f.crop_auto ? report_.cloud_extent : report_.cropped_extent).text() +
                 "); set mapping.bounds: auto to map all of it");
   return w;
 }

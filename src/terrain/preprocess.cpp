@@ -68,6 +68,7 @@ void resolve_origin(const config::MappingConfig& m, const Extent3& e, TerrainFra
   f.origin_auto = true;
   f.origin = {std::round(0.5 * (e.lo[0] + e.hi[0])), std::round(0.5 * (e.lo[1] + e.hi[1])),
               10.0 * std::round(0.05 * (e.lo[2] + e.hi[2]))};
+  for (double& v : f.origin) v += 0.0;  // -0 (a centre just below zero) prints as 0
 }
 
 bool inside(const std::array<double, 6>& cb, const WorldPoint& p) {

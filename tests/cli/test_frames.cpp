@@ -1,0 +1,242 @@
+// Frames (CONTRACT.md section 12): a cloud in UTM-like coordinates plans like the same cloud at
+// the origin, every pose the user reads is in the cloud's frame, and millimetres survive.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "test_support.hpp"
+#include "uneven/core/text.hpp"
+#include "uneven/core/types.hpp"
+
+namespace uneven {
+namespace {
+
+using test::run_uneven;
+using test::TempDir;
+
+using Row = std::map<std::string, std::string>;
+
+/// runs.csv (or pairs.csv) as rows keyed by column name.
+std::vector<Row> read_rows(const std::string& path) {
+  const auto lines = split(test::read_text(path), '\n');
+  std::vector<Row> rows;
+  if (lines.empty()) return rows;
+  const auto header = split(lines[0], ',');
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    const auto cells = split(lines[i], ',');
+    Row r;
+    for (std::size_t k = 0; k < header.size() && k < cells.size(); ++k) r[header[k]] = cells[k];
+    rows.push_back(r);
+  }
+  // Rows are written as pairs finish (any order with --jobs 2); compare by pair.
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+    return a.count("pair_id") && b.count("pair_id") &&
+           std::stoi(a.at("pair_id")) < std::stoi(b.at("pair_id"));
+  });
+  return rows;
+}
+
+double num(const Row& r, const std::string& key) { return std::stod(r.at(key)); }
+
+constexpr double kShiftX = 512345.6, kShiftY = 4123456.4, kShiftZ = 87.0;
+const char* kShift = "512345.6,4123456.4,87";
+
+/// A scenario on `terrain` with the test's mapping settings and the given pairs section.
+std::string scenario(const std::string& terrain, const std::string& pairs) {
+  // 64 yaw cells: a quarter turn is 16 cells exactly, so a rotated map has the same cells. No
+  // voxel grid: its lattice would cut the shifted cloud elsewhere (0.01 m leaves, 0.4 m offset
+  // rounding).
+  return "name: frames\nterrain: " + terrain +
+         "\nmapping: {yaw_cells: 64, voxel_leaf_m: 0}\ntracking: {settle_s: 0.5}\npairs: " +
+         pairs + "\n";
+}
+
+/// Writes `pairs` transformed: rotated by `angle` about the origin, then shifted.
+void write_pairs(const std::string& path, const std::vector<Row>& pairs, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  std::string text = "pair_id,sx,sy,syaw,gx,gy,gyaw\n";
+  char buf[256];
+  for (const Row& p : pairs) {
+    const double sx = num(p, "sx"), sy = num(p, "sy"), gx = num(p, "gx"), gy = num(p, "gy");
+    std::snprintf(buf, sizeof buf, "%s,%.6f,%.6f,%.9f,%.6f,%.6f,%.9f\n", p.at("pair_id").c_str(),
+                  kShiftX + c * sx - s * sy, kShiftY + s * sx + c * sy,
+                  wrap_angle(num(p, "syaw") + angle), kShiftX + c * gx - s * gy,
+                  kShiftY + s * gx + c * gy, wrap_angle(num(p, "gyaw") + angle));
+    text += buf;
+  }
+  test::write_text(path, text);
+}
+
+/// Same statuses, lengths and curvature; the poses of `b` are those of `a` moved by the frame.
+/// The tolerances are those of the optimiser, not of the frames: the local clouds differ by
+/// float rounding (1e-7 m), and the back end stops at a 1e-3 constraint tolerance, so
+/// converged trajectories agree to about 1e-3 relatively.
+void expect_same_plans(const std::vector<Row>& a, const std::vector<Row>& b, double angle) {
+  ASSERT_EQ(a.size(), b.size());
+  int ok = 0;
+  const double c = std::cos(angle), s = std::sin(angle);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string id = a[i].at("pair_id");
+    ASSERT_EQ(id, b[i].at("pair_id"));
+    EXPECT_EQ(a[i].at("status"), b[i].at("status")) << "pair " << id;
+    ok += a[i].at("status") == "ok";
+    EXPECT_NEAR(num(b[i], "sx"), kShiftX + c * num(a[i], "sx") - s * num(a[i], "sy"), 2e-6);
+    EXPECT_NEAR(num(b[i], "gy"), kShiftY + s * num(a[i], "gx") + c * num(a[i], "gy"), 2e-6);
+    if (a[i].at("length_m").empty()) continue;
+    EXPECT_NEAR(num(b[i], "length_m"), num(a[i], "length_m"), 1e-3 * num(a[i], "length_m"))
+        << "pair " << id;
+    EXPECT_NEAR(num(b[i], "kappa_mean"), num(a[i], "kappa_mean"), 2e-3) << "pair " << id;
+    EXPECT_NEAR(num(b[i], "duration_s"), num(a[i], "duration_s"), 2e-3 * num(a[i], "duration_s"))
+        << "pair " << id;
+  }
+  EXPECT_GE(ok, static_cast<int>(a.size()) / 2) << "too few ok pairs to compare";
+}
+
+TEST(Frames, AShiftedCloudPlansLikeTheOriginalWithPosesInItsOwnFrame) {
+  TempDir t;
+  ASSERT_EQ(run_uneven("scene generate --kind hills --seed 4 --size 7 --out " + t.file("a.pcd"))
+                .status,
+            0);
+  const auto g = run_uneven("scene generate --kind hills --seed 4 --size 7 --origin " +
+                            std::string(kShift) + " --out " + t.file("b.pcd"));
+  ASSERT_EQ(g.status, 0) << g.err;
+  test::write_text(t.file("a.yaml"),
+                   scenario("a.pcd", "{random: {count: 8, seed: 3, min_distance_m: 2.0}}"));
+  auto r = run_uneven("bench " + t.file("a.yaml") + " --out " + t.file("ra") + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  write_pairs(t.file("pairs_b.csv"), read_rows(t.file("ra/pairs.csv")), 0.0);
+  test::write_text(t.file("b.yaml"), scenario("b.pcd", "{file: pairs_b.csv}"));
+  r = run_uneven("bench " + t.file("b.yaml") + " --out " + t.file("rb") + " --jobs 2 " +
+                 "--save-trajectories");
+  ASSERT_EQ(r.status, 0) << r.err;
+  expect_same_plans(read_rows(t.file("ra/runs.csv")), read_rows(t.file("rb/runs.csv")), 0.0);
+  // The origin is recorded, and the trajectories are written in the cloud's frame.
+  EXPECT_NE(test::read_text(t.file("rb/meta.yaml")).find("origin: [512346, 4123456, 90]"),
+            std::string::npos)
+      << test::read_text(t.file("rb/meta.yaml"));
+  const auto traj = read_rows(t.file("rb/trajectories/v0-pair0.csv"));
+  ASSERT_FALSE(traj.empty());
+  EXPECT_NEAR(num(traj[0], "x"), num(read_rows(t.file("pairs_b.csv"))[0], "sx"), 1e-3);
+  EXPECT_GT(num(traj[0], "z"), kShiftZ - 1.0);
+}
+
+TEST(Frames, ARotatedAndShiftedPlanePlansTheRotatedPaths) {
+  // A tree's samples are drawn in the map's own axes, so only paths that need no tree are
+  // rotation-invariant: pairs in the middle of a tilted plane, where the shortest curve between
+  // them is valid and is the path (frontend.direct_curve).
+  TempDir t;
+  const std::string gen = "scene generate --kind plane --tilt 0.12 --size 8 --density 300 ";
+  ASSERT_EQ(run_uneven(gen + "--out " + t.file("a.pcd")).status, 0);
+  ASSERT_EQ(run_uneven(gen + "--origin " + std::string(kShift) +
+                       " --rotate 1.5707963267948966 --out " + t.file("c.pcd"))
+                .status,
+            0);
+  test::write_text(t.file("a.yaml"),
+                   scenario("a.pcd",
+                            "{list: [{start: [-1.5, 0, 0], goal: [1.5, 0.5, 0.3]}, "
+                            "{start: [0, -1.5, 1.2], goal: [0.5, 1.5, 1.8]}, "
+                            "{start: [1, 1, 3.0], goal: [-1.5, 0.5, 2.5]}, "
+                            "{start: [-1, 1.2, -0.8], goal: [1, -1.4, -0.3]}]}"));
+  auto r = run_uneven("bench " + t.file("a.yaml") + " --out " + t.file("ra") + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  write_pairs(t.file("pairs_c.csv"), read_rows(t.file("ra/pairs.csv")), kPi / 2);
+  test::write_text(t.file("c.yaml"), scenario("c.pcd", "{file: pairs_c.csv}"));
+  r = run_uneven("bench " + t.file("c.yaml") + " --out " + t.file("rc") + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto a = read_rows(t.file("ra/runs.csv"));
+  expect_same_plans(a, read_rows(t.file("rc/runs.csv")), kPi / 2);
+  for (const Row& row : a) EXPECT_EQ(row.at("status"), "ok") << row.at("message");
+}
+
+TEST(Frames, AOneCentimetreStepAtUtmEastingsIsSeenInTheMap) {
+  // Flat ground at x = 6e5 with a 1 cm step at x0 + 1: single precision there has a 6 cm grid,
+  // so without the local frame the step would vanish or grow to 6 cm.
+  TempDir t;
+  const double x0 = 600000.0, y0 = 5000000.0;
+  std::string text = "x y z\n";
+  char buf[128];
+  for (int i = 0; i < 80; ++i)
+    for (int j = 0; j < 80; ++j) {
+      const double x = x0 + 0.025 * i, y = y0 + 0.025 * j;
+      std::snprintf(buf, sizeof buf, "%.4f %.4f %.4f\n", x, y, 250.0 + (x >= x0 + 1.0 ? 0.01 : 0));
+      text += buf;
+    }
+  test::write_text(t.file("step.xyz"), text);
+  std::snprintf(buf, sizeof buf, "x,y,yaw\n%.3f,%.3f,0\n%.3f,%.3f,0\n", x0 + 0.5, y0 + 1.0,
+                x0 + 1.45, y0 + 1.0);
+  test::write_text(t.file("q.csv"), buf);
+  // forward_offset 0: the fit is centred on the query point, 0.3 m from the step on each side.
+  const auto r = run_uneven("map --terrain " + t.file("step.xyz") + " --cache " + t.file("m.map") +
+                            " --set mapping.forward_offset_m=0 --set mapping.yaw_cells=8 " +
+                            "--set mapping.voxel_leaf_m=0 --query " + t.file("q.csv") + " --out " +
+                            t.file("v.csv"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("origin [600001, 5000001, 250] (auto)"), std::string::npos) << r.out;
+  const auto v = read_rows(t.file("v.csv"));
+  ASSERT_EQ(v.size(), 2u);
+  EXPECT_NEAR(num(v[0], "z"), 250.0, 1e-4);
+  EXPECT_NEAR(num(v[1], "z") - num(v[0], "z"), 0.01, 1e-4);
+  EXPECT_EQ(v[0].at("x"), "600000.5");
+}
+
+}  // namespace
+}  // namespace uneven
+
+namespace uneven {
+namespace {
+
+/// `uneven map` on a generated hills cloud of `size_m` metres at `density` points per m^2.
+test::RunResult map_of(const TempDir& t, double size_m, double density, const std::string& sets) {
+  const std::string cloud = t.file("s" + std::to_string(static_cast<int>(size_m * 10)) + "-" +
+                                   std::to_string(static_cast<int>(density)) + ".pcd");
+  const auto g = run_uneven("scene generate --kind hills --seed 2 --size " + std::to_string(size_m) +
+                            " --density " + std::to_string(density) + " --out " + cloud);
+  EXPECT_EQ(g.status, 0) << g.err;
+  static int maps = 0;  // one cache per call: a shared one would warn that it is stale
+  return run_uneven("map --terrain " + cloud + " --cache " + t.file(std::to_string(++maps) + ".map") +
+                    " --set mapping.yaw_cells=8 " + sets);
+}
+
+TEST(MapExtent, AutoBoundsFollowASmallerOrLargerCloud) {
+  TempDir t;
+  // Larger than the old fixed 10 m square: all of it is mapped, and nothing warns.
+  auto r = map_of(t, 12.0, 100, "");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("map          [-6, 6] x [-6, 6] m (auto: the cloud's extent)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("240 x 240 x 8"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("[warning]"), std::string::npos) << r.err;
+  // The same cloud in a fixed 6 m square: the map covers a quarter of it, and says so.
+  r = map_of(t, 12.0, 100, "--set 'mapping.bounds=[-3, 3, -3, 3]'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("the map covers 25% of the cloud's xy extent"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mapping.bounds: auto"), std::string::npos) << r.err;
+  // Smaller than a fixed 10 m square: most of the map has no ground, and it says which key.
+  r = map_of(t, 4.0, 400, "--set 'mapping.bounds=[-5, 5, -5, 5]'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("coverage     1"), std::string::npos) << r.out;  // about 16 %
+  EXPECT_NE(r.err.find("of the map's xy cells have ground"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Set mapping.bounds"), std::string::npos) << r.err;
+  // With auto bounds the small cloud is mapped whole.
+  r = map_of(t, 4.0, 400, "");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("[-2, 2] x [-2, 2] m (auto"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("[warning]"), std::string::npos) << r.err;
+}
+
+TEST(MapExtent, ACloudTooThinForThePlaneFitWarnsNamingTheKeys) {
+  TempDir t;
+  // 30 points/m^2: about 1.9 points in the 0.2 x 0.1 m ellipse, under min_points 3.
+  const auto r = map_of(t, 4.0, 30, "");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("points per plane-fit ellipsoid"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mapping.min_points = 3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Enlarge mapping.ellipsoid"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace uneven
