@@ -1,7 +1,10 @@
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "uneven/core/error.hpp"
+#include "uneven/core/progress.hpp"
 #include "uneven/core/random.hpp"
 #include "uneven/core/text.hpp"
 #include "uneven/terrain/scene.hpp"
@@ -72,6 +75,42 @@ SceneSurface::SceneSurface(const SceneOptions& o) : options_(o) {
     default:
       break;
   }
+  // Reach of one feature [m]: a Gaussian hill is below 1e-14 m beyond 8 widths (w <= 1.3), a
+  // gravel patch ends at its radius, a ramp or step within 1.2 m along and 0.8 m across.
+  double reach = 0.0;
+  if (o.kind == SceneKind::kHills)
+    for (const auto& b : bumps_) reach = std::max(reach, 8.0 * b.w);
+  else if (o.kind == SceneKind::kRough)
+    for (const auto& b : bumps_) reach = std::max(reach, b.w);
+  else if (o.kind == SceneKind::kRamps)
+    reach = 1.5;
+  if (bumps_.empty()) return;
+  cell_ = std::max(reach, 0.5);
+  origin_ = -half - reach;
+  cells_ = std::max(1, static_cast<int>(std::ceil((o.size_m + 2.0 * reach) / cell_)));
+  near_.assign(static_cast<std::size_t>(cells_) * static_cast<std::size_t>(cells_), {});
+  for (int i = 0; i < static_cast<int>(bumps_.size()); ++i) {
+    const Bump& b = bumps_[static_cast<std::size_t>(i)];
+    const int x0 = std::max(0, static_cast<int>(std::floor((b.x - reach - origin_) / cell_)));
+    const int x1 =
+        std::min(cells_ - 1, static_cast<int>(std::floor((b.x + reach - origin_) / cell_)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((b.y - reach - origin_) / cell_)));
+    const int y1 =
+        std::min(cells_ - 1, static_cast<int>(std::floor((b.y + reach - origin_) / cell_)));
+    for (int cx = x0; cx <= x1; ++cx)
+      for (int cy = y0; cy <= y1; ++cy)
+        near_[static_cast<std::size_t>(cx) * static_cast<std::size_t>(cells_) +
+              static_cast<std::size_t>(cy)]
+            .push_back(i);
+  }
+}
+
+const std::vector<int>& SceneSurface::bumps_near(double x, double y) const {
+  const int cx = static_cast<int>(std::floor((x - origin_) / cell_));
+  const int cy = static_cast<int>(std::floor((y - origin_) / cell_));
+  if (near_.empty() || cx < 0 || cy < 0 || cx >= cells_ || cy >= cells_) return none_;
+  return near_[static_cast<std::size_t>(cx) * static_cast<std::size_t>(cells_) +
+               static_cast<std::size_t>(cy)];
 }
 
 double SceneSurface::height(double x, double y) const {
@@ -80,7 +119,8 @@ double SceneSurface::height(double x, double y) const {
       return std::tan(options_.tilt_rad) * x;
     case SceneKind::kHills: {
       double z = 0.05 * std::sin(0.7 * x) * std::cos(0.5 * y);
-      for (const auto& b : bumps_) {
+      for (const int i : bumps_near(x, y)) {
+        const Bump& b = bumps_[static_cast<std::size_t>(i)];
         const double d2 = (x - b.x) * (x - b.x) + (y - b.y) * (y - b.y);
         z += b.h * std::exp(-d2 / (2.0 * b.w * b.w));
       }
@@ -96,7 +136,8 @@ double SceneSurface::height(double x, double y) const {
     }
     case SceneKind::kRamps: {
       double z = 0.0;
-      for (const auto& b : bumps_) {
+      for (const int i : bumps_near(x, y)) {
+        const Bump& b = bumps_[static_cast<std::size_t>(i)];
         const double u = x - b.x, v = y - b.y;
         const int type = static_cast<int>(b.w);  // 0,1 ramps along x / y; 2,3 steps along x / y
         const double along = (type % 2 == 0) ? u : v, across = (type % 2 == 0) ? v : u;
@@ -120,7 +161,8 @@ double SceneSurface::height(double x, double y) const {
 double SceneSurface::gravel(double x, double y) const {
   if (options_.kind != SceneKind::kRough) return 0.0;
   double a = 0.0;
-  for (const auto& b : bumps_) {
+  for (const int i : bumps_near(x, y)) {
+    const Bump& b = bumps_[static_cast<std::size_t>(i)];
     const double d = std::hypot(x - b.x, y - b.y);
     if (d < b.w) a = std::max(a, b.h);
   }
@@ -136,16 +178,23 @@ Cloud generate_scene(const SceneOptions& o) {
     throw InputError("--tilt " + format_double(o.tilt_rad) + ": expected |tilt| < 1.4 rad");
   const double spacing = 1.0 / std::sqrt(o.density);
   const long long per_side = static_cast<long long>(std::ceil(o.size_m / spacing));
-  if (per_side * per_side > 50000000LL)
+  if (per_side * per_side > 100000000LL)
     throw InputError("--size/--density: " + std::to_string(per_side * per_side) +
-                     " points requested; expected at most 5e7");
+                     " points requested; expected at most 1e8 (a 500 m scene at 400 points/m^2)");
   const double cell = o.size_m / static_cast<double>(per_side);
   const double x0 = -0.5 * o.size_m;
   SceneSurface surface(o);
   Rng rng(o.seed);
   Cloud cloud;
   cloud.points.reserve(static_cast<size_t>(per_side * per_side));
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<Progress> bar;  // only once the work takes longer than a second
   for (long long i = 0; i < per_side; ++i) {
+    if (!bar && std::chrono::steady_clock::now() - t0 > std::chrono::seconds(1)) {
+      bar = std::make_unique<Progress>("scene", per_side);
+      bar->advance(i);
+    }
+    if (bar) bar->advance();
     for (long long j = 0; j < per_side; ++j) {
       const double x = x0 + (static_cast<double>(i) + rng.uniform()) * cell;
       const double y = x0 + (static_cast<double>(j) + rng.uniform()) * cell;
@@ -155,6 +204,7 @@ Cloud generate_scene(const SceneOptions& o) {
       cloud.points.push_back({static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)});
     }
   }
+  if (bar) bar->finish();
   return cloud;
 }
 

@@ -50,8 +50,8 @@ std::string scenario(const std::string& terrain, const std::string& pairs) {
   // voxel grid: its lattice would cut the shifted cloud elsewhere (0.01 m leaves, 0.4 m offset
   // rounding).
   return "name: frames\nterrain: " + terrain +
-         "\nmapping: {yaw_cells: 64, voxel_leaf_m: 0}\ntracking: {settle_s: 0.5}\npairs: " +
-         pairs + "\n";
+         "\nmapping: {yaw_cells: 64, voxel_leaf_m: 0}\ntracking: {settle_s: 0.5}\npairs: " + pairs +
+         "\n";
 }
 
 /// Writes `pairs` transformed: rotated by `angle` about the origin, then shifted.
@@ -97,9 +97,9 @@ void expect_same_plans(const std::vector<Row>& a, const std::vector<Row>& b, dou
 
 TEST(Frames, AShiftedCloudPlansLikeTheOriginalWithPosesInItsOwnFrame) {
   TempDir t;
-  ASSERT_EQ(run_uneven("scene generate --kind hills --seed 4 --size 7 --out " + t.file("a.pcd"))
-                .status,
-            0);
+  ASSERT_EQ(
+      run_uneven("scene generate --kind hills --seed 4 --size 7 --out " + t.file("a.pcd")).status,
+      0);
   const auto g = run_uneven("scene generate --kind hills --seed 4 --size 7 --origin " +
                             std::string(kShift) + " --out " + t.file("b.pcd"));
   ASSERT_EQ(g.status, 0) << g.err;
@@ -192,12 +192,13 @@ namespace {
 test::RunResult map_of(const TempDir& t, double size_m, double density, const std::string& sets) {
   const std::string cloud = t.file("s" + std::to_string(static_cast<int>(size_m * 10)) + "-" +
                                    std::to_string(static_cast<int>(density)) + ".pcd");
-  const auto g = run_uneven("scene generate --kind hills --seed 2 --size " + std::to_string(size_m) +
-                            " --density " + std::to_string(density) + " --out " + cloud);
+  const auto g =
+      run_uneven("scene generate --kind hills --seed 2 --size " + std::to_string(size_m) +
+                 " --density " + std::to_string(density) + " --out " + cloud);
   EXPECT_EQ(g.status, 0) << g.err;
   static int maps = 0;  // one cache per call: a shared one would warn that it is stale
-  return run_uneven("map --terrain " + cloud + " --cache " + t.file(std::to_string(++maps) + ".map") +
-                    " --set mapping.yaw_cells=8 " + sets);
+  return run_uneven("map --terrain " + cloud + " --cache " +
+                    t.file(std::to_string(++maps) + ".map") + " --set mapping.yaw_cells=8 " + sets);
 }
 
 TEST(MapExtent, AutoBoundsFollowASmallerOrLargerCloud) {

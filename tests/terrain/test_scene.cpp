@@ -47,6 +47,23 @@ TEST(Scene, SameSeedSameFileDifferentSeedDifferentFile) {
   EXPECT_NE(test::read_text(t.file("a.pcd")), test::read_text(t.file("c.pcd")));
 }
 
+TEST(Scene, TheCommittedTerrainsAreRegeneratedByteForByte) {
+  // The committed scenes were written before features were looked up in a grid (each point
+  // summed every hill): the lookup must drop nothing that shows in a float.
+  test::TempDir t;
+  const std::pair<const char*, double> scenes[] = {
+      {"hills", 10.5}, {"ramps", 6.5}, {"rough", 6.5}, {"crater", 6.5}};
+  for (const auto& [name, size] : scenes) {
+    SceneOptions o;
+    o.kind = parse_scene_kind(name);
+    o.size_m = size;
+    save_cloud(generate_scene(o), t.file("s.pcd"), false);
+    EXPECT_TRUE(test::read_text(t.file("s.pcd")) ==
+                test::read_text(test::source_dir() + "/scenes/" + name + ".pcd"))
+        << name;
+  }
+}
+
 TEST(Scene, PlaneHasTheRequestedTilt) {
   SceneOptions o;
   o.kind = SceneKind::kPlane;

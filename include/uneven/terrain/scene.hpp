@@ -25,6 +25,8 @@ std::vector<std::string> scene_kind_names();
 
 /// The surface of a scene: height at (x, y) [m]. Noise-free (the `rough` kind adds per-point
 /// gravel noise only when sampling). The same options always give the same surface.
+/// A point sums only the features within their reach (Gaussian hills: 8 widths, where a hill is
+/// below 1e-14 m), looked up in a grid, so sampling is linear in the number of points.
 class SceneSurface {
  public:
   explicit SceneSurface(const SceneOptions& options);
@@ -36,12 +38,22 @@ class SceneSurface {
   struct Bump {
     double x, y, h, w;
   };
+  /// Indices of the bumps that can reach the grid cell of (x, y), in increasing order (so sums
+  /// run in the order of the bump list whatever the cell).
+  const std::vector<int>& bumps_near(double x, double y) const;
+
   SceneOptions options_;
   std::vector<Bump> bumps_;
+  double cell_ = 1.0;                   ///< lookup cell edge [m]
+  double origin_ = 0.0;                 ///< lower corner of the lookup grid on both axes [m]
+  int cells_ = 0;                       ///< lookup cells per axis
+  std::vector<std::vector<int>> near_;  ///< per lookup cell
+  std::vector<int> none_;
 };
 
-/// Samples the surface on a jittered grid of the requested density. Throws InputError on a
-/// non-positive size or density, or more than 5e7 points.
+/// Samples the surface on a jittered grid of the requested density (a progress bar once it
+/// takes longer than a second). Throws InputError on a non-positive size or density, or more
+/// than 1e8 points.
 Cloud generate_scene(const SceneOptions& options);
 
 }  // namespace uneven::terrain
