@@ -98,6 +98,14 @@ FrontEndResult check_endpoints(const PoseChecker& checker, const Pose2& start, c
     r.message = "goal " + pose_text(goal) + " equals the start";
     return r;
   }
+  // Known without search: the whole budget would be spent finding nothing.
+  if (checker.map().region(start.x, start.y) != checker.map().region(goal.x, goal.y)) {
+    r.status = PlanStatus::kNoPath;
+    r.message =
+        "start and goal lie in separate regions of traversable ground (no path at any "
+        "heading; found before search)";
+    return r;
+  }
   r.status = PlanStatus::kOk;
   return r;
 }

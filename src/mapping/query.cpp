@@ -22,6 +22,51 @@ TerrainMap::TerrainMap(PoseMap map, const config::LimitsConfig& limits,
     occupancy_[i] = blocked ? 1 : 0;
     if (blocked) column_blocked_[i / static_cast<std::size_t>(g.nyaw)] = 1;
   }
+  label_regions();
+}
+
+void TerrainMap::label_regions() {
+  // 8-connected regions of the xy cells free at some yaw. A path's poses each lie on a cell
+  // free at their yaw, and the motion checks visit every cell between samples, so a path never
+  // leaves its region: different regions mean that no path exists (a conservative test).
+  const GridSpec& g = map_.spec();
+  const std::size_t cols = static_cast<std::size_t>(g.nx) * g.ny;
+  const std::size_t nyaw = static_cast<std::size_t>(g.nyaw);
+  std::vector<std::uint8_t> some_free(cols, 0);
+  for (std::size_t c = 0; c < cols; ++c)
+    for (std::size_t k = 0; k < nyaw && !some_free[c]; ++k)
+      some_free[c] = occupancy_[c * nyaw + k] == 0;
+  region_.assign(cols, -1);
+  std::vector<std::int64_t> stack;
+  std::int32_t next = 0;
+  for (std::size_t s = 0; s < cols; ++s) {
+    if (!some_free[s] || region_[s] >= 0) continue;
+    region_[s] = next;
+    stack.assign(1, static_cast<std::int64_t>(s));
+    while (!stack.empty()) {
+      const std::int64_t c = stack.back();
+      stack.pop_back();
+      const int ix = static_cast<int>(c / g.ny), iy = static_cast<int>(c % g.ny);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int jx = ix + dx, jy = iy + dy;
+          if (jx < 0 || jy < 0 || jx >= g.nx || jy >= g.ny) continue;
+          const std::size_t k = static_cast<std::size_t>(jx) * g.ny + jy;
+          if (!some_free[k] || region_[k] >= 0) continue;
+          region_[k] = next;
+          stack.push_back(static_cast<std::int64_t>(k));
+        }
+    }
+    ++next;
+  }
+}
+
+int TerrainMap::region(double x, double y) const {
+  const GridSpec& g = map_.spec();
+  if (!std::isfinite(x) || !std::isfinite(y) || !g.contains(x, y)) return -1;
+  const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
+  const int iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
+  return region_[static_cast<std::size_t>(ix) * g.ny + iy];
 }
 
 TerrainMap::Fractions TerrainMap::fractions() const {

@@ -109,10 +109,15 @@ TEST_P(FrontEndTest, UnreachableGoalIsNoPath) {
   cfg.frontend.hybrid_max_expansions = 20000;
   cfg.frontend.time_limit_s = 60.0;
   const auto fe = make_front_end(cfg, *ring_);
+  // The goal is inside the ring: a region of its own, so the answer comes before any search.
+  EXPECT_NE(ring_->region(-2.0, -2.0), ring_->region(1.5, 1.5));
   const FrontEndResult r = fe->plan({-2.0, -2.0, 0.0}, {1.5, 1.5, 0.0}, 3);
   EXPECT_EQ(r.status, PlanStatus::kNoPath) << r.message;
+  EXPECT_NE(r.message.find("separate regions"), std::string::npos) << r.message;
   EXPECT_TRUE(r.path.empty());
-  EXPECT_GT(r.iterations, 0);
+  EXPECT_EQ(r.iterations, 0);
+  // Outside the ring the ground is one region: the search runs (and finds the path).
+  EXPECT_EQ(ring_->region(-2.0, -2.0), ring_->region(2.0, -2.0));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllFrontEnds, FrontEndTest,

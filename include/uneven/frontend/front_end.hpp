@@ -88,7 +88,8 @@ inline SegmentPad segment_pad(double step, double kappa_max) {
 double turning_radius(const config::VehicleConfig& v);
 
 /// Checks start and goal: finite, on the map, traversable, and not equal. Returns kOk or
-/// kInvalidStart / kInvalidGoal with a message naming the pose and why.
+/// kInvalidStart / kInvalidGoal with a message naming the pose and why, or kNoPath when they lie
+/// in separate regions of traversable ground (TerrainMap::region), known without a search.
 FrontEndResult check_endpoints(const PoseChecker& checker, const Pose2& start, const Pose2& goal);
 
 /// Re-checks a path densely: every pose of the path fully (PoseChecker::valid), and the cell rule

@@ -62,6 +62,10 @@ class TerrainMap {
   /// Traversability of the cell containing the pose (yaw-aware): c >= c_min, sigma <= sigma_max,
   /// and known ground unless mapping.unknown_policy is free. False off the map.
   bool traversable(double x, double y, double yaw) const;
+  /// The 8-connected region of xy cells traversable at some yaw that contains (x, y), or -1
+  /// (off the map, or blocked at every yaw). Poses in different regions have no path between
+  /// them at any heading; the same region does not promise one.
+  int region(double x, double y) const;
   /// The authors' front-end rule: (x, y) is blocked when any yaw of its column is blocked.
   bool traversable_any_yaw(double x, double y) const;
   bool cell_traversable(int ix, int iy, int k) const {
@@ -86,12 +90,14 @@ class TerrainMap {
   bool interpolate(double x, double y, double yaw, double& sigma, double& a, double& b) const;
   /// g |sin vphi_x| for the normal (a, b) at heading `yaw` [m/s^2].
   static double gravity_along_body(double a, double b, double yaw);
+  void label_regions();
 
   PoseMap map_;
   config::LimitsConfig limits_;
   config::UnknownPolicy unknown_;
   std::vector<std::uint8_t> occupancy_;       // per cell, 1 = blocked
   std::vector<std::uint8_t> column_blocked_;  // per (ix, iy)
+  std::vector<std::int32_t> region_;          // per (ix, iy): label_regions()
 };
 
 /// Derived factors from (a, b) and their gradients at heading `yaw` (DESIGN.md 2.2), with the
