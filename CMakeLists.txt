@@ -83,6 +83,9 @@ add_library(uneven_core
   src/core/kinematics.cpp
   src/core/csv.cpp
   src/core/frame.cpp
+  src/core/clock.cpp
+  src/core/cpus.cpp
+  src/core/install.cpp
   ${CMAKE_BINARY_DIR}/generated/version.cpp)
 target_include_directories(uneven_core PUBLIC include)
 target_link_libraries(uneven_core PUBLIC Eigen3::Eigen PRIVATE uneven_warnings spdlog::spdlog
@@ -157,7 +160,7 @@ target_link_libraries(uneven_pipeline PUBLIC uneven_metrics uneven_frontend unev
                       uneven_tracking PRIVATE uneven_warnings)
 
 # Bench: batches (tasks, threads, resume, shards, results folder), merge and the check gate.
-add_library(uneven_bench src/bench/runner.cpp src/bench/check.cpp)
+add_library(uneven_bench src/bench/runner.cpp src/bench/check.cpp src/bench/folder.cpp)
 target_link_libraries(uneven_bench PUBLIC uneven_pipeline
                       PRIVATE uneven_warnings yaml-cpp Threads::Threads)
 target_compile_definitions(uneven_bench PRIVATE UNEVEN_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
@@ -166,6 +169,15 @@ add_executable(uneven src/cli/main.cpp src/cli/commands.cpp)
 target_link_libraries(uneven PRIVATE uneven_bench uneven_pipeline uneven_metrics uneven_tracking uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
                       uneven_warnings CLI11::CLI11 Threads::Threads)
 set_target_properties(uneven PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# `cmake --install build [--prefix P]`: the tool, its configurations, bundled scenes and plotting
+# scripts (scripts/setup.sh installs to /usr/local so that `uneven` is on PATH).
+include(GNUInstallDirs)
+install(TARGETS uneven RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY configs scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/uneven)
+install(PROGRAMS scripts/plot_run.py scripts/plot_mapping.py scripts/compare_runs.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/uneven/scripts)
+install(FILES scripts/uneven_files.py DESTINATION ${CMAKE_INSTALL_DATADIR}/uneven/scripts)
 
 if(UNEVEN_BUILD_TESTS)
   enable_testing()

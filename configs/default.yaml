@@ -41,7 +41,7 @@ frontend:                      # the initial path (DESIGN.md section 3)
   seed: 1                      # combined with the pair id: each pair has its own RNG stream [-]
   max_iterations: 5000         # sampling planners: iterations before giving up (no_path) [-]
   refine_iterations: 0         # sampling planners: further iterations after the first solution (README: they do not pay off) [-]
-  time_limit_s: 10.0           # safety net per query (the iteration budgets decide); a timeout [s]
+  time_limit_s: 10.0           # safety net per query in CPU time (the iteration budgets decide); a timeout [s]
   range_m: 5.0                 # sampling planners: longest tree edge [m]; long edges reach the exact goal pose
   goal_bias: 0.1               # sampling planners: probability of sampling the goal [-]
   direct_curve: true           # OMPL planners: when the shortest curve from start to goal is valid, it is the path (no tree) [-]
@@ -83,7 +83,7 @@ backend:                       # trajectory optimisation (DESIGN.md section 4)
   inner_ftol_rel: 1.0e-6       # PHR: L-BFGS stops when the objective changes by less than this, relatively [-]
   auglag_max_evaluations: 3000 # AUGLAG: total evaluations [-]
   dense_refinements: 2         # re-solve with twice the samples when a limit is exceeded between them [-]
-  time_limit_s: 2.0            # safety net per query; exceeding it is a timeout [s]
+  time_limit_s: 2.0            # safety net per query in CPU time; exceeding it is a timeout [s]
 
 tracking:                      # simulated robot and MPC controller (DESIGN.md 5, CONTRACT.md 10)
   sim_dt_s: 0.01               # control and metric period: 100 Hz [s]
@@ -109,5 +109,5 @@ tracking:                      # simulated robot and MPC controller (DESIGN.md 5
   seed: 1                      # noise stream, mixed with the pair id [-]
 
 bench:
-  jobs: 0                      # worker threads for mapping and batches; 0 = all cores [-]
-  pair_timeout_s: 60           # wall-clock safety net per pair: planning and tracking [s]
+  jobs: 0                      # worker threads for mapping and batches; 0 = the CPUs this process may use (affinity, SLURM_CPUS_PER_TASK) [-]
+  pair_timeout_s: 60           # safety net per pair in CPU time: planning and tracking [s]

@@ -29,6 +29,6 @@ target_include_directories(test_backend PRIVATE ${CMAKE_SOURCE_DIR}/src/backend)
 uneven_test(test_tracking tracking/test_tracking.cpp)
 uneven_test(test_cli cli/test_cli.cpp cli/test_bench_cli.cpp cli/test_bad_input.cpp
             cli/test_frames.cpp)
-uneven_test(test_bench_faults cli/test_bench_faults.cpp)
+uneven_test(test_bench_faults cli/test_bench_faults.cpp cli/test_batches.cpp)
 add_dependencies(test_bench_faults uneven)
 add_dependencies(test_cli uneven)

@@ -9,6 +9,7 @@
 #include <nlopt.hpp>
 
 #include "problem.hpp"
+#include "uneven/core/clock.hpp"
 #include "uneven/core/log.hpp"
 
 namespace uneven::backend {
@@ -17,9 +18,7 @@ namespace {
 /// Longer than any trajectory on a map: a total time beyond it means the solve diverged [s].
 constexpr double kMaxDurationS = 1e4;
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+double ms_since(std::chrono::steady_clock::time_point t0) { return elapsed_ms(t0); }
 
 /// Shared by the NLopt callbacks: exceptions and non-finite values never cross into NLopt
 /// (its C++ wrapper would lose the message); they are recorded and the solver is stopped.
@@ -33,6 +32,10 @@ struct Context {
   double early_tolerance = 0.0;
   bool early = false;
   std::vector<double> early_x;
+  // The safety net: CPU time of this thread, checked after every evaluation (NLopt's own
+  // maxtime is wall-clock, which machine load would turn into a different status).
+  const CpuBudget* budget = nullptr;
+  bool out_of_time = false;
   // AUGLAG: the Jacobians of the last x, shared by the equality and inequality callbacks.
   std::vector<double> last_x, h, h_jac, g, g_jac;
 };
@@ -68,6 +71,9 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
     if (ctx.early_tolerance > 0.0 && residual(*ctx.problem, ctx.penalty) < ctx.early_tolerance) {
       ctx.early = true;
       ctx.early_x.assign(x, x + n);
+      ctx.opt->force_stop();
+    } else if (ctx.budget && ctx.budget->exhausted()) {
+      ctx.out_of_time = true;
       ctx.opt->force_stop();
     }
     return f;
@@ -124,6 +130,10 @@ bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& err
   } catch (const nlopt::roundoff_limited&) {
   } catch (const nlopt::forced_stop&) {
     if (ctx.early && ctx.error.empty()) return true;  // converged at an inner iterate
+    if (ctx.out_of_time && ctx.error.empty()) {       // x holds the best point found
+      timed_out = true;
+      return true;
+    }
     error = ctx.error.empty() ? "solver stopped" : ctx.error;
     return false;
   } catch (const std::invalid_argument& e) {
@@ -167,9 +177,9 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
     result.message = std::string("evaluating the initial guess failed: ") + e.what();
     return result;
   }
-  const double limit_s = time_limit_s;
-  auto remaining = [&] { return std::max(1e-3, limit_s - ms_since(t0) / 1000.0); };
+  const CpuBudget budget(time_limit_s);
   Context ctx;
+  ctx.budget = &budget;
   ctx.problem = &problem;
   ctx.early_x.reserve(n);  // no allocation inside the callbacks
   std::string error;
@@ -191,7 +201,6 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
       opt.set_min_objective(objective, &ctx);
       opt.set_maxeval(be.inner_max_evaluations);
       opt.set_ftol_rel(be.inner_ftol_rel);
-      opt.set_maxtime(remaining());
       result.outer_iterations = outer + 1;
       // From the second outer iteration on (multipliers in place), the convergence test is
       // applied at every inner iterate: an inner solve that reaches it stops there instead of
@@ -221,7 +230,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
         converged = true;
         break;
       }
-      if (timed_out || ms_since(t0) > limit_s * 1000.0) {
+      if (timed_out || budget.exhausted()) {
         timed_out = true;
         break;
       }
@@ -251,7 +260,6 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
       opt.set_maxeval(be.auglag_max_evaluations);
       opt.set_ftol_rel(1e-10);
       opt.set_xtol_rel(1e-10);
-      opt.set_maxtime(remaining());
       result.outer_iterations = 1;
       if (run(opt, x, ctx, error, timed_out)) {
         problem.evaluate(x.data(), nullptr, nullptr);
@@ -293,7 +301,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   char buf[200];
   if (timed_out && !converged) {
     result.status = PlanStatus::kTimeout;
-    std::snprintf(buf, sizeof buf, "time limit %.3g s reached (residual %.3g)", be.time_limit_s,
+    std::snprintf(buf, sizeof buf, "CPU time limit %.3g s reached (residual %.3g)", be.time_limit_s,
                   res);
   } else if (viol > 0.02) {
     result.status = PlanStatus::kInfeasible;
@@ -329,8 +337,9 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
   std::vector<double> x;
   BackendResult r;
   int evaluations = 0, outer = 0;
+  const CpuBudget budget(config.backend.time_limit_s);
   for (int round = 0; round <= config.backend.dense_refinements; ++round) {
-    const double left = config.backend.time_limit_s - ms_since(t0) / 1000.0;
+    const double left = budget.left_s();
     if (round > 0 && left <= 0.0) break;
     r = solve(guess, map, cfg, x, std::max(1e-3, left));
     evaluations += r.evaluations;
@@ -374,13 +383,14 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     return joined;
   }
   joined.status = PlanStatus::kOk;
+  const CpuBudget budget(config.backend.time_limit_s);
   int worst = -1;
   std::string worst_message;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     // The segments share the time limit; a segment that starts with none left still gets a
     // minimal budget, so that it reports a timeout rather than no trajectory.
     config::Config cfg = config;
-    cfg.backend.time_limit_s = std::max(1e-3, config.backend.time_limit_s - ms_since(t0) / 1000.0);
+    cfg.backend.time_limit_s = std::max(1e-3, budget.left_s());
     if (log::level() <= log::Level::kDebug) {
       char line[160];
       std::snprintf(line, sizeof line,

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "uneven/bench/folder.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/text.hpp"
 #include "uneven/metrics/summary.hpp"
@@ -77,9 +78,20 @@ void judge(CheckOutcome& o, const std::string& who, const std::string& metric,
 
 }  // namespace
 
-CheckOutcome check_results(const std::string& results, const std::string& thresholds_path) {
+CheckOutcome check_results(const std::string& results, const std::string& thresholds_path,
+                           bool allow_partial) {
   namespace fs = std::filesystem;
   const bool is_dir = fs::is_directory(results);
+  CheckOutcome o;
+  if (is_dir && fs::exists(results + "/meta.yaml")) {
+    const FolderState st = folder_state(results);
+    o.complete = st.complete;
+    o.why_incomplete = st.why;
+    if (!st.complete && !allow_partial)
+      throw RunError("uneven check: " + results + " is incomplete: " + st.why +
+                     "; a gate on partial results would pass on a fraction of the pairs (give "
+                     "--allow-partial to check it anyway)");
+  }
   const std::string summary_path = is_dir ? results + "/summary.csv" : results;
   if (!fs::exists(summary_path))
     throw InputError(summary_path + ": no such file (expected a results folder or a summary.csv)");
@@ -99,7 +111,6 @@ CheckOutcome check_results(const std::string& results, const std::string& thresh
   if (!root.IsMap())
     throw InputError(thresholds_path + ": expected a mapping of METRIC: {min|max: X}");
 
-  CheckOutcome o;
   char head[256];
   std::snprintf(head, sizeof head, "%-28s %-30s %12s %4s %-10s %12s  %s\n", "variant", "metric",
                 "value", "", "bound", "margin", "result");

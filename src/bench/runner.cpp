@@ -1,5 +1,7 @@
 #include "uneven/bench/runner.hpp"
 
+#include <spawn.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -20,9 +22,12 @@
 #include <set>
 #include <thread>
 
+#include "uneven/bench/folder.hpp"
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
+#include "uneven/core/cpus.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/install.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/progress.hpp"
 #include "uneven/core/text.hpp"
@@ -98,13 +103,35 @@ std::string list_text(const std::array<double, N>& v) {
   return s + "]";
 }
 
+/// A YAML double-quoted scalar: quotes, backslashes and control characters escaped, so a
+/// folder or scenario name cannot break meta.yaml.
 std::string yaml_quote(const std::string& s) {
   std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"' || ch == '\\') out += '\\';
-    out += ch;
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (ch == '\n') {
+      out += "\\n";
+    } else if (ch == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += buf;
+    } else {
+      out += ch;
+    }
   }
   return out + "\"";
+}
+
+/// A word for a POSIX shell: single-quoted, so the printed resume hint works verbatim.
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (const char ch : s) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
 }
 
 /// The world of one mapping configuration (variants that only change the planner share it).
@@ -184,6 +211,20 @@ std::vector<std::string> variant_names(const std::string& variants_path) {
   return names;
 }
 
+/// Runs a program with an argument vector (posix_spawn, no shell) and waits for it. Returns its
+/// exit status, 127 when it cannot be started, 128 + N when signal N ended it.
+int run_program(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return 127;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return 127;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
 std::string trajectory_name(std::size_t variant, int pair) {
   return "v" + std::to_string(variant) + "-pair" + std::to_string(pair) + ".csv";
 }
@@ -201,10 +242,21 @@ std::string figure_links(const std::string& dir) {
   return s;
 }
 
-void write_report(const std::string& dir, const CsvTable& summary, const std::string& scenario) {
-  std::string s = "# Benchmark report: " + scenario + "\n\n";
-  s += "Written by `uneven bench` on " + now_text() + " (commit " + git_commit() +
+/// How a folder's summary came about: who wrote it, and whether it covers the whole run.
+struct Provenance {
+  std::string title;   ///< the scenario's name
+  std::string writer;  ///< "uneven bench" or "uneven merge"
+  bool complete = true;
+  std::string why_incomplete;
+};
+
+void write_report(const std::string& dir, const CsvTable& summary, const Provenance& p) {
+  std::string s = "# Benchmark report: " + p.title + "\n\n";
+  s += "Written by `" + p.writer + "` on " + now_text() + " (commit " + git_commit() +
        "). Definitions: README, \"Metrics\".\n\n";
+  if (!p.complete)
+    s += "**Incomplete** (`complete: false`): " + p.why_incomplete +
+         ". The tables cover the rows written.\n\n";
   s += "## Outcomes\n\n" +
        metrics::markdown_table(
            summary, {"variant", "pairs", "success_rate", "plan_success_rate", "ok", "no_path",
@@ -229,12 +281,15 @@ void write_report(const std::string& dir, const CsvTable& summary, const std::st
 }
 
 void finish_folder(const std::string& dir, const std::vector<std::string>& names,
-                   const std::string& scenario) {
+                   const Provenance& p) {
   const CsvTable runs = read_csv(dir + "/runs.csv");
   const config::Config config = config::load_config(dir + "/config.yaml", {});
-  const CsvTable summary = metrics::summarize(runs, names, config.tracking.settle_s);
+  CsvTable summary = metrics::summarize(runs, names, config.tracking.settle_s);
+  // Whether the summary covers every pair of the run (CONTRACT.md section 12).
+  summary.header.push_back("complete");
+  for (auto& row : summary.rows) row.push_back(p.complete ? "true" : "false");
   metrics::write_csv(dir + "/summary.csv", summary);
-  write_report(dir, summary, scenario);
+  write_report(dir, summary, p);
 }
 
 }  // namespace
@@ -326,8 +381,7 @@ int run_bench(const BenchOptions& o) {
   const std::string dir =
       o.out.empty() ? "results/runs/" + sc.name + "-" + now_text("%Y%m%d-%H%M%S") : o.out;
   const int jobs_cfg = o.jobs >= 0 ? o.jobs : sc.config.bench.jobs;
-  const int jobs =
-      jobs_cfg > 0 ? jobs_cfg : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = resolve_jobs(jobs_cfg);  // 0: the CPUs this process may use
 
   // Maps: one per distinct mapping configuration, the base configuration's first (pairs are
   // drawn on it, CONTRACT.md section 6).
@@ -360,10 +414,10 @@ int run_bench(const BenchOptions& o) {
   const std::string pairs_csv_text = pairs_text(pairs);
   const std::string runs_path = dir + "/runs.csv";
   std::set<std::pair<std::string, int>> done;
-  if (o.resume) {
-    if (!fs::exists(dir + "/config.yaml"))
-      throw InputError("--resume: " + dir +
-                       " holds no run (no config.yaml); run without --resume first");
+  const bool resume = o.resume && fs::exists(dir + "/config.yaml");
+  if (o.resume && !resume)  // a requeued job's first start: nothing to resume yet
+    log::info("--resume: " + dir + " holds no run yet; starting it");
+  if (resume) {
     for (const auto& [file, text] :
          {std::pair<std::string, std::string>{"config.yaml", config_text},
           {"variants.yaml", variants_text},
@@ -423,7 +477,7 @@ int run_bench(const BenchOptions& o) {
         "\npairs_seed: " + std::to_string(sc.pairs.seed) +
         "\npairs: " + std::to_string(pairs.size()) + "\nshard: \"" + std::to_string(o.shard_index) +
         "/" + std::to_string(o.shard_count) + "\"" + "\njobs: " + std::to_string(jobs) +
-        "\nresumed: " + (o.resume ? "true" : "false") + "\nstart_time: " + started +
+        "\nresumed: " + (resume ? "true" : "false") + "\nstart_time: " + started +
         "\nend_time: " + ended + "\ninterrupted: " + (interrupted ? "true" : "false") +
         "\norigin: " + list_text(frame.origin) + "\nmap_bounds: " + list_text(frame.bounds) +
         "\ncaches:\n";
@@ -543,7 +597,17 @@ int run_bench(const BenchOptions& o) {
     throw RunError((write_error.empty() ? runs_path + ": close failed (disk full?)" : write_error) +
                    "; " + std::to_string(written) + " rows of this session are in " + runs_path);
   const bool interrupted = g_interrupted.load();
-  finish_folder(dir, names, sc.name);
+  Provenance prov;
+  prov.title = sc.name;
+  prov.writer = "uneven bench";
+  prov.complete = !interrupted && o.shard_count == 1;
+  if (interrupted)
+    prov.why_incomplete = "interrupted (" + std::to_string(written) + " of " +
+                          std::to_string(tasks.size()) + " rows of this session written)";
+  else if (o.shard_count > 1)
+    prov.why_incomplete =
+        "shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) + " only";
+  finish_folder(dir, names, prov);
   write_meta(now_text(), interrupted);
   std::printf("results      %s: %zu rows written this session, %d not ok\n", dir.c_str(), written,
               not_ok.load());
@@ -552,20 +616,26 @@ int run_bench(const BenchOptions& o) {
         stderr,
         "interrupted: %zu of %zu rows done this session; the summary covers the rows written.\n"
         "resume with: uneven bench %s --out %s --resume\n",
-        written, tasks.size(), o.scenario.c_str(), dir.c_str());
+        written, tasks.size(), shell_quote(o.scenario).c_str(), shell_quote(dir).c_str());
     return 130;
   }
   if (!o.ompl_log.empty()) write_ompl_log(dir, o.ompl_log);
   if (o.plots) {
     const char* py = std::getenv("UNEVEN_PYTHON");
     const char* scripts = std::getenv("UNEVEN_SCRIPTS_DIR");
-    const std::string cmd = std::string("'") + (py ? py : "/usr/bin/python3") + "' '" +
-                            (scripts ? scripts : UNEVEN_SCRIPTS_DIR) + "/plot_run.py' '" + dir +
-                            "'";
-    if (std::system(cmd.c_str()) != 0)
-      throw RunError("--plots: " + cmd + " failed; the results in " + dir +
+    // The source tree's scripts, or the installed ones once the checkout is gone.
+    std::string scripts_dir = scripts ? scripts : UNEVEN_SCRIPTS_DIR;
+    if (!scripts && !fs::exists(scripts_dir + "/plot_run.py") && !installed_data_dir().empty())
+      scripts_dir = installed_data_dir() + "/scripts";
+    // An argument vector, no shell: the folder name may hold quotes, ';' or '$( )'.
+    const std::vector<std::string> argv = {py ? py : "/usr/bin/python3",
+                                           scripts_dir + "/plot_run.py", dir};
+    const int rc = run_program(argv);
+    if (rc != 0)
+      throw RunError("--plots: " + argv[0] + " " + argv[1] + " on " + dir + " exited with " +
+                     std::to_string(rc) + "; the results in " + dir +
                      " are complete, the figures are not");
-    finish_folder(dir, names, sc.name);  // report.md with the figure links
+    finish_folder(dir, names, prov);  // report.md with the figure links
   }
   const CsvTable summary = read_csv(dir + "/summary.csv");
   std::printf(
@@ -575,7 +645,7 @@ int run_bench(const BenchOptions& o) {
   return 0;
 }
 
-int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
+int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool allow_partial) {
   if (dirs.empty()) throw InputError("uneven merge: give the shard folders to merge");
   if (out.empty()) throw InputError("uneven merge: --out DIR is required");
   std::string config_text, variants_text, pairs_csv_text;
@@ -615,6 +685,34 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
       merged.rows.push_back(r);
     }
   }
+  // Every member finished, and together they hold every shard of one split (CONTRACT.md 12).
+  std::vector<std::string> problems;
+  std::set<int> shards;
+  int shard_count = 0;
+  for (const auto& d : dirs) {
+    const FolderState st = folder_state(d);
+    if (!st.finished || st.interrupted || (st.merged && !st.complete))
+      problems.push_back(d + ": " + st.why);
+    if (st.merged) continue;
+    if (shard_count == 0) shard_count = st.shard_count;
+    if (st.shard_count != shard_count)
+      throw InputError(d + ": shard " + std::to_string(st.shard_index) + "/" +
+                       std::to_string(st.shard_count) + " does not belong to a split into " +
+                       std::to_string(shard_count) + " (as " + dirs[0] + ")");
+    shards.insert(st.shard_index);
+  }
+  std::string missing;
+  for (int k = 1; k <= shard_count; ++k)
+    if (!shards.count(k))
+      missing +=
+          (missing.empty() ? "" : ", ") + std::to_string(k) + "/" + std::to_string(shard_count);
+  if (!missing.empty()) problems.push_back("shards missing: " + missing);
+  std::string why;
+  for (const auto& p : problems) why += (why.empty() ? "" : "; ") + p;
+  if (!why.empty() && !allow_partial)
+    throw RunError("uneven merge: the set is incomplete (" + why +
+                   "); merge every shard of finished runs, or give --allow-partial to merge "
+                   "them marked complete: false");
   if (merged.header.empty()) merged.header = metrics::record_columns();
   const std::vector<std::string> names = variant_names(dirs[0] + "/variants.yaml");
   const int cv = merged.column("variant"), cp = merged.column("pair_id");
@@ -639,9 +737,24 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out) {
   metrics::write_csv(out + "/runs.csv", merged);
   std::string meta = "merged_from:\n";
   for (const auto& d : dirs) meta += "  - " + yaml_quote(d) + "\n";
-  meta += "merged_at: " + now_text() + "\ngit_commit: " + yaml_quote(git_commit()) + "\n";
+  const YAML::Node first_meta = load_folder_yaml(dirs[0] + "/meta.yaml");
+  const std::string scenario = first_meta["scenario"] && first_meta["scenario"].IsScalar()
+                                   ? first_meta["scenario"].Scalar()
+                                   : std::string();
+  meta += "scenario: " + yaml_quote(scenario) + "\nmerged_at: " + now_text() +
+          "\ngit_commit: " + yaml_quote(git_commit()) +
+          "\ncomplete: " + (why.empty() ? "true" : "false") + "\n";
+  if (!why.empty()) meta += "missing: " + yaml_quote(why) + "\n";
   write_file(out + "/meta.yaml", meta);
-  finish_folder(out, names, fs::path(out).filename().string());
+  Provenance prov;
+  prov.title =
+      (scenario.empty() ? fs::path(out).filename().string() : fs::path(scenario).stem().string()) +
+      " (merged from " + std::to_string(dirs.size()) + " folders)";
+  prov.writer = "uneven merge";
+  prov.complete = why.empty();
+  prov.why_incomplete = why;
+  finish_folder(out, names, prov);
+  if (!why.empty()) log::warn("merged a partial set, marked complete: false: " + why);
   std::printf("merged       %zu folders, %zu rows -> %s\n", dirs.size(), merged.rows.size(),
               out.c_str());
   return 0;

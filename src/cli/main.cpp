@@ -8,6 +8,7 @@
 #include "uneven/bench/check.hpp"
 #include "uneven/bench/runner.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/install.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/version.hpp"
 
@@ -122,11 +123,17 @@ int main(int argc, char** argv) {
   add_common(check, common, verbosity);
   check->add_option("results", out_dir, "Results folder or summary CSV")->required();
   check->add_option("--thresholds", thresholds, "Thresholds YAML");
+  bool allow_partial = false;
+  check->add_flag("--allow-partial", allow_partial,
+                  "Check an incomplete folder (interrupted, one shard, a partial merge) too");
   auto* merge =
       app.add_subcommand("merge", "Merge shard folders into one with a recomputed summary");
   add_common(merge, common, verbosity);
   merge->add_option("dirs", merge_dirs, "Shard folders")->required();
   merge->add_option("--out", out_dir, "Merged folder");
+  merge->add_flag("--allow-partial", allow_partial,
+                  "Merge an incomplete set (missing shards, interrupted members), marked "
+                  "complete: false");
   auto* track = app.add_subcommand(
       "track", "Drive a trajectory CSV with the simulated robot and MPC; report its metrics");
   add_common(track, common, verbosity);
@@ -153,7 +160,8 @@ int main(int argc, char** argv) {
     if (plan->parsed()) return uneven::cli::run_plan(common, plan_opt);
     if (bench->parsed()) {
       uneven::bench::BenchOptions b;
-      b.scenario = scenario.empty() ? "scenes/default.yaml" : scenario;
+      // The bundled default: from a source checkout, or the installed copy.
+      b.scenario = scenario.empty() ? uneven::shipped_file("scenes/default.yaml") : scenario;
       b.config_file = common.config_file;
       b.sets = common.sets;
       b.out = out_dir;
@@ -167,12 +175,15 @@ int main(int argc, char** argv) {
       return uneven::bench::run_bench(b);
     }
     if (check->parsed()) {
-      const auto outcome = uneven::bench::check_results(out_dir, thresholds);
+      const auto outcome = uneven::bench::check_results(out_dir, thresholds, allow_partial);
+      if (!outcome.complete)
+        std::fprintf(stderr, "[warning] %s is incomplete (%s): checked as --allow-partial asks\n",
+                     out_dir.c_str(), outcome.why_incomplete.c_str());
       std::printf("%s%d passed, %d failed\n", outcome.table.c_str(), outcome.passed,
                   outcome.failed);
       return outcome.failed > 0 ? 1 : 0;
     }
-    if (merge->parsed()) return uneven::bench::run_merge(merge_dirs, out_dir);
+    if (merge->parsed()) return uneven::bench::run_merge(merge_dirs, out_dir, allow_partial);
     if (track->parsed()) return uneven::cli::run_track(common, {scenario, trajectory, out_dir});
   } catch (const uneven::InputError& e) {
     uneven::log::error(e.what());

@@ -105,9 +105,9 @@ void validate(const Config& c) {
   if (!(m.min_points >= 1))
     fail(c, "mapping.min_points", std::to_string(m.min_points), "an integer >= 1");
   if (m.origin)
-    for (double v : *m.origin)
-      if (!(std::abs(v) <= 1e8))
-        fail(c, "mapping.origin", format_double(v), "auto or [x, y, z] with |values| <= 1e8 [m]");
+    for (double o : *m.origin)
+      if (!(std::abs(o) <= 1e8))
+        fail(c, "mapping.origin", format_double(o), "auto or [x, y, z] with |values| <= 1e8 [m]");
   const auto& cb = m.crop_box;
   if (cb && !((*cb)[1] > (*cb)[0] && (*cb)[3] > (*cb)[2] && (*cb)[5] > (*cb)[4]))
     fail(c, "mapping.crop_box", "[" + format_double((*cb)[0]) + ", ...]",

@@ -9,6 +9,7 @@
 #include <queue>
 #include <unordered_map>
 
+#include "uneven/core/clock.hpp"
 #include "uneven/frontend/dubins.hpp"
 
 namespace uneven::frontend {
@@ -28,9 +29,7 @@ struct OpenEntry {
   bool operator<(const OpenEntry& o) const { return f > o.f; }  // min-heap
 };
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+double ms_since(std::chrono::steady_clock::time_point t0) { return elapsed_ms(t0); }
 
 /// Pose after driving arc length `s` forward with curvature `kappa` (exact bicycle kinematics).
 Pose2 drive(const Pose2& p, double kappa, double s) {
@@ -101,7 +100,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
   nodes.push_back({{start.x, start.y, wrap_angle(start.yaw)}, 0.0, -1, 0.0, false});
   best[key(nodes[0].pose)] = 0;
   open.push({heuristic(nodes[0].pose), 0});
-  const double limit_ms = fc.time_limit_s * 1000.0;
+  const CpuBudget budget(fc.time_limit_s);  // CPU time: machine load cannot change a status
   long long expansions = 0;
   Path shot;
   int reached = -1;
@@ -113,7 +112,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
     if (n.closed || best[key(n.pose)] != top.node) continue;  // stale heap entry
     n.closed = true;
     if (++expansions > fc.hybrid_max_expansions) break;
-    if ((expansions & 255) == 0 && ms_since(t0) > limit_ms) {
+    if ((expansions & 255) == 0 && budget.exhausted()) {
       timed_out = true;
       break;
     }
@@ -153,7 +152,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
   if (reached < 0) {
     result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
     result.message = "hybrid_astar: no path after " + std::to_string(expansions) + " expansions" +
-                     (timed_out ? " (time limit)" : "");
+                     (timed_out ? " (CPU time limit)" : "");
     return result;
   }
   // Reconstruct: primitives (densified) from the start, then the Dubins shot.

@@ -26,7 +26,9 @@
 #include <queue>
 #include <unordered_map>
 
+#include "uneven/core/clock.hpp"
 #include "uneven/core/log.hpp"
+#include "uneven/core/text.hpp"
 #include "uneven/frontend/dubins.hpp"
 
 namespace ob = ompl::base;
@@ -538,9 +540,7 @@ std::uint32_t stream_seed(std::uint64_t seed, std::uint64_t salt) {
   return static_cast<std::uint32_t>(z & 0xffffffffu) | 1u;
 }
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
+double ms_since(std::chrono::steady_clock::time_point t0) { return elapsed_ms(t0); }
 
 }  // namespace
 
@@ -658,7 +658,7 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     long long iterations = 0, first_iteration = -1;
     double first_ms = 0.0;
     bool timed_out = false;
-    const double limit_ms = fc.time_limit_s * 1000.0;
+    const CpuBudget budget(fc.time_limit_s);  // CPU time: machine load cannot change a status
     ob::PlannerTerminationCondition ptc([&] {
       ++iterations;
       if (first_iteration < 0 && has_solution()) {
@@ -667,7 +667,7 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
       }
       if (first_iteration >= 0 && iterations - first_iteration >= fc.refine_iterations) return true;
       if (iterations >= fc.max_iterations) return true;
-      if ((iterations & 63) == 0 && ms_since(t0) > limit_ms) {
+      if ((iterations & 63) == 0 && budget.exhausted()) {
         timed_out = true;
         return true;
       }
@@ -678,9 +678,9 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     result.first_solution_ms = first_ms;
     if (ps != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
-      result.message = std::string(name()) + ": no path after " + std::to_string(iterations) +
-                       " iterations" +
-                       (timed_out ? " (time limit " + std::to_string(fc.time_limit_s) + " s)" : "");
+      result.message =
+          std::string(name()) + ": no path after " + std::to_string(iterations) + " iterations" +
+          (timed_out ? " (CPU time limit " + format_double(fc.time_limit_s) + " s)" : "");
       result.time_ms = ms_since(t0);
       return result;
     }

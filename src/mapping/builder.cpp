@@ -9,6 +9,7 @@
 #include <chrono>
 #include <memory>
 
+#include "uneven/core/cpus.hpp"
 #include "uneven/core/progress.hpp"
 #include "uneven/mapping/plane_fit.hpp"
 #include "uneven/mapping/point_index.hpp"
@@ -28,7 +29,7 @@ PoseMap build_pose_map(const std::vector<Point3>& points, const GridSpec& spec,
   const PointIndex index(points, std::max(0.05, 0.5 * m.ellipsoid[0]));
   const PlaneFitter fitter(index, m);
 
-  const int threads = jobs > 0 ? jobs : tbb::info::default_concurrency();
+  const int threads = resolve_jobs(jobs);
   std::unique_ptr<Progress> bar;
   if (progress) bar = std::make_unique<Progress>("mapping", spec.nx);
   tbb::enumerable_thread_specific<FitWorkspace> workspaces;

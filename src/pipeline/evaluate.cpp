@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "uneven/core/clock.hpp"
 #include "uneven/core/kinematics.hpp"
 #include "uneven/core/random.hpp"
 #include "uneven/pipeline/plan_pair.hpp"
@@ -14,6 +15,7 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
                           const frontend::FrontEnd& front_end, const PosePair& pair,
                           const PairOptions& options) {
   PairOutcome out;
+  const CpuBudget pair_budget(options.deadline_s);  // the pair's safety net, in CPU time
   metrics::PairRecord& r = out.record;
   r.variant = options.variant;
   r.pair = pair;
@@ -36,7 +38,7 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   const auto t0 = std::chrono::steady_clock::now();
   const tracking::Reference ref(sample_kinematics(plan.back.trajectory, config.tracking.sim_dt_s),
                                 config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
-  const double left_s = std::max(0.0, options.deadline_s - plan.plan_ms / 1000.0);
+  const double left_s = std::max(0.0, pair_budget.left_s());
   out.tracking = tracking::track(ref, world.ground().fitter(), config,
                                  pair_stream_seed(config.tracking.seed, pair.id),
                                  options.keep_outputs, left_s);

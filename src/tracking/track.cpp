@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "uneven/core/clock.hpp"
 #include "uneven/core/random.hpp"
 #include "uneven/core/types.hpp"
 #include "uneven/tracking/mpc.hpp"
@@ -14,8 +15,9 @@ namespace uneven::tracking {
 
 TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
                      const config::Config& config, std::uint64_t seed, bool keep_log,
-                     double max_wall_s) {
+                     double max_cpu_s) {
   const auto wall0 = std::chrono::steady_clock::now();
+  const CpuBudget budget(max_cpu_s);  // the safety net counts this thread's CPU time
   const auto& tc = config.tracking;
   TrackingResult r;
   Simulator sim(ground, config);
@@ -65,14 +67,12 @@ TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
     if (keep_log)
       r.log.push_back({t, s.x, s.y, c.z, wrap_angle(s.yaw), s.v, s.steer, rt.x, rt.y, err});
     if (i == total_ticks) break;
-    if (i % 100 == 99 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count() >
-            max_wall_s) {
+    if (i % 100 == 99 && budget.exhausted()) {
       r.status = PlanStatus::kTimeout;
       char buf[128];
       std::snprintf(buf, sizeof buf,
-                    "tracking stopped at t = %.2f s: the pair's %.3g s wall-clock budget ran out",
-                    t, max_wall_s);
+                    "tracking stopped at t = %.2f s: the pair's %.3g s CPU-time budget ran out", t,
+                    max_cpu_s);
       r.message = buf;
       break;
     }

@@ -35,7 +35,10 @@ int run_bench(const BenchOptions& options);
 void write_ompl_log(const std::string& results_dir, const std::string& path);
 
 /// Combines shard folders (same configuration, variants and pairs) into `out` with a
-/// recomputed summary. Throws InputError when the folders do not belong together.
-int run_merge(const std::vector<std::string>& dirs, const std::string& out);
+/// recomputed summary. Throws InputError when the folders do not belong together, RunError
+/// (exit 1) when the set is incomplete (a shard missing, a member interrupted or unfinished)
+/// unless `allow_partial`, which marks the result complete: false.
+int run_merge(const std::vector<std::string>& dirs, const std::string& out,
+              bool allow_partial = false);
 
 }  // namespace uneven::bench

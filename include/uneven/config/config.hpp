@@ -76,7 +76,7 @@ struct FrontendConfig {
   std::uint64_t seed = 1;          ///< combined with the pair id: one RNG stream per pair
   int max_iterations = 5000;       ///< sampling planners: iterations before "no path"
   int refine_iterations = 0;       ///< sampling planners: iterations after the first solution
-  double time_limit_s = 10.0;      ///< safety net per query [s]
+  double time_limit_s = 10.0;      ///< safety net per query, CPU time [s]
   double range_m = 5.0;            ///< sampling planners: longest tree edge [m]
   double goal_bias = 0.1;          ///< sampling planners: probability of sampling the goal
   bool direct_curve =
@@ -130,7 +130,7 @@ struct BackendConfig {
       1e-6;  ///< PHR: L-BFGS stops when the relative change of the objective is below
   int auglag_max_evaluations = 3000;  ///< AUGLAG: total evaluations
   int dense_refinements = 2;          ///< re-solves with twice the samples after a dense violation
-  double time_limit_s = 2.0;          ///< safety net per query [s]
+  double time_limit_s = 2.0;          ///< safety net per query, CPU time [s]
 };
 
 enum class MpcSolver { kAdmm, kSlsqp };
@@ -166,8 +166,8 @@ struct TrackingConfig {
 
 /// Batch settings.
 struct BenchConfig {
-  int jobs = 0;                  ///< worker threads; 0 = all cores
-  double pair_timeout_s = 60.0;  ///< wall-clock safety net per pair (planning + tracking) [s]
+  int jobs = 0;                  ///< worker threads; 0 = the CPUs this process may use
+  double pair_timeout_s = 60.0;  ///< safety net per pair (planning + tracking), CPU time [s]
 };
 
 struct Config {

@@ -17,7 +17,7 @@ namespace uneven::pipeline {
 
 struct PairOptions {
   std::string variant = "default";  ///< the row's variant name
-  double deadline_s = 60.0;         ///< safety net of the whole pair (planning and tracking) [s]
+  double deadline_s = 60.0;         ///< the pair's safety net (planning and tracking), CPU time [s]
   bool keep_outputs = false;        ///< keep the path, the trajectory and the tracking log
 };
 

@@ -36,10 +36,10 @@ struct TrackingResult {
 /// end plus tracking.settle_s. Each period: measure (optional noise), MPC, the robot's drive
 /// (speed loop with gravity compensation from its measured pitch, planar commands converted with
 /// its measured attitude), integrate. Error above tracking.divergence_m stops the run; the
-/// remaining periods count at that bound. `seed` selects the noise stream. A run longer than
-/// `max_wall_s` of wall clock stops as kTimeout (a safety net). Never throws.
+/// remaining periods count at that bound. `seed` selects the noise stream. A run that uses more
+/// than `max_cpu_s` of the thread's CPU time stops as kTimeout (a safety net). Never throws.
 TrackingResult track(const Reference& reference, const mapping::PlaneFitter& ground,
                      const config::Config& config, std::uint64_t seed, bool keep_log = false,
-                     double max_wall_s = 1e9);
+                     double max_cpu_s = 1e9);
 
 }  // namespace uneven::tracking
