@@ -30,11 +30,15 @@ namespace {
 
 struct Bound {
   std::optional<double> min, max;
+  std::optional<double> min_ratio, max_ratio;  ///< of the value to the baseline's
+  bool relative() const { return min_ratio || max_ratio; }
 };
 
 Bound read_bound(const YAML::Node& n, const std::string& file, const std::string& what) {
   const std::string at = file + ":" + std::to_string(n.Mark().line + 1);
-  if (!n.IsMap()) throw InputError(at + ": " + what + ": expected {min: X} or {max: X}");
+  if (!n.IsMap())
+    throw InputError(at + ": " + what +
+                     ": expected {min: X}, {max: X}, {min_ratio: R} or {max_ratio: R}");
   Bound b;
   for (const auto& kv : n) {
     const std::string k = kv.first.Scalar();
@@ -45,15 +49,22 @@ Bound read_bound(const YAML::Node& n, const std::string& file, const std::string
       b.min = *v;
     else if (k == "max")
       b.max = *v;
+    else if (k == "min_ratio")
+      b.min_ratio = *v;
+    else if (k == "max_ratio")
+      b.max_ratio = *v;
     else
-      throw InputError(at + ": " + what + ": unknown key '" + k + "' (expected min or max)");
+      throw InputError(at + ": " + what + ": unknown key '" + k +
+                       "' (expected min, max, min_ratio or max_ratio)");
   }
-  if (!b.min && !b.max) throw InputError(at + ": " + what + ": expected min or max");
+  if (!b.min && !b.max && !b.relative())
+    throw InputError(at + ": " + what + ": expected min, max, min_ratio or max_ratio");
   return b;
 }
 
+/// `baseline`: the baseline folder's value of the metric for this variant (ratio bounds only).
 void judge(CheckOutcome& o, const std::string& who, const std::string& metric,
-           const std::string& text, const Bound& b) {
+           const std::string& text, const Bound& b, const std::optional<std::string>& baseline) {
   const auto v = parse_double(text);
   auto line = [&](const char* kind, double bound, bool pass, const std::string& value,
                   const std::string& margin) {
@@ -74,12 +85,26 @@ void judge(CheckOutcome& o, const std::string& who, const std::string& metric,
     const double margin = std::string(kind) == "min" ? *v - *bound : *bound - *v;
     line(kind, *bound, margin >= 0.0, fmt(*v), fmt(margin, "%+.4g"));
   }
+  // Relative to a baseline folder: value / baseline against the ratio.
+  const auto base = baseline ? parse_double(*baseline) : std::nullopt;
+  for (const auto& [kind, bound] :
+       {std::pair<const char*, std::optional<double>>{"min*", b.min_ratio},
+        {"max*", b.max_ratio}}) {
+    if (!bound) continue;
+    if (!v || !base || *base == 0.0) {
+      line(kind, *bound, false, !v ? "(none)" : "(no base)", "");
+      continue;
+    }
+    const double ratio = *v / *base;
+    const double margin = std::string(kind) == "min*" ? ratio - *bound : *bound - ratio;
+    line(kind, *bound, margin >= 0.0, fmt(*v) + "/" + fmt(*base), fmt(margin, "%+.4g"));
+  }
 }
 
 }  // namespace
 
 CheckOutcome check_results(const std::string& results, const std::string& thresholds_path,
-                           bool allow_partial) {
+                           bool allow_partial, const std::string& baseline_dir) {
   namespace fs = std::filesystem;
   const bool is_dir = fs::is_directory(results);
   CheckOutcome o;
@@ -99,6 +124,22 @@ CheckOutcome check_results(const std::string& results, const std::string& thresh
   if (summary.column("variant") < 0)
     throw InputError(summary_path + ": not a summary (no variant column)");
   if (thresholds_path.empty()) throw InputError("uneven check: --thresholds FILE is required");
+  CsvTable baseline;
+  if (!baseline_dir.empty()) {
+    const std::string bp =
+        fs::is_directory(baseline_dir) ? baseline_dir + "/summary.csv" : baseline_dir;
+    if (!fs::exists(bp))
+      throw InputError(bp + ": no such file (--baseline expects a results folder or summary.csv)");
+    baseline = read_csv(bp);
+  }
+  auto baseline_value = [&](const std::string& variant,
+                            const std::string& metric) -> std::optional<std::string> {
+    const int k = baseline.column(metric);
+    if (k < 0) return std::nullopt;
+    for (const auto& row : baseline.rows)
+      if (row[0] == variant) return row[static_cast<std::size_t>(k)];
+    return std::nullopt;
+  };
   YAML::Node root;
   try {
     root = YAML::LoadFile(thresholds_path);
@@ -125,15 +166,21 @@ CheckOutcome check_results(const std::string& results, const std::string& thresh
     }
     return k;
   };
+  auto apply_one = [&](const YAML::Node& key, const YAML::Node& value,
+                       const std::string* only_variant) {
+    const std::string metric = key.Scalar();
+    const int k = metric_column(metric, key);
+    const Bound b = read_bound(value, thresholds_path, metric);
+    if (b.relative() && baseline_dir.empty())
+      throw InputError(thresholds_path + ":" + std::to_string(key.Mark().line + 1) + ": " + metric +
+                       ": min_ratio/max_ratio need --baseline DIR");
+    for (const auto& row : summary.rows)
+      if (!only_variant || row[0] == *only_variant)
+        judge(o, row[0], metric, row[static_cast<std::size_t>(k)], b,
+              baseline_value(row[0], metric));
+  };
   auto apply = [&](const YAML::Node& map, const std::string* only_variant) {
-    for (const auto& kv : map) {
-      const std::string metric = kv.first.Scalar();
-      const int k = metric_column(metric, kv.first);
-      const Bound b = read_bound(kv.second, thresholds_path, metric);
-      for (const auto& row : summary.rows)
-        if (!only_variant || row[0] == *only_variant)
-          judge(o, row[0], metric, row[static_cast<std::size_t>(k)], b);
-    }
+    for (const auto& kv : map) apply_one(kv.first, kv.second, only_variant);
   };
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
@@ -166,7 +213,8 @@ CheckOutcome check_results(const std::string& results, const std::string& thresh
         CheckOutcome rows;
         for (const auto& row : runs.rows)
           if (!trim(row[static_cast<std::size_t>(k)]).empty())
-            judge(rows, row[0] + " pair " + row[1], col, row[static_cast<std::size_t>(k)], b);
+            judge(rows, row[0] + " pair " + row[1], col, row[static_cast<std::size_t>(k)], b,
+                  std::nullopt);
         o.passed += rows.passed;
         o.failed += rows.failed;
         // Only the failing rows are listed; the passing ones are counted.
@@ -178,9 +226,7 @@ CheckOutcome check_results(const std::string& results, const std::string& thresh
         o.table += buf;
       }
     } else {
-      YAML::Node single;
-      single[key] = kv.second;
-      apply(single, nullptr);
+      apply_one(kv.first, kv.second, nullptr);  // the original nodes keep their line numbers
     }
   }
   return o;

@@ -12,7 +12,8 @@ namespace uneven::bench {
 FolderState folder_state(const std::string& dir) {
   const std::string path = dir + "/meta.yaml";
   if (!std::filesystem::exists(path))
-    throw InputError(path + ": no meta.yaml (expected a results folder written by uneven bench "
+    throw InputError(path +
+                     ": no meta.yaml (expected a results folder written by uneven bench "
                      "or uneven merge)");
   YAML::Node root;
   try {

@@ -288,6 +288,28 @@ void finish_folder(const std::string& dir, const std::vector<std::string>& names
   // Whether the summary covers every pair of the run (CONTRACT.md section 12).
   summary.header.push_back("complete");
   for (auto& row : summary.rows) row.push_back(p.complete ? "true" : "false");
+  // One column per key a variant sets, with each variant's value (the base configuration's where
+  // it sets none), so that sweeps can be read and gated by parameter.
+  const YAML::Node variants = load_folder_yaml(dir + "/variants.yaml");
+  std::vector<std::string> keys;
+  for (const auto& v : variants)
+    if (v["set"] && v["set"].IsMap())
+      for (const auto& kv : v["set"])
+        if (std::find(keys.begin(), keys.end(), kv.first.Scalar()) == keys.end())
+          keys.push_back(kv.first.Scalar());
+  for (const auto& key : keys) {
+    summary.header.push_back(key);
+    for (std::size_t i = 0; i < summary.rows.size(); ++i) {
+      std::string value = config::value_text(config, key);
+      for (const auto& v : variants)
+        if (v["name"] && v["name"].Scalar() == summary.rows[i][0] && v["set"] && v["set"][key]) {
+          YAML::Emitter e;
+          e << YAML::Flow << v["set"][key];
+          value = e.c_str();
+        }
+      summary.rows[i].push_back(value);
+    }
+  }
   metrics::write_csv(dir + "/summary.csv", summary);
   write_report(dir, summary, p);
 }
@@ -377,7 +399,13 @@ int run_bench(const BenchOptions& o) {
     void (*previous)(int);
     ~RestoreSignal() { std::signal(SIGINT, previous); }
   } restore{std::signal(SIGINT, on_sigint)};
-  const config::Scenario sc = config::load_scenario(o.scenario, o.config_file, o.sets);
+  config::Scenario sc = config::load_scenario(o.scenario, o.config_file, o.sets);
+  if (o.pairs > 0) {
+    if (sc.pairs.kind != config::PairSource::Kind::kRandom)
+      throw InputError("--pairs " + std::to_string(o.pairs) + ": " + sc.path +
+                       " lists its pairs; --pairs sets the count of random pairs");
+    sc.pairs.count = o.pairs;
+  }
   const std::string dir =
       o.out.empty() ? "results/runs/" + sc.name + "-" + now_text("%Y%m%d-%H%M%S") : o.out;
   const int jobs_cfg = o.jobs >= 0 ? o.jobs : sc.config.bench.jobs;

@@ -108,9 +108,15 @@ int main(int argc, char** argv) {
   add_common(bench, common, verbosity);
   bench->add_option("scenario", scenario, "Scenario YAML (default: scenes/default.yaml)");
   bench->add_option("--out", out_dir, "Results folder");
-  bench->add_option("--jobs", jobs, "Parallel pairs (default bench.jobs; 0 = all cores)")
+  bench
+      ->add_option("--jobs", jobs,
+                   "Parallel pairs (default bench.jobs; 0 = the CPUs this process may use)")
       ->check(CLI::Range(0, 1024));
-  bench->add_flag("--resume", resume, "Skip pairs already in --out");
+  bench->add_flag("--resume", resume,
+                  "Skip pairs already in --out (a folder with no run yet: start it)");
+  int pairs = -1;
+  bench->add_option("--pairs", pairs, "Number of random pairs (overrides the scenario's count)")
+      ->check(CLI::Range(1, 10000000));
   bench->add_option("--shard", shard, "K/N: run pairs with pair_id mod N == K-1");
   bench->add_flag("--save-trajectories", save_traj, "Write each trajectory");
   bench->add_flag("--plots", plots,
@@ -123,6 +129,9 @@ int main(int argc, char** argv) {
   add_common(check, common, verbosity);
   check->add_option("results", out_dir, "Results folder or summary CSV")->required();
   check->add_option("--thresholds", thresholds, "Thresholds YAML");
+  std::string baseline;
+  check->add_option("--baseline", baseline,
+                    "Results folder that {min_ratio: R} / {max_ratio: R} thresholds compare with");
   bool allow_partial = false;
   check->add_flag("--allow-partial", allow_partial,
                   "Check an incomplete folder (interrupted, one shard, a partial merge) too");
@@ -166,6 +175,7 @@ int main(int argc, char** argv) {
       b.sets = common.sets;
       b.out = out_dir;
       b.jobs = jobs;
+      b.pairs = pairs;
       b.resume = resume;
       if (!shard.empty()) uneven::bench::parse_shard(shard, b.shard_index, b.shard_count);
       b.save_trajectories = save_traj;
@@ -175,7 +185,8 @@ int main(int argc, char** argv) {
       return uneven::bench::run_bench(b);
     }
     if (check->parsed()) {
-      const auto outcome = uneven::bench::check_results(out_dir, thresholds, allow_partial);
+      const auto outcome =
+          uneven::bench::check_results(out_dir, thresholds, allow_partial, baseline);
       if (!outcome.complete)
         std::fprintf(stderr, "[warning] %s is incomplete (%s): checked as --allow-partial asks\n",
                      out_dir.c_str(), outcome.why_incomplete.c_str());

@@ -219,12 +219,18 @@ static void read_variants(const YAML::Node& root, const std::string& path, Scena
       if (!kv.second.IsSequence() || kv.second.size() == 0)
         throw InputError(where(path, kv.second) + ": grid." + key +
                          ": expected a non-empty list of values");
+      // Short names: the key's last part ("weight_time=100"), unless two grid keys share it.
+      const std::string leaf = key.substr(key.rfind('.') + 1);
+      int same_leaf = 0;
+      for (const auto& other : grid_node)
+        same_leaf += other.first.Scalar().substr(other.first.Scalar().rfind('.') + 1) == leaf;
+      const std::string label = same_leaf > 1 ? key : leaf;
       std::vector<std::pair<std::string, Sets>> next;
       for (const auto& [name, sets] : grid)
         for (const auto& value : kv.second) {
           Sets s = sets;
           s.emplace_back(key, flow_text(value));
-          next.emplace_back(name + (name.empty() ? "" : " ") + key + "=" + flow_text(value), s);
+          next.emplace_back(name + (name.empty() ? "" : " ") + label + "=" + flow_text(value), s);
         }
       grid = std::move(next);
     }

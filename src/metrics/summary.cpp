@@ -23,7 +23,12 @@ std::string fmt(double v, const char* f = "%.6g") {
 }
 
 struct Columns {
-  int variant, pair, status, plan, front, back, kappa, track_err, viol, track_ms, duration;
+  int variant, pair, status, plan, front, back, kappa, track_err, viol, track_ms, duration, length;
+};
+
+/// What the like-for-like columns compare of one pair and variant.
+struct Tracked {
+  double err, kappa, duration, length;
 };
 
 std::optional<double> number(const std::vector<std::string>& row, int col) {
@@ -45,17 +50,17 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
                   runs.column("tracking_error_mean_m"),
                   runs.column("max_rel_violation"),
                   runs.column("track_ms"),
-                  runs.column("duration_s")};
+                  runs.column("duration_s"),
+                  runs.column("length_m")};
   if (!runs.rows.empty() && (c.variant < 0 || c.pair < 0 || c.status < 0))
     throw InputError("runs.csv: missing the variant, pair_id or status column");
   // Pairs every variant tracked, for the like-for-like columns.
-  std::map<std::string, std::map<std::string, std::pair<double, double>>>
-      tracked;  // pair -> variant -> (err, kappa)
+  std::map<std::string, std::map<std::string, Tracked>> tracked;  // pair -> variant -> values
   for (const auto& row : runs.rows) {
     const auto err = number(row, c.track_err), kappa = number(row, c.kappa);
     if (err && kappa)
       tracked[row[static_cast<std::size_t>(c.pair)]][row[static_cast<std::size_t>(c.variant)]] = {
-          *err, *kappa};
+          *err, *kappa, number(row, c.duration).value_or(0.0), number(row, c.length).value_or(0.0)};
   }
   std::set<std::string> common;
   for (const auto& [pair, by_variant] : tracked) {
@@ -71,12 +76,13 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
        {"plan_ms_mean", "plan_ms_median", "plan_ms_p95", "plan_ms_mean_all", "front_end_ms_mean",
         "back_end_ms_mean", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
         "max_rel_violation_max", "common_pairs", "kappa_mean_common",
-        "tracking_error_mean_common_m", "track_ms_mean", "track_realtime_factor_median"})
+        "tracking_error_mean_common_m", "track_ms_mean", "track_realtime_factor_median",
+        "duration_s_mean", "length_m_mean", "duration_s_mean_common", "length_m_mean_common"})
     out.header.push_back(h);
   for (const auto& v : variants) {
     std::map<std::string, int> counts;
     std::vector<double> plan_ok, plan_all, front_ok, back_ok, kappa_ok, err, viol, kappa_common,
-        err_common, track, realtime;
+        err_common, track, realtime, duration_ok, length_ok, duration_common, length_common;
     int pairs = 0, plan_success = 0;
     for (const auto& row : runs.rows) {
       if (row[static_cast<std::size_t>(c.variant)] != v) continue;
@@ -92,6 +98,8 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
         if (const auto x = number(row, c.front)) front_ok.push_back(*x);
         if (const auto x = number(row, c.back)) back_ok.push_back(*x);
         if (const auto x = number(row, c.kappa)) kappa_ok.push_back(*x);
+        if (const auto x = number(row, c.duration)) duration_ok.push_back(*x);
+        if (const auto x = number(row, c.length)) length_ok.push_back(*x);
       }
       const auto vi = number(row, c.viol);
       if (vi) viol.push_back(*vi);
@@ -105,9 +113,11 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
       }
       const std::string& pair = row[static_cast<std::size_t>(c.pair)];
       if (common.count(pair)) {
-        const auto& e = tracked[pair][v];
-        err_common.push_back(e.first);
-        kappa_common.push_back(e.second);
+        const Tracked& e = tracked[pair][v];
+        err_common.push_back(e.err);
+        kappa_common.push_back(e.kappa);
+        duration_common.push_back(e.duration);
+        length_common.push_back(e.length);
       }
     }
     std::vector<std::string> r = {
@@ -133,6 +143,10 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
     r.push_back(opt(err_common, mean_of(err_common)));
     r.push_back(opt(track, mean_of(track), "%.3f"));
     r.push_back(opt(realtime, quantile_of(realtime, 0.5), "%.1f"));
+    r.push_back(opt(duration_ok, mean_of(duration_ok)));
+    r.push_back(opt(length_ok, mean_of(length_ok)));
+    r.push_back(opt(duration_common, mean_of(duration_common)));
+    r.push_back(opt(length_common, mean_of(length_common)));
     out.rows.push_back(std::move(r));
   }
   return out;

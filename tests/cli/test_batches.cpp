@@ -37,13 +37,12 @@ TEST_F(Batches, PausingTheProcessChangesNoStatus) {
              "bench: {pair_timeout_s: 1.0}\n"
              "pairs:\n  random: {count: 6, seed: 3, min_distance_m: 1.5}\n");
   ASSERT_EQ(bench(dir("alone"), "--jobs 1").status, 0);
-  const std::string args =
-      "bench " + scenario() + " --quiet --out " + dir("paused") + " --jobs 4";
+  const std::string args = "bench " + scenario() + " --quiet --out " + dir("paused") + " --jobs 4";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    execl("/bin/sh", "sh", "-c", ("exec '" + std::string(UNEVEN_BINARY) + "' " + args +
-                                  " >/dev/null 2>&1").c_str(),
+    execl("/bin/sh", "sh", "-c",
+          ("exec '" + std::string(UNEVEN_BINARY) + "' " + args + " >/dev/null 2>&1").c_str(),
           static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -81,8 +80,7 @@ TEST_F(Batches, ResumeOnAMissingFolderStartsTheRun) {
 
 TEST_F(Batches, MergeAndCheckRefusePartialSetsUnlessAsked) {
   for (int k = 1; k <= 3; ++k)
-    ASSERT_EQ(bench(dir("s" + std::to_string(k)), "--shard " + std::to_string(k) + "/4").status,
-              0);
+    ASSERT_EQ(bench(dir("s" + std::to_string(k)), "--shard " + std::to_string(k) + "/4").status, 0);
   write_text(dir("t.yaml"), "success_rate: {min: 0.0}\n");
   // One shard alone is not the run.
   auto r = run_uneven("check " + dir("s1") + " --thresholds " + dir("t.yaml"));
@@ -149,6 +147,61 @@ TEST_F(Batches, AFolderNameWithShellSyntaxRunsNoCommand) {
   r = run_uneven("bench " + scenario() + " --quiet --resume --out " + quoted);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("0 rows written this session"), std::string::npos) << r.out;
+}
+
+TEST_F(Batches, ASweepOverTwoKeysReadsByParameterAndGatesAgainstABaseline) {
+  write_text(scenario(),
+             "name: small\nterrain: h.pcd\n"
+             "mapping: {bounds: [-2, 2, -2, 2], yaw_cells: 16}\n"
+             "frontend: {max_iterations: 1500, time_limit_s: 600}\nbackend: {time_limit_s: 600}\n"
+             "pairs:\n  random: {count: 6, seed: 3, min_distance_m: 1.5}\n"
+             "grid: {backend.weight_time: [100, 500], backend.weight_jerk: [1, 2]}\n");
+  auto r = bench(dir("sweep"), "--pairs 3 --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string summary = read_text(dir("sweep") + "/summary.csv");
+  const std::string header = summary.substr(0, summary.find('\n'));
+  EXPECT_NE(header.find(",duration_s_mean,length_m_mean,"), std::string::npos) << header;
+  EXPECT_NE(header.find(",complete,backend.weight_time,backend.weight_jerk"), std::string::npos)
+      << header;
+  // Short names, and the swept values in their columns; --pairs set the count.
+  EXPECT_NE(summary.find("\nweight_time=500 weight_jerk=2,3,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(",true,500,2\n"), std::string::npos) << summary;
+  // Relative thresholds against a baseline folder: the run against itself passes...
+  write_text(dir("rel.yaml"),
+             "success_rate: {min_ratio: 1.0}\nduration_s_mean: {max_ratio: 1.0}\n");
+  r = run_uneven("check " + dir("sweep") + " --thresholds " + dir("rel.yaml") + " --baseline " +
+                 dir("sweep"));
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("8 passed, 0 failed"), std::string::npos) << r.out;
+  // ... and against a baseline whose trajectories were 10 % shorter, the durations fail.
+  std::filesystem::create_directories(dir("base"));
+  std::string base = summary;
+  const auto lines = split(summary, '\n');
+  const auto cols = split(lines[0], ',');
+  const std::size_t k = std::find(cols.begin(), cols.end(), "duration_s_mean") - cols.begin();
+  base = lines[0] + "\n";
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
+    auto cells = split(lines[i], ',');
+    cells[k] = std::to_string(std::stod(cells[k]) * 0.9);
+    for (std::size_t j = 0; j < cells.size(); ++j) base += (j ? "," : "") + cells[j];
+    base += "\n";
+  }
+  write_text(dir("base") + "/summary.csv", base);
+  r = run_uneven("check " + dir("sweep") + " --thresholds " + dir("rel.yaml") + " --baseline " +
+                 dir("base"));
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("4 passed, 4 failed"), std::string::npos) << r.out;
+  // Ratio bounds without a baseline, and a typo, are input errors with their line.
+  r = run_uneven("check " + dir("sweep") + " --thresholds " + dir("rel.yaml"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("rel.yaml:1: success_rate: min_ratio/max_ratio need --baseline"),
+            std::string::npos)
+      << r.err;
+  write_text(dir("typo.yaml"), "ok: {min: 0}\nsucces_rate: {min: 0.5}\n");
+  r = run_uneven("check " + dir("sweep") + " --thresholds " + dir("typo.yaml"));
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("typo.yaml:2: unknown metric 'succes_rate'"), std::string::npos) << r.err;
 }
 
 }  // namespace

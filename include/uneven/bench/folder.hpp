@@ -7,8 +7,8 @@
 namespace uneven::bench {
 
 struct FolderState {
-  bool finished = false;     ///< the run ended and wrote its end time (not killed)
-  bool interrupted = false;  ///< stopped by SIGINT before every row was done
+  bool finished = false;                 ///< the run ended and wrote its end time (not killed)
+  bool interrupted = false;              ///< stopped by SIGINT before every row was done
   int shard_index = 1, shard_count = 1;  ///< the shard the folder holds (merged: 1/1)
   bool merged = false;
   bool complete = false;  ///< finished, not interrupted, every shard present

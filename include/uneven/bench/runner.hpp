@@ -12,6 +12,7 @@ struct BenchOptions {
   std::vector<std::string> sets;  ///< --set
   std::string out;                ///< empty: results/runs/<scenario>-<timestamp>
   int jobs = -1;                  ///< -1: bench.jobs
+  int pairs = -1;                 ///< --pairs N: the count of random pairs (-1: the scenario's)
   bool resume = false;
   int shard_index = 1, shard_count = 1;  ///< --shard K/N
   bool save_trajectories = false;        ///< also tracking logs and map.ply (the base map at yaw 0)
