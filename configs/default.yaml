@@ -31,6 +31,8 @@ mapping:
   unknown_policy: occupied     # free | occupied: traversability of unknown ground
   crop_box: auto               # keep points inside [x0, x1, y0, y1, z0, z1] in the cloud's frame [m]; auto = the bounds plus a plane fit's reach, any z (no crop with auto bounds)
   voxel_leaf_m: 0.01           # voxel-grid leaf (centroids); 0 disables the filter [m]
+  cache_dir: ""                # folder of the mapping caches; "" = ${XDG_CACHE_HOME:-~/.cache}/uneven
+  cache_max_mb: 0              # cap on that folder [MB]: least recently used caches go first; 0 = no cap
 
 frontend:                      # the initial path (DESIGN.md section 3)
   planner: rrtstar             # rrtstar | informed_rrtstar | bitstar (OMPL, Dubins curves) | hybrid_astar

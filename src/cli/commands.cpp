@@ -354,4 +354,46 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   return tr.status == PlanStatus::kOk ? 0 : 1;
 }
 
+namespace {
+
+std::string cache_dir_of(const CommonOptions& common, const CacheOptions& o) {
+  if (!o.dir.empty()) return o.dir;
+  return mapping::cache_folder(
+      config::load_config(common.config_file, common.sets).mapping.cache_dir);
+}
+
+std::string megabytes(std::uintmax_t bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f MB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return buf;
+}
+
+}  // namespace
+
+int run_cache_list(const CommonOptions& common, const CacheOptions& o) {
+  const std::string dir = cache_dir_of(common, o);
+  const auto caches = mapping::list_caches(dir);
+  std::uintmax_t total = 0;
+  for (const auto& c : caches) {
+    total += c.bytes;
+    std::printf("%10s  %6.1f days  %s  %s\n", megabytes(c.bytes).c_str(), c.age_days,
+                std::filesystem::path(c.path).filename().string().c_str(), c.summary.c_str());
+  }
+  std::printf("cache        %s: %zu caches, %s (least recently used first)\n", dir.c_str(),
+              caches.size(), megabytes(total).c_str());
+  return 0;
+}
+
+int run_cache_clean(const CommonOptions& common, const CacheOptions& o) {
+  if (!o.all && o.older_than_days < 0)
+    throw InputError("uneven cache clean: give --older-than DAYS or --all");
+  const std::string dir = cache_dir_of(common, o);
+  std::uintmax_t total = 0;
+  const auto removed = mapping::clean_caches(dir, o.older_than_days, o.all);
+  for (const auto& c : removed) total += c.bytes;
+  std::printf("cache        %s: removed %zu files, %s\n", dir.c_str(), removed.size(),
+              megabytes(total).c_str());
+  return 0;
+}
+
 }  // namespace uneven::cli

@@ -44,11 +44,19 @@ struct TrackOptions {
   std::string out;
 };
 
+struct CacheOptions {
+  std::string dir;              ///< --dir; empty: mapping.cache_dir, else the default folder
+  double older_than_days = -1;  ///< clean: remove caches unused for longer [days]
+  bool all = false;             ///< clean: remove every cache
+};
+
 /// Each returns the process exit status (0 ok, 1 run failed, 2 input error) or throws
 /// InputError / RunError, which main maps to 2 / 1.
 int run_map(const CommonOptions& common, const MapOptions& options);
 int run_scene_generate(const CommonOptions& common, const SceneOptions& options);
 int run_plan(const CommonOptions& common, const PlanOptions& options);
 int run_track(const CommonOptions& common, const TrackOptions& options);
+int run_cache_list(const CommonOptions& common, const CacheOptions& options);
+int run_cache_clean(const CommonOptions& common, const CacheOptions& options);
 
 }  // namespace uneven::cli

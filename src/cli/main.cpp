@@ -143,6 +143,22 @@ int main(int argc, char** argv) {
   merge->add_flag("--allow-partial", allow_partial,
                   "Merge an incomplete set (missing shards, interrupted members), marked "
                   "complete: false");
+  uneven::cli::CacheOptions cache_opt;
+  auto* cache = app.add_subcommand("cache", "List or clean the mapping caches");
+  cache->require_subcommand(1);
+  auto* cache_list = cache->add_subcommand("list", "The caches, least recently used first");
+  add_common(cache_list, common, verbosity);
+  cache_list->add_option("--dir", cache_opt.dir,
+                         "Cache folder (default mapping.cache_dir, else ~/.cache/uneven)");
+  auto* cache_clean = cache->add_subcommand("clean", "Remove unused or all caches");
+  add_common(cache_clean, common, verbosity);
+  cache_clean->add_option("--dir", cache_opt.dir,
+                          "Cache folder (default mapping.cache_dir, else ~/.cache/uneven)");
+  cache_clean
+      ->add_option("--older-than", cache_opt.older_than_days,
+                   "Remove caches unused for more than this many days")
+      ->check(CLI::NonNegativeNumber);
+  cache_clean->add_flag("--all", cache_opt.all, "Remove every cache");
   auto* track = app.add_subcommand(
       "track", "Drive a trajectory CSV with the simulated robot and MPC; report its metrics");
   add_common(track, common, verbosity);
@@ -165,6 +181,8 @@ int main(int argc, char** argv) {
                                              : uneven::log::Level::kInfo);
   try {
     if (map->parsed()) return uneven::cli::run_map(common, map_opt);
+    if (cache_list->parsed()) return uneven::cli::run_cache_list(common, cache_opt);
+    if (cache_clean->parsed()) return uneven::cli::run_cache_clean(common, cache_opt);
     if (generate->parsed()) return uneven::cli::run_scene_generate(common, scene_opt);
     if (plan->parsed()) return uneven::cli::run_plan(common, plan_opt);
     if (bench->parsed()) {

@@ -112,6 +112,8 @@ void validate(const Config& c) {
   if (cb && !((*cb)[1] > (*cb)[0] && (*cb)[3] > (*cb)[2] && (*cb)[5] > (*cb)[4]))
     fail(c, "mapping.crop_box", "[" + format_double((*cb)[0]) + ", ...]",
          "[x_min, x_max, y_min, y_max, z_min, z_max] with each min < max");
+  if (!(m.cache_max_mb >= 0.0))
+    fail(c, "mapping.cache_max_mb", format_double(m.cache_max_mb), "a size >= 0 [MB] (0 = no cap)");
   if (!(m.voxel_leaf_m >= 0.0))
     fail(c, "mapping.voxel_leaf_m", format_double(m.voxel_leaf_m), "a value >= 0 (0 disables)");
 

@@ -117,6 +117,26 @@ Param make_int(std::string key, Access access) {
 }
 
 template <typename Access>
+Param make_string(std::string key, Access access) {
+  Param p{key, nullptr, nullptr};
+  p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
+    access(c) = n.IsNull() ? std::string() : detail::as_string(n, file, key);
+  };
+  p.get = [access](const Config& c) {
+    const std::string& v = access(const_cast<Config&>(c));
+    if (v.empty()) return std::string("\"\"");
+    // Quoted when YAML would read it otherwise (or it holds quotes, colons or a hash).
+    std::string q = "\"";
+    for (char ch : v) {
+      if (ch == '"' || ch == '\\') q += '\\';
+      q += ch;
+    }
+    return q + "\"";
+  };
+  return p;
+}
+
+template <typename Access>
 Param make_bool(std::string key, Access access) {
   Param p{key, nullptr, nullptr};
   p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
@@ -251,6 +271,8 @@ const std::vector<Param>& schema() {
           {{"free", UnknownPolicy::kFree}, {"occupied", UnknownPolicy::kOccupied}}),
       make_auto_array<6>("mapping.crop_box", UNEVEN_FIELD(mapping.crop_box)),
       make_double("mapping.voxel_leaf_m", UNEVEN_FIELD(mapping.voxel_leaf_m)),
+      make_string("mapping.cache_dir", UNEVEN_FIELD(mapping.cache_dir)),
+      make_double("mapping.cache_max_mb", UNEVEN_FIELD(mapping.cache_max_mb)),
       make_enum<FrontEndKind>("frontend.planner", UNEVEN_FIELD(frontend.planner),
                               {{"rrtstar", FrontEndKind::kRrtStar},
                                {"informed_rrtstar", FrontEndKind::kInformedRrtStar},

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cassert>
 #include <chrono>
 #include <cmath>
@@ -100,7 +101,8 @@ TerrainFrame frame_of(const config::MappingConfig& m) {
   return f;
 }
 
-std::string default_cache_path(const CacheIdentity& identity) {
+std::string cache_folder(const std::string& configured) {
+  if (!configured.empty()) return configured;
   std::string base;
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) {
     base = x;
@@ -109,7 +111,102 @@ std::string default_cache_path(const CacheIdentity& identity) {
   } else {
     base = "/tmp";
   }
-  return base + "/uneven/" + hex64(identity.hash()) + ".map";
+  return base + "/uneven";
+}
+
+std::string default_cache_path(const CacheIdentity& identity, const std::string& configured) {
+  return cache_folder(configured) + "/" + hex64(identity.hash()) + ".map";
+}
+
+namespace {
+
+double age_days(const fs::path& p) {
+  std::error_code ec;
+  const auto t = fs::last_write_time(p, ec);
+  if (ec) return 0.0;
+  return std::chrono::duration<double>(fs::file_time_type::clock::now() - t).count() / 86400.0;
+}
+
+/// The header's grid and cloud size, read without validating the payload.
+std::string describe_cache(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return "unreadable";
+  char magic[8] = {};
+  std::uint32_t version = 0, len = 0;
+  std::string header;
+  const bool ok = std::fread(magic, 1, 8, f) == 8 && std::memcmp(magic, kMagic, 8) == 0 &&
+                  std::fread(&version, 4, 1, f) == 1 && std::fread(&len, 4, 1, f) == 1 &&
+                  len < (1u << 20);
+  if (ok) {
+    header.resize(len);
+    if (std::fread(header.data(), 1, len, f) != len) header.clear();
+  }
+  std::fclose(f);
+  if (!ok) return "not an uneven mapping cache";
+  if (version != kCacheFormatVersion)
+    return "format version " + std::to_string(version) + " (stale)";
+  const auto fields = parse_fields(header);
+  auto get = [&](const char* k) {
+    const auto it = fields.find(k);
+    return it == fields.end() ? std::string("?") : it->second;
+  };
+  return get("nx") + " x " + get("ny") + " x " + get("nyaw") + " cells, area " +
+         get("mapping.bounds") + ", origin " + get("mapping.origin") + ", " + get("cloud_points") +
+         " points";
+}
+
+}  // namespace
+
+std::vector<CacheEntry> list_caches(const std::string& folder) {
+  std::vector<CacheEntry> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (!e.is_regular_file(ec) || e.path().extension() != ".map") continue;
+    CacheEntry c;
+    c.path = e.path().string();
+    c.bytes = e.file_size(ec);
+    c.age_days = age_days(e.path());
+    c.summary = describe_cache(c.path);
+    out.push_back(c);
+  }
+  std::sort(out.begin(), out.end(),
+            [](const CacheEntry& a, const CacheEntry& b) { return a.age_days > b.age_days; });
+  return out;
+}
+
+std::vector<CacheEntry> clean_caches(const std::string& folder, double older_than_days, bool all) {
+  std::vector<CacheEntry> removed;
+  std::error_code ec;
+  for (const CacheEntry& c : list_caches(folder))
+    if ((all || c.age_days > older_than_days) && fs::remove(c.path, ec)) removed.push_back(c);
+  // Temporary files of a write that died (their writer renames them within seconds).
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".map.tmp.") != std::string::npos && age_days(e.path()) > 1.0 / 24.0) {
+      CacheEntry c;
+      c.path = e.path().string();
+      c.bytes = e.file_size(ec);
+      if (fs::remove(e.path(), ec)) removed.push_back(c);
+    }
+  }
+  return removed;
+}
+
+std::vector<CacheEntry> enforce_cache_cap(const std::string& folder, std::uintmax_t max_bytes,
+                                          const std::string& keep) {
+  std::vector<CacheEntry> caches = list_caches(folder), removed;
+  std::uintmax_t total = 0;
+  for (const auto& c : caches) total += c.bytes;
+  std::error_code ec;
+  for (const auto& c : caches) {  // least recently used first
+    if (total <= max_bytes) break;
+    if (fs::equivalent(c.path, keep, ec)) continue;
+    if (fs::remove(c.path, ec)) {
+      total -= c.bytes;
+      removed.push_back(c);
+    }
+  }
+  return removed;
 }
 
 namespace {
@@ -315,7 +412,8 @@ PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
   rep.dropped_nonfinite = load.dropped_nonfinite;
   rep.points_used = cloud.points.size();
   rep.identity = hex64(identity.hash());
-  rep.cache_path = options.cache_path.empty() ? default_cache_path(identity) : options.cache_path;
+  rep.cache_path = options.cache_path.empty() ? default_cache_path(identity, c.mapping.cache_dir)
+                                              : options.cache_path;
 
   PoseMap map;
   bool need_build = true;
@@ -326,6 +424,9 @@ PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
     if (cr.status == CacheStatus::kValid) {
       map = std::move(cr.map);
       need_build = false;
+      // Its time is its last use: `uneven cache clean` and the size cap remove the unused first.
+      std::error_code ec;
+      fs::last_write_time(rep.cache_path, fs::file_time_type::clock::now(), ec);
     } else if (options.no_rebuild) {
       throw InputError(cr.message + " (--no-rebuild given)");
     } else if (cr.status != CacheStatus::kMissing) {
@@ -340,8 +441,23 @@ PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
     rep.threads = stats.threads;
     rep.built = true;
     t0 = std::chrono::steady_clock::now();
-    write_cache(rep.cache_path, map, identity);
+    try {
+      write_cache(rep.cache_path, map, identity);
+      rep.cache_written = true;
+    } catch (const RunError& e) {
+      // A read-only or full cache location costs the next run a rebuild, not this run's results.
+      log::warn(std::string(e.what()) +
+                "; continuing without caching (set mapping.cache_dir or --cache to a writable "
+                "place to keep the map)");
+    }
     rep.write_seconds = seconds_since(t0);
+    if (rep.cache_written && c.mapping.cache_max_mb > 0.0 && options.cache_path.empty()) {
+      const auto cap = static_cast<std::uintmax_t>(c.mapping.cache_max_mb * 1024.0 * 1024.0);
+      for (const CacheEntry& gone :
+           enforce_cache_cap(cache_folder(c.mapping.cache_dir), cap, rep.cache_path))
+        log::info("cache        removed " + gone.path + " (least recently used; " +
+                  "mapping.cache_max_mb " + format_double(c.mapping.cache_max_mb) + ")");
+    }
   }
   if (report) *report = rep;
   if (points) *points = cloud.points;

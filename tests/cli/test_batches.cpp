@@ -204,5 +204,23 @@ TEST_F(Batches, ASweepOverTwoKeysReadsByParameterAndGatesAgainstABaseline) {
   EXPECT_NE(r.err.find("typo.yaml:2: unknown metric 'succes_rate'"), std::string::npos) << r.err;
 }
 
+TEST_F(Batches, AnUnwritableCacheLocationWarnsAndChangesNoResult) {
+  ASSERT_EQ(bench(dir("cached")).status, 0);
+  // A cache folder below a regular file cannot be created, whoever runs the test (root too).
+  write_text(dir("file"), "");
+  const auto r = run_uneven("bench " + scenario() + " --out " + dir("uncached") +
+                            " --set mapping.cache_dir=" + dir("file") + "/caches");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("continuing without caching"), std::string::npos) << r.err;
+  EXPECT_EQ(comparable_rows(dir("cached") + "/runs.csv"),
+            comparable_rows(dir("uncached") + "/runs.csv"));
+  // `uneven cache list` finds the caches of the first run in the test's cache folder.
+  const auto list = run_uneven("cache list");
+  EXPECT_EQ(list.status, 0) << list.err;
+  EXPECT_NE(list.out.find(" caches, "), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("80 x 80 x 16 cells"), std::string::npos) << list.out;
+  EXPECT_EQ(run_uneven("cache clean").status, 2);  // neither --older-than nor --all
+}
+
 }  // namespace
 }  // namespace uneven

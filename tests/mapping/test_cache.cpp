@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -161,6 +162,37 @@ TEST(Cache, ObtainRebuildsStaleCachesUnlessForbidden) {
   EXPECT_TRUE(rep.built);
   obtain_map(t.file("t.pcd"), c, o, &rep);
   EXPECT_FALSE(rep.built);
+}
+
+TEST(Cache, ListCleanAndTheSizeCapGoByLastUse) {
+  test::TempDir t;
+  const Fixture f = make_fixture();
+  namespace fs = std::filesystem;
+  const auto now = fs::file_time_type::clock::now();
+  const char* names[] = {"old.map", "mid.map", "new.map"};
+  for (int i = 0; i < 3; ++i) {
+    write_cache(t.file(names[i]), f.map, f.identity);
+    fs::last_write_time(t.file(names[i]), now - std::chrono::hours(24 * (10 - 4 * i)));
+  }
+  test::write_text(t.file("notes.txt"), "not a cache");
+  const auto caches = list_caches(t.path());
+  ASSERT_EQ(caches.size(), 3u);
+  EXPECT_EQ(fs::path(caches[0].path).filename(), "old.map");  // least recently used first
+  EXPECT_NEAR(caches[0].age_days, 10.0, 0.01);
+  EXPECT_NE(caches[0].summary.find("40 x 40 x 8 cells"), std::string::npos) << caches[0].summary;
+  // A cap of two caches removes the least recently used one, never the one kept.
+  const std::uintmax_t one = caches[0].bytes;
+  auto removed = enforce_cache_cap(t.path(), 2 * one, t.file("old.map"));
+  ASSERT_EQ(removed.size(), 1u);
+  EXPECT_EQ(fs::path(removed[0].path).filename(), "mid.map");
+  EXPECT_TRUE(fs::exists(t.file("old.map")));
+  // Clean by age, then everything; other files stay.
+  removed = clean_caches(t.path(), 5.0, false);
+  ASSERT_EQ(removed.size(), 1u);
+  EXPECT_EQ(fs::path(removed[0].path).filename(), "old.map");
+  EXPECT_EQ(clean_caches(t.path(), 0.0, true).size(), 1u);
+  EXPECT_TRUE(list_caches(t.path()).empty());
+  EXPECT_TRUE(fs::exists(t.file("notes.txt")));
 }
 
 }  // namespace

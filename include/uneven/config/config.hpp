@@ -55,6 +55,12 @@ struct MappingConfig {
   /// (no crop when the bounds are auto too).
   std::optional<std::array<double, 6>> crop_box;
   double voxel_leaf_m = 0.01;  ///< voxel-grid leaf (centroids); 0 disables the filter [m]
+  /// Folder of the mapping caches; empty = ${XDG_CACHE_HOME:-$HOME/.cache}/uneven. Not part of
+  /// a cache's identity.
+  std::string cache_dir;
+  /// Cap on the caches in cache_dir [MB]: after a write, the least recently used others are
+  /// removed until the folder fits; 0 = no cap.
+  double cache_max_mb = 0.0;
 };
 
 enum class FrontEndKind { kRrtStar, kInformedRrtStar, kBitStar, kHybridAStar };

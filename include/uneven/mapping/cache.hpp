@@ -51,8 +51,29 @@ void write_cache(const std::string& path, const PoseMap& map, const CacheIdentit
 /// explicit origin or 0, the explicit crop box or none.
 TerrainFrame frame_of(const config::MappingConfig& m);
 
-/// `${XDG_CACHE_HOME:-$HOME/.cache}/uneven/<identity hash>.map`.
-std::string default_cache_path(const CacheIdentity& identity);
+/// The caches' folder: `configured` (mapping.cache_dir) when set, else
+/// `${XDG_CACHE_HOME:-$HOME/.cache}/uneven`.
+std::string cache_folder(const std::string& configured = "");
+
+/// `<cache_folder(configured)>/<identity hash>.map`.
+std::string default_cache_path(const CacheIdentity& identity, const std::string& configured = "");
+
+/// One cache file of a folder, for `uneven cache list|clean`.
+struct CacheEntry {
+  std::string path;
+  std::uintmax_t bytes = 0;
+  double age_days = 0.0;  ///< since it was last written or used
+  std::string summary;    ///< what it maps (grid, cloud points), or why it is not readable
+};
+/// The *.map files of `folder`, least recently used first.
+std::vector<CacheEntry> list_caches(const std::string& folder);
+/// Removes the caches unused for more than `older_than_days` (all with `all`), and temporary
+/// files of writes that died more than an hour ago. Returns what it removed.
+std::vector<CacheEntry> clean_caches(const std::string& folder, double older_than_days, bool all);
+/// Removes least recently used caches other than `keep` until the folder holds at most
+/// `max_bytes`. Returns what it removed.
+std::vector<CacheEntry> enforce_cache_cap(const std::string& folder, std::uintmax_t max_bytes,
+                                          const std::string& keep);
 
 struct ObtainOptions {
   std::string cache_path;   ///< empty: default_cache_path
@@ -77,6 +98,7 @@ struct ObtainReport {
   double build_seconds = 0.0;
   double write_seconds = 0.0;
   int threads = 1;
+  bool cache_written = false;  ///< false when the cache location was not writable (warned)
 };
 
 /// Loads the terrain, then loads the matching cache or builds (and writes) the map. A stale or
