@@ -37,7 +37,7 @@ mapping:
 frontend:                      # the initial path (DESIGN.md section 3)
   planner: rrtstar             # rrtstar | informed_rrtstar | bitstar (OMPL, Dubins curves) | hybrid_astar
   occupancy: yaw_aware         # yaw_aware: check the cell of each pose | any_yaw: the authors' xy rule
-  state_space: dubins          # OMPL planners: dubins (forward) | reeds_shepp (forward and reverse, split at cusps)
+  state_space: reeds_shepp     # OMPL planners: reeds_shepp (forward and reverse, split at cusps; measured best) | dubins (forward-only robots; hybrid_astar needs it)
   reverse_penalty: 1.0         # reeds_shepp: reverse arc length counts this many times in the path cost (1 = shortest) [-]
   require_standstill: true     # every pose of the path one where the motor can hold the robot still: g |sin pitch| <= limits.a_lon_mps2
   seed: 1                      # combined with the pair id: each pair has its own RNG stream [-]

@@ -27,6 +27,12 @@ mapping:
   crop_box: [-10, 10, -10, 10, -0.01, 5]  # hard-coded in their code
   voxel_leaf_m: 0.01
 
+frontend:
+  # Our front end, not theirs (their hybrid A* is frontend.planner: hybrid_astar): Reeds-Shepp
+  # curves by default, as in configs/default.yaml; their forward-only robot is
+  # frontend.state_space: dubins (scenes/table2-*.yaml compare the two front ends that way).
+  state_space: reeds_shepp
+
 backend:
   roughness_cost: sigma_squared  # their code integrates sigma^2 (the paper writes sigma)
   weight_roughness: 10

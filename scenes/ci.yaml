@@ -1,5 +1,6 @@
 # The CI regression benchmark (.ci/run): the default terrain, 20 random pairs, the terrain-aware
-# planner, its flat ablation, and the planner that may reverse (Reeds-Shepp front end, cusps). Gated by `uneven check` on results/thresholds/ci.yaml
+# planner as shipped (Reeds-Shepp front end: it may reverse), its flat ablation, and the
+# forward-only car (Dubins front end). Gated by `uneven check` on results/thresholds/ci.yaml
 # (non-timing metrics only); the committed baseline is results/baselines/ci/.
 name: ci
 terrain: hills.pcd
@@ -11,4 +12,4 @@ pairs:
 variants:
   - {name: full, set: {backend.terrain_model: full}}
   - {name: flat, set: {backend.terrain_model: flat}}
-  - {name: reverse, set: {backend.terrain_model: full, frontend.state_space: reeds_shepp}}
+  - {name: forward, set: {backend.terrain_model: full, frontend.state_space: dubins}}

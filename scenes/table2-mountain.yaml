@@ -4,6 +4,8 @@
 name: table2-mountain
 terrain: ${UNEVEN_SHARED_DIR:-../../shared}/scenes/mountain.pcd
 config: ../configs/reference.yaml
+# Both front ends forward-only, like the authors' robot (hybrid A* has forward primitives).
+frontend: {state_space: dubins}
 pairs:
   random: {count: 50, seed: 7, min_distance_m: 3.0}
 grid:

@@ -2,23 +2,26 @@
 # on `uneven bench scenes/ci.yaml`. Non-timing metrics only (timings are printed, not gated).
 # Set at the committed baseline (results/baselines/ci/summary.csv) with the tolerance stated on
 # each line; tighten freely, loosen only with a justification in the issue note.
+# Variants since the Reeds-Shepp default: full = the former `reverse` (identical rows), forward =
+# the former `full` (identical rows), flat = the ablation on Reeds-Shepp curves (new baseline).
 error: {max: 0}                      # baseline 0: no unexpected errors, for every variant
 timeout: {max: 0}                    # baseline 0: budgets are iteration counts, the clock is a safety net
 pairs: {min: 20}                     # every pair produced a row
 variants:
   full:
-    success_rate: {min: 0.85}        # baseline 0.90 (18/20); one pair of slack
-    plan_success_rate: {min: 0.85}   # baseline 0.90
-    kappa_mean: {max: 0.55}          # baseline 0.512 1/m; +7 %
-    tracking_error_mean_m: {max: 0.005}  # baseline 0.0011 m; the issue's bound is 0.05 m
-    max_rel_violation_max: {max: 0.02}   # baseline 0.003; CONTRACT.md 8: ok means <= 0.02
-    tracking_diverged: {max: 0}      # baseline 0
-  flat:
-    success_rate: {max: 0.6}         # baseline 0.45: the ablation must keep showing what the terrain model buys
-    tracking_error_mean_m: {min: 0.0015}  # baseline 0.0024 m, about 2x the full model's
-  reverse:
-    success_rate: {min: 0.95}        # baseline 1.00 (20/20: the 2 pairs full misses are reached by reversing); one pair of slack
+    success_rate: {min: 0.95}        # baseline 1.00 (20/20); one pair of slack
+    plan_success_rate: {min: 0.95}   # baseline 1.00
     kappa_mean: {max: 0.51}          # baseline 0.490 1/m; +4 %
     tracking_error_mean_m: {max: 0.005}  # baseline 0.0018 m (the robot tracks the reverse stretches too)
-    max_rel_violation_max: {max: 0.02}   # baseline 0.003; CONTRACT.md 8: ok means <= 0.02
+    max_rel_violation_max: {max: 0.02}   # CONTRACT.md 8: ok means <= 0.02
+    tracking_diverged: {max: 0}      # baseline 0
+  flat:
+    success_rate: {max: 0.65}        # baseline 0.50: the ablation must keep showing what the terrain model buys
+    tracking_error_mean_m: {min: 0.002}  # baseline 0.0033 m, about 1.8x the full model's
+  forward:
+    success_rate: {min: 0.85}        # baseline 0.90 (18/20: two pairs need reversing); one pair of slack
+    plan_success_rate: {min: 0.85}   # baseline 0.90
+    kappa_mean: {max: 0.55}          # baseline 0.518 1/m; +6 %
+    tracking_error_mean_m: {max: 0.005}  # baseline 0.0012 m
+    max_rel_violation_max: {max: 0.02}   # CONTRACT.md 8: ok means <= 0.02
     tracking_diverged: {max: 0}      # baseline 0

@@ -121,8 +121,7 @@ void validate(const Config& c) {
   if (f.planner == FrontEndKind::kHybridAStar && f.state_space == StateSpaceKind::kReedsShepp)
     fail(c, "frontend.state_space", "reeds_shepp",
          "dubins with frontend.planner = hybrid_astar (its primitives drive forward; Reeds-Shepp "
-         "curves are "
-         "for the OMPL planners)");
+         "curves, the default, are for the OMPL planners): add --set frontend.state_space=dubins");
   if (!(f.reverse_penalty >= 1.0 && f.reverse_penalty <= 100.0))
     fail(c, "frontend.reverse_penalty", format_double(f.reverse_penalty),
          "a factor in [1, 100] (reverse driving may cost more than forward, not less)");

@@ -57,6 +57,8 @@ int main(int argc, char** argv) {
     for (const auto& name : planners) {
       config::Config cfg = sc.config;
       config::apply_set(cfg, "frontend.planner=" + name);
+      // Hybrid A*'s primitives drive forward: it is compared with the scenario's curves as is.
+      if (name == "hybrid_astar") config::apply_set(cfg, "frontend.state_space=dubins");
       const auto fe = frontend::make_front_end(cfg, map);
       const frontend::PoseChecker checker(map, cfg.frontend.occupancy);
       std::vector<double> times, firsts, lengths, reverses;

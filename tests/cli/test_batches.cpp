@@ -96,9 +96,16 @@ TEST_F(Batches, MergeAndCheckRefusePartialSetsUnlessAsked) {
   r = run_uneven("merge " + three + " --out " + dir("m3") + " --allow-partial");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(meta_value(dir("m3"), "complete"), "false");
-  const std::string summary = read_text(dir("m3") + "/summary.csv");
-  EXPECT_NE(summary.find(",complete\n"), std::string::npos) << summary;
-  EXPECT_NE(summary.find(",false\n"), std::string::npos) << summary;
+  // Every row of the summary says complete: false.
+  const auto lines = split(read_text(dir("m3") + "/summary.csv"), '\n');
+  const auto header = split(lines[0], ',');
+  const std::size_t k = std::find(header.begin(), header.end(), "complete") - header.begin();
+  ASSERT_LT(k, header.size()) << lines[0];
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (!lines[i].empty()) {
+      EXPECT_EQ(split(lines[i], ',')[k], "false") << lines[i];
+    }
+  }
   EXPECT_NE(read_text(dir("m3") + "/report.md").find("**Incomplete**"), std::string::npos);
   EXPECT_NE(read_text(dir("m3") + "/report.md").find("# Benchmark report: s (merged from 3"),
             std::string::npos)

@@ -154,8 +154,9 @@ TEST(Cli, PlanInputErrorsAndOutcomes) {
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("--pair 5"), std::string::npos) << r.err;
   // A goal facing the map border 5 cm from it cannot be reached driving forward: a planning
-  // outcome (exit 1, a status row), not an input error.
-  r = run_uneven("plan " + sc + " --start=-1,0,0 --goal=1.95,0,3.14159 --out " + t.file("o3"));
+  // outcome (exit 1, a status row), not an input error. (Reversing, the default, reaches it.)
+  r = run_uneven("plan " + sc + " --start=-1,0,0 --goal=1.95,0,3.14159 --out " + t.file("o3") +
+                 " --set frontend.state_space=dubins");
   EXPECT_EQ(r.status, 1) << r.out << r.err;
   const std::string metrics = test::read_text(t.file("o3/metrics.csv"));
   EXPECT_TRUE(metrics.find(",no_path,") != std::string::npos ||

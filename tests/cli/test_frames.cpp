@@ -71,9 +71,12 @@ void write_pairs(const std::string& path, const std::vector<Row>& pairs, double 
 }
 
 /// Same statuses, lengths and curvature; the poses of `b` are those of `a` moved by the frame.
-/// The tolerances are those of the optimiser, not of the frames: the local clouds differ by
-/// float rounding (1e-7 m), and the back end stops at a 1e-3 constraint tolerance, so
-/// converged trajectories agree to about 1e-3 relatively.
+/// The tolerances are the optimiser's, not the frames': the back end stops once its normalised
+/// residual is below 1e-3, so its result moves with any perturbation of the input. Measured with
+/// Reeds-Shepp curves on this scene: giving the shifted cloud an explicit origin equal to the
+/// shift (local coordinates equal to 1e-10 m) still moves mean kappa by up to 0.5 % and durations
+/// by 0.2 %; the automatic origin (a fractional offset, so floats round differently, 1e-7 m)
+/// by up to 1.4 % and 0.8 %. Lengths agree to 1e-4.
 void expect_same_plans(const std::vector<Row>& a, const std::vector<Row>& b, double angle) {
   ASSERT_EQ(a.size(), b.size());
   int ok = 0;
@@ -88,8 +91,9 @@ void expect_same_plans(const std::vector<Row>& a, const std::vector<Row>& b, dou
     if (a[i].at("length_m").empty()) continue;
     EXPECT_NEAR(num(b[i], "length_m"), num(a[i], "length_m"), 1e-3 * num(a[i], "length_m"))
         << "pair " << id;
-    EXPECT_NEAR(num(b[i], "kappa_mean"), num(a[i], "kappa_mean"), 2e-3) << "pair " << id;
-    EXPECT_NEAR(num(b[i], "duration_s"), num(a[i], "duration_s"), 2e-3 * num(a[i], "duration_s"))
+    EXPECT_NEAR(num(b[i], "kappa_mean"), num(a[i], "kappa_mean"), 0.02 * num(a[i], "kappa_mean"))
+        << "pair " << id;
+    EXPECT_NEAR(num(b[i], "duration_s"), num(a[i], "duration_s"), 0.015 * num(a[i], "duration_s"))
         << "pair " << id;
   }
   EXPECT_GE(ok, static_cast<int>(a.size()) / 2) << "too few ok pairs to compare";

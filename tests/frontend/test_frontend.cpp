@@ -35,6 +35,8 @@ mapping::TerrainMap obstacle_map(bool ring) {
 
 config::Config planner_config(config::FrontEndKind kind) {
   config::Config c;
+  // The forward car: the tests of the Reeds-Shepp front end say so where they use it.
+  c.frontend.state_space = config::StateSpaceKind::kDubins;
   c.mapping.bounds = {-2.5, 2.5, -2.5, 2.5};
   c.frontend.planner = kind;
   c.frontend.max_iterations = 20000;

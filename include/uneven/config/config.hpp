@@ -73,8 +73,8 @@ enum class StateSpaceKind { kDubins, kReedsShepp };
 /// the time limit is a safety net that yields a `timeout` outcome.
 struct FrontendConfig {
   FrontEndKind planner = FrontEndKind::kRrtStar;
-  OccupancyRule occupancy = OccupancyRule::kYawAware;    ///< kAnyYaw: the authors' rule
-  StateSpaceKind state_space = StateSpaceKind::kDubins;  ///< OMPL planners only
+  OccupancyRule occupancy = OccupancyRule::kYawAware;        ///< kAnyYaw: the authors' rule
+  StateSpaceKind state_space = StateSpaceKind::kReedsShepp;  ///< OMPL planners only
   double reverse_penalty =
       1.0;  ///< reeds_shepp: cost factor of reverse arc length (1 = shortest path)
   bool require_standstill = true;  ///< every path pose one where the motor holds the robot still (g

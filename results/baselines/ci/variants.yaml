@@ -2,5 +2,5 @@
   set: {backend.terrain_model: full}
 - name: "flat"
   set: {backend.terrain_model: flat}
-- name: "reverse"
-  set: {backend.terrain_model: full, frontend.state_space: reeds_shepp}
+- name: "forward"
+  set: {backend.terrain_model: full, frontend.state_space: dubins}
