@@ -50,6 +50,7 @@ std::array<double, 3> parse_triple(const std::string& text, const std::string& f
 /// "X,Y,YAW" in the cloud's frame (metres and radians).
 Pose2 parse_pose(const std::string& text, const std::string& flag) {
   const auto v = parse_triple(text, flag, "X,Y,YAW (three numbers, metres and radians)");
+  if (const std::string hint = yaw_hint(v[2]); !hint.empty()) log::warn(flag + ": " + hint);
   return {v[0], v[1], v[2]};
 }
 

@@ -4,6 +4,7 @@
 
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/log.hpp"
 #include "uneven/core/text.hpp"
 
 namespace uneven::config {
@@ -25,6 +26,7 @@ std::vector<PosePair> parse_pairs_csv(const std::string& text, const std::string
   const bool has_id = col.count("pair_id") > 0;
   std::vector<PosePair> pairs;
   std::set<int> ids;
+  bool warned = false;
   for (size_t i = li + 1; i < lines.size(); ++i) {
     const std::string line = trim(lines[i]);
     if (line.empty()) continue;
@@ -56,6 +58,11 @@ std::vector<PosePair> parse_pairs_csv(const std::string& text, const std::string
                        std::to_string(p.id));
     p.start = {num("sx"), num("sy"), num("syaw")};
     p.goal = {num("gx"), num("gy"), num("gyaw")};
+    for (const double yaw : {p.start.yaw, p.goal.yaw})
+      if (const std::string hint = yaw_hint(yaw); !hint.empty() && !warned) {
+        log::warn(name + ":" + std::to_string(i + 1) + ": " + hint);
+        warned = true;  // once per file
+      }
     pairs.push_back(p);
   }
   if (pairs.empty()) throw InputError(name + ": no pairs after the header");

@@ -5,6 +5,7 @@
 
 #include "uneven/config/loader.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/log.hpp"
 #include "uneven/core/text.hpp"
 #include "yaml_internal.hpp"
 
@@ -32,17 +33,24 @@ Config load_config(const std::string& explicit_config, const std::vector<std::st
 
 namespace {
 
+/// A path named in a scenario, against the scenario's folder, made absolute so that every message
+/// about it names the file that was looked for.
 std::string resolve(const fs::path& dir, const std::string& p) {
   fs::path q(p);
   if (q.is_relative()) q = dir / q;
-  return q.lexically_normal().string();
+  std::error_code ec;
+  const fs::path a = fs::absolute(q, ec);
+  return (ec ? q : a).lexically_normal().string();
 }
 
 Pose2 read_pose(const YAML::Node& n, const std::string& file, const std::string& key) {
   if (!n.IsSequence() || n.size() != 3)
     throw InputError(where(file, n) + ": " + key + ": expected [x, y, yaw]");
-  return {as_double(n[0], file, key + ".x"), as_double(n[1], file, key + ".y"),
-          as_double(n[2], file, key + ".yaw")};
+  const Pose2 p{as_double(n[0], file, key + ".x"), as_double(n[1], file, key + ".y"),
+                as_double(n[2], file, key + ".yaw")};
+  if (const std::string hint = yaw_hint(p.yaw); !hint.empty())
+    log::warn(where(file, n[2]) + ": " + key + ": " + hint);
+  return p;
 }
 
 PairSource read_pairs(const YAML::Node& n, const std::string& file, const fs::path& dir) {

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -83,6 +84,15 @@ std::string expand_env(const std::string& s, const std::string& what) {
 std::string format_double(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string yaw_hint(double yaw_rad) {
+  if (!(std::abs(yaw_rad) > 2.0 * 3.14159265358979323846 + 1e-9)) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf,
+                "yaw %g is more than a full turn: yaws are radians (%g degrees would be %.6g)",
+                yaw_rad, yaw_rad, yaw_rad * 3.14159265358979323846 / 180.0);
   return buf;
 }
 

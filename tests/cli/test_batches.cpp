@@ -229,5 +229,28 @@ TEST_F(Batches, AnUnwritableCacheLocationWarnsAndChangesNoResult) {
   EXPECT_EQ(run_uneven("cache clean").status, 2);  // neither --older-than nor --all
 }
 
+TEST_F(Batches, TheReadmesGnuParallelRecipeRunsVerbatim) {
+  // The lines of the README's recipe, with the scenario and output folder of this test.
+  std::string recipe;
+  for (const auto& line : split(read_text(test::source_dir() + "/README.md"), '\n')) {
+    const std::string l = trim(line);
+    if (l.rfind("parallel -j", 0) == 0 || l.rfind("uneven merge shards/", 0) == 0)
+      recipe += l + "\n";
+  }
+  ASSERT_NE(recipe.find("parallel -j"), std::string::npos) << "the README lost its recipe";
+  ASSERT_NE(recipe.find("uneven merge"), std::string::npos);
+  recipe = replace_all(recipe, "scenes/mountain.yaml", scenario());
+  recipe = replace_all(recipe, "results/runs/mountain-merged", dir("merged"));
+  write_text(dir("recipe.sh"), "set -e\n" + recipe);
+  const std::string bin = std::filesystem::path(UNEVEN_BINARY).parent_path().string();
+  const int rc = shell("cd '" + t_.path() + "' && PATH='" + bin + "':$PATH bash recipe.sh >" +
+                       dir("o.txt") + " 2>&1 </dev/null");
+  ASSERT_EQ(rc, 0) << read_text(dir("o.txt"));
+  ASSERT_EQ(bench(dir("whole"), "--jobs 2").status, 0);
+  EXPECT_EQ(comparable_rows(dir("merged") + "/runs.csv"),
+            comparable_rows(dir("whole") + "/runs.csv"));
+  EXPECT_EQ(meta_value(dir("merged"), "complete"), "true");
+}
+
 }  // namespace
 }  // namespace uneven

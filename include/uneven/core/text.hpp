@@ -22,6 +22,10 @@ std::string expand_env(const std::string& s, const std::string& what);
 /// Formats a double with up to 9 significant digits, shortest form ("0.05", "1e-06").
 std::string format_double(double v);
 
+/// Empty for a yaw within a full turn; else a hint that yaws are radians ("yaw 90 is more than a
+/// full turn: yaws are radians (90 degrees would be 1.5708)"), for a warning.
+std::string yaw_hint(double yaw_rad);
+
 /// Reads a whole file; throws InputError naming the path when it cannot be read.
 std::string read_file(const std::string& path);
 
