@@ -167,24 +167,31 @@ Param make_seed(std::string key, Access access) {
   return p;
 }
 
+/// N numbers from a YAML list; `expected` says what the key accepts, for the error.
+template <size_t N>
+std::array<double, N> read_numbers(const YAML::Node& n, const std::string& file,
+                                   const std::string& key, const std::string& expected) {
+  if (!n.IsSequence() || n.size() != N)
+    throw InputError(where(file, n) + ": " + key + ": expected " + expected);
+  std::array<double, N> v{};
+  for (size_t i = 0; i < N; ++i) v[i] = as_double(n[i], file, key + "[" + std::to_string(i) + "]");
+  return v;
+}
+
+template <size_t N>
+std::string numbers_text(const std::array<double, N>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < N; ++i) s += (i ? ", " : "") + format_double(v[i]);
+  return s + "]";
+}
+
 template <size_t N, typename Access>
 Param make_array(std::string key, Access access) {
   Param p{key, nullptr, nullptr};
   p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
-    if (!n.IsSequence() || n.size() != N)
-      throw InputError(where(file, n) + ": " + key + ": expected a list of " + std::to_string(N) +
-                       " numbers");
-    std::array<double, N> v{};
-    for (size_t i = 0; i < N; ++i)
-      v[i] = as_double(n[i], file, key + "[" + std::to_string(i) + "]");
-    access(c) = v;
+    access(c) = read_numbers<N>(n, file, key, "a list of " + std::to_string(N) + " numbers");
   };
-  p.get = [access](const Config& c) {
-    const auto& v = access(const_cast<Config&>(c));
-    std::string s = "[";
-    for (size_t i = 0; i < N; ++i) s += (i ? ", " : "") + format_double(v[i]);
-    return s + "]";
-  };
+  p.get = [access](const Config& c) { return numbers_text(access(const_cast<Config&>(c))); };
   return p;
 }
 
@@ -193,24 +200,15 @@ template <size_t N, typename Access>
 Param make_auto_array(std::string key, Access access) {
   Param p{key, nullptr, nullptr};
   p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
-    if (n.IsScalar() && n.Scalar() == "auto") {
+    if (n.IsScalar() && n.Scalar() == "auto")
       access(c).reset();
-      return;
-    }
-    if (!n.IsSequence() || n.size() != N)
-      throw InputError(where(file, n) + ": " + key + ": expected auto or a list of " +
-                       std::to_string(N) + " numbers");
-    std::array<double, N> v{};
-    for (size_t i = 0; i < N; ++i)
-      v[i] = as_double(n[i], file, key + "[" + std::to_string(i) + "]");
-    access(c) = v;
+    else
+      access(c) =
+          read_numbers<N>(n, file, key, "auto or a list of " + std::to_string(N) + " numbers");
   };
   p.get = [access](const Config& c) {
     const auto& v = access(const_cast<Config&>(c));
-    if (!v) return std::string("auto");
-    std::string s = "[";
-    for (size_t i = 0; i < N; ++i) s += (i ? ", " : "") + format_double((*v)[i]);
-    return s + "]";
+    return v ? numbers_text(*v) : std::string("auto");
   };
   return p;
 }

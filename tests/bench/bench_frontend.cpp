@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_setup.hpp"
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/error.hpp"
@@ -44,13 +45,13 @@ int main(int argc, char** argv) {
   }
   log::set_level(log::Level::kWarn);
   try {
-    config::Scenario sc = config::load_scenario(scenario, "", sets);
-    if (pairs_override > 0) sc.pairs.count = pairs_override;
-    pipeline::WorldOptions wo;
-    wo.progress = false;
-    const pipeline::World world(sc.terrain, sc.config, wo);
+    const bench_tools::Setup setup = bench_tools::load_setup(scenario, sets, pairs_override);
+    const config::Scenario& sc = setup.scenario;
+    const pipeline::World& world = *setup.world;
     const mapping::TerrainMap& map = world.map();
-    const std::vector<PosePair> pairs = pipeline::scenario_pairs(sc, world);
+    // The planner works in the map's local frame.
+    std::vector<PosePair> pairs = setup.pairs;
+    for (PosePair& p : pairs) p = world.frame().to_local(p);
     std::printf("scenario %s: %zu pairs\n", sc.name.c_str(), pairs.size());
     std::printf("%-17s %8s %10s %10s %10s %10s %10s %10s %8s\n", "front end", "success", "mean ms",
                 "median ms", "p95 ms", "first ms", "length m", "reverse m", "invalid");
