@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "test_support.hpp"
@@ -231,6 +232,33 @@ TEST(MapExtent, AutoBoundsFollowASmallerOrLargerCloud) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("[-2, 2] x [-2, 2] m (auto"), std::string::npos) << r.out;
   EXPECT_EQ(r.err.find("[warning]"), std::string::npos) << r.err;
+}
+
+TEST(MapExtent, TheCellSharesSumToAHundredPercent) {
+  TempDir t;
+  const auto r = map_of(t, 4.0, 400, "--set 'mapping.bounds=[-3, 3, -3, 3]'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  double free = 0, blocked = 0, unknown = 0;
+  const auto at = r.out.find("cells free ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "cells free %lf%%, blocked %lf%%, unknown %lf%%", &free,
+                        &blocked, &unknown),
+            3)
+      << r.out.substr(at, 80);
+  EXPECT_GT(unknown, 50.0);  // most of the 6 m square has no cloud under it
+  EXPECT_NEAR(free + blocked + unknown, 100.0, 0.15);
+}
+
+TEST(Cli, AYawBeyondAFullTurnWarnsThatYawsAreRadians) {
+  TempDir t;
+  ASSERT_EQ(run_uneven("scene generate --kind plane --size 3 --out " + t.file("p.pcd")).status, 0);
+  test::write_text(t.file("s.yaml"), "terrain: p.pcd\nmapping: {yaw_cells: 8}\n");
+  const auto r =
+      run_uneven("plan " + t.file("s.yaml") + " --start=-1,0,90 --goal=1,0,0 --out " + t.file("o"));
+  EXPECT_NE(r.err.find("--start: yaw 90 is more than a full turn: yaws are radians (90 degrees "
+                       "would be 1.5708)"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(MapExtent, ACloudTooThinForThePlaneFitWarnsNamingTheKeys) {
