@@ -47,11 +47,8 @@ int main(int argc, char** argv) {
   try {
     const bench_tools::Setup setup = bench_tools::load_setup(scenario, sets, pairs_override);
     const config::Scenario& sc = setup.scenario;
-    const pipeline::World& world = *setup.world;
-    const mapping::TerrainMap& map = world.map();
-    // The planner works in the map's local frame.
-    std::vector<PosePair> pairs = setup.pairs;
-    for (PosePair& p : pairs) p = world.frame().to_local(p);
+    const mapping::TerrainMap& map = setup.world->map();
+    const std::vector<PosePair>& pairs = setup.local_pairs;
     std::printf("scenario %s: %zu pairs\n", sc.name.c_str(), pairs.size());
     std::printf("%-17s %8s %10s %10s %10s %10s %10s %10s %8s\n", "front end", "success", "mean ms",
                 "median ms", "p95 ms", "first ms", "length m", "reverse m", "invalid");

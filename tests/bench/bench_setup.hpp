@@ -1,6 +1,6 @@
 #pragma once
 // What both benchmark programs set up: a scenario (with its pair count overridden), its world and
-// its pairs.
+// its pairs in the local frame.
 #include <memory>
 #include <string>
 #include <vector>
@@ -13,7 +13,7 @@ namespace uneven::bench_tools {
 struct Setup {
   config::Scenario scenario;
   std::unique_ptr<pipeline::World> world;
-  std::vector<PosePair> pairs;  ///< in the cloud's frame
+  std::vector<PosePair> local_pairs;  ///< in the map's local frame, where the planner works
 };
 
 /// `pairs_override` > 0 replaces the scenario's count of random pairs.
@@ -24,7 +24,8 @@ inline Setup load_setup(const std::string& path, const std::vector<std::string>&
   pipeline::WorldOptions wo;
   wo.progress = false;
   s.world = std::make_unique<pipeline::World>(s.scenario.terrain, s.scenario.config, wo);
-  s.pairs = pipeline::scenario_pairs(s.scenario, *s.world);
+  for (const PosePair& p : pipeline::scenario_pairs(s.scenario, *s.world))
+    s.local_pairs.push_back(s.world->frame().to_local(p));
   return s;
 }
 
