@@ -6,7 +6,8 @@
 # Usage: bash scripts/test_slurm.sh [BUILD_DIR]   (installs slurm-wlm and munge when missing)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$root/build}
+# Absolute: the jobs run in the output folder (sbatch --chdir).
+build=$(cd "${1:-$root/build}" && pwd)
 uneven="$build/uneven"
 [ -x "$uneven" ] || { echo "test_slurm: $uneven not built" >&2; exit 1; }
 [ "$(id -u)" -eq 0 ] || { echo "test_slurm: needs root (the daemons run as root)" >&2; exit 1; }
@@ -26,6 +27,7 @@ cleanup() {
     [ -f "$pid" ] && kill "$(cat "$pid")" 2>/dev/null || true
   done
   sleep 1
+  rm -rf "$tmp"
 }
 trap cleanup EXIT
 
@@ -93,14 +95,17 @@ printf 'pairs: {min: 2}\nerror: {max: 0}\n' >"$work/t.yaml"
 ids=$(UNEVEN="$uneven" bash "$root/scripts/slurm/submit.sh" "$work/s.yaml" "$work/out" 3 "$work/t.yaml")
 echo "test_slurm: submitted $ids"
 merge=${ids##* }
+# Until the merge job ends, or a job before it failed (its dependants then wait forever).
 for _ in $(seq 1 300); do
   state=$(scontrol show job "$merge" 2>/dev/null | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')
+  reason=$(scontrol show job "$merge" 2>/dev/null | sed -n 's/.*Reason=\([A-Za-z_]*\).*/\1/p')
   case "$state" in COMPLETED|FAILED|CANCELLED|TIMEOUT|NODE_FAIL|OUT_OF_MEMORY) break ;; esac
+  squeue -h -o %r 2>/dev/null | grep -q DependencyNeverSatisfied && { state="never run"; break; }
   sleep 1
 done
-echo "test_slurm: merge job $merge $state"
+echo "test_slurm: merge job $merge: ${state:-unknown} ${reason:-}"
 if [ "$state" != COMPLETED ]; then
-  tail -n 20 "$work"/out/*.out >&2 || true
+  for f in "$work"/out/*.out; do echo "--- $f" >&2; tail -n 20 "$f" >&2; done
   exit 1
 fi
 "$uneven" bench "$work/s.yaml" --out "$work/whole" --jobs 2 --quiet >/dev/null
