@@ -115,7 +115,8 @@ add_library(uneven_mapping
   src/mapping/builder.cpp
   src/mapping/cache.cpp
   src/mapping/query.cpp
-  src/mapping/components.cpp)
+  src/mapping/components.cpp
+  src/mapping/tiles.cpp)
 target_link_libraries(uneven_mapping PUBLIC uneven_core uneven_config uneven_terrain
                       PRIVATE uneven_warnings TBB::tbb)
 target_include_directories(uneven_mapping PRIVATE ${XXHASH_INCLUDE_DIR})

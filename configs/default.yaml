@@ -33,6 +33,9 @@ mapping:
   voxel_leaf_m: 0.01           # voxel-grid leaf (centroids); 0 disables the filter [m]
   cache_dir: ""                # folder of the mapping caches; "" = ${XDG_CACHE_HOME:-~/.cache}/uneven
   cache_max_mb: 0              # cap on that folder [MB]: least recently used caches go first; 0 = no cap
+  memory_mb: 1024              # pose map memory [MB]: a grid that fits is built whole (one cache file); a larger one is computed cell by cell on demand, in tiles kept within it (least recently used leave)
+  tile_cells: 8                # tiled maps: tile edge in xy cells [-]
+  tile_yaws: 3                 # tiled maps: yaw cells per tile [-]
 
 frontend:                      # the initial path (DESIGN.md section 3)
   planner: rrtstar             # rrtstar | informed_rrtstar | bitstar (OMPL, Dubins curves) | hybrid_astar
@@ -42,8 +45,10 @@ frontend:                      # the initial path (DESIGN.md section 3)
   require_standstill: true     # every pose of the path one where the motor can hold the robot still: g |sin pitch| <= limits.a_lon_mps2
   seed: 1                      # combined with the pair id: each pair has its own RNG stream [-]
   max_iterations: 5000         # sampling planners: iterations before giving up (no_path) [-]
+  iterations_per_m: 200        # sampling planners: the budget is max(max_iterations, this x start-goal distance) [1/m]
+  sampling_margin_m: 10        # sampling planners: samples in the start-goal box widened by this + distance / 4, clipped to the map [m]
   refine_iterations: 0         # sampling planners: further iterations after the first solution (README: they do not pay off) [-]
-  time_limit_s: 10.0           # safety net per query in CPU time (the iteration budgets decide); a timeout [s]
+  time_limit_s: 10.0           # safety net per query in CPU time (the iteration budgets decide), per 20 m of start-goal distance beyond 20 m; a timeout [s]
   range_m: 5.0                 # sampling planners: longest tree edge [m]; long edges reach the exact goal pose
   goal_bias: 0.1               # sampling planners: probability of sampling the goal [-]
   direct_curve: true           # OMPL planners: when the shortest curve from start to goal is valid, it is the path (no tree) [-]
@@ -85,7 +90,7 @@ backend:                       # trajectory optimisation (DESIGN.md section 4)
   inner_ftol_rel: 1.0e-6       # PHR: L-BFGS stops when the objective changes by less than this, relatively [-]
   auglag_max_evaluations: 3000 # AUGLAG: total evaluations [-]
   dense_refinements: 2         # re-solve with twice the samples when a limit is exceeded between them [-]
-  time_limit_s: 2.0            # safety net per query in CPU time; exceeding it is a timeout [s]
+  time_limit_s: 2.0            # safety net per query in CPU time, per 20 m of path beyond 20 m; exceeding it is a timeout [s]
 
 tracking:                      # simulated robot and MPC controller (DESIGN.md 5, CONTRACT.md 10)
   sim_dt_s: 0.01               # control and metric period: 100 Hz [s]

@@ -20,7 +20,7 @@ uneven_test(test_core core/test_text.cpp)
 uneven_test(test_config config/test_config.cpp)
 uneven_test(test_terrain terrain/test_cloud_io.cpp terrain/test_scene.cpp)
 uneven_test(test_mapping mapping/test_plane_fit.cpp mapping/test_query.cpp mapping/test_cache.cpp
-            mapping/test_conformance.cpp)
+            mapping/test_conformance.cpp mapping/test_tiles.cpp)
 uneven_test(test_frontend frontend/test_frontend.cpp)
 target_include_directories(test_frontend SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(test_frontend PRIVATE ${OMPL_LIBRARY})
@@ -28,7 +28,7 @@ uneven_test(test_backend backend/test_minco.cpp backend/test_problem.cpp backend
 target_include_directories(test_backend PRIVATE ${CMAKE_SOURCE_DIR}/src/backend)
 uneven_test(test_tracking tracking/test_tracking.cpp)
 uneven_test(test_cli cli/test_cli.cpp cli/test_bench_cli.cpp cli/test_bad_input.cpp
-            cli/test_frames.cpp)
+            cli/test_frames.cpp cli/test_field.cpp)
 uneven_test(test_bench_faults cli/test_bench_faults.cpp cli/test_batches.cpp)
 add_dependencies(test_bench_faults uneven)
 add_dependencies(test_cli uneven)

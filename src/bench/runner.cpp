@@ -639,6 +639,17 @@ int run_bench(const BenchOptions& o) {
   write_meta(now_text(), interrupted);
   std::printf("results      %s: %zu rows written this session, %d not ok\n", dir.c_str(), written,
               not_ok.load());
+  for (const auto& m : maps)
+    if (const mapping::TileStore* tiles = m->world->map().tiles()) {
+      const mapping::TileStats st = tiles->stats();
+      std::printf(
+          "tiles        %lld cells fitted in %lld new tiles, %lld tiles read back, %lld "
+          "left memory; peak %.0f MB resident (mapping.memory_mb %g)\n",
+          static_cast<long long>(st.cells_computed), static_cast<long long>(st.tiles_created),
+          static_cast<long long>(st.tiles_loaded), static_cast<long long>(st.tiles_evicted),
+          static_cast<double>(st.peak_resident_bytes) / 1048576.0,
+          tiles->options().memory_bytes / 1048576.0);
+    }
   if (interrupted) {
     std::fprintf(
         stderr,

@@ -121,11 +121,25 @@ int run_map(const CommonOptions& common, const MapOptions& o) {
   wo.jobs = o.jobs >= 0 ? o.jobs : cfg.bench.jobs;
   const pipeline::World world(terrain, cfg, wo);
   const mapping::TerrainMap& map = world.map();
-  const mapping::ObtainReport& rep = world.report();
-  (void)map;
-  (void)rep;
   for (const auto& line : world.describe()) std::printf("%s\n", line.c_str());
   for (const auto& w : world.warnings()) log::warn(w);
+  if (o.prebuild_tiles) {
+    if (!map.tiles())
+      throw InputError("uneven map --prebuild-tiles: the map fits mapping.memory_mb (" +
+                       format_double(cfg.mapping.memory_mb) +
+                       " MB) and was built whole; tiles are for larger maps");
+    const auto t0 = std::chrono::steady_clock::now();
+    map.tiles()->prebuild(wo.jobs, true);
+    const mapping::TileStats st = map.tiles()->stats();
+    std::printf(
+        "tiles        %d x %d x %d in %.1f s: %lld cells fitted, %lld tiles read back, "
+        "%lld damaged and recomputed, %lld written -> %s\n",
+        map.tiles()->tiles_x(), map.tiles()->tiles_y(), map.tiles()->yaw_bands(),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+        static_cast<long long>(st.cells_computed), static_cast<long long>(st.tiles_loaded),
+        static_cast<long long>(st.tiles_rejected), static_cast<long long>(st.tiles_written),
+        map.tiles()->options().folder.c_str());
+  }
   if (!o.query.empty()) {
     const auto poses = read_query_poses(o.query);
     write_query_values(world, poses, o.out);

@@ -19,6 +19,7 @@ struct MapOptions {
   std::string query, out;
   std::string export_ply;
   double yaw = 0.0;
+  bool prebuild_tiles = false;  ///< a tiled map: compute every tile file now
 };
 
 struct SceneOptions {

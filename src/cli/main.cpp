@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
   map->add_option("--export-ply", map_opt.export_ply,
                   "Write the map at --yaw as a PLY cloud (z, normal, sigma, traversable per cell)");
   map->add_option("--yaw", map_opt.yaw, "Yaw for --export-ply [rad] (default 0)");
+  map->add_flag("--prebuild-tiles", map_opt.prebuild_tiles,
+                "A map beyond mapping.memory_mb is tiled: compute every tile file now, so that "
+                "later runs only load them");
 
   // scene generate
   uneven::cli::SceneOptions scene_opt;

@@ -60,11 +60,6 @@ void validate_bounds(const Config& c, const std::array<double, 4>& b) {
            "at most 20000 cells per axis at mapping.xy_resolution " +
                format_double(m.xy_resolution));
   }
-  const double cells =
-      (b[1] - b[0]) / m.xy_resolution * (b[3] - b[2]) / m.xy_resolution * yaw_cell_count(m);
-  if (cells > 4e8)
-    fail(c, "mapping.xy_resolution", format_double(m.xy_resolution),
-         "a grid of at most 4e8 cells (this one has " + format_double(cells) + ")");
 }
 
 }  // namespace
@@ -114,6 +109,12 @@ void validate(const Config& c) {
          "[x_min, x_max, y_min, y_max, z_min, z_max] with each min < max");
   if (!(m.cache_max_mb >= 0.0))
     fail(c, "mapping.cache_max_mb", format_double(m.cache_max_mb), "a size >= 0 [MB] (0 = no cap)");
+  if (!(m.memory_mb > 0.0))
+    fail(c, "mapping.memory_mb", format_double(m.memory_mb), "a size > 0 [MB]");
+  if (!(m.tile_cells >= 1 && m.tile_cells <= 1024))
+    fail(c, "mapping.tile_cells", std::to_string(m.tile_cells), "an integer in [1, 1024]");
+  if (!(m.tile_yaws >= 1 && m.tile_yaws <= 1024))
+    fail(c, "mapping.tile_yaws", std::to_string(m.tile_yaws), "an integer in [1, 1024]");
   if (!(m.voxel_leaf_m >= 0.0))
     fail(c, "mapping.voxel_leaf_m", format_double(m.voxel_leaf_m), "a value >= 0 (0 disables)");
 
@@ -131,6 +132,11 @@ void validate(const Config& c) {
     fail(c, "frontend.refine_iterations", std::to_string(f.refine_iterations), "an integer >= 0");
   require_positive(c, "frontend.time_limit_s", f.time_limit_s);
   require_positive(c, "frontend.range_m", f.range_m);
+  if (!(f.iterations_per_m >= 0.0 && f.iterations_per_m <= 1e6))
+    fail(c, "frontend.iterations_per_m", format_double(f.iterations_per_m),
+         "a value in [0, 1e6] [1/m]");
+  if (!(f.sampling_margin_m >= 0.0))
+    fail(c, "frontend.sampling_margin_m", format_double(f.sampling_margin_m), "a value >= 0 [m]");
   if (!(f.goal_bias >= 0.0 && f.goal_bias <= 1.0))
     fail(c, "frontend.goal_bias", format_double(f.goal_bias), "a probability in [0, 1]");
   if (!(f.endpoint_bias >= 0.0 && f.endpoint_bias <= 1.0))

@@ -584,12 +584,18 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     curves = dubins.get();
     space = dubins;
   }
+  // Samples around the pair, not over a field map of hundreds of metres (on the 10 m scenes the
+  // box holds the whole map). The budget grows with the distance in the same spirit.
+  const double distance = std::hypot(goal.x - start.x, goal.y - start.y);
+  const double margin = fc.sampling_margin_m + 0.25 * distance;
   ob::RealVectorBounds bounds(2);
-  bounds.setLow(0, g.x_min);
-  bounds.setHigh(0, g.x_max());
-  bounds.setLow(1, g.y_min);
-  bounds.setHigh(1, g.y_max());
+  bounds.setLow(0, std::max(g.x_min, std::min(start.x, goal.x) - margin));
+  bounds.setHigh(0, std::min(g.x_max(), std::max(start.x, goal.x) + margin));
+  bounds.setLow(1, std::max(g.y_min, std::min(start.y, goal.y) - margin));
+  bounds.setHigh(1, std::min(g.y_max(), std::max(start.y, goal.y) + margin));
   space->setBounds(bounds);
+  const long long max_iterations =
+      std::max<long long>(fc.max_iterations, std::llround(fc.iterations_per_m * distance));
   const std::uint32_t sampler_seed = stream_seed(seed, 1);
   EndpointLines lines{start, goal, fc.endpoint_bias, 3.0 * radius_m_, reeds_shepp != nullptr};
   space->setStateSamplerAllocator([sampler_seed, lines](const ob::StateSpace* s) {
@@ -658,7 +664,10 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     long long iterations = 0, first_iteration = -1;
     double first_ms = 0.0;
     bool timed_out = false;
-    const CpuBudget budget(fc.time_limit_s);  // CPU time: machine load cannot change a status
+    // CPU time: machine load cannot change a status. Like the iteration budget, the safety net
+    // grows with the pair (per 20 m of start-goal distance, never less than time_limit_s).
+    const double time_limit_s = fc.time_limit_s * std::max(1.0, distance / 20.0);
+    const CpuBudget budget(time_limit_s);
     ob::PlannerTerminationCondition ptc([&] {
       ++iterations;
       if (first_iteration < 0 && has_solution()) {
@@ -666,7 +675,7 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
         first_ms = ms_since(t0);
       }
       if (first_iteration >= 0 && iterations - first_iteration >= fc.refine_iterations) return true;
-      if (iterations >= fc.max_iterations) return true;
+      if (iterations >= max_iterations) return true;
       if ((iterations & 63) == 0 && budget.exhausted()) {
         timed_out = true;
         return true;
@@ -678,9 +687,9 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     result.first_solution_ms = first_ms;
     if (ps != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
-      result.message =
-          std::string(name()) + ": no path after " + std::to_string(iterations) + " iterations" +
-          (timed_out ? " (CPU time limit " + format_double(fc.time_limit_s) + " s)" : "");
+      result.message = std::string(name()) + ": no path after " + std::to_string(iterations) +
+                       " iterations" +
+                       (timed_out ? " (CPU time limit " + format_double(time_limit_s) + " s)" : "");
       result.time_ms = ms_since(t0);
       return result;
     }

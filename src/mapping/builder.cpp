@@ -16,6 +16,18 @@
 
 namespace uneven::mapping {
 
+void fit_column(const PlaneFitter& fitter, const GridSpec& spec, int ix, int iy, FitWorkspace& ws,
+                CellValue* cells, std::uint8_t* flags) {
+  const double x = spec.x_center(ix), y = spec.y_center(iy);
+  fitter.gather_column(x, y, ws);
+  for (int k = 0; k < spec.nyaw; ++k) {
+    const PlaneFit f = fitter.fit(x, y, spec.yaw_center(k), ws);
+    cells[k] = {static_cast<float>(f.z), static_cast<float>(f.sigma), static_cast<float>(f.a),
+                static_cast<float>(f.b)};
+    flags[k] = f.unknown ? kUnknown : kFitted;
+  }
+}
+
 PoseMap build_pose_map(const std::vector<Point3>& points, const config::MappingConfig& m, int jobs,
                        bool progress, BuildStats* stats) {
   return build_pose_map(points, GridSpec::from_config(m), m, jobs, progress, stats);
@@ -37,17 +49,9 @@ PoseMap build_pose_map(const std::vector<Point3>& points, const GridSpec& spec,
   arena.execute([&] {
     tbb::parallel_for(0, spec.nx, [&](int ix) {
       FitWorkspace& ws = workspaces.local();
-      const double x = spec.x_center(ix);
       for (int iy = 0; iy < spec.ny; ++iy) {
-        const double y = spec.y_center(iy);
-        fitter.gather_column(x, y, ws);
-        for (int k = 0; k < spec.nyaw; ++k) {
-          const PlaneFit f = fitter.fit(x, y, spec.yaw_center(k), ws);
-          const std::int64_t i = spec.index(ix, iy, k);
-          map.cells()[i] = {static_cast<float>(f.z), static_cast<float>(f.sigma),
-                            static_cast<float>(f.a), static_cast<float>(f.b)};
-          map.flags()[i] = f.unknown ? kUnknown : kFitted;
-        }
+        const std::int64_t i = spec.index(ix, iy, 0);
+        fit_column(fitter, spec, ix, iy, ws, &map.cells()[i], &map.flags()[i]);
       }
       if (bar) bar->advance();
     });

@@ -161,12 +161,23 @@ std::vector<CacheEntry> list_caches(const std::string& folder) {
   std::vector<CacheEntry> out;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(folder, ec)) {
-    if (!e.is_regular_file(ec) || e.path().extension() != ".map") continue;
     CacheEntry c;
     c.path = e.path().string();
-    c.bytes = e.file_size(ec);
     c.age_days = age_days(e.path());
-    c.summary = describe_cache(c.path);
+    if (e.is_directory(ec) && e.path().extension() == ".tiles") {
+      // A tiled map's folder: one file per tile computed so far.
+      std::size_t tiles = 0;
+      for (const auto& t : fs::directory_iterator(e.path(), ec)) {
+        c.bytes += t.file_size(ec);
+        tiles += t.path().extension() == ".tile";
+      }
+      c.summary = "tiled map, " + std::to_string(tiles) + " tiles computed";
+    } else if (e.is_regular_file(ec) && e.path().extension() == ".map") {
+      c.bytes = e.file_size(ec);
+      c.summary = describe_cache(c.path);
+    } else {
+      continue;
+    }
     out.push_back(c);
   }
   std::sort(out.begin(), out.end(),
@@ -178,7 +189,8 @@ std::vector<CacheEntry> clean_caches(const std::string& folder, double older_tha
   std::vector<CacheEntry> removed;
   std::error_code ec;
   for (const CacheEntry& c : list_caches(folder))
-    if ((all || c.age_days > older_than_days) && fs::remove(c.path, ec)) removed.push_back(c);
+    if ((all || c.age_days > older_than_days) && fs::remove_all(c.path, ec) > 0)
+      removed.push_back(c);
   // Temporary files of a write that died (their writer renames them within seconds).
   for (const auto& e : fs::directory_iterator(folder, ec)) {
     const std::string name = e.path().filename().string();
@@ -201,7 +213,7 @@ std::vector<CacheEntry> enforce_cache_cap(const std::string& folder, std::uintma
   for (const auto& c : caches) {  // least recently used first
     if (total <= max_bytes) break;
     if (fs::equivalent(c.path, keep, ec)) continue;
-    if (fs::remove(c.path, ec)) {
+    if (fs::remove_all(c.path, ec) > 0) {
       total -= c.bytes;
       removed.push_back(c);
     }
@@ -294,7 +306,7 @@ CacheRead read_cache(const std::string& path, const CacheIdentity& expected) {
     return parse_int(it->second).value_or(-1);
   };
   const long long nx = num("nx"), ny = num("ny"), nyaw = num("nyaw");
-  if (nx <= 0 || ny <= 0 || nyaw <= 0 || nx * ny * nyaw > 400000000LL)
+  if (nx <= 0 || ny <= 0 || nyaw <= 0 || nx * ny * nyaw > 4000000000LL)
     return corrupt("bad grid size in header");
   GridSpec spec;
   {
@@ -387,9 +399,9 @@ void write_cache(const std::string& path, const PoseMap& map, const CacheIdentit
   }
 }
 
-PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
-                   const ObtainOptions& options, ObtainReport* report,
-                   std::vector<Point3>* points) {
+ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config& c,
+                           const ObtainOptions& options, ObtainReport* report,
+                           std::vector<Point3>* points) {
   ObtainReport rep;
   auto t0 = std::chrono::steady_clock::now();
   terrain::LoadReport load;
@@ -412,10 +424,47 @@ PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
   rep.dropped_nonfinite = load.dropped_nonfinite;
   rep.points_used = cloud.points.size();
   rep.identity = hex64(identity.hash());
+  const GridSpec spec = GridSpec::from_config(c.mapping, frame.local_bounds());
+  ObtainedMap out;
+
+  // A grid larger than mapping.memory_mb is computed in tiles as the queries need them.
+  const double whole_mb =
+      static_cast<double>(spec.cell_count()) * (sizeof(CellValue) + 2) / (1024.0 * 1024.0);
+  if (whole_mb > c.mapping.memory_mb) {
+    rep.tiled = true;
+    rep.tile_cells = c.mapping.tile_cells;
+    rep.tile_yaws = c.mapping.tile_yaws;
+    rep.cache_path = options.cache_path.empty()
+                         ? cache_folder(c.mapping.cache_dir) + "/" + rep.identity + "-" +
+                               std::to_string(c.mapping.tile_cells) + "x" +
+                               std::to_string(c.mapping.tile_yaws) + ".tiles"
+                         : options.cache_path;
+    std::error_code ec;
+    if (options.rebuild) fs::remove_all(rep.cache_path, ec);
+    for (const auto& e : fs::directory_iterator(rep.cache_path, ec))
+      rep.tiles_on_disk += e.path().extension() == ".tile";
+    if (options.no_rebuild && rep.tiles_on_disk == 0)
+      throw InputError(rep.cache_path + ": no tile files of this map (--no-rebuild given)");
+    // Its time is its last use, as for a whole-map cache.
+    fs::last_write_time(rep.cache_path, fs::file_time_type::clock::now(), ec);
+    TiledSource src;
+    src.points = cloud.points;
+    src.spec = spec;
+    src.mapping = c.mapping;
+    src.options.tile_cells = c.mapping.tile_cells;
+    src.options.tile_yaws = c.mapping.tile_yaws;
+    src.options.memory_bytes = static_cast<std::size_t>(c.mapping.memory_mb * 1024.0 * 1024.0);
+    src.options.folder = rep.cache_path;
+    src.options.identity = identity.hash();
+    out.tiled = std::move(src);
+    if (report) *report = rep;
+    if (points) *points = cloud.points;
+    return out;
+  }
+
   rep.cache_path = options.cache_path.empty() ? default_cache_path(identity, c.mapping.cache_dir)
                                               : options.cache_path;
-
-  PoseMap map;
+  PoseMap& map = out.whole;
   bool need_build = true;
   if (!options.rebuild) {
     t0 = std::chrono::steady_clock::now();
@@ -435,8 +484,7 @@ PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
   }
   if (need_build) {
     BuildStats stats;
-    map = build_pose_map(cloud.points, GridSpec::from_config(c.mapping, frame.local_bounds()),
-                         c.mapping, options.jobs, options.progress, &stats);
+    map = build_pose_map(cloud.points, spec, c.mapping, options.jobs, options.progress, &stats);
     rep.build_seconds = stats.seconds;
     rep.threads = stats.threads;
     rep.built = true;
@@ -461,7 +509,19 @@ PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
   }
   if (report) *report = rep;
   if (points) *points = cloud.points;
-  return map;
+  return out;
+}
+
+PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
+                   const ObtainOptions& options, ObtainReport* report,
+                   std::vector<Point3>* points) {
+  ObtainedMap m = obtain_terrain(terrain_path, c, options, report, points);
+  if (m.tiled)
+    throw InputError(terrain_path + ": the map exceeds mapping.memory_mb (" +
+                     format_double(c.mapping.memory_mb) +
+                     " MB) and is tiled; this tool needs the whole grid in memory (raise "
+                     "mapping.memory_mb)");
+  return std::move(m.whole);
 }
 
 }  // namespace uneven::mapping

@@ -46,8 +46,50 @@ std::vector<std::int64_t> largest_free_component(const TerrainMap& map) {
   return best;
 }
 
+namespace {
+
+/// A tiled map: the component is unknown without every tile, so endpoints are drawn uniformly
+/// over the xy cells traversable at every yaw, each probed by a direct column fit.
+std::vector<PosePair> draw_tiled_pairs(const TerrainMap& map, int count, std::uint64_t seed,
+                                       double min_distance_m, const std::string& source) {
+  const GridSpec& g = map.spec();
+  Rng rng(seed);
+  long long probes = 0, free_found = 0;
+  const long long max_probes = 20000LL * count + 100000;
+  auto free_pose = [&]() -> Pose2 {
+    for (;;) {
+      if (++probes > max_probes)
+        throw InputError(source + ": pairs.random: found " + std::to_string(free_found) +
+                         " free xy cells in " + std::to_string(max_probes) +
+                         " probes of the tiled map, too few for " + std::to_string(count) +
+                         " pairs at least " + format_double(min_distance_m) +
+                         " m apart; expected more free ground (check limits.c_min, "
+                         "limits.sigma_max, mapping.unknown_policy) or a smaller min_distance_m");
+      const int ix = static_cast<int>(rng.index(static_cast<std::size_t>(g.nx)));
+      const int iy = static_cast<int>(rng.index(static_cast<std::size_t>(g.ny)));
+      if (!map.column_traversable_probe(ix, iy)) continue;
+      ++free_found;
+      return Pose2{g.x_center(ix), g.y_center(iy), rng.uniform(-kPi, kPi)};
+    }
+  };
+  std::vector<PosePair> pairs;
+  while (static_cast<int>(pairs.size()) < count) {
+    PosePair p;
+    p.start = free_pose();
+    p.goal = free_pose();
+    if (std::hypot(p.goal.x - p.start.x, p.goal.y - p.start.y) < std::max(min_distance_m, 1e-9))
+      continue;
+    p.id = static_cast<int>(pairs.size());
+    pairs.push_back(p);
+  }
+  return pairs;
+}
+
+}  // namespace
+
 std::vector<PosePair> draw_random_pairs(const TerrainMap& map, int count, std::uint64_t seed,
                                         double min_distance_m, const std::string& source) {
+  if (map.tiles()) return draw_tiled_pairs(map, count, seed, min_distance_m, source);
   const std::vector<std::int64_t> comp = largest_free_component(map);
   if (comp.empty())
     throw InputError(source +
@@ -99,7 +141,7 @@ void export_ply(const TerrainMap& map, const TerrainFrame& frame, double yaw,
   bool ok = true;
   for (int ix = 0; ix < g.nx && ok; ++ix)
     for (int iy = 0; iy < g.ny && ok; ++iy) {
-      const CellValue& c = map.pose_map().at(ix, iy, k);
+      const CellValue c = map.cell(ix, iy, k);
       const float nz =
           static_cast<float>(std::sqrt(std::max(0.0, 1.0 - double(c.a) * c.a - double(c.b) * c.b)));
       const double xyz[3] = {frame.world_x(g.x_center(ix)), frame.world_y(g.y_center(iy)),

@@ -1,35 +1,72 @@
 #include "uneven/mapping/query.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 namespace uneven::mapping {
 
+bool TerrainMap::blocked(const CellValue& v, std::uint8_t flag, const config::LimitsConfig& limits,
+                         config::UnknownPolicy unknown) {
+  const double c2 = 1.0 - double(v.a) * v.a - double(v.b) * v.b;  // c >= c_min <=> c^2 >= c_min^2
+  return c2 < limits.c_min * limits.c_min || v.sigma > limits.sigma_max ||
+         ((flag & kUnknown) && unknown == config::UnknownPolicy::kOccupied);
+}
+
 TerrainMap::TerrainMap(PoseMap map, const config::LimitsConfig& limits,
                        config::UnknownPolicy unknown)
-    : map_(std::move(map)), limits_(limits), unknown_(unknown) {
-  const GridSpec& g = map_.spec();
+    : spec_(map.spec()), map_(std::move(map)), limits_(limits), unknown_(unknown) {
+  const GridSpec& g = spec_;
   const std::size_t n = static_cast<std::size_t>(g.cell_count());
   occupancy_.assign(n, 0);
   column_blocked_.assign(static_cast<std::size_t>(g.nx) * g.ny, 0);
-  const double c_min2 = limits_.c_min * limits_.c_min;
   for (std::size_t i = 0; i < n; ++i) {
-    const CellValue& v = map_.cells()[i];
-    const double c2 = 1.0 - double(v.a) * v.a - double(v.b) * v.b;  // c >= c_min <=> c^2 >= c_min^2
-    bool blocked = c2 < c_min2 || v.sigma > limits_.sigma_max;
-    if ((map_.flags()[i] & kUnknown) && unknown_ == config::UnknownPolicy::kOccupied)
-      blocked = true;
-    occupancy_[i] = blocked ? 1 : 0;
-    if (blocked) column_blocked_[i / static_cast<std::size_t>(g.nyaw)] = 1;
+    const bool b = blocked(map_.cells()[i], map_.flags()[i], limits_, unknown_);
+    occupancy_[i] = b ? 1 : 0;
+    if (b) column_blocked_[i / static_cast<std::size_t>(g.nyaw)] = 1;
   }
   label_regions();
+}
+
+TerrainMap::TerrainMap(TiledSource source, const config::LimitsConfig& limits,
+                       config::UnknownPolicy unknown)
+    : spec_(source.spec), limits_(limits), unknown_(unknown) {
+  // Values captured, not `this`: the store needs nothing else of the map.
+  source.options.blocked = [limits, unknown](const CellValue& v, std::uint8_t flag) {
+    return blocked(v, flag, limits, unknown);
+  };
+  tiles_ = std::make_shared<const TileStore>(source.points, source.spec, source.mapping,
+                                             std::move(source.options));
+}
+
+bool TerrainMap::tiled_column_traversable(int ix, int iy) const {
+  for (int k = 0; k < spec_.nyaw; ++k)
+    if (!cell_traversable(ix, iy, k)) return false;
+  return true;
+}
+
+const PoseMap& TerrainMap::pose_map() const {
+  assert(!tiles_ && "a tiled map has no whole grid in memory");
+  return map_;
+}
+
+bool TerrainMap::column_traversable_probe(int ix, int iy) const {
+  if (!tiles_) return column_traversable(ix, iy);
+  thread_local std::vector<CellValue> cells;
+  thread_local std::vector<std::uint8_t> flags;
+  cells.resize(static_cast<std::size_t>(spec_.nyaw));
+  flags.resize(static_cast<std::size_t>(spec_.nyaw));
+  tiles_->fit_column(ix, iy, cells.data(), flags.data());
+  for (int k = 0; k < spec_.nyaw; ++k)
+    if (blocked(cells[k], flags[k], limits_, unknown_)) return false;
+  return true;
 }
 
 void TerrainMap::label_regions() {
   // 8-connected regions of the xy cells free at some yaw. A path's poses each lie on a cell
   // free at their yaw, and the motion checks visit every cell between samples, so a path never
   // leaves its region: different regions mean that no path exists (a conservative test).
-  const GridSpec& g = map_.spec();
+  const GridSpec& g = spec_;
   const std::size_t cols = static_cast<std::size_t>(g.nx) * g.ny;
   const std::size_t nyaw = static_cast<std::size_t>(g.nyaw);
   std::vector<std::uint8_t> some_free(cols, 0);
@@ -62,8 +99,9 @@ void TerrainMap::label_regions() {
 }
 
 int TerrainMap::region(double x, double y) const {
-  const GridSpec& g = map_.spec();
+  const GridSpec& g = spec_;
   if (!std::isfinite(x) || !std::isfinite(y) || !g.contains(x, y)) return -1;
+  if (tiles_) return kRegionUnknown;
   const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
   const int iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
   return region_[static_cast<std::size_t>(ix) * g.ny + iy];
@@ -71,32 +109,52 @@ int TerrainMap::region(double x, double y) const {
 
 TerrainMap::Fractions TerrainMap::fractions() const {
   Fractions f;
-  const std::size_t n = occupancy_.size();
-  const int nyaw = map_.spec().nyaw;
-  std::size_t blocked = 0, unknown = 0, ground_cols = 0;
-  for (std::size_t col = 0; col < n / static_cast<std::size_t>(nyaw); ++col) {
-    bool ground = false;
+  const int nyaw = spec_.nyaw;
+  std::size_t cells = 0, blocked_cells = 0, unknown = 0, ground_cols = 0, free_cols = 0, cols = 0;
+  auto count_column = [&](const CellValue* v, const std::uint8_t* fl) {
+    bool ground = false, column_free = true;
     for (int k = 0; k < nyaw; ++k) {
-      const std::size_t i = col * static_cast<std::size_t>(nyaw) + static_cast<std::size_t>(k);
-      const bool u = (map_.flags()[i] & kUnknown) != 0;
+      const bool u = (fl[k] & kUnknown) != 0;
+      const bool b = blocked(v[k], fl[k], limits_, unknown_);
       unknown += u;
-      blocked += !u && occupancy_[i];
+      blocked_cells += !u && b;
       ground = ground || !u;
+      column_free = column_free && !b;
     }
+    cells += static_cast<std::size_t>(nyaw);
     ground_cols += ground;
+    free_cols += column_free;
+    ++cols;
+  };
+  if (!tiles_) {
+    const std::size_t n = static_cast<std::size_t>(spec_.nx) * spec_.ny;
+    for (std::size_t c = 0; c < n; ++c)
+      count_column(&map_.cells()[c * nyaw], &map_.flags()[c * nyaw]);
+  } else {
+    // A lattice of about 4096 xy cells over the whole map: shares within about 1.5 points (one
+    // standard error of a share near 50 %), at a few tens of milliseconds.
+    const int side = 64;
+    const int sx = std::max(1, spec_.nx / side), sy = std::max(1, spec_.ny / side);
+    std::vector<CellValue> v(static_cast<std::size_t>(nyaw));
+    std::vector<std::uint8_t> fl(static_cast<std::size_t>(nyaw));
+    for (int ix = sx / 2; ix < spec_.nx; ix += sx)
+      for (int iy = sy / 2; iy < spec_.ny; iy += sy) {
+        tiles_->fit_column(ix, iy, v.data(), fl.data());
+        count_column(v.data(), fl.data());
+      }
+    f.sampled_columns = static_cast<std::int64_t>(cols);
   }
-  std::size_t free_cols = 0;
-  for (auto b : column_blocked_) free_cols += b == 0;
-  f.blocked = double(blocked) / double(n);
-  f.unknown = double(unknown) / double(n);
+  if (cells == 0) return f;
+  f.blocked = double(blocked_cells) / double(cells);
+  f.unknown = double(unknown) / double(cells);
   f.free = 1.0 - f.blocked - f.unknown;
-  f.free_columns = double(free_cols) / double(column_blocked_.size());
-  f.ground_columns = double(ground_cols) / double(column_blocked_.size());
+  f.free_columns = double(free_cols) / double(cols);
+  f.ground_columns = double(ground_cols) / double(cols);
   return f;
 }
 
 bool TerrainMap::traversable(double x, double y, double yaw) const {
-  const GridSpec& g = map_.spec();
+  const GridSpec& g = spec_;
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
     return false;
   const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
@@ -105,7 +163,7 @@ bool TerrainMap::traversable(double x, double y, double yaw) const {
 }
 
 bool TerrainMap::traversable_any_yaw(double x, double y) const {
-  const GridSpec& g = map_.spec();
+  const GridSpec& g = spec_;
   if (!std::isfinite(x) || !std::isfinite(y) || !g.contains(x, y)) return false;
   const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
   const int iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
@@ -146,7 +204,7 @@ bool TerrainMap::sample(double x, double y, double yaw, TerrainSample& s) const 
 
 bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double sin_yaw,
                         TerrainSample& s) const {
-  const GridSpec& g = map_.spec();
+  const GridSpec& g = spec_;
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
     return false;
   const Axis ax = clamp_axis(x, g.x_min, g.xy_resolution, g.nx);
@@ -165,7 +223,7 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < 2; ++k) {
-        const CellValue& c = map_.at(xs[i], ys[j], ts[k]);
+        const CellValue& c = cell(xs[i], ys[j], ts[k]);
         const double ch[4] = {c.z, c.sigma, c.a, c.b};
         const double w = wx[i] * wy[j] * wt[k];
         const double gx = sx[i] * wy[j] * wt[k], gy = wx[i] * sy[j] * wt[k],
@@ -191,7 +249,7 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
 
 bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, double& a,
                              double& b) const {
-  const GridSpec& g = map_.spec();
+  const GridSpec& g = spec_;
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
     return false;
   const Axis ax = clamp_axis(x, g.x_min, g.xy_resolution, g.nx);
@@ -204,7 +262,7 @@ bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, doub
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < 2; ++k) {
-        const CellValue& c = map_.at(xs[i], ys[j], ts[k]);
+        const CellValue& c = cell(xs[i], ys[j], ts[k]);
         const double w = wx[i] * wy[j] * wt[k];
         sigma += w * c.sigma;
         a += w * c.a;

@@ -29,7 +29,17 @@ PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
   const std::vector<InitialGuess> guesses =
       frontend::make_initial_guesses(r.front.path, config.backend, config.limits);
   const auto t2 = std::chrono::steady_clock::now();
-  r.back = backend::optimize(guesses, map, config);
+  // The safety net grows with the path, as its pieces do (a 150 m field path needs more than a
+  // 10 m one): backend.time_limit_s per backend::kTimeLimitLength_m of path, never less.
+  double length = 0.0;
+  for (const InitialGuess& g : guesses) length += g.length_m;
+  const double scale = std::max(1.0, length / backend::kTimeLimitLength_m);
+  config::Config scaled;
+  if (scale > 1.0) {
+    scaled = config;
+    scaled.backend.time_limit_s *= scale;
+  }
+  r.back = backend::optimize(guesses, map, scale > 1.0 ? scaled : config);
   const auto t3 = std::chrono::steady_clock::now();
   r.back_end_ms = ms(t2, t3);
   r.plan_ms = ms(t0, t3);

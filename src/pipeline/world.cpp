@@ -34,9 +34,14 @@ World::World(const std::string& terrain_path, const config::Config& config,
   oo.jobs = options.jobs;
   oo.progress = options.progress;
   std::vector<Point3> points;
-  mapping::PoseMap pm = mapping::obtain_map(terrain_path, config, oo, &report_, &points);
-  map_ = std::make_unique<mapping::TerrainMap>(std::move(pm), config.limits,
-                                               config.mapping.unknown_policy);
+  mapping::ObtainedMap obtained =
+      mapping::obtain_terrain(terrain_path, config, oo, &report_, &points);
+  if (obtained.tiled)
+    map_ = std::make_unique<mapping::TerrainMap>(std::move(*obtained.tiled), config.limits,
+                                                 config.mapping.unknown_policy);
+  else
+    map_ = std::make_unique<mapping::TerrainMap>(std::move(obtained.whole), config.limits,
+                                                 config.mapping.unknown_policy);
   ground_ = std::make_unique<tracking::Ground>(points, config.mapping);
 
   // Density over the blocks that hold points, so that a cloud covering part of its map is not
@@ -63,7 +68,8 @@ World::World(const std::string& terrain_path, const config::Config& config,
     covered_area += (std::min(x0 + block, g.x_max()) - x0) * (std::min(y0 + block, g.y_max()) - y0);
   }
   coverage_.density_per_m2 = covered_area > 0.0 ? static_cast<double>(inside) / covered_area : 0.0;
-  coverage_.ground_share = map_->fractions().ground_columns;
+  fractions_ = map_->fractions();  // estimated on a tiled map: a fit per sampled xy cell
+  coverage_.ground_share = fractions_.ground_columns;
   coverage_.points_per_fit =
       coverage_.density_per_m2 * kPi * config.mapping.ellipsoid[0] * config.mapping.ellipsoid[1];
   // Against the whole cloud unless the user cropped it: an automatic crop box only drops what the
@@ -77,7 +83,7 @@ std::vector<std::string> World::describe() const {
   const mapping::ObtainReport& rep = report_;
   const TerrainFrame& f = frame();
   const mapping::GridSpec& g = map_->spec();
-  const auto fr = map_->fractions();
+  const auto& fr = fractions_;
   std::vector<std::string> lines;
   lines.push_back(
       printf_text("terrain      %s (%s, %zu points, %zu inside the crop box, %zu used "
@@ -94,7 +100,15 @@ std::vector<std::string> World::describe() const {
   lines.push_back(printf_text("grid         %d x %d x %d = %lld cells, %g m, yaw %s %.4f rad", g.nx,
                               g.ny, g.nyaw, static_cast<long long>(g.cell_count()), g.xy_resolution,
                               g.yaw_periodic ? "ring" : "reference layout", g.yaw_resolution));
-  if (rep.built)
+  if (rep.tiled)
+    lines.push_back(printf_text(
+        "tiled        %.0f MB as a whole grid > mapping.memory_mb %g: cells fitted as the "
+        "planner reads them, in tiles of %d x %d xy x %d yaw cells (%d x %d x %d); %zu tiles "
+        "on disk",
+        static_cast<double>(g.cell_count()) * (sizeof(mapping::CellValue) + 2) / 1048576.0,
+        mapping_.memory_mb, rep.tile_cells, rep.tile_cells, rep.tile_yaws, map_->tiles()->tiles_x(),
+        map_->tiles()->tiles_y(), map_->tiles()->yaw_bands(), rep.tiles_on_disk));
+  else if (rep.built)
     lines.push_back(printf_text("built        %.3f s on %d threads, cache written in %.3f s",
                                 rep.build_seconds, rep.threads, rep.write_seconds));
   else
@@ -104,11 +118,16 @@ std::vector<std::string> World::describe() const {
       printf_text("cloud time   loaded, preprocessed and hashed in %.3f s", rep.cloud_seconds));
   lines.push_back(printf_text(
       "coverage     %.1f%% of the xy cells have ground; cells free %.1f%%, blocked %.1f%%, "
-      "unknown %.1f%% (counted as %s); xy cells free at every yaw %.1f%%",
+      "unknown %.1f%% (counted as %s); xy cells free at every yaw %.1f%%%s",
       100 * coverage_.ground_share, 100 * fr.free, 100 * fr.blocked, 100 * fr.unknown,
       mapping_.unknown_policy == config::UnknownPolicy::kFree ? "free" : "blocked",
-      100 * fr.free_columns));
-  lines.push_back("cache        " + rep.cache_path + " (identity " + rep.identity + ")");
+      100 * fr.free_columns,
+      fr.sampled_columns > 0 ? printf_text(" (estimated from %lld xy cells)",
+                                           static_cast<long long>(fr.sampled_columns))
+                                   .c_str()
+                             : ""));
+  lines.push_back((rep.tiled ? "tile folder  " : "cache        ") + rep.cache_path + " (identity " +
+                  rep.identity + ")");
   return lines;
 }
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "uneven/core/error.hpp"
 #include "uneven/core/text.hpp"
@@ -14,6 +15,19 @@
 
 namespace uneven::terrain {
 namespace {
+
+/// PCL's VoxelGrid centroids of `cloud` (fewer than 2^31 voxels).
+std::vector<Point3> voxel_centroids(const pcl::PointCloud<pcl::PointXYZ>& cloud, float leaf) {
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  grid.setInputCloud(cloud.makeShared());
+  grid.setLeafSize(leaf, leaf, leaf);
+  pcl::PointCloud<pcl::PointXYZ> filtered;
+  grid.filter(filtered);
+  std::vector<Point3> out;
+  out.reserve(filtered.size());
+  for (const auto& p : filtered) out.push_back({p.x, p.y, p.z});
+  return out;
+}
 
 /// The crop box in force: given, or the map area widened by a plane fit's reach (points farther
 /// out cannot change a cell), unbounded in z; no crop when the map area is inferred as well.
@@ -48,12 +62,12 @@ void resolve_bounds(const config::MappingConfig& m, const Extent3& e, const std:
   const double nx = std::round((f.bounds[1] - f.bounds[0]) / res),
                ny = std::round((f.bounds[3] - f.bounds[2]) / res);
   const double cells = nx * ny * config::yaw_cell_count(m);
-  if (nx > 20000.0 || ny > 20000.0 || cells > 4e8)
+  if (nx > 20000.0 || ny > 20000.0)
     throw InputError(source + ": the map inferred from the cloud (mapping.bounds: auto, " +
                      area_text(f.bounds) + ", from the cloud extent " + e.text() + ") would have " +
                      format_double(nx) + " x " + format_double(ny) + " x " +
                      std::to_string(config::yaw_cell_count(m)) + " = " + format_double(cells) +
-                     " cells; expected at most 4e8 cells and 20000 per axis: set mapping.bounds "
+                     " cells; expected at most 20000 cells per axis: set mapping.bounds "
                      "to the area to plan in, or a coarser mapping.xy_resolution or "
                      "mapping.yaw_cells");
 }
@@ -126,23 +140,37 @@ PreparedCloud preprocess(const WorldCloud& cloud, const config::MappingConfig& m
   if (m.voxel_leaf_m > 0.0) {
     // PCL indexes voxels with a 32-bit integer and silently skips filtering when it would
     // overflow; refuse instead, so a leaf size is never ignored without a word.
-    double voxels = 1.0;
+    double voxels = 1.0, z_voxels = std::floor((hi[2] - lo[2]) / m.voxel_leaf_m) + 1.0;
     for (int k = 0; k < 3; ++k) voxels *= std::floor((hi[k] - lo[k]) / m.voxel_leaf_m) + 1.0;
-    if (voxels > static_cast<double>(std::numeric_limits<std::int32_t>::max()))
+    constexpr double kMaxVoxels = static_cast<double>(std::numeric_limits<std::int32_t>::max());
+    if (z_voxels * 4.0 > kMaxVoxels)
       throw InputError(source + ": mapping.voxel_leaf_m = " + format_double(m.voxel_leaf_m) +
-                       " is too small for a cloud spanning " + format_double(hi[0] - lo[0]) +
-                       " x " + format_double(hi[1] - lo[1]) + " x " + format_double(hi[2] - lo[2]) +
-                       " m (more than 2^31 voxels; the cloud spans " + rep.cropped_extent.text() +
+                       " is too small for a cloud spanning " + format_double(hi[2] - lo[2]) +
+                       " m in z (the cloud spans " + rep.cropped_extent.text() +
                        "); expected a larger leaf, 0 to disable the filter, or a tighter "
-                       "mapping.crop_box or mapping.bounds");
-    pcl::VoxelGrid<pcl::PointXYZ> grid;
-    grid.setInputCloud(local.makeShared());
-    grid.setLeafSize(static_cast<float>(m.voxel_leaf_m), static_cast<float>(m.voxel_leaf_m),
-                     static_cast<float>(m.voxel_leaf_m));
-    pcl::PointCloud<pcl::PointXYZ> filtered;
-    grid.filter(filtered);
-    c.points.reserve(filtered.size());
-    for (const auto& p : filtered) c.points.push_back({p.x, p.y, p.z});
+                       "mapping.crop_box");
+    const float leaf = static_cast<float>(m.voxel_leaf_m);
+    if (voxels <= kMaxVoxels) {
+      c.points = voxel_centroids(local, leaf);
+    } else {
+      // Field scale: PCL indexes voxels with a 32-bit integer (and silently skips filtering
+      // when it would overflow), so filter square xy blocks of whole voxels one at a time. The
+      // voxel lattice is absolute (floor(x / leaf), as PCL computes it), so every voxel lies in
+      // one block and the centroids are those of a single pass, in another order.
+      const double block = std::floor(std::sqrt(kMaxVoxels / z_voxels / 2.0));
+      const float inv = 1.0f / leaf;  // PCL's inverse leaf, in float
+      auto block_of = [&](float v) {
+        return static_cast<std::int64_t>(std::floor(std::floor(v * inv) / block));
+      };
+      std::map<std::pair<std::int64_t, std::int64_t>, pcl::PointCloud<pcl::PointXYZ>> blocks;
+      for (const auto& p : local) blocks[{block_of(p.x), block_of(p.y)}].push_back(p);
+      local.clear();
+      for (auto& [key, part] : blocks) {
+        const std::vector<Point3> centroids = voxel_centroids(part, leaf);
+        c.points.insert(c.points.end(), centroids.begin(), centroids.end());
+        pcl::PointCloud<pcl::PointXYZ>().swap(part);
+      }
+    }
   } else {
     c.points.reserve(local.size());
     for (const auto& p : local) c.points.push_back({p.x, p.y, p.z});

@@ -177,11 +177,35 @@ TEST(Preprocess, CropVoxelAndMapAreaChecks) {
     EXPECT_NE(msg.find("lies inside mapping.crop_box"), std::string::npos) << msg;
     EXPECT_NE(msg.find("x [100, 101]"), std::string::npos) << msg;
   }
-  // A leaf too small for the extent would overflow PCL's voxel index.
+  // A leaf too small for the xy extent would overflow PCL's voxel index: the cloud is filtered
+  // in blocks of whole voxels, with the centroids of one pass (here, 1e12 voxels: the two
+  // points near the origin share a voxel, the far ones keep theirs).
   m.crop_box = {-1e4, 1e4, -1e4, 1e4, -1e4, 1e4};
-  const WorldCloud wide =
-      world_cloud({{-5000.0, -5000.0, -100.0}, {5000.0, 5000.0, 100.0}, {0.0, 0.0, 0.0}});
-  EXPECT_THROW(preprocess(wide, m, "wide.pcd", nullptr), InputError);
+  const WorldCloud wide = world_cloud({{-5000.0, -5000.0, -100.0},
+                                       {5000.0, 5000.0, 100.0},
+                                       {0.0012, 0.0014, 0.0},
+                                       {0.0016, 0.0018, 0.0}});
+  const PreparedCloud filtered = preprocess(wide, m, "wide.pcd", &rep);
+  ASSERT_EQ(filtered.cloud.points.size(), 3u);
+  int near_origin = 0;
+  for (const Point3& p : filtered.cloud.points)
+    if (std::abs(p.x) < 1.0) {
+      ++near_origin;
+      EXPECT_NEAR(p.x, 0.0014, 1e-6);
+      EXPECT_NEAR(p.y, 0.0016, 1e-6);
+    }
+  EXPECT_EQ(near_origin, 1);
+  // A z extent alone beyond the index is still refused, naming the leaf and the extent.
+  m.crop_box = {-1e4, 1e4, -1e4, 1e4, -1e8, 1e8};
+  const WorldCloud tall = world_cloud({{0.0, 0.0, -2e7}, {0.5, 0.5, 2e7}, {0.0, 0.0, 0.0}});
+  try {
+    preprocess(tall, m, "tall.pcd", nullptr);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mapping.voxel_leaf_m = 0.01 is too small"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Preprocess, AutoBoundsFollowTheCloudOnWholeCells) {

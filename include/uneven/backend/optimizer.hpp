@@ -29,6 +29,10 @@ struct BackendResult {
   double cost_jerk = 0.0, cost_roughness = 0.0, total_time_s = 0.0;
 };
 
+/// The path length that one backend.time_limit_s covers: the pipeline gives a longer path
+/// time_limit_s x length / this [m].
+constexpr double kTimeLimitLength_m = 20.0;
+
 /// Optimises from the initial guess with backend.driver. Never throws for algorithm outcomes.
 BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
                        const config::Config& config);

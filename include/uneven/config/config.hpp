@@ -61,6 +61,13 @@ struct MappingConfig {
   /// Cap on the caches in cache_dir [MB]: after a write, the least recently used others are
   /// removed until the folder fits; 0 = no cap.
   double cache_max_mb = 0.0;
+  /// Memory for the pose map [MB]: a grid that fits is computed whole and cached as one file; a
+  /// larger one (field scale) is computed in tiles as the planner touches them, and the least
+  /// recently used tiles beyond this size are dropped from memory (their files stay). Not part
+  /// of a cache's identity.
+  double memory_mb = 1024.0;
+  int tile_cells = 8;  ///< tiled maps: a tile's edge in xy cells; not part of the identity
+  int tile_yaws = 3;   ///< tiled maps: yaw cells per tile; not part of the identity
 };
 
 enum class FrontEndKind { kRrtStar, kInformedRrtStar, kBitStar, kHybridAStar };
@@ -81,10 +88,16 @@ struct FrontendConfig {
                                    ///< |sin vphi_x| <= a_lon)
   std::uint64_t seed = 1;          ///< combined with the pair id: one RNG stream per pair
   int max_iterations = 5000;       ///< sampling planners: iterations before "no path"
-  int refine_iterations = 0;       ///< sampling planners: iterations after the first solution
-  double time_limit_s = 10.0;      ///< safety net per query, CPU time [s]
-  double range_m = 5.0;            ///< sampling planners: longest tree edge [m]
-  double goal_bias = 0.1;          ///< sampling planners: probability of sampling the goal
+  /// Sampling planners: the budget grows with the pair: max(max_iterations, this x the
+  /// start-goal distance in metres), so that long pairs on field maps get room [1/m].
+  double iterations_per_m = 200.0;
+  /// Sampling planners: samples are drawn in the box around start and goal widened by this plus
+  /// a quarter of their distance (clipped to the map), not over the whole map [m].
+  double sampling_margin_m = 10.0;
+  int refine_iterations = 0;   ///< sampling planners: iterations after the first solution
+  double time_limit_s = 10.0;  ///< safety net per query, CPU time, per 20 m of pair distance [s]
+  double range_m = 5.0;        ///< sampling planners: longest tree edge [m]
+  double goal_bias = 0.1;      ///< sampling planners: probability of sampling the goal
   bool direct_curve =
       true;  ///< OMPL planners: the shortest curve start-goal, when valid, is the path
   double endpoint_bias =
@@ -136,7 +149,7 @@ struct BackendConfig {
       1e-6;  ///< PHR: L-BFGS stops when the relative change of the objective is below
   int auglag_max_evaluations = 3000;  ///< AUGLAG: total evaluations
   int dense_refinements = 2;          ///< re-solves with twice the samples after a dense violation
-  double time_limit_s = 2.0;          ///< safety net per query, CPU time [s]
+  double time_limit_s = 2.0;  ///< safety net per query, CPU time, per 20 m of path (at least) [s]
 };
 
 enum class MpcSolver { kAdmm, kSlsqp };

@@ -1,5 +1,6 @@
 #pragma once
 /// Construction of the pose map from a preprocessed cloud, in parallel over grid columns.
+#include <cstdint>
 #include <vector>
 
 #include "uneven/config/config.hpp"
@@ -7,6 +8,14 @@
 #include "uneven/mapping/pose_map.hpp"
 
 namespace uneven::mapping {
+
+class PlaneFitter;
+struct FitWorkspace;
+
+/// The nyaw cells of xy cell (ix, iy) of `spec`: one column gather, then a fit per yaw. The full
+/// build and the tiles both go through here, so their values are identical.
+void fit_column(const PlaneFitter& fitter, const GridSpec& spec, int ix, int iy, FitWorkspace& ws,
+                CellValue* cells, std::uint8_t* flags);
 
 struct BuildStats {
   double seconds = 0.0;

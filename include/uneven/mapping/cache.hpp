@@ -6,12 +6,14 @@
 /// boundary, the cells (16 bytes each, yaw fastest), one flag byte per cell, u64 XXH3 of cells
 /// and flags. A valid cache is memory-mapped and used in place.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "uneven/config/config.hpp"
 #include "uneven/mapping/pose_map.hpp"
+#include "uneven/mapping/query.hpp"
 #include "uneven/terrain/cloud.hpp"
 
 namespace uneven::mapping {
@@ -99,12 +101,29 @@ struct ObtainReport {
   double write_seconds = 0.0;
   int threads = 1;
   bool cache_written = false;  ///< false when the cache location was not writable (warned)
+  bool tiled = false;  ///< beyond mapping.memory_mb: tiles on demand, cache_path their folder
+  int tile_cells = 0, tile_yaws = 0;
+  std::size_t tiles_on_disk = 0;  ///< tile files already in the folder
 };
+
+/// A whole map (its grid within mapping.memory_mb), or what a tiled one is computed from.
+struct ObtainedMap {
+  PoseMap whole;                     ///< unless `tiled`
+  std::optional<TiledSource> tiled;  ///< the cloud and grid; tiles are computed by the map
+};
+
+/// Loads the terrain; a grid within mapping.memory_mb is then loaded from its cache or built (and
+/// written) as below, a larger one is returned as a tiled source whose tiles go to the folder
+/// `<cache folder>/<identity>-<tile_cells>x<tile_yaws>.tiles` (or options.cache_path). `rebuild`
+/// removes that folder first; `no_rebuild` requires it to hold tiles.
+ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config& c,
+                           const ObtainOptions& options, ObtainReport* report = nullptr,
+                           std::vector<Point3>* points = nullptr);
 
 /// Loads the terrain, then loads the matching cache or builds (and writes) the map. A stale or
 /// corrupt cache is rebuilt with a warning naming what differs; with `no_rebuild` it throws
 /// InputError instead. `points`, when given, receives the preprocessed cloud in the local frame
-/// (the simulator's ground truth).
+/// (the simulator's ground truth). A map beyond mapping.memory_mb is an InputError here.
 PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
                    const ObtainOptions& options, ObtainReport* report = nullptr,
                    std::vector<Point3>* points = nullptr);

@@ -16,8 +16,9 @@ std::vector<std::int64_t> largest_free_component(const TerrainMap& map);
 
 /// CONTRACT.md section 6: starts and goals at the centres of cells of the largest component, yaw
 /// uniform in [-pi, pi), start-goal distance >= min_distance_m; ids 0..count-1. Deterministic for
-/// a seed. Throws InputError (naming `source`) when the component is empty or too small for the
-/// distance.
+/// a seed. On a tiled map (whose components are unknown without every tile) the endpoints are
+/// drawn from all xy cells traversable at every yaw instead. Throws InputError (naming `source`)
+/// when the component is empty or too small for the distance.
 std::vector<PosePair> draw_random_pairs(const TerrainMap& map, int count, std::uint64_t seed,
                                         double min_distance_m, const std::string& source);
 

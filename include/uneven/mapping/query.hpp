@@ -7,6 +7,7 @@
 #include "uneven/config/config.hpp"
 #include "uneven/core/types.hpp"
 #include "uneven/mapping/pose_map.hpp"
+#include "uneven/mapping/tiles.hpp"
 
 namespace uneven::mapping {
 
@@ -27,17 +28,46 @@ struct TerrainSample {
   Eigen::Vector3d d_cos_xi = Eigen::Vector3d::Zero();
 };
 
-/// Read-only view of a pose map with the traversability of the configured limits.
-/// Thread-safe for concurrent queries.
+/// What a tiled map is computed from (mapping/tiles.hpp); the map adds its traversability.
+struct TiledSource {
+  std::vector<Point3> points;  ///< preprocessed cloud, local frame
+  GridSpec spec;
+  config::MappingConfig mapping;
+  TileOptions options;  ///< `blocked` is set by the map
+};
+
+/// Read-only view of a pose map with the traversability of the configured limits: a whole grid in
+/// memory, or a tiled one computed on demand (field scale). Thread-safe for concurrent queries.
 class TerrainMap {
  public:
   TerrainMap(PoseMap map, const config::LimitsConfig& limits, config::UnknownPolicy unknown);
+  TerrainMap(TiledSource source, const config::LimitsConfig& limits, config::UnknownPolicy unknown);
 
-  const PoseMap& pose_map() const { return map_; }
-  const GridSpec& spec() const { return map_.spec(); }
+  /// The whole grid; only for a map that is not tiled (asserted).
+  const PoseMap& pose_map() const;
+  const GridSpec& spec() const { return spec_; }
+  /// The tiles of a tiled map, else null.
+  const TileStore* tiles() const { return tiles_.get(); }
+
+  /// The values and flag of one cell (a tiled map fits it on first use). The reference is good
+  /// until this thread's next query.
+  const CellValue& cell(int ix, int iy, int k) const {
+    if (tiles_) {
+      std::size_t i;
+      return tiles_->cell_at(ix, iy, k, i).cells[i];
+    }
+    return map_.at(ix, iy, k);
+  }
+  std::uint8_t flag(int ix, int iy, int k) const {
+    if (tiles_) {
+      std::size_t i;
+      return tiles_->cell_at(ix, iy, k, i).flags[i];
+    }
+    return map_.flag(ix, iy, k);
+  }
 
   /// True when (x, y) lies inside the grid bounds.
-  bool in_bounds(double x, double y) const { return map_.spec().contains(x, y); }
+  bool in_bounds(double x, double y) const { return spec_.contains(x, y); }
 
   /// Trilinear interpolation of (z, sigma, a, b) over (x, y, yaw), yaw wrapped on the periodic
   /// ring (clamped in the reference layout), then the derived factors; no allocation. Near the
@@ -64,17 +94,27 @@ class TerrainMap {
   bool traversable(double x, double y, double yaw) const;
   /// The 8-connected region of xy cells traversable at some yaw that contains (x, y), or -1
   /// (off the map, or blocked at every yaw). Poses in different regions have no path between
-  /// them at any heading; the same region does not promise one.
+  /// them at any heading; the same region does not promise one. A tiled map does not label its
+  /// regions (that needs every tile): kRegionUnknown for every pose on it.
   int region(double x, double y) const;
+  static constexpr int kRegionUnknown = -2;
   /// The authors' front-end rule: (x, y) is blocked when any yaw of its column is blocked.
   bool traversable_any_yaw(double x, double y) const;
   bool cell_traversable(int ix, int iy, int k) const {
-    return occupancy_[static_cast<std::size_t>(map_.spec().index(ix, iy, k))] == 0;
+    if (tiles_) {
+      std::size_t i;
+      return tiles_->cell_at(ix, iy, k, i).occupancy[i] == 0;
+    }
+    return occupancy_[static_cast<std::size_t>(spec_.index(ix, iy, k))] == 0;
   }
   bool column_traversable(int ix, int iy) const {
-    return column_blocked_[static_cast<std::size_t>(ix) * map_.spec().ny + iy] == 0;
+    if (tiles_) return tiled_column_traversable(ix, iy);
+    return column_blocked_[static_cast<std::size_t>(ix) * spec_.ny + iy] == 0;
   }
-  bool cell_unknown(int ix, int iy, int k) const { return map_.flag(ix, iy, k) & kUnknown; }
+  /// column_traversable computed from a direct column fit on a tiled map (no tile is built: for
+  /// probing many scattered cells, e.g. drawing pairs); the same as column_traversable otherwise.
+  bool column_traversable_probe(int ix, int iy) const;
+  bool cell_unknown(int ix, int iy, int k) const { return flag(ix, iy, k) & kUnknown; }
 
   /// Shares of all cells: known free + known blocked + unknown = 1 (unknown cells count as
   /// free or blocked per mapping.unknown_policy in traversability, not here).
@@ -82,6 +122,9 @@ class TerrainMap {
     double free = 0.0, blocked = 0.0, unknown = 0.0;
     double free_columns = 0.0;    ///< xy cells traversable at every yaw
     double ground_columns = 0.0;  ///< xy cells with ground (a plane fit) at some yaw: coverage
+    /// 0: counted over every cell. A tiled map estimates the shares from this many xy cells on a
+    /// regular lattice, fitted directly (a count over every cell would build every tile).
+    std::int64_t sampled_columns = 0;
   };
   Fractions fractions() const;
 
@@ -91,8 +134,14 @@ class TerrainMap {
   /// g |sin vphi_x| for the normal (a, b) at heading `yaw` [m/s^2].
   static double gravity_along_body(double a, double b, double yaw);
   void label_regions();
+  bool tiled_column_traversable(int ix, int iy) const;
+  /// The cell is blocked under the limits and the unknown policy.
+  static bool blocked(const CellValue& v, std::uint8_t flag, const config::LimitsConfig& limits,
+                      config::UnknownPolicy unknown);
 
+  GridSpec spec_;
   PoseMap map_;
+  std::shared_ptr<const TileStore> tiles_;
   config::LimitsConfig limits_;
   config::UnknownPolicy unknown_;
   std::vector<std::uint8_t> occupancy_;       // per cell, 1 = blocked

@@ -62,6 +62,7 @@ class World {
   mapping::ObtainReport report_;
   config::MappingConfig mapping_;
   Coverage coverage_;
+  mapping::TerrainMap::Fractions fractions_;
 };
 
 /// The scenario's pairs on this world, in the cloud's frame: the listed ones (which must lie on

@@ -1,0 +1,83 @@
+// Field-scale maps through the command line: a map beyond mapping.memory_mb is tiled, answers
+// queries as the whole map does, and its tile files survive a killed run.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "test_support.hpp"
+
+namespace uneven::test {
+namespace {
+
+std::string query_poses() {
+  std::string csv = "x,y,yaw\n";
+  for (double x = -4.9; x <= 4.9; x += 0.7)
+    for (double y = -4.9; y <= 4.9; y += 0.9)
+      csv +=
+          std::to_string(x) + "," + std::to_string(y) + "," + std::to_string(0.37 * x - y) + "\n";
+  return csv;
+}
+
+TEST(FieldMap, ATiledMapAnswersAsTheWholeOneAndSurvivesAKilledPrebuild) {
+  TempDir t;
+  const std::string cloud = t.file("hills.pcd");
+  ASSERT_EQ(run_uneven("scene generate --kind hills --size 10 --density 300 --out '" + cloud + "'")
+                .status,
+            0);
+  write_text(t.file("q.csv"), query_poses());
+  const std::string base =
+      "map --terrain '" + cloud + "' --set mapping.cache_dir='" + t.file("c") + "' ";
+  const RunResult whole =
+      run_uneven(base + "--query '" + t.file("q.csv") + "' --out '" + t.file("whole.csv") + "'");
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  EXPECT_EQ(whole.out.find("tiled"), std::string::npos) << whole.out;
+
+  // 200 x 200 x 63 cells are 43 MB as a whole grid: tiled under a 1 MB budget.
+  const std::string tiled_args = base + "--set mapping.memory_mb=1 ";
+  const RunResult tiled = run_uneven(tiled_args + "--query '" + t.file("q.csv") + "' --out '" +
+                                     t.file("tiled.csv") + "'");
+  ASSERT_EQ(tiled.status, 0) << tiled.err;
+  EXPECT_NE(tiled.out.find("MB as a whole grid > mapping.memory_mb 1:"), std::string::npos)
+      << tiled.out;
+  EXPECT_NE(tiled.out.find("estimated from"), std::string::npos) << tiled.out;
+  const std::string expected = read_text(t.file("whole.csv"));
+  ASSERT_GT(expected.size(), 1000u);
+  EXPECT_EQ(read_text(t.file("tiled.csv")), expected);
+
+  // Prebuilds killed at several moments (while reading the cloud, while fitting, while
+  // writing): whatever they left, a complete prebuild finds no damaged tile.
+  for (const char* delay : {"0.4", "0.9", "1.5", "2.2"}) {
+    const std::string cmd = "timeout -s KILL " + std::string(delay) + " '" + UNEVEN_BINARY + "' " +
+                            tiled_args + "--prebuild-tiles >/dev/null 2>&1";
+    const int rc = std::system(cmd.c_str());
+    (void)rc;  // killed (137) or finished (0): both leave a usable folder
+  }
+  const RunResult prebuild = run_uneven(tiled_args + "--prebuild-tiles");
+  ASSERT_EQ(prebuild.status, 0) << prebuild.err;
+  EXPECT_NE(prebuild.out.find(" 0 damaged and recomputed"), std::string::npos) << prebuild.out;
+  EXPECT_EQ(prebuild.err.find("[warn"), std::string::npos) << prebuild.err;
+
+  // Read back from the files: the same answers, and no cell fitted again.
+  const RunResult again = run_uneven(tiled_args + "--prebuild-tiles --query '" + t.file("q.csv") +
+                                     "' --out '" + t.file("again.csv") + "'");
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.out.find(": 0 cells fitted"), std::string::npos) << again.out;
+  EXPECT_EQ(read_text(t.file("again.csv")), expected);
+
+  // The folder is a cache like the others: listed, and removed by clean.
+  const RunResult list = run_uneven("cache list --dir '" + t.file("c") + "'");
+  ASSERT_EQ(list.status, 0) << list.err;
+  EXPECT_NE(list.out.find("tiled map, "), std::string::npos) << list.out;
+  const RunResult clean = run_uneven("cache clean --all --dir '" + t.file("c") + "'");
+  ASSERT_EQ(clean.status, 0) << clean.err;
+  EXPECT_TRUE(std::filesystem::is_empty(t.file("c"))) << clean.out;
+
+  // --prebuild-tiles on a map that fits is an input error, not a silent no-op.
+  const RunResult fits = run_uneven(base + "--prebuild-tiles");
+  EXPECT_EQ(fits.status, 2);
+  EXPECT_NE(fits.err.find("fits mapping.memory_mb"), std::string::npos) << fits.err;
+}
+
+}  // namespace
+}  // namespace uneven::test

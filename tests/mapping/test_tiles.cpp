@@ -1,0 +1,235 @@
+// The tiled pose map (mapping/tiles.hpp): the same values as the full build, whatever the order,
+// the threads, the memory budget and the state of the tile files.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <thread>
+
+#include "map_fixtures.hpp"
+#include "test_support.hpp"
+#include "uneven/mapping/tiles.hpp"
+
+namespace uneven::mapping {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A terrain with slopes, a 4 cm step and a hole (unknown cells), over [-1, 1]^2 at 16 yaws.
+struct Terrain {
+  std::vector<Point3> points;
+  config::MappingConfig mapping;
+  config::LimitsConfig limits;
+  GridSpec spec;
+
+  Terrain() {
+    auto all = test::sample_surface(
+        [](double x, double y) {
+          return 0.2 * std::sin(2.1 * x) * std::cos(1.7 * y) + (x > 0.3 ? 0.04 : 0.0);
+        },
+        1.3, 0.02, 7);
+    for (const Point3& p : all)
+      if (std::hypot(p.x + 0.4, p.y - 0.3) > 0.35) points.push_back(p);
+    mapping = test::small_grid();
+    limits.c_min = 0.9;  // some slopes blocked
+    spec = GridSpec::from_config(mapping);
+  }
+
+  TerrainMap full() const {
+    return TerrainMap(build_pose_map(points, spec, mapping, 1, false), limits,
+                      mapping.unknown_policy);
+  }
+  TerrainMap tiled(const std::string& folder, std::size_t memory_bytes = 0,
+                   std::uint64_t identity = 42) const {
+    TiledSource src;
+    src.points = points;
+    src.spec = spec;
+    src.mapping = mapping;
+    src.options.tile_cells = 8;  // 5 x 5 xy blocks
+    src.options.tile_yaws = 3;   // 6 bands, the last of one yaw cell
+    src.options.memory_bytes = memory_bytes;
+    src.options.folder = folder;
+    src.options.identity = identity;
+    return TerrainMap(std::move(src), limits, mapping.unknown_policy);
+  }
+};
+
+/// Every cell of `cells` (indices into the grid) compared with the full map, on `threads`
+/// threads that each visit them in their own order. Returns the number of differences.
+int compare_cells(const TerrainMap& full, const TerrainMap& tiled, std::vector<std::int64_t> cells,
+                  int threads) {
+  const GridSpec& g = full.spec();
+  std::atomic<int> differences{0};
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t, order = cells]() mutable {
+      Rng rng(100 + t);
+      for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.index(i)]);
+      for (const std::int64_t c : order) {
+        const int k = static_cast<int>(c % g.nyaw);
+        const int iy = static_cast<int>(c / g.nyaw % g.ny);
+        const int ix = static_cast<int>(c / g.nyaw / g.ny);
+        const CellValue a = full.cell(ix, iy, k), b = tiled.cell(ix, iy, k);
+        if (std::memcmp(&a, &b, sizeof a) != 0 || full.flag(ix, iy, k) != tiled.flag(ix, iy, k) ||
+            full.cell_traversable(ix, iy, k) != tiled.cell_traversable(ix, iy, k))
+          ++differences;
+      }
+    });
+  for (auto& th : pool) th.join();
+  return differences.load();
+}
+
+std::vector<std::int64_t> all_cells(const GridSpec& g) {
+  std::vector<std::int64_t> v(static_cast<std::size_t>(g.cell_count()));
+  std::iota(v.begin(), v.end(), 0);
+  return v;
+}
+
+TEST(TiledMap, ValuesAreThoseOfTheFullBuildFromSeveralThreads) {
+  const Terrain t;
+  const TerrainMap full = t.full();
+  const TerrainMap tiled = t.tiled("");
+  ASSERT_NE(tiled.tiles(), nullptr);
+  ASSERT_EQ(tiled.tiles()->tiles_x(), 5);
+  ASSERT_EQ(tiled.tiles()->yaw_bands(), 6);
+  // The terrain has all three kinds of cell, so the comparison covers each.
+  const auto fr = full.fractions();
+  ASSERT_GT(fr.unknown, 0.01);
+  ASSERT_GT(fr.blocked, 0.01);
+  ASSERT_GT(fr.free, 0.3);
+  EXPECT_EQ(compare_cells(full, tiled, all_cells(t.spec), 4), 0);
+  // Each cell fitted once although four threads read every one.
+  EXPECT_EQ(tiled.tiles()->stats().cells_computed, t.spec.cell_count());
+  // Interpolated queries and column rules agree too.
+  Rng rng(3);
+  int differences = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double x = rng.uniform(-1.0, 1.0), y = rng.uniform(-1.0, 1.0);
+    const double yaw = rng.uniform(-kPi, kPi);
+    TerrainSample a, b;
+    ASSERT_TRUE(full.sample(x, y, yaw, a));
+    ASSERT_TRUE(tiled.sample(x, y, yaw, b));
+    differences +=
+        a.z != b.z || a.sigma != b.sigma || a.d_a != b.d_a || a.sin_vphi_x != b.sin_vphi_x;
+    differences += full.can_stand(x, y, yaw) != tiled.can_stand(x, y, yaw);
+    differences += full.traversable_any_yaw(x, y) != tiled.traversable_any_yaw(x, y);
+  }
+  EXPECT_EQ(differences, 0);
+}
+
+TEST(TiledMap, ACellIsFittedOnlyWhenRead) {
+  const Terrain t;
+  const TerrainMap tiled = t.tiled("");
+  tiled.cell(3, 4, 3);
+  tiled.cell(3, 4, 5);
+  tiled.cell(30, 20, 15);
+  const TileStats st = tiled.tiles()->stats();
+  EXPECT_EQ(st.cells_computed, 3);
+  EXPECT_EQ(st.tiles_created, 2);  // (3, 4) at yaws 3 and 5 share a tile (band 1)
+}
+
+TEST(TiledMap, FilesAreReadBackAndDamagedOnesComputedAgain) {
+  test::TempDir dir;
+  const std::string folder = dir.file("tiles");
+  const Terrain t;
+  const TerrainMap full = t.full();
+  const GridSpec& g = t.spec;
+  std::vector<std::int64_t> half;
+  for (std::int64_t c = 0; c < g.cell_count(); ++c)  // every other yaw, alternating by column
+    if ((c % g.nyaw + c / g.nyaw) % 2 == 0) half.push_back(c);
+  {
+    const TerrainMap first = t.tiled(folder);
+    ASSERT_EQ(compare_cells(full, first, half, 2), 0);
+  }  // written when the map goes
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(folder)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(files.size(), 5u * 5u * 6u);
+  for (const auto& f : files) EXPECT_EQ(f.extension(), ".tile") << f;
+
+  {
+    const TerrainMap second = t.tiled(folder);
+    EXPECT_EQ(compare_cells(full, second, half, 2), 0);
+    const TileStats st = second.tiles()->stats();
+    EXPECT_EQ(st.cells_computed, 0);
+    EXPECT_EQ(st.tiles_loaded, 150);
+    EXPECT_EQ(st.tiles_rejected, 0);
+    // The other half is computed on top of what was read, and saved with it.
+    EXPECT_EQ(compare_cells(full, second, all_cells(g), 1), 0);
+  }
+
+  // One file with a flipped byte, one truncated, one of another map, and a temporary file of a
+  // write that died: each damaged tile is computed again, with the same values.
+  {
+    std::fstream io(files[0], std::ios::in | std::ios::out | std::ios::binary);
+    io.seekp(100);
+    io.put('\x5a');
+  }
+  fs::resize_file(files[1], fs::file_size(files[1]) / 2);
+  test::write_text(files[2].string() + ".tmp.1.abc", "half a tile");
+  {
+    const TerrainMap third = t.tiled(folder);
+    EXPECT_EQ(compare_cells(full, third, all_cells(g), 2), 0);
+    const TileStats st = third.tiles()->stats();
+    EXPECT_EQ(st.tiles_rejected, 2);
+    EXPECT_EQ(st.tiles_loaded, 148);
+    EXPECT_GT(st.cells_computed, 0);
+  }
+  {
+    const TerrainMap other = t.tiled(folder, 0, /*identity=*/43);
+    EXPECT_EQ(compare_cells(full, other, half, 1), 0);
+    EXPECT_EQ(other.tiles()->stats().tiles_loaded, 0);
+    EXPECT_EQ(other.tiles()->stats().tiles_rejected, 150);
+  }
+}
+
+TEST(TiledMap, ATinyMemoryBudgetEvictsAndKeepsTheValues) {
+  test::TempDir dir;
+  const Terrain t;
+  const TerrainMap full = t.full();
+  // About three tiles' worth: most fetches evict.
+  const std::size_t budget = 3 * 8 * 8 * 3 * (sizeof(CellValue) + 3);
+  const TerrainMap tiled = t.tiled(dir.file("tiles"), budget);
+  EXPECT_EQ(compare_cells(full, tiled, all_cells(t.spec), 3), 0);
+  const TileStats st = tiled.tiles()->stats();
+  EXPECT_GT(st.tiles_evicted, 100);
+  EXPECT_LE(st.peak_resident_bytes, budget + 8 * 8 * 3 * (sizeof(CellValue) + 3));
+  EXPECT_GT(st.tiles_loaded, 0);  // evicted tiles come back from their files
+  // Without a folder, evicted cells are simply computed again.
+  const TerrainMap memory_only = t.tiled("", budget);
+  EXPECT_EQ(compare_cells(full, memory_only, all_cells(t.spec), 2), 0);
+  EXPECT_GT(memory_only.tiles()->stats().cells_computed, t.spec.cell_count());
+}
+
+TEST(TiledMap, PrebuildWritesEveryCell) {
+  test::TempDir dir;
+  const Terrain t;
+  const TerrainMap full = t.full();
+  {
+    const TerrainMap tiled = t.tiled(dir.file("tiles"));
+    tiled.tiles()->prebuild(2, false);
+    EXPECT_EQ(tiled.tiles()->stats().cells_computed, t.spec.cell_count());
+    EXPECT_EQ(tiled.tiles()->stats().tiles_written, 150);
+  }
+  const TerrainMap again = t.tiled(dir.file("tiles"));
+  EXPECT_EQ(compare_cells(full, again, all_cells(t.spec), 2), 0);
+  EXPECT_EQ(again.tiles()->stats().cells_computed, 0);
+}
+
+TEST(TiledMap, FractionsAreEstimatedFromSampledColumns) {
+  const Terrain t;
+  const auto exact = t.full().fractions();
+  const auto estimate = t.tiled("").fractions();
+  EXPECT_EQ(exact.sampled_columns, 0);
+  EXPECT_EQ(estimate.sampled_columns, 40 * 40);  // a small map: every column
+  EXPECT_NEAR(estimate.unknown, exact.unknown, 1e-12);
+  EXPECT_NEAR(estimate.ground_columns, exact.ground_columns, 1e-12);
+  EXPECT_NEAR(estimate.free_columns, exact.free_columns, 1e-12);
+}
+
+}  // namespace
+}  // namespace uneven::mapping
