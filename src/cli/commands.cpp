@@ -133,11 +133,11 @@ int run_map(const CommonOptions& common, const MapOptions& o) {
     const mapping::TileStats st = map.tiles()->stats();
     std::printf(
         "tiles        %d x %d x %d in %.1f s: %lld cells fitted, %lld tiles read back, "
-        "%lld damaged and recomputed, %lld written -> %s\n",
+        "%lld damaged records skipped, %lld tiles saved -> %s\n",
         map.tiles()->tiles_x(), map.tiles()->tiles_y(), map.tiles()->yaw_bands(),
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
         static_cast<long long>(st.cells_computed), static_cast<long long>(st.tiles_loaded),
-        static_cast<long long>(st.tiles_rejected), static_cast<long long>(st.tiles_written),
+        static_cast<long long>(st.records_rejected), static_cast<long long>(st.tiles_written),
         map.tiles()->options().folder.c_str());
   }
   if (!o.query.empty()) {

@@ -165,13 +165,13 @@ std::vector<CacheEntry> list_caches(const std::string& folder) {
     c.path = e.path().string();
     c.age_days = age_days(e.path());
     if (e.is_directory(ec) && e.path().extension() == ".tiles") {
-      // A tiled map's folder: one file per tile computed so far.
-      std::size_t tiles = 0;
+      // A tiled map's folder: one file per chunk of tiles with saved cells.
+      std::size_t chunks = 0;
       for (const auto& t : fs::directory_iterator(e.path(), ec)) {
         c.bytes += t.file_size(ec);
-        tiles += t.path().extension() == ".tile";
+        chunks += t.path().extension() == ".chunk";
       }
-      c.summary = "tiled map, " + std::to_string(tiles) + " tiles computed";
+      c.summary = "tiled map, " + std::to_string(chunks) + " chunk files of saved tiles";
     } else if (e.is_regular_file(ec) && e.path().extension() == ".map") {
       c.bytes = e.file_size(ec);
       c.summary = describe_cache(c.path);
@@ -442,7 +442,7 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config
     std::error_code ec;
     if (options.rebuild) fs::remove_all(rep.cache_path, ec);
     for (const auto& e : fs::directory_iterator(rep.cache_path, ec))
-      rep.tiles_on_disk += e.path().extension() == ".tile";
+      rep.tiles_on_disk += e.path().extension() == ".chunk";
     if (options.no_rebuild && rep.tiles_on_disk == 0)
       throw InputError(rep.cache_path + ": no tile files of this map (--no-rebuild given)");
     // Its time is its last use, as for a whole-map cache.

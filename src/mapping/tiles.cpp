@@ -31,28 +31,26 @@ namespace fs = std::filesystem;
 namespace uneven::mapping {
 namespace {
 
-constexpr char kTileMagic[8] = {'U', 'N', 'E', 'V', 'T', 'I', 'L', 'E'};
-constexpr std::size_t kTileHeader = 64;  // cells start here
+constexpr std::uint32_t kRecordMagic = 0x33525455u;  // "UTR3", little-endian
 
-/// The fixed header of a tile file (little-endian, padded to kTileHeader bytes). After it: a bit
-/// per cell (1 = computed; a planner reads a few cells of each tile, so files hold only those),
-/// the computed cells' values in cell order (16 bytes each), their flag bytes, and the XXH3 of
-/// everything before.
-struct TileHeader {
-  char magic[8];
-  std::uint32_t version;
-  std::uint32_t reserved;
+/// The fixed head of a record in a chunk file (little-endian). After it: a bit per cell of the
+/// tile (1 = computed), the computed cells' values in cell order (16 bytes each), their flag
+/// bytes, and the XXH3 of the record before it.
+struct RecordHead {
+  std::uint32_t magic;
+  std::uint32_t bytes;  ///< the whole record, hash included
   std::uint64_t identity;
-  std::int32_t tile_cells, tile_yaws, bx, by, band, w, h, d;
+  std::int32_t version, tile_cells, tile_yaws, bx, by, band, w, h, d;
+  std::int32_t reserved;
 };
-static_assert(sizeof(TileHeader) <= kTileHeader, "tile header too large");
+static_assert(sizeof(RecordHead) == 56, "record head layout");
 static_assert(sizeof(std::atomic<std::uint8_t>) == 1 &&
                   std::atomic<std::uint8_t>::is_always_lock_free,
               "cell states are single lock-free bytes");
 
 std::size_t bitmap_bytes(std::size_t n) { return (n + 7) / 8; }
-std::size_t file_size_for(std::size_t n, std::size_t computed) {
-  return kTileHeader + bitmap_bytes(n) + computed * (sizeof(CellValue) + 1) + 8;
+std::size_t record_bytes(std::size_t n, std::size_t computed) {
+  return sizeof(RecordHead) + bitmap_bytes(n) + computed * (sizeof(CellValue) + 1) + 8;
 }
 
 std::atomic<std::uint64_t> g_next_serial{1};
@@ -85,6 +83,7 @@ TileStore::TileStore(const std::vector<Point3>& points, const GridSpec& spec,
   nbx_ = (spec_.nx + options_.tile_cells - 1) / options_.tile_cells;
   nby_ = (spec_.ny + options_.tile_cells - 1) / options_.tile_cells;
   nbands_ = (spec_.nyaw + options_.tile_yaws - 1) / options_.tile_yaws;
+  chunk_tiles_ = std::max(1, kChunkCells / options_.tile_cells);
   // The same buckets as the full build (builder.cpp): the gathered candidates, and so the
   // floating-point sums, come in the same order.
   index_ = std::make_unique<PointIndex>(points, std::max(0.05, 0.5 * m_.ellipsoid[0]));
@@ -99,15 +98,15 @@ TileStore::~TileStore() {
   }
 }
 
-std::string TileStore::tile_path(int bx, int by, int band) const {
-  return options_.folder + "/" + std::to_string(bx) + "_" + std::to_string(by) + "_" +
-         std::to_string(band) + ".tile";
+std::string TileStore::chunk_path(int bx, int by) const {
+  return options_.folder + "/" + std::to_string(bx / chunk_tiles_) + "_" +
+         std::to_string(by / chunk_tiles_) + ".chunk";
 }
 
 const Tile& TileStore::cell_at(int ix, int iy, int k, std::size_t& i) const {
   const int bx = ix / options_.tile_cells, by = iy / options_.tile_cells;
   const int band = k / options_.tile_yaws;
-  const std::int64_t key = (static_cast<std::int64_t>(bx) * nby_ + by) * nbands_ + band;
+  const std::int64_t key = tile_key(bx, by, band);
   Handle& h = t_handles[static_cast<std::size_t>(key * 0x9E3779B97F4A7C15ull >> 58) % kHandles];
   if (h.serial != serial_ || h.key != key) {
     h.hold = fetch(bx, by, band);
@@ -150,23 +149,67 @@ void TileStore::fit_column(int ix, int iy, CellValue* cells, std::uint8_t* flags
 }
 
 std::shared_ptr<Tile> TileStore::fetch(int bx, int by, int band) const {
-  const std::int64_t key = (static_cast<std::int64_t>(bx) * nby_ + by) * nbands_ + band;
+  const std::int64_t key = tile_key(bx, by, band);
+  const std::int64_t ck = chunk_key(bx, by);
+  const bool files = !options_.folder.empty();
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     const auto it = tiles_.find(key);
-    if (it == tiles_.end()) break;
-    if (it->second.tile) {
-      lru_.splice(lru_.begin(), lru_, it->second.lru);
-      return it->second.tile;
+    if (it != tiles_.end()) {
+      if (it->second.tile) {
+        lru_.splice(lru_.begin(), lru_, it->second.lru);
+        return it->second.tile;
+      }
+      ready_.wait(lock);  // another thread is reading it
+      continue;
     }
-    ready_.wait(lock);  // another thread is reading its file
+    if (!files) break;
+    Chunk& chunk = chunks_[ck];
+    if (chunk.state == Chunk::kRead) break;
+    if (chunk.state == Chunk::kReading) {
+      ready_.wait(lock);
+      continue;
+    }
+    // The first tile of a chunk indexes the chunk file's valid records, once per run.
+    chunk.state = Chunk::kReading;
+    lock.unlock();
+    RecordIndex found;
+    try {
+      found = index_chunk(bx, by);
+    } catch (...) {
+      lock.lock();
+      chunks_[ck].state = Chunk::kUnread;
+      ready_.notify_all();
+      throw;
+    }
+    lock.lock();
+    Chunk& read = chunks_[ck];
+    // Records this process appended while the file was indexed may be in both lists.
+    for (auto& [k, refs] : found) {
+      auto& all = read.records[k];
+      all.insert(all.end(), refs.begin(), refs.end());
+      std::sort(all.begin(), all.end());
+      all.erase(std::unique(all.begin(), all.end()), all.end());
+    }
+    read.state = Chunk::kRead;
+    ready_.notify_all();
+  }
+  std::vector<RecordRef> refs;
+  if (files) {
+    const auto& records = chunks_[ck].records;
+    const auto r = records.find(key);
+    if (r != records.end()) refs = r->second;
   }
   tiles_[key];  // reserved: others wait for it
   lock.unlock();
   std::shared_ptr<Tile> tile;
   try {
-    if (!options_.folder.empty()) tile = load(bx, by, band);
-    if (!tile) tile = allocate(bx, by, band);
+    if (!refs.empty()) tile = load_tile(bx, by, band, refs);
+    if (!tile) {
+      tile = allocate(bx, by, band);
+      std::lock_guard<std::mutex> relock(mutex_);
+      ++stats_.tiles_created;
+    }
   } catch (...) {
     lock.lock();
     tiles_.erase(key);
@@ -174,16 +217,26 @@ std::shared_ptr<Tile> TileStore::fetch(int bx, int by, int band) const {
     throw;
   }
   lock.lock();
-  if (tile->dirty) ++stats_.tiles_created;  // (a fresh tile is marked dirty by allocate)
-  tile->dirty = false;
+  tiles_.erase(key);
+  std::vector<std::shared_ptr<Tile>> leaving = insert(key, tile);
+  ready_.notify_all();
+  lock.unlock();
+  for (const auto& t : leaving)
+    if (t->dirty) write(*t);
+  return tile;
+}
+
+std::vector<std::shared_ptr<Tile>> TileStore::insert(std::int64_t key,
+                                                     std::shared_ptr<Tile> tile) const {
+  std::vector<std::shared_ptr<Tile>> leaving;
+  if (tiles_.count(key)) return leaving;  // already resident (read with its chunk)
   Slot& slot = tiles_[key];
-  slot.tile = tile;
-  lru_.push_front(key);
-  slot.lru = lru_.begin();
   stats_.resident_bytes += tile->memory_bytes();
   stats_.peak_resident_bytes = std::max(stats_.peak_resident_bytes, stats_.resident_bytes);
-  // Over the budget: the least recently fetched leave (never the one just fetched).
-  std::vector<std::shared_ptr<Tile>> leaving;
+  slot.tile = std::move(tile);
+  lru_.push_front(key);
+  slot.lru = lru_.begin();
+  // Over the budget: the least recently fetched leave (never the one just inserted).
   while (options_.memory_bytes > 0 && stats_.resident_bytes > options_.memory_bytes &&
          lru_.size() > 1) {
     const std::int64_t old = lru_.back();
@@ -194,12 +247,7 @@ std::shared_ptr<Tile> TileStore::fetch(int bx, int by, int band) const {
     tiles_.erase(it);
     ++stats_.tiles_evicted;
   }
-  ready_.notify_all();
-  lock.unlock();
-  if (!options_.folder.empty())
-    for (const auto& t : leaving)
-      if (t->dirty) write(*t);
-  return tile;
+  return leaving;
 }
 
 std::shared_ptr<Tile> TileStore::allocate(int bx, int by, int band) const {
@@ -225,100 +273,170 @@ std::shared_ptr<Tile> TileStore::allocate(int bx, int by, int band) const {
   for (std::size_t j = 0; j < n; ++j) new (states + j) std::atomic<std::uint8_t>(0);
   t.state = reinterpret_cast<std::atomic<std::uint8_t>*>(states);
   t.owner = std::shared_ptr<void>(block, block.get());
-  t.dirty = true;  // tells fetch that it is new
   return tile;
 }
 
-std::shared_ptr<Tile> TileStore::load(int bx, int by, int band) const {
-  const std::string path = tile_path(bx, by, band);
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return nullptr;  // not written yet
-  auto reject = [&](const std::string& why) -> std::shared_ptr<Tile> {
-    bool first = false;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      first = stats_.tiles_rejected++ == 0;
-    }
-    if (first)
-      log::warn(path + ": " + why + "; computing its cells again (further damaged tiles of " +
-                options_.folder + " are only counted)");
-    return nullptr;
-  };
-  struct stat st {};
-  const std::size_t size = ::fstat(fd, &st) == 0 ? static_cast<std::size_t>(st.st_size) : 0;
-  void* mapped =
-      size >= kTileHeader + 8 ? ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0) : MAP_FAILED;
+namespace {
+
+/// What a valid record holds, or why it is not one. `n` is the tile's cell count.
+struct RecordView {
+  std::string problem;
+  const unsigned char* bits = nullptr;
+  const unsigned char* values = nullptr;
+  const unsigned char* flags = nullptr;
+};
+
+}  // namespace
+
+TileStore::RecordIndex TileStore::index_chunk(int bx, int by) const {
+  RecordIndex out;
+  const std::string path = chunk_path(bx, by);
+  // The size is taken between this process's appends, so it ends on a whole record; a torn last
+  // record can then only be another process's append in progress (or a killed one's).
+  int fd = -1;
+  std::size_t size = 0;
+  {
+    std::lock_guard<std::mutex> lock(append_);
+    fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat st {};
+    if (fd >= 0 && ::fstat(fd, &st) == 0) size = static_cast<std::size_t>(st.st_size);
+  }
+  if (fd < 0) return out;  // nothing saved yet
+  void* mapped = size > 0 ? ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0) : MAP_FAILED;
   ::close(fd);
-  if (mapped == MAP_FAILED)
-    return reject(size < kTileHeader + 8 ? "truncated tile file" : "tile file cannot be mapped");
+  if (mapped == MAP_FAILED) return out;
   const std::unique_ptr<void, std::function<void(void*)>> unmap(
       mapped, [size](void* q) { ::munmap(q, size); });
   const auto* base = static_cast<const unsigned char*>(mapped);
-  TileHeader hd;
-  std::memcpy(&hd, base, sizeof hd);
-  if (std::memcmp(hd.magic, kTileMagic, 8) != 0) return reject("not an uneven tile file");
-  if (hd.version != kTileFormatVersion)
-    return reject("tile format version " + std::to_string(hd.version) + ", expected " +
-                  std::to_string(kTileFormatVersion));
-  if (hd.identity != options_.identity) return reject("tile of another map (identity differs)");
-  std::shared_ptr<Tile> tile = allocate(bx, by, band);
-  Tile& t = *tile;
-  if (hd.tile_cells != options_.tile_cells || hd.tile_yaws != options_.tile_yaws || hd.bx != bx ||
-      hd.by != by || hd.band != band || hd.w != t.w || hd.h != t.h || hd.d != t.d)
-    return reject("tile header does not match its place in the map");
-  const std::size_t n = t.cell_count();
-  const unsigned char* bits = base + kTileHeader;
-  if (size < file_size_for(n, 0)) return reject("truncated tile file");
-  std::size_t computed = 0;
-  for (std::size_t j = 0; j < bitmap_bytes(n); ++j) computed += __builtin_popcount(bits[j]);
-  if (size != file_size_for(n, computed))
-    return reject("tile file has " + std::to_string(size) + " bytes, expected " +
-                  std::to_string(file_size_for(n, computed)));
-  std::uint64_t sum = 0;
-  std::memcpy(&sum, base + size - 8, 8);
-  if (hash_bytes(base, size - 8) != sum) return reject("tile checksum mismatch");
-  const unsigned char* values = bits + bitmap_bytes(n);
-  const unsigned char* flags = values + computed * sizeof(CellValue);
-  for (std::size_t j = 0; j < computed; ++j)
-    if (flags[j] > kUnknown) return reject("bad cell flag in tile");
-  std::size_t next = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    if (!(bits[j / 8] >> (j % 8) & 1)) continue;
-    std::memcpy(&t.cells[j], values + next * sizeof(CellValue), sizeof(CellValue));
-    t.flags[j] = flags[next++];
-    t.occupancy[j] = options_.blocked && options_.blocked(t.cells[j], t.flags[j]) ? 1 : 0;
-    t.state[j].store(1, std::memory_order_relaxed);
+  const int cbx = bx / chunk_tiles_, cby = by / chunk_tiles_;
+  std::int64_t rejected = 0;
+  std::string first_problem;
+  std::size_t pos = 0;
+  while (pos + sizeof(RecordHead) + 8 <= size) {
+    RecordHead hd;
+    std::memcpy(&hd, base + pos, sizeof hd);
+    if (hd.magic == kRecordMagic && hd.bytes >= sizeof(RecordHead) + 8 && hd.bytes > size - pos)
+      break;  // the file ends inside it: an append in progress, or a killed writer's last one
+    const std::string problem =
+        hd.magic != kRecordMagic ? "not a tile record" : check_record(base + pos, cbx, cby);
+    if (problem.empty()) {
+      out[tile_key(hd.bx, hd.by, hd.band)].push_back({pos, hd.bytes});
+      pos += hd.bytes;
+      continue;
+    }
+    // A bad record: count it and resume at the next record head (a killed writer's torn
+    // record is followed by the records of later runs).
+    ++rejected;
+    if (first_problem.empty()) first_problem = problem;
+    std::size_t next = pos + 1;
+    while (next + 4 <= size) {
+      std::uint32_t m = 0;
+      std::memcpy(&m, base + next, 4);
+      if (m == kRecordMagic) break;
+      ++next;
+    }
+    pos = next + 4 <= size ? next : size;
   }
-  t.dirty = false;
-  std::lock_guard<std::mutex> lock(mutex_);
-  ++stats_.tiles_loaded;
-  return tile;
+  bool warn = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.chunks_read;
+    warn = rejected > 0 && stats_.records_rejected == 0;
+    stats_.records_rejected += rejected;
+  }
+  if (warn)
+    log::warn(path + ": " + first_problem +
+              "; its cells are computed again (further bad "
+              "records of " +
+              options_.folder + " are only counted)");
+  return out;
 }
 
-void TileStore::write(const Tile& t) const {
-  std::error_code ec;
-  fs::create_directories(options_.folder, ec);
-  const std::string path = tile_path(t.bx, t.by, t.band);
+std::string TileStore::check_record(const unsigned char* rec, int cbx, int cby) const {
+  RecordHead hd;
+  std::memcpy(&hd, rec, sizeof hd);
+  if (hd.bytes < sizeof(RecordHead) + 8) return "bad record size";
+  std::uint64_t sum = 0;
+  std::memcpy(&sum, rec + hd.bytes - 8, 8);
+  if (hash_bytes(rec, hd.bytes - 8) != sum) return "record checksum mismatch";
+  if (hd.version != static_cast<std::int32_t>(kTileFormatVersion) ||
+      hd.identity != options_.identity)
+    return "record of another map or format (identity or version differs)";
+  if (hd.tile_cells != options_.tile_cells || hd.tile_yaws != options_.tile_yaws || hd.bx < 0 ||
+      hd.by < 0 || hd.bx >= nbx_ || hd.by >= nby_ || hd.band < 0 || hd.band >= nbands_ ||
+      hd.bx / chunk_tiles_ != cbx || hd.by / chunk_tiles_ != cby)
+    return "record does not belong to this chunk";
+  const int w = std::min(options_.tile_cells, spec_.nx - hd.bx * options_.tile_cells);
+  const int h = std::min(options_.tile_cells, spec_.ny - hd.by * options_.tile_cells);
+  const int d = std::min(options_.tile_yaws, spec_.nyaw - hd.band * options_.tile_yaws);
+  if (hd.w != w || hd.h != h || hd.d != d) return "record of another grid";
+  const std::size_t n = static_cast<std::size_t>(w) * h * d;
+  const unsigned char* bits = rec + sizeof(RecordHead);
+  std::size_t computed = 0;
+  for (std::size_t j = 0; j < bitmap_bytes(n); ++j) computed += __builtin_popcount(bits[j]);
+  if (record_bytes(n, computed) != hd.bytes) return "record size does not match its cells";
+  const unsigned char* flags = bits + bitmap_bytes(n) + computed * sizeof(CellValue);
+  for (std::size_t q = 0; q < computed; ++q)
+    if (flags[q] > kUnknown) return "bad cell flag";
+  return "";
+}
+
+std::shared_ptr<Tile> TileStore::load_tile(int bx, int by, int band,
+                                           const std::vector<RecordRef>& refs) const {
+  const std::string path = chunk_path(bx, by);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return nullptr;
+  std::shared_ptr<Tile> t;
+  std::vector<unsigned char> rec;
+  std::int64_t bad = 0;
+  for (const RecordRef& r : refs) {
+    rec.resize(r.bytes);
+    if (::pread(fd, rec.data(), r.bytes, static_cast<off_t>(r.offset)) !=
+            static_cast<ssize_t>(r.bytes) ||
+        !check_record(rec.data(), bx / chunk_tiles_, by / chunk_tiles_).empty()) {
+      ++bad;  // changed since it was indexed (another process rewrote the folder)
+      continue;
+    }
+    if (!t) t = allocate(bx, by, band);
+    const std::size_t n = t->cell_count();
+    const unsigned char* bits = rec.data() + sizeof(RecordHead);
+    const unsigned char* values = bits + bitmap_bytes(n);
+    std::size_t computed = 0;
+    for (std::size_t j = 0; j < bitmap_bytes(n); ++j) computed += __builtin_popcount(bits[j]);
+    const unsigned char* flags = values + computed * sizeof(CellValue);
+    std::size_t q = 0;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!(bits[j / 8] >> (j % 8) & 1)) continue;
+      if (t->state[j].load(std::memory_order_relaxed) != 1) {
+        std::memcpy(&t->cells[j], values + q * sizeof(CellValue), sizeof(CellValue));
+        t->flags[j] = flags[q];
+        t->occupancy[j] = options_.blocked && options_.blocked(t->cells[j], t->flags[j]) ? 1 : 0;
+        t->state[j].store(1, std::memory_order_relaxed);
+      }
+      ++q;
+    }
+  }
+  ::close(fd);
+  std::lock_guard<std::mutex> lock(mutex_);
+  stats_.records_rejected += bad;
+  if (t) ++stats_.tiles_loaded;
+  return t;
+}
+
+bool TileStore::write(const Tile& t) const {
   t.dirty.store(false, std::memory_order_relaxed);  // cells computed from here on mark it again
   const std::size_t n = t.cell_count();
   // A snapshot: computed cells never change; cells being computed are saved as not computed.
   std::vector<std::size_t> done;
   for (std::size_t j = 0; j < n; ++j)
     if (t.state[j].load(std::memory_order_acquire) == 1) done.push_back(j);
-  std::vector<unsigned char> data(file_size_for(n, done.size()) - 8, 0);
-  unsigned char* bits = data.data() + kTileHeader;
-  unsigned char* values = bits + bitmap_bytes(n);
-  unsigned char* flags = values + done.size() * sizeof(CellValue);
-  for (std::size_t q = 0; q < done.size(); ++q) {
-    const std::size_t j = done[q];
-    bits[j / 8] = static_cast<unsigned char>(bits[j / 8] | 1u << (j % 8));
-    std::memcpy(values + q * sizeof(CellValue), &t.cells[j], sizeof(CellValue));
-    flags[q] = t.flags[j];
-  }
-  TileHeader hd{};
-  std::memcpy(hd.magic, kTileMagic, 8);
-  hd.version = kTileFormatVersion;
+  if (done.empty()) return false;
+  std::vector<unsigned char> record(record_bytes(n, done.size()), 0);
+  RecordHead hd{};
+  hd.magic = kRecordMagic;
+  hd.bytes = static_cast<std::uint32_t>(record.size());
   hd.identity = options_.identity;
+  hd.version = static_cast<std::int32_t>(kTileFormatVersion);
   hd.tile_cells = options_.tile_cells;
   hd.tile_yaws = options_.tile_yaws;
   hd.bx = t.bx;
@@ -327,37 +445,64 @@ void TileStore::write(const Tile& t) const {
   hd.w = t.w;
   hd.h = t.h;
   hd.d = t.d;
-  std::memcpy(data.data(), &hd, sizeof hd);
-  const std::uint64_t digest = hash_bytes(data.data(), data.size());
-  // A unique temporary name per process and thread, renamed into place when complete: a killed
-  // run leaves at most a temporary file, never a damaged tile. No fsync: a tile lost to a power
-  // cut fails its checksum and is computed again.
-  thread_local std::mt19937_64 rng(std::random_device{}());
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + hex64(rng());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  bool ok = f != nullptr;
-  int error = ok ? 0 : errno;
-  if (ok) {
-    ok = std::fwrite(data.data(), 1, data.size(), f) == data.size() &&
-         std::fwrite(&digest, 8, 1, f) == 1;
-    if (!ok) error = errno;
-    ok = std::fclose(f) == 0 && ok;
-    if (ok) {
-      fs::rename(tmp, path, ec);
-      ok = !ec;
-      if (!ok) error = ec.value();
+  std::memcpy(record.data(), &hd, sizeof hd);
+  unsigned char* bits = record.data() + sizeof hd;
+  unsigned char* values = bits + bitmap_bytes(n);
+  unsigned char* flags = values + done.size() * sizeof(CellValue);
+  for (std::size_t q = 0; q < done.size(); ++q) {
+    const std::size_t j = done[q];
+    bits[j / 8] = static_cast<unsigned char>(bits[j / 8] | 1u << (j % 8));
+    std::memcpy(values + q * sizeof(CellValue), &t.cells[j], sizeof(CellValue));
+    flags[q] = t.flags[j];
+  }
+  const std::uint64_t digest = hash_bytes(record.data(), record.size() - 8);
+  std::memcpy(record.data() + record.size() - 8, &digest, 8);
+
+  // One write() with O_APPEND: readers see whole records or a torn last one, which they skip.
+  // No fsync: a record lost to a power cut fails its checksum and its cells are fitted again.
+  const std::string path = chunk_path(t.bx, t.by);
+  int error = 0;
+  bool ok = false;
+  RecordRef written{0, 0};
+  {
+    std::lock_guard<std::mutex> lock(append_);
+    std::error_code ec;
+    fs::create_directories(options_.folder, ec);
+    const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+      error = errno;
+    } else {
+      const ssize_t w = ::write(fd, record.data(), record.size());
+      if (w == static_cast<ssize_t>(record.size()))
+        ok = true;
+      else
+        error = w < 0 ? errno : ENOSPC;
+      // After an append the offset is the end of this record, whoever else appends.
+      const off_t end = ok ? ::lseek(fd, 0, SEEK_CUR) : -1;
+      if (end >= static_cast<off_t>(record.size()))
+        written = {static_cast<std::uint64_t>(end) - record.size(),
+                   static_cast<std::uint32_t>(record.size())};
+      if (::close(fd) != 0 && ok) {
+        ok = false;
+        error = errno;
+      }
     }
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (ok) {
     ++stats_.tiles_written;
-    return;
+    // A tile that leaves memory is found again by its record (a chunk not indexed yet will find
+    // it when it is).
+    Chunk& chunk = chunks_[chunk_key(t.bx, t.by)];
+    if (chunk.state != Chunk::kUnread && written.bytes > 0)
+      chunk.records[tile_key(t.bx, t.by, t.band)].push_back(written);
+    return true;
   }
-  std::remove(tmp.c_str());
   ++stats_.write_failures;
   if (!warned_write_.exchange(true))
-    log::warn(options_.folder + ": cannot write tile files (" + std::strerror(error) +
-              "); this run keeps its tiles in memory and later runs compute them again");
+    log::warn(options_.folder + ": cannot save tiles (" + std::strerror(error) +
+              "); this run keeps its tiles in memory and later runs fit them again");
+  return false;
 }
 
 void TileStore::flush() const {
@@ -368,34 +513,42 @@ void TileStore::flush() const {
     for (const auto& [key, slot] : tiles_)
       if (slot.tile && slot.tile->dirty) resident.push_back(slot.tile);
   }
+  // In file order, so that each chunk file is appended in one run of writes.
+  std::sort(resident.begin(), resident.end(), [this](const auto& a, const auto& b) {
+    return std::make_pair(chunk_key(a->bx, a->by), tile_key(a->bx, a->by, a->band)) <
+           std::make_pair(chunk_key(b->bx, b->by), tile_key(b->bx, b->by, b->band));
+  });
   for (const auto& t : resident) write(*t);
 }
 
 void TileStore::prebuild(int jobs, bool progress) const {
   if (options_.folder.empty()) throw RunError("prebuilding tiles needs a tile folder");
-  const std::int64_t total = static_cast<std::int64_t>(nbx_) * nby_ * nbands_;
+  const int ncx = (nbx_ + chunk_tiles_ - 1) / chunk_tiles_,
+            ncy = (nby_ + chunk_tiles_ - 1) / chunk_tiles_;
+  const std::int64_t total = static_cast<std::int64_t>(ncx) * ncy;
   std::unique_ptr<Progress> bar;
-  if (progress) bar = std::make_unique<Progress>("tiles", total);
+  if (progress) bar = std::make_unique<Progress>("tile chunks", total);
   tbb::task_arena arena(resolve_jobs(jobs));
   arena.execute([&] {
-    tbb::parallel_for(std::int64_t(0), total, [&](std::int64_t key) {
-      const int band = static_cast<int>(key % nbands_);
-      const int by = static_cast<int>(key / nbands_ % nby_);
-      const int bx = static_cast<int>(key / nbands_ / nby_);
-      std::shared_ptr<Tile> t = load(bx, by, band);
-      if (!t) {
-        t = allocate(bx, by, band);
-        std::lock_guard<std::mutex> lock(mutex_);
-        ++stats_.tiles_created;
-      }
-      // Column by column, each gathered once for its band.
-      for (int ix = t->x0; ix < t->x0 + t->w; ++ix)
-        for (int iy = t->y0; iy < t->y0 + t->h; ++iy)
-          for (int k = t->k0; k < t->k0 + t->d; ++k) {
-            const std::size_t i = t->local(ix, iy, k);
-            if (t->state[i].load(std::memory_order_acquire) != 1) compute_cell(*t, ix, iy, k, i);
+    tbb::parallel_for(std::int64_t(0), total, [&](std::int64_t c) {
+      const int cx = static_cast<int>(c / ncy), cy = static_cast<int>(c % ncy);
+      const RecordIndex saved = index_chunk(cx * chunk_tiles_, cy * chunk_tiles_);
+      for (int bx = cx * chunk_tiles_; bx < std::min(nbx_, (cx + 1) * chunk_tiles_); ++bx)
+        for (int by = cy * chunk_tiles_; by < std::min(nby_, (cy + 1) * chunk_tiles_); ++by)
+          for (int band = 0; band < nbands_; ++band) {
+            const auto it = saved.find(tile_key(bx, by, band));
+            std::shared_ptr<Tile> t;
+            if (it != saved.end()) t = load_tile(bx, by, band, it->second);
+            if (!t) t = allocate(bx, by, band);
+            for (int ix = t->x0; ix < t->x0 + t->w; ++ix)
+              for (int iy = t->y0; iy < t->y0 + t->h; ++iy)
+                for (int k = t->k0; k < t->k0 + t->d; ++k) {
+                  const std::size_t i = t->local(ix, iy, k);
+                  if (t->state[i].load(std::memory_order_acquire) != 1)
+                    compute_cell(*t, ix, iy, k, i);
+                }
+            if (t->dirty) write(*t);
           }
-      if (t->dirty) write(*t);
       if (bar) bar->advance();
     });
   });

@@ -103,8 +103,8 @@ std::vector<std::string> World::describe() const {
   if (rep.tiled)
     lines.push_back(printf_text(
         "tiled        %.0f MB as a whole grid > mapping.memory_mb %g: cells fitted as the "
-        "planner reads them, in tiles of %d x %d xy x %d yaw cells (%d x %d x %d); %zu tiles "
-        "on disk",
+        "planner reads them, in tiles of %d x %d xy x %d yaw cells (%d x %d x %d); %zu chunk "
+        "files of saved tiles",
         static_cast<double>(g.cell_count()) * (sizeof(mapping::CellValue) + 2) / 1048576.0,
         mapping_.memory_mb, rep.tile_cells, rep.tile_cells, rep.tile_yaws, map_->tiles()->tiles_x(),
         map_->tiles()->tiles_y(), map_->tiles()->yaw_bands(), rep.tiles_on_disk));

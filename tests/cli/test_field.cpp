@@ -2,8 +2,11 @@
 // queries as the whole map does, and its tile files survive a killed run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "test_support.hpp"
 
@@ -55,7 +58,7 @@ TEST(FieldMap, ATiledMapAnswersAsTheWholeOneAndSurvivesAKilledPrebuild) {
   }
   const RunResult prebuild = run_uneven(tiled_args + "--prebuild-tiles");
   ASSERT_EQ(prebuild.status, 0) << prebuild.err;
-  EXPECT_NE(prebuild.out.find(" 0 damaged and recomputed"), std::string::npos) << prebuild.out;
+  EXPECT_NE(prebuild.out.find(" 0 damaged records skipped"), std::string::npos) << prebuild.out;
   EXPECT_EQ(prebuild.err.find("[warn"), std::string::npos) << prebuild.err;
 
   // Read back from the files: the same answers, and no cell fitted again.
@@ -77,6 +80,60 @@ TEST(FieldMap, ATiledMapAnswersAsTheWholeOneAndSurvivesAKilledPrebuild) {
   const RunResult fits = run_uneven(base + "--prebuild-tiles");
   EXPECT_EQ(fits.status, 2);
   EXPECT_NE(fits.err.find("fits mapping.memory_mb"), std::string::npos) << fits.err;
+}
+
+/// The rows of runs.csv without the timing columns (and the free-text message), sorted.
+std::vector<std::string> untimed_rows(const std::string& path) {
+  std::istringstream in(read_text(path));
+  std::string line;
+  std::getline(in, line);
+  std::vector<bool> keep;
+  {
+    std::istringstream h(line);
+    std::string name;
+    while (std::getline(h, name, ','))
+      keep.push_back(name.find("_ms") == std::string::npos && name != "message");
+  }
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) {
+    std::istringstream r(line);
+    std::string field, kept;
+    for (std::size_t i = 0; i < keep.size() && std::getline(r, field, ','); ++i)
+      if (keep[i]) kept += field + ",";
+    rows.push_back(kept);
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+TEST(FieldMap, PlansOnATiledMapAreThoseOfTheWholeMap) {
+  TempDir t;
+  const std::string cloud = t.file("hills.pcd");
+  ASSERT_EQ(run_uneven("scene generate --kind hills --size 10 --density 300 --out '" + cloud + "'")
+                .status,
+            0);
+  // Pairs from a file (random ones are drawn differently on a tiled map, whose regions are not
+  // labelled), the same for both runs.
+  write_text(t.file("pairs.csv"),
+             "sx,sy,syaw,gx,gy,gyaw\n1.825,-4.525,-2.0977,-3.975,1.175,0.5736\n0.425,0.525,2.5954,"
+             "-2.625,1.725,-3.0132\n-2.425,4.575,1.8378,4.725,3.225,-0.0405\n-1.525,-0.325,-1.7941,"
+             "-4.725,4.075,-2.654\n2.825,-0.725,-1.5388,-1.825,1.275,-0.853\n1.325,-4.675,0.2789,"
+             "-4.725,1.275,0.8348\n");
+  write_text(t.file("s.yaml"), "name: s\nterrain: hills.pcd\npairs:\n  file: pairs.csv\n");
+  const std::string base =
+      "bench '" + t.file("s.yaml") + "' --jobs 2 --set mapping.cache_dir='" + t.file("c") + "' ";
+  const RunResult whole = run_uneven(base + "--out '" + t.file("whole") + "'");
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  const RunResult tiled =
+      run_uneven(base + "--set mapping.memory_mb=2 --out '" + t.file("tiled") + "'");
+  ASSERT_EQ(tiled.status, 0) << tiled.err;
+  EXPECT_NE(tiled.out.find("cells fitted"), std::string::npos) << tiled.out;
+  const auto a = untimed_rows(t.file("whole/runs.csv"));
+  const auto b = untimed_rows(t.file("tiled/runs.csv"));
+  ASSERT_EQ(a.size(), 6u);
+  EXPECT_EQ(a, b);
+  // Not all failures: the comparison covers real trajectories.
+  EXPECT_NE(read_text(t.file("whole/runs.csv")).find(",ok,"), std::string::npos);
 }
 
 }  // namespace

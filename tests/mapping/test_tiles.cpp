@@ -132,7 +132,7 @@ TEST(TiledMap, ACellIsFittedOnlyWhenRead) {
   EXPECT_EQ(st.tiles_created, 2);  // (3, 4) at yaws 3 and 5 share a tile (band 1)
 }
 
-TEST(TiledMap, FilesAreReadBackAndDamagedOnesComputedAgain) {
+TEST(TiledMap, SavedTilesAreReadBackAndDamagedRecordsSkipped) {
   test::TempDir dir;
   const std::string folder = dir.file("tiles");
   const Terrain t;
@@ -144,12 +144,14 @@ TEST(TiledMap, FilesAreReadBackAndDamagedOnesComputedAgain) {
   {
     const TerrainMap first = t.tiled(folder);
     ASSERT_EQ(compare_cells(full, first, half, 2), 0);
-  }  // written when the map goes
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(folder)) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  ASSERT_EQ(files.size(), 5u * 5u * 6u);
-  for (const auto& f : files) EXPECT_EQ(f.extension(), ".tile") << f;
+    EXPECT_EQ(first.tiles()->stats().tiles_written, 0);  // saved when the map goes
+  }
+  // 5 x 5 blocks of 8 xy cells fit in one chunk of kChunkCells^2 cells: one file, one record
+  // per tile.
+  const std::string chunk = folder + "/0_0.chunk";
+  ASSERT_TRUE(fs::exists(chunk));
+  ASSERT_EQ(std::distance(fs::directory_iterator(folder), fs::directory_iterator{}), 1);
+  const auto one_pass_bytes = fs::file_size(chunk);
 
   {
     const TerrainMap second = t.tiled(folder);
@@ -157,33 +159,45 @@ TEST(TiledMap, FilesAreReadBackAndDamagedOnesComputedAgain) {
     const TileStats st = second.tiles()->stats();
     EXPECT_EQ(st.cells_computed, 0);
     EXPECT_EQ(st.tiles_loaded, 150);
-    EXPECT_EQ(st.tiles_rejected, 0);
-    // The other half is computed on top of what was read, and saved with it.
+    EXPECT_EQ(st.chunks_read, 1);
+    EXPECT_EQ(st.records_rejected, 0);
+    // The other half is fitted on top of what was read, and saved with it (appended).
     EXPECT_EQ(compare_cells(full, second, all_cells(g), 1), 0);
+    EXPECT_EQ(second.tiles()->stats().cells_computed, g.cell_count() - std::int64_t(half.size()));
   }
+  EXPECT_GT(fs::file_size(chunk), 2 * one_pass_bytes);
 
-  // One file with a flipped byte, one truncated, one of another map, and a temporary file of a
-  // write that died: each damaged tile is computed again, with the same values.
+  // A flipped byte in a record of the first pass, and a torn record (a killed writer) followed
+  // by a later run's record: both bad records are skipped, the reader resumes at the next
+  // record, and the values are the same (the flipped record's tile has a complete record from
+  // the second pass). A torn record at the very end is an append in progress: not an error.
   {
-    std::fstream io(files[0], std::ios::in | std::ios::out | std::ios::binary);
-    io.seekp(100);
+    std::string bytes = test::read_text(chunk);
+    std::uint32_t first_bytes = 0;
+    std::memcpy(&first_bytes, bytes.data() + 4, 4);
+    const std::string first_record = bytes.substr(0, first_bytes);
+    std::fstream io(chunk, std::ios::in | std::ios::out | std::ios::binary);
+    io.seekp(200);
     io.put('\x5a');
+    io.seekp(0, std::ios::end);
+    io.write("UTR3\x40\x00\x00\x00partial", 15);
+    io.write(first_record.data(), static_cast<std::streamsize>(first_record.size()));
+    io.write("UTR3\xff\x00\x00\x00", 8);
   }
-  fs::resize_file(files[1], fs::file_size(files[1]) / 2);
-  test::write_text(files[2].string() + ".tmp.1.abc", "half a tile");
   {
     const TerrainMap third = t.tiled(folder);
     EXPECT_EQ(compare_cells(full, third, all_cells(g), 2), 0);
     const TileStats st = third.tiles()->stats();
-    EXPECT_EQ(st.tiles_rejected, 2);
-    EXPECT_EQ(st.tiles_loaded, 148);
-    EXPECT_GT(st.cells_computed, 0);
+    EXPECT_EQ(st.records_rejected, 2);
+    EXPECT_EQ(st.tiles_loaded, 150);
+    EXPECT_EQ(st.cells_computed, 0);
   }
+  // Records of another map are never read.
   {
     const TerrainMap other = t.tiled(folder, 0, /*identity=*/43);
     EXPECT_EQ(compare_cells(full, other, half, 1), 0);
     EXPECT_EQ(other.tiles()->stats().tiles_loaded, 0);
-    EXPECT_EQ(other.tiles()->stats().tiles_rejected, 150);
+    EXPECT_GE(other.tiles()->stats().records_rejected, 300);
   }
 }
 
@@ -192,12 +206,13 @@ TEST(TiledMap, ATinyMemoryBudgetEvictsAndKeepsTheValues) {
   const Terrain t;
   const TerrainMap full = t.full();
   // About three tiles' worth: most fetches evict.
-  const std::size_t budget = 3 * 8 * 8 * 3 * (sizeof(CellValue) + 3);
+  const std::size_t tile_bytes = 8 * 8 * 3 * (sizeof(CellValue) + 3) + 320;
+  const std::size_t budget = 3 * tile_bytes;
   const TerrainMap tiled = t.tiled(dir.file("tiles"), budget);
   EXPECT_EQ(compare_cells(full, tiled, all_cells(t.spec), 3), 0);
   const TileStats st = tiled.tiles()->stats();
   EXPECT_GT(st.tiles_evicted, 100);
-  EXPECT_LE(st.peak_resident_bytes, budget + 8 * 8 * 3 * (sizeof(CellValue) + 3));
+  EXPECT_LE(st.peak_resident_bytes, budget + tile_bytes);
   EXPECT_GT(st.tiles_loaded, 0);  // evicted tiles come back from their files
   // Without a folder, evicted cells are simply computed again.
   const TerrainMap memory_only = t.tiled("", budget);
@@ -214,6 +229,7 @@ TEST(TiledMap, PrebuildWritesEveryCell) {
     tiled.tiles()->prebuild(2, false);
     EXPECT_EQ(tiled.tiles()->stats().cells_computed, t.spec.cell_count());
     EXPECT_EQ(tiled.tiles()->stats().tiles_written, 150);
+    EXPECT_EQ(tiled.tiles()->stats().records_rejected, 0);
   }
   const TerrainMap again = t.tiled(dir.file("tiles"));
   EXPECT_EQ(compare_cells(full, again, all_cells(t.spec), 2), 0);

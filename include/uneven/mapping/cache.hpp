@@ -103,7 +103,7 @@ struct ObtainReport {
   bool cache_written = false;  ///< false when the cache location was not writable (warned)
   bool tiled = false;  ///< beyond mapping.memory_mb: tiles on demand, cache_path their folder
   int tile_cells = 0, tile_yaws = 0;
-  std::size_t tiles_on_disk = 0;  ///< tile files already in the folder
+  std::size_t tiles_on_disk = 0;  ///< chunk files (saved tiles) in the folder
 };
 
 /// A whole map (its grid within mapping.memory_mb), or what a tiled one is computed from.

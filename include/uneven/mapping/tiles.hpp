@@ -7,11 +7,14 @@
 /// are byte-identical to a prebuilt map's), from any thread. A planner touches each xy cell at a
 /// few yaws only, so the work follows what it asks, not the map's size.
 ///
-/// Tiles are written to a folder next to the full-map caches when they are dropped from memory
-/// and when the store is destroyed, one file each (identity, checksum, which cells are computed;
-/// written to a temporary file and renamed, so a killed run never leaves a damaged tile), and a
-/// later run reads them back instead of fitting again. Beyond `memory_bytes` the least recently
-/// fetched tiles leave memory.
+/// Tiles with new cells are saved in a folder next to the full-map caches when they leave memory
+/// and when the store is destroyed, and a later run reads them back instead of fitting again. A
+/// file holds a chunk of about kChunkCells x kChunkCells xy cells (whole tiles) at every yaw band
+/// (a planner touches thousands of small tiles: one file each would be mostly file-system overhead)
+/// as a sequence of records, each one tile's computed cells with the map's identity and a checksum,
+/// appended with one write. A killed run leaves at most a torn last record, which a reader skips
+/// (it resumes at the next valid record), so no damaged tile is ever read. Beyond `memory_bytes`
+/// the least recently fetched tiles leave memory.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -32,7 +35,8 @@ namespace uneven::mapping {
 class PointIndex;
 class PlaneFitter;
 
-constexpr std::uint32_t kTileFormatVersion = 2;
+constexpr std::uint32_t kTileFormatVersion = 3;
+constexpr int kChunkCells = 64;  ///< a chunk file's edge in xy cells (whole tiles)
 
 /// One tile: a block of xy cells by a band of yaw cells, with a state per cell.
 struct Tile {
@@ -51,7 +55,9 @@ struct Tile {
            static_cast<std::size_t>(k - k0);
   }
   std::size_t cell_count() const { return static_cast<std::size_t>(w) * h * d; }
-  std::size_t memory_bytes() const { return cell_count() * (sizeof(CellValue) + 3); }
+  /// The cells' arrays and what holding a tile costs besides (this struct, its control block,
+  /// the store's map entry and list node: about 320 bytes).
+  std::size_t memory_bytes() const { return cell_count() * (sizeof(CellValue) + 3) + 320; }
 };
 
 struct TileOptions {
@@ -68,10 +74,12 @@ struct TileOptions {
 struct TileStats {
   std::int64_t cells_computed = 0;  ///< cells fitted from the cloud
   std::int64_t tiles_created = 0;   ///< tiles allocated empty (no file)
-  std::int64_t tiles_loaded = 0;    ///< tiles read back from their files
+  std::int64_t tiles_loaded = 0;    ///< tiles read back from the chunk files
+  std::int64_t chunks_read = 0;     ///< chunk files read (a chunk is read once, or again for a
+                                    ///< tile that left memory)
   std::int64_t tiles_written = 0;
-  std::int64_t tiles_evicted = 0;   ///< tiles dropped from memory over the budget
-  std::int64_t tiles_rejected = 0;  ///< files found damaged or of other inputs (recomputed)
+  std::int64_t tiles_evicted = 0;     ///< tiles dropped from memory over the budget
+  std::int64_t records_rejected = 0;  ///< torn, damaged or foreign records (cells recomputed)
   std::int64_t write_failures = 0;
   std::size_t resident_bytes = 0;
   std::size_t peak_resident_bytes = 0;
@@ -110,20 +118,44 @@ class TileStore {
 
   TileStats stats() const;
 
-  /// The file of tile (bx, by, band).
-  std::string tile_path(int bx, int by, int band) const;
+  /// The chunk file holding tile (bx, by, any band).
+  std::string chunk_path(int bx, int by) const;
 
  private:
+  struct RecordRef {
+    std::uint64_t offset = 0;
+    std::uint32_t bytes = 0;
+    bool operator<(const RecordRef& o) const { return offset < o.offset; }
+    bool operator==(const RecordRef& o) const { return offset == o.offset; }
+  };
+  using RecordIndex = std::unordered_map<std::int64_t, std::vector<RecordRef>>;
+  std::int64_t tile_key(int bx, int by, int band) const {
+    return (static_cast<std::int64_t>(bx) * nby_ + by) * nbands_ + band;
+  }
+  std::int64_t chunk_key(int bx, int by) const {
+    return static_cast<std::int64_t>(bx / chunk_tiles_) * (nby_ / chunk_tiles_ + 1) +
+           by / chunk_tiles_;
+  }
   std::shared_ptr<Tile> fetch(int bx, int by, int band) const;
   std::shared_ptr<Tile> allocate(int bx, int by, int band) const;
-  std::shared_ptr<Tile> load(int bx, int by, int band) const;
+  /// The valid records of the chunk file of (bx, by), by tile (bad records counted, skipped).
+  RecordIndex index_chunk(int bx, int by) const;
+  /// Why the record at `rec` is not a valid record of chunk (cbx, cby); empty when it is.
+  std::string check_record(const unsigned char* rec, int cbx, int cby) const;
+  /// The tile built from its records (read again and checked), or null when none is valid.
+  std::shared_ptr<Tile> load_tile(int bx, int by, int band,
+                                  const std::vector<RecordRef>& refs) const;
   void compute_cell(const Tile& t, int ix, int iy, int k, std::size_t i) const;
-  void write(const Tile& t) const;
+  /// Appends the tile's computed cells to its chunk file; true when written.
+  bool write(const Tile& t) const;
+  /// Inserts a fetched tile (mutex_ held) and returns the tiles that leave memory.
+  std::vector<std::shared_ptr<Tile>> insert(std::int64_t key, std::shared_ptr<Tile> tile) const;
 
   GridSpec spec_;
   config::MappingConfig m_;
   TileOptions options_;
   int nbx_ = 0, nby_ = 0, nbands_ = 0;
+  int chunk_tiles_ = 1;       // a chunk's edge in tiles
   std::uint64_t serial_ = 0;  // tells this store's thread-local handles from others'
   std::unique_ptr<PointIndex> index_;
   std::unique_ptr<PlaneFitter> fitter_;
@@ -131,10 +163,16 @@ class TileStore {
   mutable std::mutex mutex_;
   mutable std::condition_variable ready_;
   struct Slot {
-    std::shared_ptr<Tile> tile;  // null while another thread loads it
+    std::shared_ptr<Tile> tile;  // null while another thread reads it
     std::list<std::int64_t>::iterator lru;
   };
   mutable std::unordered_map<std::int64_t, Slot> tiles_;
+  struct Chunk {
+    enum State { kUnread, kReading, kRead } state = kUnread;
+    std::unordered_map<std::int64_t, std::vector<RecordRef>> records;  // valid ones, by tile
+  };
+  mutable std::unordered_map<std::int64_t, Chunk> chunks_;
+  mutable std::mutex append_;            // one appending writer at a time in this process
   mutable std::list<std::int64_t> lru_;  // most recently fetched first
   mutable TileStats stats_;
   mutable std::atomic<std::int64_t> cells_computed_{0};
