@@ -33,7 +33,7 @@ mapping:
   voxel_leaf_m: 0.01           # voxel-grid leaf (centroids); 0 disables the filter [m]
   cache_dir: ""                # folder of the mapping caches; "" = ${XDG_CACHE_HOME:-~/.cache}/uneven
   cache_max_mb: 0              # cap on that folder [MB]: least recently used caches go first; 0 = no cap
-  memory_mb: 1024              # pose map memory [MB]: a grid that fits is built whole (one cache file); a larger one is computed cell by cell on demand, in tiles kept within it (least recently used leave)
+  memory_mb: 512               # pose map memory [MB]: a grid that fits is built whole (one cache file); a larger one is computed cell by cell on demand, in tiles kept within it (least recently used leave)
   tile_cells: 8                # tiled maps: tile edge in xy cells [-]
   tile_yaws: 3                 # tiled maps: yaw cells per tile [-]
 

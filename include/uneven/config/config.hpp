@@ -65,7 +65,7 @@ struct MappingConfig {
   /// larger one (field scale) is computed in tiles as the planner touches them, and the least
   /// recently used tiles beyond this size are dropped from memory (their files stay). Not part
   /// of a cache's identity.
-  double memory_mb = 1024.0;
+  double memory_mb = 512.0;
   int tile_cells = 8;  ///< tiled maps: a tile's edge in xy cells; not part of the identity
   int tile_yaws = 3;   ///< tiled maps: yaw cells per tile; not part of the identity
 };
