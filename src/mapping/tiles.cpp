@@ -317,8 +317,9 @@ TileStore::RecordIndex TileStore::index_chunk(int bx, int by) const {
     std::memcpy(&hd, base + pos, sizeof hd);
     if (hd.magic == kRecordMagic && hd.bytes >= sizeof(RecordHead) + 8 && hd.bytes > size - pos)
       break;  // the file ends inside it: an append in progress, or a killed writer's last one
-    const std::string problem =
-        hd.magic != kRecordMagic ? "not a tile record" : check_record(base + pos, cbx, cby);
+    const std::string problem = hd.magic != kRecordMagic
+                                    ? "not a tile record"
+                                    : check_record(base + pos, size - pos, cbx, cby);
     if (problem.empty()) {
       out[tile_key(hd.bx, hd.by, hd.band)].push_back({pos, hd.bytes});
       pos += hd.bytes;
@@ -352,10 +353,12 @@ TileStore::RecordIndex TileStore::index_chunk(int bx, int by) const {
   return out;
 }
 
-std::string TileStore::check_record(const unsigned char* rec, int cbx, int cby) const {
+std::string TileStore::check_record(const unsigned char* rec, std::size_t available, int cbx,
+                                    int cby) const {
+  if (available < sizeof(RecordHead) + 8) return "truncated record";
   RecordHead hd;
   std::memcpy(&hd, rec, sizeof hd);
-  if (hd.bytes < sizeof(RecordHead) + 8) return "bad record size";
+  if (hd.bytes < sizeof(RecordHead) + 8 || hd.bytes > available) return "bad record size";
   std::uint64_t sum = 0;
   std::memcpy(&sum, rec + hd.bytes - 8, 8);
   if (hash_bytes(rec, hd.bytes - 8) != sum) return "record checksum mismatch";
@@ -371,6 +374,7 @@ std::string TileStore::check_record(const unsigned char* rec, int cbx, int cby) 
   const int d = std::min(options_.tile_yaws, spec_.nyaw - hd.band * options_.tile_yaws);
   if (hd.w != w || hd.h != h || hd.d != d) return "record of another grid";
   const std::size_t n = static_cast<std::size_t>(w) * h * d;
+  if (hd.bytes < record_bytes(n, 0)) return "record size does not match its cells";
   const unsigned char* bits = rec + sizeof(RecordHead);
   std::size_t computed = 0;
   for (std::size_t j = 0; j < bitmap_bytes(n); ++j) computed += __builtin_popcount(bits[j]);
@@ -393,7 +397,7 @@ std::shared_ptr<Tile> TileStore::load_tile(int bx, int by, int band,
     rec.resize(r.bytes);
     if (::pread(fd, rec.data(), r.bytes, static_cast<off_t>(r.offset)) !=
             static_cast<ssize_t>(r.bytes) ||
-        !check_record(rec.data(), bx / chunk_tiles_, by / chunk_tiles_).empty()) {
+        !check_record(rec.data(), r.bytes, bx / chunk_tiles_, by / chunk_tiles_).empty()) {
       ++bad;  // changed since it was indexed (another process rewrote the folder)
       continue;
     }

@@ -201,6 +201,29 @@ TEST(TiledMap, SavedTilesAreReadBackAndDamagedRecordsSkipped) {
   }
 }
 
+TEST(TiledMap, AChunkFileOfGarbageIsReadSafely) {
+  // Random bytes, with record heads planted that claim sizes beyond the file or cells that do
+  // not fit: every one is rejected without reading past the data (ASan in CI), and the values are
+  // fitted as if there were no file.
+  test::TempDir dir;
+  const Terrain t;
+  const TerrainMap full = t.full();
+  fs::create_directories(dir.file("tiles"));
+  std::string junk(20000, '\0');
+  Rng rng(11);
+  for (char& c : junk) c = static_cast<char>(rng.index(256));
+  for (std::size_t at : {0u, 700u, 5000u, 19990u}) {
+    std::memcpy(&junk[at], "UTR3", 4);
+    const std::uint32_t bytes = at == 0 ? 100 : (at == 700 ? 4000000000u : 64);
+    std::memcpy(&junk[at + 4], &bytes, 4);
+  }
+  test::write_text(dir.file("tiles/0_0.chunk"), junk);
+  const TerrainMap tiled = t.tiled(dir.file("tiles"));
+  EXPECT_EQ(compare_cells(full, tiled, all_cells(t.spec), 2), 0);
+  EXPECT_GE(tiled.tiles()->stats().records_rejected, 1);
+  EXPECT_EQ(tiled.tiles()->stats().tiles_loaded, 0);
+}
+
 TEST(TiledMap, ATinyMemoryBudgetEvictsAndKeepsTheValues) {
   test::TempDir dir;
   const Terrain t;

@@ -140,8 +140,9 @@ class TileStore {
   std::shared_ptr<Tile> allocate(int bx, int by, int band) const;
   /// The valid records of the chunk file of (bx, by), by tile (bad records counted, skipped).
   RecordIndex index_chunk(int bx, int by) const;
-  /// Why the record at `rec` is not a valid record of chunk (cbx, cby); empty when it is.
-  std::string check_record(const unsigned char* rec, int cbx, int cby) const;
+  /// Why the record at `rec` (with `available` readable bytes) is not a valid record of chunk
+  /// (cbx, cby); empty when it is. Reads nothing beyond `available`.
+  std::string check_record(const unsigned char* rec, std::size_t available, int cbx, int cby) const;
   /// The tile built from its records (read again and checked), or null when none is valid.
   std::shared_ptr<Tile> load_tile(int bx, int by, int band,
                                   const std::vector<RecordRef>& refs) const;
