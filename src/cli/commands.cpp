@@ -11,6 +11,7 @@
 #include "uneven/backend/assess.hpp"
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
+#include "uneven/core/clock.hpp"
 #include "uneven/core/csv.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/kinematics.hpp"
@@ -135,10 +136,9 @@ int run_map(const CommonOptions& common, const MapOptions& o) {
         "tiles        %d x %d x %d in %.1f s: %lld cells fitted, %lld tiles read back, "
         "%lld damaged records skipped, %lld tiles saved -> %s\n",
         map.tiles()->tiles_x(), map.tiles()->tiles_y(), map.tiles()->yaw_bands(),
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-        static_cast<long long>(st.cells_computed), static_cast<long long>(st.tiles_loaded),
-        static_cast<long long>(st.records_rejected), static_cast<long long>(st.tiles_written),
-        map.tiles()->options().folder.c_str());
+        elapsed_ms(t0) / 1000.0, static_cast<long long>(st.cells_computed),
+        static_cast<long long>(st.tiles_loaded), static_cast<long long>(st.records_rejected),
+        static_cast<long long>(st.tiles_written), map.tiles()->options().folder.c_str());
   }
   if (!o.query.empty()) {
     const auto poses = read_query_poses(o.query);

@@ -37,8 +37,7 @@ PoseMap build_pose_map(const std::vector<Point3>& points, const GridSpec& spec,
                        const config::MappingConfig& m, int jobs, bool progress, BuildStats* stats) {
   const auto t0 = std::chrono::steady_clock::now();
   PoseMap map(spec);
-  // Buckets of about half the ellipsoid's long axis keep the column gather tight.
-  const PointIndex index(points, std::max(0.05, 0.5 * m.ellipsoid[0]));
+  const PointIndex index(points, fit_bucket_m(m));
   const PlaneFitter fitter(index, m);
 
   const int threads = resolve_jobs(jobs);

@@ -76,7 +76,7 @@ thread_local Gathered t_gathered;
 
 TileStore::TileStore(const std::vector<Point3>& points, const GridSpec& spec,
                      const config::MappingConfig& m, TileOptions options)
-    : spec_(spec), m_(m), options_(std::move(options)), serial_(g_next_serial.fetch_add(1)) {
+    : spec_(spec), options_(std::move(options)), serial_(g_next_serial.fetch_add(1)) {
   if (options_.tile_cells < 1 || options_.tile_yaws < 1)
     throw RunError("TileStore: tile sizes must be positive");
   if (points.empty()) throw RunError("TileStore: the cloud has no points");
@@ -84,10 +84,8 @@ TileStore::TileStore(const std::vector<Point3>& points, const GridSpec& spec,
   nby_ = (spec_.ny + options_.tile_cells - 1) / options_.tile_cells;
   nbands_ = (spec_.nyaw + options_.tile_yaws - 1) / options_.tile_yaws;
   chunk_tiles_ = std::max(1, kChunkCells / options_.tile_cells);
-  // The same buckets as the full build (builder.cpp): the gathered candidates, and so the
-  // floating-point sums, come in the same order.
-  index_ = std::make_unique<PointIndex>(points, std::max(0.05, 0.5 * m_.ellipsoid[0]));
-  fitter_ = std::make_unique<PlaneFitter>(*index_, m_);
+  index_ = std::make_unique<PointIndex>(points, fit_bucket_m(m));
+  fitter_ = std::make_unique<PlaneFitter>(*index_, m);
 }
 
 TileStore::~TileStore() {

@@ -22,12 +22,16 @@ std::string query_poses() {
   return csv;
 }
 
+/// A 10 m generated hills cloud (200 x 200 x 63 cells: 43 MB as a whole grid).
+bool generate_hills(const std::string& path) {
+  return run_uneven("scene generate --kind hills --size 10 --density 300 --out '" + path + "'")
+             .status == 0;
+}
+
 TEST(FieldMap, ATiledMapAnswersAsTheWholeOneAndSurvivesAKilledPrebuild) {
   TempDir t;
   const std::string cloud = t.file("hills.pcd");
-  ASSERT_EQ(run_uneven("scene generate --kind hills --size 10 --density 300 --out '" + cloud + "'")
-                .status,
-            0);
+  ASSERT_TRUE(generate_hills(cloud));
   write_text(t.file("q.csv"), query_poses());
   const std::string base =
       "map --terrain '" + cloud + "' --set mapping.cache_dir='" + t.file("c") + "' ";
@@ -109,9 +113,7 @@ std::vector<std::string> untimed_rows(const std::string& path) {
 TEST(FieldMap, PlansOnATiledMapAreThoseOfTheWholeMap) {
   TempDir t;
   const std::string cloud = t.file("hills.pcd");
-  ASSERT_EQ(run_uneven("scene generate --kind hills --size 10 --density 300 --out '" + cloud + "'")
-                .status,
-            0);
+  ASSERT_TRUE(generate_hills(cloud));
   // Pairs from a file (random ones are drawn differently on a tiled map, whose regions are not
   // labelled), the same for both runs.
   write_text(t.file("pairs.csv"),

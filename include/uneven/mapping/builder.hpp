@@ -1,5 +1,6 @@
 #pragma once
 /// Construction of the pose map from a preprocessed cloud, in parallel over grid columns.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -11,6 +12,13 @@ namespace uneven::mapping {
 
 class PlaneFitter;
 struct FitWorkspace;
+
+/// The edge of the point index's xy buckets for the plane fits of `m` [m]: about half the
+/// ellipsoid's long axis keeps the column gather tight. The full build and the tiles share it, so
+/// the gathered candidates (and the floating-point sums) come in the same order.
+inline double fit_bucket_m(const config::MappingConfig& m) {
+  return std::max(0.05, 0.5 * m.ellipsoid[0]);
+}
 
 /// The nyaw cells of xy cell (ix, iy) of `spec`: one column gather, then a fit per yaw. The full
 /// build and the tiles both go through here, so their values are identical.

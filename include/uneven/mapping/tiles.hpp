@@ -153,7 +153,6 @@ class TileStore {
   std::vector<std::shared_ptr<Tile>> insert(std::int64_t key, std::shared_ptr<Tile> tile) const;
 
   GridSpec spec_;
-  config::MappingConfig m_;
   TileOptions options_;
   int nbx_ = 0, nby_ = 0, nbands_ = 0;
   int chunk_tiles_ = 1;       // a chunk's edge in tiles
