@@ -49,6 +49,10 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io filters)
 # and headers directly (../shared/STACK.md).
 find_package(ompl REQUIRED)
 find_library(OMPL_LIBRARY ompl REQUIRED)
+# Bullet's double-precision build (../shared/STACK.md: mixing it with the float headers breaks the
+# ABI silently); only the tracking module's bullet plant uses it.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 find_library(XXHASH_LIBRARY xxhash REQUIRED)
 
@@ -144,10 +148,12 @@ target_link_libraries(uneven_backend PUBLIC uneven_mapping uneven_core uneven_co
 add_library(uneven_tracking
   src/tracking/reference.cpp
   src/tracking/simulator.cpp
+  src/tracking/plant.cpp
+  src/tracking/bullet_plant.cpp
   src/tracking/mpc.cpp
   src/tracking/track.cpp)
 target_link_libraries(uneven_tracking PUBLIC uneven_mapping uneven_core uneven_config
-                      PRIVATE uneven_warnings NLopt::nlopt)
+                      PRIVATE uneven_warnings NLopt::nlopt PkgConfig::BULLET)
 
 # Metrics: the per-pair record, runs.csv/summary.csv and the per-pair output files.
 add_library(uneven_metrics src/metrics/record.cpp src/metrics/summary.cpp)

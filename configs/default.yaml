@@ -114,6 +114,16 @@ tracking:                      # simulated robot and MPC controller (DESIGN.md 5
   noise_speed_mps: 0           # actuator noise on the speed command, standard deviation [m/s]
   noise_steer_rad: 0           # actuator noise on the steering command, standard deviation [rad]
   seed: 1                      # noise stream, mixed with the pair id [-]
+  plant: kinematic             # the robot driven: kinematic (CONTRACT.md 10) | bullet (physics, README "Tracking") [-]
+  physics_hz: 200              # bullet: physics steps per second, a multiple of 1 / sim_dt_s [Hz]
+  friction_mu: 1.0             # bullet: tyre-ground friction coefficient [-]
+  drive_force_max_n: 800       # bullet: total drive force (authors' model: 4 wheels x 10 N m / 0.05 m) [N]
+  latency_s: 0.01              # bullet: command latency: one control period (the MPC tolerates < 0.025, README) [s]
+  mass_kg: 13                  # bullet: total mass (authors' model) [kg]
+  track_m: 0.18                # bullet: left-right wheel distance (authors' model) [m]
+  wheel_radius_m: 0.05         # bullet: wheel radius (authors' model) [m]
+  suspension_stiffness_npm: 6400  # bullet: spring rate per wheel (5 mm static sag) [N/m]
+  suspension_damping_ratio: 0.7   # bullet: damping per wheel, share of critical [-]
 
 bench:
   jobs: 0                      # worker threads for mapping and batches; 0 = the CPUs this process may use (affinity, SLURM_CPUS_PER_TASK) [-]

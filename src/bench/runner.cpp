@@ -250,6 +250,37 @@ struct Provenance {
   std::string why_incomplete;
 };
 
+/// Each variant against the baseline (the first), pair by pair, with the bootstrap interval of
+/// the ratio of means and what it shows.
+std::string paired_section(const CsvTable& summary) {
+  if (summary.rows.size() < 2) return "";
+  std::string s =
+      "\n## Paired comparisons with the first variant (95 % bootstrap intervals)\n\n"
+      "| variant | metric | pairs | ratio | interval | pairs worse | shows |\n"
+      "|---|---|---|---|---|---|---|\n";
+  auto cell = [&summary](const std::vector<std::string>& row, const std::string& col) {
+    const int k = summary.column(col);
+    return k >= 0 ? row[static_cast<std::size_t>(k)] : std::string();
+  };
+  for (std::size_t i = 1; i < summary.rows.size(); ++i) {
+    const auto& row = summary.rows[i];
+    for (const std::string& m : metrics::paired_metric_names()) {
+      const std::string lo = cell(row, m + "_ratio_ci_lo"), hi = cell(row, m + "_ratio_ci_hi");
+      std::string shows = "no common pairs";
+      if (!lo.empty() && !hi.empty()) {
+        const double l = parse_double(lo).value_or(0.0), h = parse_double(hi).value_or(0.0);
+        shows = h < 1.0   ? "lower than the baseline"
+                : l > 1.0 ? "higher than the baseline"
+                          : "no difference shown";
+      }
+      s += "| " + row[0] + " | " + m + " | " + cell(row, m + "_paired_pairs") + " | " +
+           cell(row, m + "_ratio") + " | [" + lo + ", " + hi + "] | " +
+           cell(row, m + "_worse_share") + " | " + shows + " |\n";
+    }
+  }
+  return s;
+}
+
 void write_report(const std::string& dir, const CsvTable& summary, const Provenance& p) {
   std::string s = "# Benchmark report: " + p.title + "\n\n";
   s += "Written by `" + p.writer + "` on " + now_text() + " (commit " + git_commit() +
@@ -273,6 +304,7 @@ void write_report(const std::string& dir, const CsvTable& summary, const Provena
            summary, {"variant", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
                      "max_rel_violation_max", "common_pairs", "kappa_mean_common",
                      "tracking_error_mean_common_m"}) +
+       paired_section(summary) +
        "\nFiles: `runs.csv` (one row per pair and variant), `summary.csv`, `pairs.csv`, "
        "`config.yaml`, "
        "`variants.yaml`, `meta.yaml`.\n" +

@@ -232,6 +232,13 @@ void print_tracking(const tracking::TrackingResult& tr) {
       "period, constrained %ld, fallbacks %ld\n",
       tr.simulated_s, tr.wall_s, tr.wall_s > 0 ? tr.simulated_s / tr.wall_s : 0.0, tr.mpc_ms_mean,
       tr.mpc_ms_max, tr.mpc_constrained, tr.mpc_failures);
+  if (tr.plant == config::PlantKind::kBullet) {
+    const double wheel_steps = 4.0 * std::max(1L, tr.physics_steps);
+    std::printf(
+        "plant        bullet: %ld physics steps, wheels airborne %.2f %%, sliding %.2f %%\n",
+        tr.physics_steps, 100.0 * tr.wheel_steps_airborne / wheel_steps,
+        100.0 * tr.wheel_steps_sliding / wheel_steps);
+  }
   if (tr.unknown_contacts > 0)
     log::warn(std::to_string(tr.unknown_contacts) +
               " contact evaluations found too few points (flat ground assumed)");
@@ -341,7 +348,7 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   const tracking::Reference ref(kin, sc.config.vehicle.wheelbase_m,
                                 sc.config.vehicle.max_steer_rad);
   const tracking::TrackingResult tr =
-      tracking::track(ref, world.ground().fitter(), sc.config, sc.config.tracking.seed, true,
+      tracking::track(ref, world.ground(), sc.config, sc.config.tracking.seed, true,
                       sc.config.bench.pair_timeout_s);
 
   metrics::PairRecord r;

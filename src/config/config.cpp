@@ -247,6 +247,27 @@ void validate(const Config& c) {
         {"tracking.noise_speed_mps", tr.noise_speed_mps},
         {"tracking.noise_steer_rad", tr.noise_steer_rad}})
     if (!(sd >= 0.0)) fail(c, key, format_double(sd), "a standard deviation >= 0");
+  require_positive(c, "tracking.physics_hz", tr.physics_hz);
+  {
+    // Whole physics steps per control period, so that the plant's clock meets the controller's.
+    const double steps = tr.physics_hz * tr.sim_dt_s;
+    if (!(std::abs(steps - std::round(steps)) < 1e-6 && std::round(steps) >= 1.0 &&
+          steps <= 1000.0))
+      fail(c, "tracking.physics_hz", format_double(tr.physics_hz),
+           "a whole multiple of 1 / tracking.sim_dt_s (" + format_double(1.0 / tr.sim_dt_s) +
+               " Hz), at most 1000 steps per control period");
+  }
+  require_positive(c, "tracking.friction_mu", tr.friction_mu);
+  require_positive(c, "tracking.drive_force_max_n", tr.drive_force_max_n);
+  if (!(tr.latency_s >= 0.0 && tr.latency_s <= 1.0))
+    fail(c, "tracking.latency_s", format_double(tr.latency_s), "a value in [0, 1] s");
+  require_positive(c, "tracking.mass_kg", tr.mass_kg);
+  require_positive(c, "tracking.track_m", tr.track_m);
+  require_positive(c, "tracking.wheel_radius_m", tr.wheel_radius_m);
+  require_positive(c, "tracking.suspension_stiffness_npm", tr.suspension_stiffness_npm);
+  if (!(tr.suspension_damping_ratio >= 0.0 && tr.suspension_damping_ratio <= 10.0))
+    fail(c, "tracking.suspension_damping_ratio", format_double(tr.suspension_damping_ratio),
+         "a value in [0, 10]");
   require_positive(c, "bench.pair_timeout_s", c.bench.pair_timeout_s);
 
   if (!(c.bench.jobs >= 0))

@@ -1,6 +1,7 @@
 #include "uneven/metrics/summary.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <set>
 
 #include "uneven/core/error.hpp"
+#include "uneven/core/random.hpp"
 #include "uneven/core/stats.hpp"
 #include "uneven/core/text.hpp"
 
@@ -36,7 +38,66 @@ std::optional<double> number(const std::vector<std::string>& row, int col) {
   return parse_double(row[static_cast<std::size_t>(col)]);
 }
 
+/// One metric of two variants over the pairs both have it for.
+struct Paired {
+  std::vector<double> base, other;
+};
+
+/// Paired comparison of `other` against `base` (CONTRACT.md 8: over common pairs): mean of the
+/// differences, ratio of the means, each with a 95 % percentile bootstrap interval over pairs
+/// (2 000 resamples, a fixed seed: the same rows give the same interval), and the share of pairs
+/// where `other` is larger (worse for error, time and curvature).
+struct PairedStats {
+  double diff = 0, diff_lo = 0, diff_hi = 0, ratio = 0, ratio_lo = 0, ratio_hi = 0, worse = 0;
+};
+
+PairedStats paired_stats(const Paired& p) {
+  PairedStats s;
+  const std::size_t n = p.base.size();
+  if (n == 0) return s;
+  auto stats_of = [&](const std::vector<std::size_t>* pick, double* diff, double* ratio) {
+    double sb = 0, so = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = pick ? (*pick)[k] : k;
+      sb += p.base[i];
+      so += p.other[i];
+    }
+    *diff = (so - sb) / n;
+    *ratio = sb > 0 ? so / sb : 0.0;
+  };
+  stats_of(nullptr, &s.diff, &s.ratio);
+  int worse = 0;
+  for (std::size_t i = 0; i < n; ++i) worse += p.other[i] > p.base[i];
+  s.worse = static_cast<double>(worse) / n;
+  constexpr int kResamples = 2000;
+  Rng rng(0x5EEDB007ULL);
+  std::vector<double> diffs(kResamples), ratios(kResamples);
+  std::vector<std::size_t> pick(n);
+  for (int b = 0; b < kResamples; ++b) {
+    for (std::size_t k = 0; k < n; ++k) pick[k] = rng.index(n);
+    stats_of(&pick, &diffs[b], &ratios[b]);
+  }
+  s.diff_lo = quantile_of(diffs, 0.025);
+  s.diff_hi = quantile_of(diffs, 0.975);
+  s.ratio_lo = quantile_of(ratios, 0.025);
+  s.ratio_hi = quantile_of(ratios, 0.975);
+  return s;
+}
+
+/// The metrics compared pair by pair against the baseline variant, and their runs.csv columns.
+constexpr std::array<std::pair<const char*, const char*>, 3> kPairedMetrics{
+    {{"tracking_error", "tracking_error_mean_m"}, {"plan_ms", "plan_ms"}, {"kappa", "kappa_mean"}}};
+
 }  // namespace
+
+const std::vector<std::string>& paired_metric_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const auto& m : kPairedMetrics) v.push_back(m.first);
+    return v;
+  }();
+  return names;
+}
 
 CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants,
                    double settle_s) {
@@ -79,6 +140,23 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
         "tracking_error_mean_common_m", "track_ms_mean", "track_realtime_factor_median",
         "duration_s_mean", "length_m_mean", "duration_s_mean_common", "length_m_mean_common"})
     out.header.push_back(h);
+  // Paired comparisons with the first variant (the baseline): empty on the baseline's row.
+  out.header.push_back("baseline");
+  for (const auto& [name, column] : kPairedMetrics) {
+    (void)column;
+    for (const char* suffix : {"_paired_pairs", "_diff_mean", "_diff_ci_lo", "_diff_ci_hi",
+                               "_ratio", "_ratio_ci_lo", "_ratio_ci_hi", "_worse_share"})
+      out.header.push_back(std::string(name) + suffix);
+  }
+  // pair -> variant -> value, per paired metric (rows with the value present).
+  std::vector<std::map<std::string, std::map<std::string, double>>> by_metric;
+  for (const auto& m : kPairedMetrics) {
+    const int col = runs.column(m.second);
+    auto& table = by_metric.emplace_back();
+    for (const auto& row : runs.rows)
+      if (const auto x = number(row, col))
+        table[row[static_cast<std::size_t>(c.pair)]][row[static_cast<std::size_t>(c.variant)]] = *x;
+  }
   for (const auto& v : variants) {
     std::map<std::string, int> counts;
     std::vector<double> plan_ok, plan_all, front_ok, back_ok, kappa_ok, err, viol, kappa_common,
@@ -147,6 +225,26 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
     r.push_back(opt(length_ok, mean_of(length_ok)));
     r.push_back(opt(duration_common, mean_of(duration_common)));
     r.push_back(opt(length_common, mean_of(length_common)));
+    const bool is_baseline = v == variants.front();
+    r.push_back(is_baseline ? std::string() : variants.front());
+    for (const auto& table : by_metric) {
+      Paired p;
+      for (const auto& [pair, values] : table) {
+        const auto b = values.find(variants.front()), o = values.find(v);
+        if (b == values.end() || o == values.end()) continue;
+        p.base.push_back(b->second);
+        p.other.push_back(o->second);
+      }
+      r.push_back(is_baseline ? std::string() : std::to_string(p.base.size()));
+      if (is_baseline || p.base.empty()) {
+        r.insert(r.end(), 7, std::string());
+        continue;
+      }
+      const PairedStats ps = paired_stats(p);
+      for (double x : {ps.diff, ps.diff_lo, ps.diff_hi}) r.push_back(fmt(x));
+      for (double x : {ps.ratio, ps.ratio_lo, ps.ratio_hi}) r.push_back(fmt(x, "%.4f"));
+      r.push_back(fmt(ps.worse, "%.4f"));
+    }
     out.rows.push_back(std::move(r));
   }
   return out;

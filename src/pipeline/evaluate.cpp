@@ -39,9 +39,9 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   const tracking::Reference ref(sample_kinematics(plan.back.trajectory, config.tracking.sim_dt_s),
                                 config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
   const double left_s = std::max(0.0, pair_budget.left_s());
-  out.tracking = tracking::track(ref, world.ground().fitter(), config,
-                                 pair_stream_seed(config.tracking.seed, pair.id),
-                                 options.keep_outputs, left_s);
+  out.tracking =
+      tracking::track(ref, world.ground(), config, pair_stream_seed(config.tracking.seed, pair.id),
+                      options.keep_outputs, left_s);
   const tracking::TrackingResult& tr = out.tracking;
   r.track_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

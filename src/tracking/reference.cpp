@@ -26,6 +26,12 @@ Reference::Reference(const std::vector<KinematicSample>& samples, double wheelba
   }
 }
 
+std::array<double, 4> Reference::bounds() const {
+  const auto [x0, x1] = std::minmax_element(x_.begin(), x_.end());
+  const auto [y0, y1] = std::minmax_element(y_.begin(), y_.end());
+  return {*x0, *x1, *y0, *y1};
+}
+
 ReferenceState Reference::at(double t) const {
   const std::size_t n = t_.size();
   if (t <= 0.0) return {x_[0], y_[0], yaw_[0], v_[0], steer_[0]};

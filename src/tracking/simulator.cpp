@@ -67,7 +67,7 @@ void Simulator::step(VehicleState& s, const MotorCommand& u, double dt) {
     const double accel =
         std::clamp(u.accel, -limits_.a_lon_mps2, limits_.a_lon_mps2) - kGravity * c.sin_vphi_x;
     const double v0 = s.v;
-    s.v = std::clamp(s.v + accel * h, -limits_.v_max_mps, limits_.v_max_mps);
+    s.v = u.brake ? 0.0 : std::clamp(s.v + accel * h, -limits_.v_max_mps, limits_.v_max_mps);
     // First-order lag towards the setpoint; without lag the servo moves as fast as its rate allows.
     const double target = std::clamp(u.steer_setpoint, -max_steer, max_steer);
     const double rate = vehicle_.steer_lag_s > 0.0 ? (target - s.steer) / vehicle_.steer_lag_s

@@ -1,6 +1,7 @@
 #include "uneven/tracking/track.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,30 +10,29 @@
 #include "uneven/core/random.hpp"
 #include "uneven/core/types.hpp"
 #include "uneven/tracking/mpc.hpp"
-#include "uneven/tracking/simulator.hpp"
+#include "uneven/tracking/plant.hpp"
 
 namespace uneven::tracking {
 
-TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
-                     const config::Config& config, std::uint64_t seed, bool keep_log,
-                     double max_cpu_s) {
+TrackingResult track(const Reference& ref, const Ground& ground, const config::Config& config,
+                     std::uint64_t seed, bool keep_log, double max_cpu_s) {
   const auto wall0 = std::chrono::steady_clock::now();
   const CpuBudget budget(max_cpu_s);  // the safety net counts this thread's CPU time
   const auto& tc = config.tracking;
   TrackingResult r;
-  Simulator sim(ground, config);
+  r.plant = tc.plant;
+  // The plant's terrain covers the reference and as far around it as the run can stray.
+  const std::array<double, 4> box = ref.bounds();
+  const double margin = tc.divergence_m + 0.5;
+  const std::unique_ptr<Plant> plant =
+      make_plant(ground, config,
+                 PlantArea{box[0] - margin, box[1] + margin, box[2] - margin, box[3] + margin});
   MpcController mpc(config);
   Rng rng(seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL);
   auto noise = [&rng](double sd) { return sd > 0.0 ? sd * rng.normal() : 0.0; };
 
   const ReferenceState r0 = ref.at(0.0);
-  VehicleState s;
-  s.x = r0.x;
-  s.y = r0.y;
-  s.yaw = r0.yaw;
-  s.steer = r0.steer;
-  Contact c = sim.contact(s.x, s.y, s.yaw);
-  s.v = std::clamp(r0.v / c.cos_phi_x, -config.limits.v_max_mps, config.limits.v_max_mps);
+  plant->reset(r0.x, r0.y, r0.yaw, r0.v, r0.steer);
   double prev_v = r0.v, prev_steer = r0.steer;
 
   const double dt = tc.sim_dt_s;
@@ -42,6 +42,7 @@ TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
   for (int i = 0; i <= total_ticks; ++i) {
     const double t = i * dt;
     const ReferenceState rt = ref.at(t);
+    const PlantState s = plant->measure();
     const double err = std::hypot(s.x - rt.x, s.y - rt.y);
     if (!std::isfinite(err) || err > tc.divergence_m) {
       const int rest = total_ticks + 1 - i;  // this tick and the ones not run count at the bound
@@ -65,7 +66,7 @@ TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
     r.final_position_error_m = err;
     r.final_yaw_error_rad = std::abs(wrap_angle(s.yaw - rt.yaw));
     if (keep_log)
-      r.log.push_back({t, s.x, s.y, c.z, wrap_angle(s.yaw), s.v, s.steer, rt.x, rt.y, err});
+      r.log.push_back({t, s.x, s.y, s.z, wrap_angle(s.yaw), s.v, s.steer, rt.x, rt.y, err});
     if (i == total_ticks) break;
     if (i % 100 == 99 && budget.exhausted()) {
       r.status = PlanStatus::kTimeout;
@@ -86,22 +87,25 @@ TrackingResult track(const Reference& ref, const mapping::PlaneFitter& ground,
     // The robot's drive converts the planar commands with its measured attitude: body speed
     // v / cos(phi_x), steering for the planar curvature (kappa_planar = tan(steer) cos(xi) /
     // (L cos(phi_x))); its speed loop compensates the measured pitch.
-    c = sim.contact(s.x, s.y, s.yaw);
-    const double v_set = cmd.v / c.cos_phi_x + noise(tc.noise_speed_mps);
+    const double v_set = cmd.v / s.cos_phi_x + noise(tc.noise_speed_mps);
     const double steer_set =
-        std::atan(std::tan(cmd.steer) * c.cos_phi_x / c.cos_xi) + noise(tc.noise_steer_rad);
+        std::atan(std::tan(cmd.steer) * s.cos_phi_x / s.cos_xi) + noise(tc.noise_steer_rad);
     MotorCommand u;
     u.accel =
-        cmd.accel / c.cos_phi_x + tc.speed_gain_per_s * (v_set - s.v) + kGravity * c.sin_vphi_x;
+        cmd.accel / s.cos_phi_x + tc.speed_gain_per_s * (v_set - s.v) + kGravity * s.sin_vphi_x;
     u.steer_setpoint = steer_set;
-    sim.step(s, u, dt);
+    plant->step(u, dt);
   }
   const int n = r.status == PlanStatus::kTimeout ? std::max(run, 1) : total_ticks + 1;
   r.ticks = run;
   r.error_mean_m = sum / n;
   r.error_rmse_m = std::sqrt(sum2 / n);
   r.cross_track_mean_m = run > 0 ? cross / run : 0.0;
-  r.unknown_contacts = sim.unknown_contacts();
+  const PlantStats ps = plant->stats();
+  r.unknown_contacts = ps.unknown_contacts;
+  r.physics_steps = ps.physics_steps;
+  r.wheel_steps_airborne = ps.wheel_steps_airborne;
+  r.wheel_steps_sliding = ps.wheel_steps_sliding;
   r.mpc_constrained = mpc.stats().constrained;
   r.mpc_failures = mpc.stats().failures;
   r.mpc_ms_mean = mpc.stats().mean_ms();

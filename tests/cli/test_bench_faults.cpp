@@ -8,6 +8,29 @@ namespace {
 
 class BenchFaults : public BenchCli {};
 
+TEST_F(BenchFaults, TheBulletPlantGivesTheSameRowsWhateverJobsIs) {
+  const std::string bullet = "--set tracking.plant=bullet --save-trajectories ";
+  ASSERT_EQ(bench(dir("one"), bullet + "--jobs 1").status, 0);
+  ASSERT_EQ(bench(dir("two"), bullet + "--jobs 2").status, 0);
+  const auto one = comparable_rows(dir("one") + "/runs.csv");
+  EXPECT_EQ(one, comparable_rows(dir("two") + "/runs.csv"));
+  ASSERT_EQ(bench(dir("kin"), "--jobs 2").status, 0);
+  EXPECT_NE(one, comparable_rows(dir("kin") + "/runs.csv"));  // another robot, other errors
+  // uneven track drives the bullet plant along an external trajectory CSV.
+  for (const auto& e : std::filesystem::directory_iterator(dir("one") + "/trajectories")) {
+    const auto tr =
+        run_uneven("track " + scenario() + " --set tracking.plant=bullet --trajectory " +
+                   e.path().string() + " --out " + dir("tr"));
+    EXPECT_NE(tr.status, 2) << tr.err;
+    EXPECT_NE(tr.out.find("plant        bullet"), std::string::npos) << tr.out;
+    const auto kin = run_uneven("track " + scenario() + " --quiet --trajectory " +
+                                e.path().string() + " --out " + dir("trk"));
+    EXPECT_NE(kin.status, 2) << kin.err;
+    EXPECT_NE(read_text(dir("tr") + "/metrics.csv"), read_text(dir("trk") + "/metrics.csv"));
+    break;
+  }
+}
+
 TEST_F(BenchFaults, JobsShardsAndMergeGiveTheSameRows) {
   ASSERT_EQ(bench(dir("one"), "--jobs 1").status, 0);
   ASSERT_EQ(bench(dir("two"), "--jobs 2").status, 0);

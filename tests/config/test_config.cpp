@@ -111,6 +111,11 @@ TEST(Config, ValidationRejectsBadValues) {
   bad("mapping.yaw_cells=2", {"mapping.yaw_cells", "[4, 1024]"});
   bad("limits.c_min=1.5", {"limits.c_min", "(0, 1]"});
   bad("mapping.min_points=0", {"mapping.min_points"});
+  bad("tracking.physics_hz=250", {"tracking.physics_hz", "whole multiple", "100 Hz"});
+  bad("tracking.plant=gazebo", {"tracking.plant", "kinematic", "bullet"});
+  bad("tracking.friction_mu=0", {"tracking.friction_mu", "> 0"});
+  bad("tracking.latency_s=-0.01", {"tracking.latency_s", "[0, 1]"});
+  EXPECT_NO_THROW(load_config("", {"tracking.plant=bullet", "tracking.physics_hz=500"}));
   EXPECT_NO_THROW(load_config("", {}));
 }
 

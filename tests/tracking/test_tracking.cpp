@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "test_support.hpp"
+#include "tracking/tracking_fixtures.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/kinematics.hpp"
 #include "uneven/terrain/scene.hpp"
@@ -15,37 +16,9 @@
 namespace uneven {
 namespace {
 
+using test::drive;
+using test::plane_points;
 using tracking::Ground;
-
-/// A plane (z rises with x at `tilt`), 6 m square, dense enough for the default ellipsoid.
-std::vector<Point3> plane_points(double tilt) {
-  terrain::SceneOptions so;
-  so.kind = terrain::SceneKind::kPlane;
-  so.size_m = 6.0;
-  so.density = 900.0;
-  so.tilt_rad = tilt;
-  return terrain::generate_scene(so).points;
-}
-
-/// A smooth drive: speed ramps 0.05 -> v_cruise in 1 s, holds, ramps down; curvature follows
-/// kappa(t). Integrated finely, returned as time-stamped poses every 0.01 s.
-template <typename Kappa>
-std::vector<TimedPose> drive(double v_cruise, double duration, Kappa kappa, double x0 = -2.0,
-                             double y0 = -1.0) {
-  std::vector<TimedPose> poses;
-  double x = x0, y = y0, yaw = 0.0;
-  const double h = 0.001;
-  for (int i = 0; i * h <= duration + 1e-12; ++i) {
-    const double t = i * h;
-    const double ramp = std::min({1.0, t / 1.0, (duration - t) / 1.0});
-    const double v = 0.05 + (v_cruise - 0.05) * 0.5 * (1 - std::cos(kPi * std::max(0.0, ramp)));
-    if (i % 10 == 0) poses.push_back({t, x, y, yaw});
-    x += v * std::cos(yaw) * h;
-    y += v * std::sin(yaw) * h;
-    yaw += v * kappa(t) * h;
-  }
-  return poses;
-}
 
 config::Config flat_config() {
   config::Config c;
@@ -106,7 +79,7 @@ TEST(Tracking, FeasibleTrajectoryOnFlatGroundIsTrackedWithinACentimetre) {
   const auto poses = drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
-  const auto r = tracking::track(ref, ground.fitter(), c, 1, true);
+  const auto r = tracking::track(ref, ground, c, 1, true);
   EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
   EXPECT_LT(r.error_mean_m, 0.01);
   EXPECT_LT(r.error_max_m, 0.03);
@@ -127,7 +100,7 @@ TEST(Tracking, ReversingIsTrackedAsWellAsDrivingForward) {
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
   EXPECT_LT(ref.at(4.0).v, -0.3);
-  const auto r = tracking::track(ref, ground.fitter(), c, 1, true);
+  const auto r = tracking::track(ref, ground, c, 1, true);
   EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
   EXPECT_LT(r.error_mean_m, 0.01);
   EXPECT_LT(r.error_max_m, 0.03);
@@ -146,7 +119,7 @@ TEST(Tracking, TooFastReferenceDivergesAndCountsAtTheBound) {
       1.0, 6.0, [](double) { return 0.0; }, -2.8, 0.0);  // twice v_max
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
-  const auto r = tracking::track(ref, ground.fitter(), c, 1);
+  const auto r = tracking::track(ref, ground, c, 1);
   EXPECT_EQ(r.status, PlanStatus::kTrackingDiverged);
   EXPECT_NE(r.message.find("exceeds tracking.divergence_m"), std::string::npos) << r.message;
   EXPECT_DOUBLE_EQ(r.error_max_m, 0.3);
@@ -162,9 +135,8 @@ TEST(Tracking, SameSeedSameNumbersDifferentSeedDifferentNoise) {
   const auto poses = drive(0.4, 5.0, [](double t) { return 0.8 * std::cos(t); });
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
-  const auto a = tracking::track(ref, ground.fitter(), c, 7),
-             b = tracking::track(ref, ground.fitter(), c, 7),
-             d = tracking::track(ref, ground.fitter(), c, 8);
+  const auto a = tracking::track(ref, ground, c, 7), b = tracking::track(ref, ground, c, 7),
+             d = tracking::track(ref, ground, c, 8);
   EXPECT_EQ(a.error_mean_m, b.error_mean_m);
   EXPECT_EQ(a.error_max_m, b.error_max_m);
   EXPECT_EQ(a.final_position_error_m, b.final_position_error_m);

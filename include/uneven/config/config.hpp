@@ -153,6 +153,7 @@ struct BackendConfig {
 };
 
 enum class MpcSolver { kAdmm, kSlsqp };
+enum class PlantKind { kKinematic, kBullet };
 
 /// Tracking benchmark (DESIGN.md section 5, CONTRACT.md section 10): the simulated robot reads
 /// `vehicle` and `limits`; these keys set the controller, the integration and the metric.
@@ -181,6 +182,18 @@ struct TrackingConfig {
   double noise_steer_rad =
       0.0;                 ///< actuator noise on the steering command, standard deviation [rad]
   std::uint64_t seed = 1;  ///< noise stream, combined with the pair id
+  /// The robot driven: kinematic (CONTRACT.md 10) | bullet (physics; tracking/plant.hpp).
+  PlantKind plant = PlantKind::kKinematic;
+  // The bullet plant's robot (the authors' Gazebo model where it has the value).
+  double physics_hz = 200.0;         ///< physics steps per second; a multiple of 1 / sim_dt_s [Hz]
+  double friction_mu = 1.0;          ///< tyre-ground friction coefficient [-]
+  double drive_force_max_n = 800.0;  ///< total drive force limit (4 x 10 N m / 0.05 m) [N]
+  double latency_s = 0.01;           ///< command latency, controller to actuators [s]
+  double mass_kg = 13.0;             ///< total mass [kg]
+  double track_m = 0.18;             ///< distance between left and right wheels [m]
+  double wheel_radius_m = 0.05;      ///< [m]
+  double suspension_stiffness_npm = 6400.0;  ///< spring rate per wheel [N/m]
+  double suspension_damping_ratio = 0.7;     ///< per wheel, of the critical damping [-]
 };
 
 /// Batch settings.

@@ -14,7 +14,16 @@ namespace uneven::metrics {
 /// tracking error over tracked rows; *_common over the pairs every variant tracked;
 /// max_rel_violation_max over rows with a trajectory; track_ms_mean and the median real-time
 /// factor of the tracking simulation ((duration + settle_s) / track time) over tracked rows.
+/// Each variant after the first is compared with the first (the `baseline` column) pair by pair
+/// on tracking error, plan time and kappa (paired_metric_names()): over the pairs both have the
+/// value for, the mean difference and the ratio of means, each with a seeded 95 % bootstrap
+/// interval, and the share of pairs where the variant's value is larger (columns
+/// METRIC_paired_pairs, _diff_mean, _diff_ci_lo, _diff_ci_hi, _ratio, _ratio_ci_lo,
+/// _ratio_ci_hi, _worse_share).
 CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants, double settle_s);
+
+/// tracking_error, plan_ms, kappa: the metrics summarize() compares pair by pair.
+const std::vector<std::string>& paired_metric_names();
 
 /// Writes a table as CSV; throws RunError naming the file on failure (disk full).
 void write_csv(const std::string& path, const CsvTable& table);

@@ -1,6 +1,7 @@
 #pragma once
 /// The trajectory a tracking run follows: time-indexed planar poses with the speed and steering
 /// feed-forward of the planar kinematic bicycle.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ class Reference {
   Reference(const std::vector<KinematicSample>& samples, double wheelbase_m, double max_steer_rad);
 
   double duration() const { return t_.back(); }
+  /// The xy box of the reference's samples [x_min, x_max, y_min, y_max] [m].
+  std::array<double, 4> bounds() const;
   /// Linear interpolation at t; before 0 the start; after the end the final pose, at rest.
   ReferenceState at(double t) const;
   /// Distance from (x, y) to the reference path (its polyline), searched among the samples

@@ -22,6 +22,8 @@ class Ground {
  public:
   Ground(const std::vector<Point3>& points, const config::MappingConfig& mapping);
   const mapping::PlaneFitter& fitter() const { return *fitter_; }
+  /// The preprocessed cloud and its xy buckets (the bullet plant's heightfield is built from it).
+  const mapping::PointIndex& index() const { return *index_; }
 
  private:
   std::unique_ptr<mapping::PointIndex> index_;
@@ -49,6 +51,7 @@ struct Contact {
 struct MotorCommand {
   double accel = 0.0;           ///< motor acceleration before the a_lon clamp [m/s^2]
   double steer_setpoint = 0.0;  ///< [rad]
+  bool brake = false;           ///< hold the wheels (the kinematic plant stops at once)
 };
 
 class Simulator {

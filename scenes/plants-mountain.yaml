@@ -1,0 +1,15 @@
+# The terrain-model ablation on the authors' mountain terrain tracked by both plants (issue 19): the
+# same 100 random pairs planned with the full terrain-coupled dynamics and with
+# backend.terrain_model: flat, each trajectory driven by the kinematic robot (CONTRACT.md 10) and
+# by the bullet plant (physics: suspension, tyres that slide beyond mu F_z, command latency).
+# Reference profile, as every comparison with the authors.
+name: plants-mountain
+terrain: ${UNEVEN_SHARED_DIR:-../../shared}/scenes/mountain.pcd
+config: ../configs/reference.yaml
+pairs:
+  random: {count: 100, seed: 1, min_distance_m: 3.0}
+variants:
+  - {name: full-kinematic, set: {backend.terrain_model: full, tracking.plant: kinematic}}
+  - {name: flat-kinematic, set: {backend.terrain_model: flat, tracking.plant: kinematic}}
+  - {name: full-bullet, set: {backend.terrain_model: full, tracking.plant: bullet}}
+  - {name: flat-bullet, set: {backend.terrain_model: flat, tracking.plant: bullet}}

@@ -1,0 +1,78 @@
+// summary.csv's paired comparisons: differences, ratios and their bootstrap intervals against
+// values computed by hand.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "uneven/core/text.hpp"
+#include "uneven/metrics/summary.hpp"
+
+namespace uneven {
+namespace {
+
+/// runs.csv rows for variants "base" and "other" on `n` pairs: tracking error e(i) for base and
+/// other(i) for the other variant, the same kappa, plan time 10 ms for both.
+template <typename Other>
+metrics::CsvTable two_variants(int n, Other other) {
+  metrics::CsvTable t;
+  t.header = {"variant", "pair_id", "status", "plan_ms", "kappa_mean", "tracking_error_mean_m"};
+  for (int i = 0; i < n; ++i) {
+    const double e = 0.001 * (1 + i % 7);
+    t.rows.push_back({"base", std::to_string(i), "ok", "10", "0.5", format_double(e)});
+    t.rows.push_back({"other", std::to_string(i), "ok", "10", "0.5", format_double(other(i, e))});
+  }
+  return t;
+}
+
+double cell(const metrics::CsvTable& s, int row, const std::string& col) {
+  return parse_double(s.rows[static_cast<std::size_t>(row)][static_cast<std::size_t>(s.column(col))])
+      .value_or(NAN);
+}
+
+TEST(PairedStatistics, ATwiceLargerErrorHasRatioTwoWithATightIntervalAndEveryPairWorse) {
+  const auto s = metrics::summarize(two_variants(50, [](int, double e) { return 2 * e; }),
+                                    {"base", "other"}, 1.0);
+  EXPECT_EQ(s.rows[0][static_cast<std::size_t>(s.column("baseline"))], "");
+  EXPECT_EQ(s.rows[1][static_cast<std::size_t>(s.column("baseline"))], "base");
+  EXPECT_EQ(cell(s, 1, "tracking_error_paired_pairs"), 50);
+  EXPECT_NEAR(cell(s, 1, "tracking_error_ratio"), 2.0, 1e-4);
+  // Whatever pairs a resample draws, the ratio of the means is 2.
+  EXPECT_NEAR(cell(s, 1, "tracking_error_ratio_ci_lo"), 2.0, 1e-4);
+  EXPECT_NEAR(cell(s, 1, "tracking_error_ratio_ci_hi"), 2.0, 1e-4);
+  double mean = 0;
+  for (int i = 0; i < 50; ++i) mean += 0.001 * (1 + i % 7) / 50;
+  EXPECT_NEAR(cell(s, 1, "tracking_error_diff_mean"), mean, 1e-9);
+  EXPECT_LT(cell(s, 1, "tracking_error_diff_ci_lo"), mean);
+  EXPECT_GT(cell(s, 1, "tracking_error_diff_ci_hi"), mean);
+  EXPECT_EQ(cell(s, 1, "tracking_error_worse_share"), 1.0);
+  // Equal plan times: no difference, no pair worse.
+  EXPECT_EQ(cell(s, 1, "plan_ms_diff_mean"), 0.0);
+  EXPECT_EQ(cell(s, 1, "plan_ms_worse_share"), 0.0);
+}
+
+TEST(PairedStatistics, SymmetricNoiseGivesAnIntervalAroundNoDifferenceAndTheSameNumbersTwice) {
+  auto noisy = [](int i, double e) { return e + (i % 2 ? 0.0005 : -0.0005); };
+  const auto s = metrics::summarize(two_variants(60, noisy), {"base", "other"}, 1.0);
+  EXPECT_LT(cell(s, 1, "tracking_error_diff_ci_lo"), 0.0);
+  EXPECT_GT(cell(s, 1, "tracking_error_diff_ci_hi"), 0.0);
+  EXPECT_LT(cell(s, 1, "tracking_error_ratio_ci_lo"), 1.0);
+  EXPECT_GT(cell(s, 1, "tracking_error_ratio_ci_hi"), 1.0);
+  EXPECT_NEAR(cell(s, 1, "tracking_error_worse_share"), 0.5, 1e-9);
+  const auto again = metrics::summarize(two_variants(60, noisy), {"base", "other"}, 1.0);
+  EXPECT_EQ(s.rows, again.rows);  // seeded bootstrap
+}
+
+TEST(PairedStatistics, OnlyPairsBothVariantsHaveCount) {
+  auto t = two_variants(10, [](int, double e) { return 3 * e; });
+  // The other variant's pairs 0-3 have no tracking error (no trajectory).
+  for (auto& row : t.rows)
+    if (row[0] == "other" && std::stoi(row[1]) < 4) row[5] = "";
+  const auto s = metrics::summarize(t, {"base", "other"}, 1.0);
+  EXPECT_EQ(cell(s, 1, "tracking_error_paired_pairs"), 6);
+  EXPECT_NEAR(cell(s, 1, "tracking_error_ratio"), 3.0, 1e-4);
+  EXPECT_EQ(cell(s, 1, "kappa_paired_pairs"), 10);
+}
+
+}  // namespace
+}  // namespace uneven
