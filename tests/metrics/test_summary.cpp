@@ -26,7 +26,8 @@ metrics::CsvTable two_variants(int n, Other other) {
 }
 
 double cell(const metrics::CsvTable& s, int row, const std::string& col) {
-  return parse_double(s.rows[static_cast<std::size_t>(row)][static_cast<std::size_t>(s.column(col))])
+  return parse_double(
+             s.rows[static_cast<std::size_t>(row)][static_cast<std::size_t>(s.column(col))])
       .value_or(NAN);
 }
 
