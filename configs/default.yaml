@@ -115,6 +115,7 @@ tracking:                      # simulated robot and MPC controller (DESIGN.md 5
   noise_steer_rad: 0           # actuator noise on the steering command, standard deviation [rad]
   seed: 1                      # noise stream, mixed with the pair id [-]
   plant: kinematic             # the robot driven: kinematic (CONTRACT.md 10) | bullet (physics, README "Tracking") [-]
+  protocol: ours               # ours (rear axle on the start, error now) | authors (model centre on the start, error 0.02 s ahead) [-]
   physics_hz: 200              # bullet: physics steps per second, a multiple of 1 / sim_dt_s [Hz]
   friction_mu: 1.0             # bullet: tyre-ground friction coefficient [-]
   drive_force_max_n: 800       # bullet: total drive force (authors' model: 4 wheels x 10 N m / 0.05 m) [N]

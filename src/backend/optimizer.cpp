@@ -120,15 +120,19 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
 }
 
 /// Runs one NLopt solve; returns false and sets `error` on a failure other than the benign
-/// "roundoff limited" (x then holds the best point found).
-bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& error,
-         bool& timed_out) {
+/// "roundoff limited" (x then holds the best point found). `code` receives NLopt's name of the
+/// outcome (nlopt_result_to_string: FTOL_REACHED, MAXEVAL_REACHED, FORCED_STOP, ...).
+bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& error, bool& timed_out,
+         std::string& code) {
   double f = 0.0;
   try {
     const nlopt::result r = opt.optimize(x, f);
+    code = nlopt_result_to_string(static_cast<nlopt_result>(r));
     if (r == nlopt::MAXTIME_REACHED) timed_out = true;
   } catch (const nlopt::roundoff_limited&) {
+    code = nlopt_result_to_string(NLOPT_ROUNDOFF_LIMITED);
   } catch (const nlopt::forced_stop&) {
+    code = nlopt_result_to_string(NLOPT_FORCED_STOP);
     if (ctx.early && ctx.error.empty()) return true;  // converged at an inner iterate
     if (ctx.out_of_time && ctx.error.empty()) {       // x holds the best point found
       timed_out = true;
@@ -137,12 +141,15 @@ bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& err
     error = ctx.error.empty() ? "solver stopped" : ctx.error;
     return false;
   } catch (const std::invalid_argument& e) {
+    code = nlopt_result_to_string(NLOPT_INVALID_ARGS);
     error = std::string("nlopt: invalid argument: ") + e.what();
     return false;
   } catch (const std::bad_alloc&) {
+    code = nlopt_result_to_string(NLOPT_OUT_OF_MEMORY);
     error = "nlopt: out of memory";
     return false;
   } catch (const std::runtime_error& e) {
+    code = nlopt_result_to_string(NLOPT_FAILURE);
     // NLOPT_FAILURE, typically L-BFGS's line search giving up: x holds the best point found, and
     // the outer loop (or the final checks) decide what it is worth.
     if (!ctx.error.empty()) {
@@ -206,10 +213,11 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
       // applied at every inner iterate: an inner solve that reaches it stops there instead of
       // running to its evaluation cap (same criterion; README "Back end" has the measurement).
       if (outer >= 1) ctx.early_tolerance = be.constraint_tolerance;
-      if (!run(opt, x, ctx, error, timed_out)) break;
+      if (!run(opt, x, ctx, error, timed_out, result.solver_result)) break;
       if (ctx.early) x = ctx.early_x;
       problem.evaluate(x.data(), nullptr, &pen);
       res = residual(problem, &pen);
+      result.trace.push_back({pen.rho, res, ctx.evaluations, problem.cost_terms().time});
       if (log::level() <= log::Level::kDebug) {
         double hmax = 0.0, gmax[kIneqCount] = {0, 0, 0, 0, 0, 0, 0};
         for (double h : problem.equality_values()) hmax = std::max(hmax, std::abs(h));
@@ -261,7 +269,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
       opt.set_ftol_rel(1e-10);
       opt.set_xtol_rel(1e-10);
       result.outer_iterations = 1;
-      if (run(opt, x, ctx, error, timed_out)) {
+      if (run(opt, x, ctx, error, timed_out, result.solver_result)) {
         problem.evaluate(x.data(), nullptr, nullptr);
         res = residual(problem, nullptr);
         converged = res < be.constraint_tolerance;
@@ -337,6 +345,7 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
   std::vector<double> x;
   BackendResult r;
   int evaluations = 0, outer = 0;
+  std::vector<BackendResult::OuterIteration> trace;
   const CpuBudget budget(config.backend.time_limit_s);
   for (int round = 0; round <= config.backend.dense_refinements; ++round) {
     const double left = budget.left_s();
@@ -344,11 +353,13 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
     r = solve(guess, map, cfg, x, std::max(1e-3, left));
     evaluations += r.evaluations;
     outer += r.outer_iterations;
+    trace.insert(trace.end(), r.trace.begin(), r.trace.end());
     if (r.status != PlanStatus::kInfeasible) break;
     cfg.backend.samples_per_piece = std::min(128, 2 * cfg.backend.samples_per_piece);
   }
   r.evaluations = evaluations;
   r.outer_iterations = outer;
+  r.trace = std::move(trace);
   r.time_ms = ms_since(t0);
   return r;
 }
@@ -402,6 +413,7 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     const BackendResult r = optimize(segments[i], map, cfg);
     joined.evaluations += r.evaluations;
     joined.outer_iterations += r.outer_iterations;
+    joined.trace.insert(joined.trace.end(), r.trace.begin(), r.trace.end());
     joined.residual = std::max(joined.residual, r.residual);
     joined.cost_jerk += r.cost_jerk;
     joined.cost_roughness += r.cost_roughness;
@@ -412,6 +424,7 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     if (severity(r.status) > worst) {
       worst = severity(r.status);
       joined.status = r.status;
+      joined.solver_result = r.solver_result;
       worst_message = where + ": " + r.message;
     }
     if (!r.has_trajectory) {

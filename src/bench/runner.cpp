@@ -151,7 +151,9 @@ std::string mapping_signature(const config::Config& c) {
 std::string variants_yaml(const std::vector<config::Variant>& variants) {
   std::string s;
   for (const auto& v : variants) {
-    s += "- name: " + yaml_quote(v.name) + "\n  set: {";
+    s += "- name: " + yaml_quote(v.name) + "\n";
+    if (!v.baseline.empty()) s += "  baseline: " + yaml_quote(v.baseline) + "\n";
+    s += "  set: {";
     for (std::size_t i = 0; i < v.sets.size(); ++i)
       s += (i ? ", " : "") + v.sets[i].first + ": " + v.sets[i].second;
     s += "}\n";
@@ -250,20 +252,20 @@ struct Provenance {
   std::string why_incomplete;
 };
 
-/// Each variant against the baseline (the first), pair by pair, with the bootstrap interval of
-/// the ratio of means and what it shows.
+/// Each variant against its baseline (the first variant unless it names one), pair by pair,
+/// with the bootstrap interval of the ratio of means and what it shows.
 std::string paired_section(const CsvTable& summary) {
   if (summary.rows.size() < 2) return "";
   std::string s =
-      "\n## Paired comparisons with the first variant (95 % bootstrap intervals)\n\n"
-      "| variant | metric | pairs | ratio | interval | pairs worse | shows |\n"
-      "|---|---|---|---|---|---|---|\n";
+      "\n## Paired comparisons with the baseline (95 % bootstrap intervals)\n\n"
+      "| variant | baseline | metric | pairs | ratio | interval | pairs worse | shows |\n"
+      "|---|---|---|---|---|---|---|---|\n";
   auto cell = [&summary](const std::vector<std::string>& row, const std::string& col) {
     const int k = summary.column(col);
     return k >= 0 ? row[static_cast<std::size_t>(k)] : std::string();
   };
-  for (std::size_t i = 1; i < summary.rows.size(); ++i) {
-    const auto& row = summary.rows[i];
+  for (const auto& row : summary.rows) {
+    if (cell(row, "baseline").empty()) continue;
     for (const std::string& m : metrics::paired_metric_names()) {
       const std::string lo = cell(row, m + "_ratio_ci_lo"), hi = cell(row, m + "_ratio_ci_hi");
       std::string shows = "no common pairs";
@@ -273,9 +275,9 @@ std::string paired_section(const CsvTable& summary) {
                 : l > 1.0 ? "higher than the baseline"
                           : "no difference shown";
       }
-      s += "| " + row[0] + " | " + m + " | " + cell(row, m + "_paired_pairs") + " | " +
-           cell(row, m + "_ratio") + " | [" + lo + ", " + hi + "] | " +
-           cell(row, m + "_worse_share") + " | " + shows + " |\n";
+      s += "| " + row[0] + " | " + cell(row, "baseline") + " | " + m + " | " +
+           cell(row, m + "_paired_pairs") + " | " + cell(row, m + "_ratio") + " | [" + lo + ", " +
+           hi + "] | " + cell(row, m + "_worse_share") + " | " + shows + " |\n";
     }
   }
   return s;
@@ -316,13 +318,16 @@ void finish_folder(const std::string& dir, const std::vector<std::string>& names
                    const Provenance& p) {
   const CsvTable runs = read_csv(dir + "/runs.csv");
   const config::Config config = config::load_config(dir + "/config.yaml", {});
-  CsvTable summary = metrics::summarize(runs, names, config.tracking.settle_s);
+  const YAML::Node variants = load_folder_yaml(dir + "/variants.yaml");
+  std::vector<std::string> baselines;
+  for (const auto& v : variants)
+    baselines.push_back(v["baseline"] && v["baseline"].IsScalar() ? v["baseline"].Scalar() : "");
+  CsvTable summary = metrics::summarize(runs, names, config.tracking.settle_s, baselines);
   // Whether the summary covers every pair of the run (CONTRACT.md section 12).
   summary.header.push_back("complete");
   for (auto& row : summary.rows) row.push_back(p.complete ? "true" : "false");
   // One column per key a variant sets, with each variant's value (the base configuration's where
   // it sets none), so that sweeps can be read and gated by parameter.
-  const YAML::Node variants = load_folder_yaml(dir + "/variants.yaml");
   std::vector<std::string> keys;
   for (const auto& v : variants)
     if (v["set"] && v["set"].IsMap())

@@ -306,6 +306,19 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   std::printf("status       %s: %s\n", status_name(r.status), r.message.c_str());
   std::printf("time         front end %.1f ms, back end %.1f ms, total %.1f ms\n", r.front_end_ms,
               r.back_end_ms, r.plan_ms);
+  if (!r.solver_result.empty()) {
+    std::string trace;
+    for (const auto& it : outputs.solver_trace) {
+      char step[48];
+      std::snprintf(step, sizeof step, "%s%.2g", trace.empty() ? "" : " ", it.residual);
+      trace += step;
+    }
+    std::printf("solver       %s: %d outer iteration%s, %d evaluations, NLopt %s%s%s\n",
+                sc.config.backend.driver == config::BackendDriver::kPhr ? "PHR" : "AUGLAG",
+                r.outer_iterations, r.outer_iterations == 1 ? "" : "s", r.solver_evaluations,
+                r.solver_result.c_str(), trace.empty() ? "" : "; residual per outer iteration ",
+                trace.c_str());
+  }
   if (!outputs.path.empty()) {
     const auto stretches = split_at_cusps(outputs.path);
     const long reverse = std::count_if(stretches.begin(), stretches.end(),

@@ -1,5 +1,6 @@
 #include "uneven/config/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -178,6 +179,7 @@ static void check_listed_pairs(const Scenario& sc) {
 
 static void read_variants(const YAML::Node& root, const std::string& path, Scenario& sc) {
   std::vector<std::pair<std::string, Sets>> listed;
+  std::vector<std::string> baselines;  // per listed variant
   YAML::Node listed_node, grid_node;
   bool has_listed = false, has_grid = false;
   for (const auto& kv : root) {
@@ -198,7 +200,7 @@ static void read_variants(const YAML::Node& root, const std::string& path, Scena
     for (const auto& v : listed_node) {
       if (!v.IsMap())
         throw InputError(where(path, v) + ": variants: each entry is a mapping {name, set}");
-      std::string name;
+      std::string name, baseline;
       Sets sets;
       for (const auto& kv : v) {
         const std::string k = kv.first.Scalar();
@@ -206,15 +208,27 @@ static void read_variants(const YAML::Node& root, const std::string& path, Scena
           name = as_string(kv.second, path, "variants.name");
         else if (k == "set")
           sets = read_set_map(kv.second, path, "variants.set");
+        else if (k == "baseline")
+          baseline = as_string(kv.second, path, "variants.baseline");
         else
           throw InputError(where(path, kv.first) + ": variants: unknown key '" + k +
-                           "' (expected name, set)");
+                           "' (expected name, set, baseline)");
       }
       if (name.empty()) throw InputError(where(path, v) + ": variants: entry without a name");
       for (const auto& [n, s] : listed)
         if (n == name)
           throw InputError(where(path, v) + ": variants: duplicate name '" + name + "'");
       listed.emplace_back(name, sets);
+      baselines.push_back(baseline);
+    }
+    for (std::size_t i = 0; i < listed.size(); ++i) {
+      const std::string& b = baselines[i];
+      if (b.empty()) continue;
+      const bool known = std::any_of(listed.begin(), listed.end(),
+                                     [&b](const auto& entry) { return entry.first == b; });
+      if (!known || b == listed[i].first)
+        throw InputError(where(path, listed_node[i]) + ": variants: '" + listed[i].first +
+                         "' has baseline '" + b + "', expected the name of another variant");
     }
   }
   std::vector<std::pair<std::string, Sets>> grid{{"", {}}};
@@ -243,10 +257,21 @@ static void read_variants(const YAML::Node& root, const std::string& path, Scena
       grid = std::move(next);
     }
   }
-  if (listed.empty()) listed.emplace_back("", Sets{});
-  for (const auto& [lname, lsets] : listed)
+  if (listed.empty()) {
+    listed.emplace_back("", Sets{});
+    baselines.emplace_back();
+  }
+  if (has_grid)
+    for (const auto& b : baselines)
+      if (!b.empty())
+        throw InputError(where(path, grid_node) +
+                         ": variants: baseline cannot be combined with grid (the grid's variants "
+                         "are named by their values; compare against the first)");
+  for (std::size_t li = 0; li < listed.size(); ++li)
     for (const auto& [gname, gsets] : grid) {
+      const auto& [lname, lsets] = listed[li];
       Variant v;
+      v.baseline = baselines[li];
       v.name = lname.empty() ? (gname.empty() ? "default" : gname)
                              : (gname.empty() ? lname : lname + " " + gname);
       v.sets = lsets;

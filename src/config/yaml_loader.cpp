@@ -361,6 +361,9 @@ const std::vector<Param>& schema() {
       make_seed("tracking.seed", UNEVEN_FIELD(tracking.seed)),
       make_enum<PlantKind>("tracking.plant", UNEVEN_FIELD(tracking.plant),
                            {{"kinematic", PlantKind::kKinematic}, {"bullet", PlantKind::kBullet}}),
+      make_enum<TrackingProtocol>(
+          "tracking.protocol", UNEVEN_FIELD(tracking.protocol),
+          {{"ours", TrackingProtocol::kOurs}, {"authors", TrackingProtocol::kAuthors}}),
       make_double("tracking.physics_hz", UNEVEN_FIELD(tracking.physics_hz)),
       make_double("tracking.friction_mu", UNEVEN_FIELD(tracking.friction_mu)),
       make_double("tracking.drive_force_max_n", UNEVEN_FIELD(tracking.drive_force_max_n)),

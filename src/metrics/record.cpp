@@ -113,8 +113,9 @@ const std::vector<std::string>& record_columns() {
                                                 "final_position_error_m",
                                                 "final_yaw_error_rad",
                                                 "mpc_ms_mean",
-                                                "solver_iterations",
+                                                "outer_iterations",
                                                 "solver_evaluations",
+                                                "solver_result",
                                                 "message"};
   return cols;
 }
@@ -160,8 +161,9 @@ std::string to_csv_row(const PairRecord& r) {
                    r.cross_track_mean_m, r.final_position_error_m, r.final_yaw_error_rad})
     s += "," + (r.tracked ? num(v) : std::string());
   s += "," + (r.tracked ? num(r.mpc_ms_mean, "%.4f") : std::string());
-  s += "," + (r.has_trajectory ? std::to_string(r.solver_iterations) : std::string());
+  s += "," + (r.has_trajectory ? std::to_string(r.outer_iterations) : std::string());
   s += "," + (r.has_trajectory ? std::to_string(r.solver_evaluations) : std::string());
+  s += "," + csv_text(r.solver_result);
   s += "," + csv_text(r.message) + "\n";
   return s;
 }

@@ -99,8 +99,8 @@ const std::vector<std::string>& paired_metric_names() {
   return names;
 }
 
-CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants,
-                   double settle_s) {
+CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants, double settle_s,
+                   const std::vector<std::string>& baselines) {
   const Columns c{runs.column("variant"),
                   runs.column("pair_id"),
                   runs.column("status"),
@@ -225,12 +225,16 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
     r.push_back(opt(length_ok, mean_of(length_ok)));
     r.push_back(opt(duration_common, mean_of(duration_common)));
     r.push_back(opt(length_common, mean_of(length_common)));
-    const bool is_baseline = v == variants.front();
-    r.push_back(is_baseline ? std::string() : variants.front());
+    // The named baseline, else the first variant (which has none of its own).
+    const std::size_t vi = out.rows.size();
+    const std::string base =
+        vi < baselines.size() && !baselines[vi].empty() ? baselines[vi] : variants.front();
+    const bool is_baseline = base == v;
+    r.push_back(is_baseline ? std::string() : base);
     for (const auto& table : by_metric) {
       Paired p;
       for (const auto& [pair, values] : table) {
-        const auto b = values.find(variants.front()), o = values.find(v);
+        const auto b = values.find(base), o = values.find(v);
         if (b == values.end() || o == values.end()) continue;
         p.base.push_back(b->second);
         p.other.push_back(o->second);

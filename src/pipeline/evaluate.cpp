@@ -28,10 +28,12 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   r.back_end_ms = plan.back_end_ms;
   r.plan_ms = plan.plan_ms;
   if (options.keep_outputs) out.path = plan.front.path;
+  r.solver_result = plan.back.solver_result;
+  if (options.keep_outputs) out.solver_trace = plan.back.trace;
   if (!plan.back.has_trajectory) return out;
 
   metrics::set_assessment(r, plan.back.assessment);
-  r.solver_iterations = plan.back.outer_iterations;
+  r.outer_iterations = plan.back.outer_iterations;
   r.solver_evaluations = plan.back.evaluations;
   if (options.keep_outputs) out.trajectory = plan.back.trajectory;
 

@@ -31,7 +31,7 @@ double HeightGrid::height(double x, double y) const {
 }
 
 HeightGrid build_height_grid(const mapping::PointIndex& index, const PlantArea& area, double res,
-                             config::UnknownPolicy policy) {
+                             double scan_radius, config::UnknownPolicy policy) {
   HeightGrid g;
   g.res = res;
   g.x0 = area.x_min;
@@ -55,10 +55,13 @@ HeightGrid build_height_grid(const mapping::PointIndex& index, const PlantArea& 
       const double x = g.x0 + i * res, y = g.y0 + j * res;
       // Normal equations of z = a + b dx + c dy over the points in the node's square.
       double s1 = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sz = 0, sxz = 0, syz = 0;
+      double zlo = 1e300, zhi = -1e300;
       index.for_each_near(x, y, res, [&](std::size_t k) {
         const double dx = pts[k].x - x, dy = pts[k].y - y;
         if (std::abs(dx) > res || std::abs(dy) > res) return;
         const double z = pts[k].z;
+        zlo = std::min(zlo, z);
+        zhi = std::max(zhi, z);
         s1 += 1;
         sx += dx;
         sy += dy;
@@ -83,7 +86,9 @@ HeightGrid build_height_grid(const mapping::PointIndex& index, const PlantArea& 
       }
       const double det_a = sz * (sxx * syy - sxy * sxy) - sx * (sxz * syy - sxy * syz) +
                            sy * (sxz * sxy - sxx * syz);
-      g.z[k] = det_a / det;
+      // Within the points' own heights: a plane through a few points on one side of the node
+      // (the edge of a scan) must not extrapolate into a spike.
+      g.z[k] = std::clamp(det_a / det, zlo, zhi);
     }
   }
   // Unknown nodes: the mean of known 8-neighbours, one layer at a time.
@@ -121,9 +126,39 @@ HeightGrid build_height_grid(const mapping::PointIndex& index, const PlantArea& 
     }
     left -= static_cast<long>(layer.size());
   }
-  if (policy == config::UnknownPolicy::kOccupied)
-    for (std::size_t k = 0; k < n; ++k)
-      if (was_unknown[k]) g.z[k] += kUnknownWallHeight;
+  // The layers give a first guess whose fronts meet in ridges (a hole between ground at 0.3 m
+  // and at 0.7 m gets a 0.4 m step); relax the filled nodes to the smooth membrane through the
+  // scanned ones (Laplace's equation, successive over-relaxation).
+  if (g.unknown_nodes > 0 && g.unknown_nodes < static_cast<long>(n)) {
+    constexpr double kOmega = 1.9;
+    for (int sweep = 0; sweep < 2000; ++sweep) {
+      double change = 0.0;
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const std::size_t k = static_cast<std::size_t>(j) * g.nx + i;
+          if (!was_unknown[k]) continue;
+          double sum = 0;
+          int cnt = 0;
+          if (i > 0) sum += g.z[k - 1], ++cnt;
+          if (i + 1 < g.nx) sum += g.z[k + 1], ++cnt;
+          if (j > 0) sum += g.z[k - g.nx], ++cnt;
+          if (j + 1 < g.ny) sum += g.z[k + g.nx], ++cnt;
+          const double delta = kOmega * (sum / cnt - g.z[k]);
+          g.z[k] += delta;
+          change = std::max(change, std::abs(delta));
+        }
+      if (change < 1e-5) break;
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!was_unknown[k]) continue;
+    const double x = g.x0 + static_cast<double>(k % g.nx) * res;
+    const double y = g.y0 + static_cast<double>(k / g.nx) * res;
+    const Point3& p = pts[index.nearest_xy(x, y)];
+    if (std::hypot(p.x - x, p.y - y) <= scan_radius) continue;
+    ++g.unscanned_nodes;
+    if (policy == config::UnknownPolicy::kOccupied) g.z[k] += kUnknownWallHeight;
+  }
   return g;
 }
 
@@ -163,8 +198,8 @@ class TyreVehicle : public btRaycastVehicle {
               double mu)
       : btRaycastVehicle(tuning, chassis, raycaster), mu_(mu) {}
 
-  /// Wheel angles (front wheels steered, rear straight), drive force per wheel in contact, and
-  /// whether the wheels are held.
+  /// Wheel angles (front wheels steered, rear straight), the total drive force, and whether the
+  /// wheels are held.
   void set_inputs(const std::array<double, 4>& angles, double drive_force, bool brake) {
     angles_ = angles;
     drive_force_ = drive_force;
@@ -179,7 +214,7 @@ class TyreVehicle : public btRaycastVehicle {
     const btVector3 gravity(0, 0, kGravityZ);
     struct Tyre {
       btVector3 pos, rel, f, s;
-      double mf, ms, cap, jf = 0, js = 0, vf_target, vs_target;
+      double mf, ms, fz, cap, jf = 0, js = 0, vf_target, vs_target;
     };
     std::array<Tyre, 4> tyres;
     int n = 0;
@@ -198,21 +233,25 @@ class TyreVehicle : public btRaycastVehicle {
       t.rel = t.pos - body->getCenterOfMassPosition();
       t.mf = 1.0 / body->computeImpulseDenominator(t.pos, t.f);
       t.ms = 1.0 / body->computeImpulseDenominator(t.pos, t.s);
-      const double fz = std::clamp(w.m_wheelsSuspensionForce, 0.0, w.m_maxSuspensionForce);
-      t.cap = mu_ * fz * h;
+      t.fz = std::clamp(w.m_wheelsSuspensionForce, 0.0, w.m_maxSuspensionForce);
+      t.cap = mu_ * t.fz * h;
       // Gravity adds g_t h to every point's velocity before the next positions are integrated.
       t.vf_target = -gravity.dot(t.f) * h;
       t.vs_target = -gravity.dot(t.s) * h;
     }
     if (n == 0) return;
-    const double drive_impulse = drive_force_ * h;
+    // The four wheels are speed-controlled (the authors' model: a velocity controller per wheel
+    // joint), so the drive force goes where the load is: shared in proportion to F_z.
+    double fz_sum = 0.0;
+    for (int k = 0; k < n; ++k) fz_sum += tyres[k].fz;
     std::array<bool, 4> capped{};
     for (int it = 0; it < kFrictionIterations; ++it) {
       for (int k = 0; k < n; ++k) {
         Tyre& t = tyres[k];
         const btVector3 v = body->getVelocityInLocalPoint(t.rel);
         double js = t.js - (v.dot(t.s) - t.vs_target) * t.ms;
-        double jf = brake_ ? t.jf - (v.dot(t.f) - t.vf_target) * t.mf : drive_impulse;
+        double jf = brake_ ? t.jf - (v.dot(t.f) - t.vf_target) * t.mf
+                           : (fz_sum > 0 ? drive_force_ * h * t.fz / fz_sum : 0.0);
         const double norm = std::hypot(jf, js);
         capped[k] = norm > t.cap;
         if (capped[k]) {
@@ -243,6 +282,7 @@ class BulletPlant final : public Plant {
         limits_(config.limits),
         tc_(config.tracking),
         grid_(build_height_grid(ground.index(), area, config.mapping.xy_resolution,
+                                std::max(config.mapping.ellipsoid[0], config.mapping.ellipsoid[1]),
                                 config.mapping.unknown_policy)),
         steps_per_second_(config.tracking.physics_hz) {
     collision_config_ = std::make_unique<btDefaultCollisionConfiguration>();
@@ -413,9 +453,9 @@ class BulletPlant final : public Plant {
             0.0};
   }
 
-  /// Total drive force per wheel in contact: the motor's acceleration (clamped at a_lon, as the
-  /// kinematic plant's) times the mass, within drive_force_max_n, shared by the four driven
-  /// wheels; at limits.v_max_mps the motor gives no more than holding the speed takes.
+  /// Total drive force: the motor's acceleration (clamped at a_lon, as the kinematic plant's)
+  /// times the mass, within drive_force_max_n; at limits.v_max_mps the motor gives no more than
+  /// holding the speed takes.
   double drive_force(const MotorCommand& cmd) const {
     double f = geo_.mass * std::clamp(cmd.accel, -limits_.a_lon_mps2, limits_.a_lon_mps2);
     f = std::clamp(f, -tc_.drive_force_max_n, tc_.drive_force_max_n);
@@ -425,10 +465,7 @@ class BulletPlant final : public Plant {
     const double hold = geo_.mass * kGravity * xb.z();
     if (v >= limits_.v_max_mps && f > 0) f = std::min(f, std::max(0.0, hold));
     if (v <= -limits_.v_max_mps && f < 0) f = std::max(f, std::min(0.0, hold));
-    int contact = 0;
-    for (int i = 0; i < vehicle_->getNumWheels(); ++i)
-      contact += vehicle_->getWheelInfo(i).m_raycastInfo.m_isInContact;
-    return f / std::max(1, contact);
+    return f;
   }
 
   Geometry geo_;

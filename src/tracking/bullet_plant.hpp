@@ -15,7 +15,8 @@ struct HeightGrid {
   double x0 = 0.0, y0 = 0.0, res = 0.05;
   int nx = 0, ny = 0;
   std::vector<double> z;
-  long unknown_nodes = 0;  ///< nodes without cloud points, filled per the unknown policy
+  long unknown_nodes = 0;    ///< nodes without points within one spacing (filled)
+  long unscanned_nodes = 0;  ///< nodes beyond the scan radius (walls when unknown is occupied)
   /// Height at (x, y) by bilinear interpolation (clamped to the grid).
   double height(double x, double y) const;
 };
@@ -26,12 +27,15 @@ constexpr double kUnknownWallHeight = 0.3;
 
 /// The ground's height over `area` at spacing `res`, from the cloud (never from the pose map): at
 /// each node, the least-squares plane through the points within one spacing of it (in x and y),
-/// evaluated at the node (exact on planar ground; their mean with fewer than three points or a
-/// degenerate spread). Nodes without points take the mean of their known neighbours, layer by
-/// layer inward; under UnknownPolicy::kOccupied they are then raised by kUnknownWallHeight.
-/// Throws InputError beyond 4e7 nodes.
+/// evaluated at the node and kept within the points' heights (exact on planar ground inside the
+/// scan; their mean with fewer than three points or a degenerate spread). Nodes without points are
+/// filled smoothly from the scanned ones (a harmonic membrane: Laplace's equation with the scanned
+/// nodes fixed). A node farther than `scan_radius` from every point is unscanned ground (the plant
+/// passes the pose map's largest ellipsoid semi-axis, so that gaps between the points of a sparse
+/// scan that the map bridges are not walls): under UnknownPolicy::kOccupied it is raised by
+/// kUnknownWallHeight. Throws InputError beyond 4e7 nodes.
 HeightGrid build_height_grid(const mapping::PointIndex& index, const PlantArea& area, double res,
-                             config::UnknownPolicy policy);
+                             double scan_radius, config::UnknownPolicy policy);
 
 std::unique_ptr<Plant> make_bullet_plant(const Ground& ground, const config::Config& config,
                                          const PlantArea& area);

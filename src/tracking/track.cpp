@@ -32,7 +32,13 @@ TrackingResult track(const Reference& ref, const Ground& ground, const config::C
   auto noise = [&rng](double sd) { return sd > 0.0 ? sd * rng.normal() : 0.0; };
 
   const ReferenceState r0 = ref.at(0.0);
-  plant->reset(r0.x, r0.y, r0.yaw, r0.v, r0.steer);
+  // The authors' protocol: their robot model's centre (the wheelbase midpoint) is spawned on the
+  // trajectory's rear-axle start, and the error is taken against the reference 0.02 s ahead.
+  const bool authors = tc.protocol == config::TrackingProtocol::kAuthors;
+  const double back = authors ? 0.5 * config.vehicle.wheelbase_m : 0.0;
+  const double lead_s = authors ? kAuthorsErrorLead_s : 0.0;
+  plant->reset(r0.x - back * std::cos(r0.yaw), r0.y - back * std::sin(r0.yaw), r0.yaw, r0.v,
+               r0.steer);
   double prev_v = r0.v, prev_steer = r0.steer;
 
   const double dt = tc.sim_dt_s;
@@ -41,7 +47,7 @@ TrackingResult track(const Reference& ref, const Ground& ground, const config::C
   int run = 0;
   for (int i = 0; i <= total_ticks; ++i) {
     const double t = i * dt;
-    const ReferenceState rt = ref.at(t);
+    const ReferenceState rt = ref.at(t + lead_s);
     const PlantState s = plant->measure();
     const double err = std::hypot(s.x - rt.x, s.y - rt.y);
     if (!std::isfinite(err) || err > tc.divergence_m) {

@@ -18,7 +18,8 @@ TEST_F(BenchCli, WritesTheResultsFolderWithOneRowPerPairAndVariant) {
   for (const char* col :
        {",length_m,", ",duration_s,", ",kappa_mean,", ",kappa_max,", ",max_vx,", ",max_ax,",
         ",max_ay,", ",min_cos_xi,", ",max_sigma,", ",max_rel_violation,", ",tracking_error_mean_m,",
-        ",tracking_error_max_m,", ",tracking_error_rmse_m,", ",solver_iterations,"})
+        ",tracking_error_max_m,", ",tracking_error_rmse_m,", ",outer_iterations,",
+        ",solver_result,"})
     EXPECT_NE(lines[0].find(col), std::string::npos) << col;
   EXPECT_EQ(comparable_rows(dir("run") + "/runs.csv").size(), 12u);
   EXPECT_EQ(runs.find("nan"), std::string::npos);

@@ -167,6 +167,17 @@ TEST(Scenario, StrictErrors) {
   write_text(t.file("e.yaml"), "terrain: t.pcd\nmapping:\n  voxel_leaf_m: -1\n");
   expect_input_error([&] { load_scenario(t.file("e.yaml"), "", {}); },
                      {t.file("e.yaml") + ":3:", "mapping.voxel_leaf_m"});
+  const std::string two = "terrain: t.pcd\nvariants:\n  - {name: a}\n  - {name: b, baseline: ";
+  write_text(t.file("f.yaml"), two + "c}\n");
+  expect_input_error([&] { load_scenario(t.file("f.yaml"), "", {}); },
+                     {":5:", "'b' has baseline 'c'", "another variant"});
+  write_text(t.file("g.yaml"), two + "b}\n");
+  expect_input_error([&] { load_scenario(t.file("g.yaml"), "", {}); }, {"'b' has baseline 'b'"});
+  write_text(t.file("h.yaml"), two + "a}\n");
+  const auto sc = load_scenario(t.file("h.yaml"), "", {});
+  ASSERT_EQ(sc.variants.size(), 2u);
+  EXPECT_EQ(sc.variants[0].baseline, "");
+  EXPECT_EQ(sc.variants[1].baseline, "a");
 }
 
 TEST(PairsCsv, RejectsMissingColumnsAndBadValues) {

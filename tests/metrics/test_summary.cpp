@@ -75,5 +75,21 @@ TEST(PairedStatistics, OnlyPairsBothVariantsHaveCount) {
   EXPECT_EQ(cell(s, 1, "kappa_paired_pairs"), 10);
 }
 
+TEST(PairedStatistics, ANamedBaselineIsComparedInsteadOfTheFirstVariant) {
+  auto t = two_variants(20, [](int, double e) { return 2 * e; });
+  const std::size_t rows = t.rows.size();
+  for (std::size_t i = 0; i < rows; ++i)
+    if (t.rows[i][0] == "other") {
+      auto row = t.rows[i];
+      row[0] = "third";
+      row[5] = format_double(3 * parse_double(row[5]).value_or(0.0));
+      t.rows.push_back(row);
+    }
+  const auto s = metrics::summarize(t, {"base", "other", "third"}, 1.0, {"", "", "other"});
+  EXPECT_EQ(s.rows[2][static_cast<std::size_t>(s.column("baseline"))], "other");
+  EXPECT_NEAR(cell(s, 2, "tracking_error_ratio"), 3.0, 1e-4);
+  EXPECT_NEAR(cell(s, 1, "tracking_error_ratio"), 2.0, 1e-4);  // the first stays the default
+}
+
 }  // namespace
 }  // namespace uneven

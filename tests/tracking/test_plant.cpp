@@ -187,7 +187,7 @@ TEST(HeightGrid, IsExactOnAPlaneFillsGapsAndWallsThemOffWhenUnknownIsOccupied) {
   const mapping::PointIndex index(points, 0.1);
   const PlantArea area{-2.0, 2.0, -2.0, 2.0};
   const auto free_grid =
-      tracking::build_height_grid(index, area, 0.05, config::UnknownPolicy::kFree);
+      tracking::build_height_grid(index, area, 0.05, 0.2, config::UnknownPolicy::kFree);
   EXPECT_EQ(free_grid.nx, 81);
   EXPECT_GT(free_grid.unknown_nodes, 0);
   double worst = 0.0;
@@ -199,10 +199,14 @@ TEST(HeightGrid, IsExactOnAPlaneFillsGapsAndWallsThemOffWhenUnknownIsOccupied) {
   // Inside the hole the neighbours' mean continues the ground within a few millimetres.
   EXPECT_NEAR(free_grid.height(0.75, 0.75), std::tan(tilt) * 0.75, 0.02);
   const auto walled =
-      tracking::build_height_grid(index, area, 0.05, config::UnknownPolicy::kOccupied);
+      tracking::build_height_grid(index, area, 0.05, 0.2, config::UnknownPolicy::kOccupied);
   EXPECT_NEAR(walled.height(0.75, 0.75) - free_grid.height(0.75, 0.75),
               tracking::kUnknownWallHeight, 1e-9);
   EXPECT_EQ(walled.height(-1.0, -1.0), free_grid.height(-1.0, -1.0));
+  // Within the scan radius of the hole's edge a gap is bridged, not walled.
+  EXPECT_EQ(walled.height(0.55, 0.75), free_grid.height(0.55, 0.75));
+  EXPECT_GT(walled.unscanned_nodes, 0);
+  EXPECT_LT(walled.unscanned_nodes, walled.unknown_nodes);
 }
 
 }  // namespace

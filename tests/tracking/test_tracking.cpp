@@ -90,6 +90,25 @@ TEST(Tracking, FeasibleTrajectoryOnFlatGroundIsTrackedWithinACentimetre) {
   // (Speed against real time is a benchmark figure: summary.csv's realtime_factor_median.)
 }
 
+TEST(Tracking, TheAuthorsProtocolStartsHalfAWheelbaseBackAndMeasuresAgainstTheReferenceAhead) {
+  config::Config c = flat_config();
+  const Ground ground(plane_points(0.0), c.mapping);
+  const auto poses = drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
+  const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
+                                c.vehicle.max_steer_rad);
+  const auto ours = tracking::track(ref, ground, c, 1, true);
+  c.tracking.protocol = config::TrackingProtocol::kAuthors;
+  const auto authors = tracking::track(ref, ground, c, 1, true);
+  ASSERT_EQ(authors.status, PlanStatus::kOk) << authors.message;
+  // The robot starts 0.13 m behind the reference's start, which is 0.02 s further on.
+  const auto a0 = ref.at(0.02);
+  EXPECT_NEAR(authors.log[0].x, poses[0].x - 0.13, 1e-9);
+  EXPECT_NEAR(authors.log[0].ref_x, a0.x, 1e-12);
+  EXPECT_NEAR(authors.log[0].error, std::hypot(poses[0].x - 0.13 - a0.x, poses[0].y - a0.y), 1e-9);
+  EXPECT_GT(authors.error_mean_m, ours.error_mean_m);
+  EXPECT_LT(authors.log.back().error, 0.01);  // the controller closes the start offset
+}
+
 TEST(Tracking, ReversingIsTrackedAsWellAsDrivingForward) {
   // The S-curve of the test above, driven backwards: the same positions with the heading turned
   // by pi, so the reference speed is -0.4 m/s and the steering mirrored.

@@ -2,6 +2,7 @@
 /// Back end: MINCO trajectory optimisation on the terrain with an NLopt-based augmented
 /// Lagrangian (DESIGN.md section 4). NLopt stays inside this module's .cpp files.
 #include <string>
+#include <vector>
 
 #include "uneven/backend/assess.hpp"
 #include "uneven/config/config.hpp"
@@ -23,7 +24,19 @@ struct BackendResult {
   Trajectory trajectory;
   Assessment assessment;     ///< dense resampling of `trajectory`
   int outer_iterations = 0;  ///< PHR outer iterations (AUGLAG: 1)
-  int evaluations = 0;       ///< objective evaluations
+  /// NLopt's outcome of the last solve (the last inner L-BFGS for PHR, AUGLAG's own; of a path
+  /// with cusps, the segment whose status is reported): its name
+  /// from nlopt_result_to_string, e.g. FTOL_REACHED, MAXEVAL_REACHED, FORCED_STOP (our callback
+  /// stopped it: an inner iterate met the tolerance, or the CPU budget ran out), FAILURE.
+  std::string solver_result;
+  /// PHR, per outer iteration: penalty, residual after it, evaluations so far, trajectory time.
+  struct OuterIteration {
+    double rho, residual;
+    int evaluations;
+    double total_time_s;
+  };
+  std::vector<OuterIteration> trace;
+  int evaluations = 0;  ///< objective evaluations
   double time_ms = 0.0;
   double residual = 0.0;  ///< final normalised constraint residual at the samples
   double cost_jerk = 0.0, cost_roughness = 0.0, total_time_s = 0.0;

@@ -154,6 +154,7 @@ struct BackendConfig {
 
 enum class MpcSolver { kAdmm, kSlsqp };
 enum class PlantKind { kKinematic, kBullet };
+enum class TrackingProtocol { kOurs, kAuthors };
 
 /// Tracking benchmark (DESIGN.md section 5, CONTRACT.md section 10): the simulated robot reads
 /// `vehicle` and `limits`; these keys set the controller, the integration and the metric.
@@ -184,6 +185,10 @@ struct TrackingConfig {
   std::uint64_t seed = 1;  ///< noise stream, combined with the pair id
   /// The robot driven: kinematic (CONTRACT.md 10) | bullet (physics; tracking/plant.hpp).
   PlantKind plant = PlantKind::kKinematic;
+  /// ours: the rear axle starts on the reference, error against the reference now; authors: the
+  /// model's centre (wheelbase midpoint) starts on the rear-axle start, error against the
+  /// reference 0.02 s ahead (their Gazebo evaluation), so figures compare with the paper's.
+  TrackingProtocol protocol = TrackingProtocol::kOurs;
   // The bullet plant's robot (the authors' Gazebo model where it has the value).
   double physics_hz = 200.0;         ///< physics steps per second; a multiple of 1 / sim_dt_s [Hz]
   double friction_mu = 1.0;          ///< tyre-ground friction coefficient [-]

@@ -23,6 +23,9 @@ struct PairSource {
 /// One configuration of a sweep: a name and the keys it sets over the scenario's configuration.
 struct Variant {
   std::string name;
+  /// The variant summary.csv compares this one with pair by pair (`baseline:` in the scenario);
+  /// empty: the first variant.
+  std::string baseline;
   std::vector<std::pair<std::string, std::string>> sets;  ///< key, YAML value text
   Config config;  ///< the scenario's configuration with `sets` applied, validated
 };

@@ -28,7 +28,9 @@ struct PairRecord {
   bool has_trajectory = false;
   double length_m = 0, duration_s = 0, kappa_mean = 0, kappa_max = 0, max_vx = 0, max_ax = 0,
          max_ay = 0, min_cos_xi = 1, max_sigma = 0, max_rel_violation = 0, nonholonomic_max_mps = 0;
-  int solver_iterations = 0, solver_evaluations = 0;
+  int outer_iterations = 0,
+      solver_evaluations = 0;  ///< back end: PHR outer iterations, evaluations
+  std::string solver_result;   ///< NLopt's outcome of the back end's last solve (empty: not run)
   bool tracked = false;
   double tracking_error_mean_m = 0, tracking_error_max_m = 0, tracking_error_rmse_m = 0,
          cross_track_mean_m = 0, final_position_error_m = 0, final_yaw_error_rad = 0,

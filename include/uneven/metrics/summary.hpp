@@ -14,13 +14,15 @@ namespace uneven::metrics {
 /// tracking error over tracked rows; *_common over the pairs every variant tracked;
 /// max_rel_violation_max over rows with a trajectory; track_ms_mean and the median real-time
 /// factor of the tracking simulation ((duration + settle_s) / track time) over tracked rows.
-/// Each variant after the first is compared with the first (the `baseline` column) pair by pair
+/// Each variant is compared with its baseline (`baselines[i]`, empty or absent: the first
+/// variant; the `baseline` column, empty on the baseline's own row) pair by pair
 /// on tracking error, plan time and kappa (paired_metric_names()): over the pairs both have the
 /// value for, the mean difference and the ratio of means, each with a seeded 95 % bootstrap
 /// interval, and the share of pairs where the variant's value is larger (columns
 /// METRIC_paired_pairs, _diff_mean, _diff_ci_lo, _diff_ci_hi, _ratio, _ratio_ci_lo,
 /// _ratio_ci_hi, _worse_share).
-CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants, double settle_s);
+CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants, double settle_s,
+                   const std::vector<std::string>& baselines = {});
 
 /// tracking_error, plan_ms, kappa: the metrics summarize() compares pair by pair.
 const std::vector<std::string>& paired_metric_names();

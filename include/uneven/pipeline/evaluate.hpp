@@ -3,7 +3,9 @@
 /// and tracking. `uneven plan`, `uneven bench` and the benchmark programs all call this.
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "uneven/backend/optimizer.hpp"
 #include "uneven/config/config.hpp"
 #include "uneven/core/path.hpp"
 #include "uneven/core/trajectory.hpp"
@@ -28,6 +30,7 @@ struct PairOutcome {
   Path path;                             ///< the front end's path (when found)
   std::optional<Trajectory> trajectory;  ///< the back end's trajectory (when returned)
   tracking::TrackingResult tracking;     ///< the tracking run (its log only with keep_outputs)
+  std::vector<backend::BackendResult::OuterIteration> solver_trace;  ///< with keep_outputs
 };
 
 /// Plans the pair (given in the cloud's frame, as the row records it; planned in the local frame)

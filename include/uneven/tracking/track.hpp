@@ -12,6 +12,9 @@
 
 namespace uneven::tracking {
 
+/// tracking.protocol authors: the error is taken against the reference this far ahead [s].
+constexpr double kAuthorsErrorLead_s = 0.02;
+
 /// One control period of the run.
 struct TrackSample {
   double t, x, y, z, yaw, v, steer;  ///< robot (true state) [s, m, m, m, rad, m/s, rad]
