@@ -8,13 +8,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "uneven/backend/assess.hpp"
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/clock.hpp"
 #include "uneven/core/csv.hpp"
 #include "uneven/core/error.hpp"
-#include "uneven/core/kinematics.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/path.hpp"
 #include "uneven/core/text.hpp"
@@ -27,7 +25,6 @@
 #include "uneven/pipeline/world.hpp"
 #include "uneven/terrain/scene.hpp"
 #include "uneven/tracking/reference.hpp"
-#include "uneven/tracking/simulator.hpp"
 #include "uneven/tracking/track.hpp"
 
 namespace uneven::cli {
@@ -194,11 +191,8 @@ std::string timestamp() {
   return buf;
 }
 
-/// "(x, y) is outside the map [x0, x1] x [y0, y1] (the cloud spans ...)", cloud frame.
 std::string outside_map(double x, double y, const pipeline::World& world) {
-  return "(" + format_double(x) + ", " + format_double(y) + ") is outside the map " +
-         area_text(world.frame().bounds) + " (the cloud spans " +
-         world.report().cropped_extent.text() + ")";
+  return world.outside_map(x, y);
 }
 
 void make_folder(const std::string& dir) {
@@ -344,40 +338,17 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   pipeline::WorldOptions wo;
   wo.jobs = sc.config.bench.jobs;
   const pipeline::World world(sc.terrain, sc.config, wo);
-  const mapping::TerrainMap& map = world.map();
-  const TerrainFrame& frame = world.frame();
-  const TimedPose& s0 = poses.front();
-  if (!frame.contains_world(s0.x, s0.y))
-    throw InputError(o.trajectory + ": the first sample " + outside_map(s0.x, s0.y, world));
-  // The trajectory is in the cloud's frame; differences are taken in the local one.
-  std::vector<TimedPose> local = poses;
-  for (TimedPose& p : local) {
-    p.x -= frame.origin[0];
-    p.y -= frame.origin[1];
-  }
-
-  const std::vector<KinematicSample> kin = kinematics_from_poses(local);
-  const backend::Assessment a = backend::assess(kin, map, sc.config);
-  const tracking::Reference ref(kin, sc.config.vehicle.wheelbase_m,
-                                sc.config.vehicle.max_steer_rad);
-  const tracking::TrackingResult tr =
-      tracking::track(ref, world.ground(), sc.config, sc.config.tracking.seed, true,
-                      sc.config.bench.pair_timeout_s);
-
-  metrics::PairRecord r;
-  r.variant = "track";
-  r.pair.start = {poses.front().x, poses.front().y, poses.front().yaw};
-  r.pair.goal = {poses.back().x, poses.back().y, poses.back().yaw};
-  r.status = tr.status;
-  r.message = tr.message;
-  metrics::set_assessment(r, a);
-  metrics::set_tracking(r, tr);
+  const pipeline::TrajectoryOutcome out =
+      pipeline::evaluate_trajectory(world, sc.config, poses, o.trajectory);
+  const metrics::PairRecord& r = out.record;
+  const backend::Assessment& a = out.assessment;
+  const tracking::TrackingResult& tr = out.tracking;
 
   const std::string dir =
       o.out.empty() ? "results/runs/" + sc.name + "-track-" + timestamp() : o.out;
   make_folder(dir);
   write_text(dir + "/config.yaml", config::to_yaml(sc.config));
-  write_text(dir + "/tracking.csv", metrics::tracking_csv(tr, frame));
+  write_text(dir + "/tracking.csv", metrics::tracking_csv(tr, world.frame()));
   write_metrics(dir + "/metrics.csv", r);
   std::printf(
       "trajectory   %s: %zu samples, %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m\n",

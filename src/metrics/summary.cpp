@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -51,6 +52,22 @@ struct PairedStats {
   double diff = 0, diff_lo = 0, diff_hi = 0, ratio = 0, ratio_lo = 0, ratio_hi = 0, worse = 0;
 };
 
+constexpr int kResamples = 2000;
+constexpr std::uint64_t kBootstrapSeed = 0x5EEDB007ULL;
+
+/// 95 % percentile bootstrap interval of the mean of `x` (resampled with a fixed seed).
+std::pair<double, double> mean_interval(const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  Rng rng(kBootstrapSeed);
+  std::vector<double> means(kResamples);
+  for (double& m : means) {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < n; ++k) sum += x[rng.index(n)];
+    m = sum / n;
+  }
+  return {quantile_of(means, 0.025), quantile_of(means, 0.975)};
+}
+
 PairedStats paired_stats(const Paired& p) {
   PairedStats s;
   const std::size_t n = p.base.size();
@@ -69,8 +86,7 @@ PairedStats paired_stats(const Paired& p) {
   int worse = 0;
   for (std::size_t i = 0; i < n; ++i) worse += p.other[i] > p.base[i];
   s.worse = static_cast<double>(worse) / n;
-  constexpr int kResamples = 2000;
-  Rng rng(0x5EEDB007ULL);
+  Rng rng(kBootstrapSeed);
   std::vector<double> diffs(kResamples), ratios(kResamples);
   std::vector<std::size_t> pick(n);
   for (int b = 0; b < kResamples; ++b) {
@@ -133,12 +149,27 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
   CsvTable out;
   out.header = {"variant", "pairs", "success_rate", "plan_success_rate"};
   for (PlanStatus st : kAllStatuses) out.header.push_back(status_name(st));
-  for (const char* h :
-       {"plan_ms_mean", "plan_ms_median", "plan_ms_p95", "plan_ms_mean_all", "front_end_ms_mean",
-        "back_end_ms_mean", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
-        "max_rel_violation_max", "common_pairs", "kappa_mean_common",
-        "tracking_error_mean_common_m", "track_ms_mean", "track_realtime_factor_median",
-        "duration_s_mean", "length_m_mean", "duration_s_mean_common", "length_m_mean_common"})
+  for (const char* h : {"plan_ms_mean",
+                        "plan_ms_median",
+                        "plan_ms_p95",
+                        "plan_ms_mean_all",
+                        "front_end_ms_mean",
+                        "back_end_ms_mean",
+                        "kappa_mean",
+                        "tracking_error_mean_m",
+                        "tracking_error_mean_ci_lo_m",
+                        "tracking_error_mean_ci_hi_m",
+                        "tracking_error_p95_m",
+                        "max_rel_violation_max",
+                        "common_pairs",
+                        "kappa_mean_common",
+                        "tracking_error_mean_common_m",
+                        "track_ms_mean",
+                        "track_realtime_factor_median",
+                        "duration_s_mean",
+                        "length_m_mean",
+                        "duration_s_mean_common",
+                        "length_m_mean_common"})
     out.header.push_back(h);
   // Paired comparisons with the first variant (the baseline): empty on the baseline's row.
   out.header.push_back("baseline");
@@ -214,6 +245,13 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
     r.push_back(opt(back_ok, mean_of(back_ok), "%.3f"));
     r.push_back(opt(kappa_ok, mean_of(kappa_ok)));
     r.push_back(opt(err, mean_of(err)));
+    if (err.empty()) {
+      r.insert(r.end(), 2, std::string());
+    } else {
+      const auto [lo, hi] = mean_interval(err);
+      r.push_back(fmt(lo));
+      r.push_back(fmt(hi));
+    }
     r.push_back(opt(err, quantile_of(err, 0.95)));
     r.push_back(opt(viol, viol.empty() ? 0.0 : *std::max_element(viol.begin(), viol.end())));
     r.push_back(std::to_string(common.size()));

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 
+#include "uneven/backend/assess.hpp"
 #include "uneven/core/clock.hpp"
+#include "uneven/core/error.hpp"
 #include "uneven/core/kinematics.hpp"
 #include "uneven/core/random.hpp"
 #include "uneven/pipeline/plan_pair.hpp"
@@ -57,6 +59,36 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
       r.message = tr.message;
     }
   }
+  return out;
+}
+
+TrajectoryOutcome evaluate_trajectory(const World& world, const config::Config& config,
+                                      const std::vector<TimedPose>& poses,
+                                      const std::string& source) {
+  const TerrainFrame& frame = world.frame();
+  const TimedPose& s0 = poses.front();
+  if (!frame.contains_world(s0.x, s0.y))
+    throw InputError(source + ": the first sample " + world.outside_map(s0.x, s0.y));
+  // The trajectory is in the cloud's frame; differences are taken in the local one.
+  std::vector<TimedPose> local = poses;
+  for (TimedPose& p : local) {
+    p.x -= frame.origin[0];
+    p.y -= frame.origin[1];
+  }
+  TrajectoryOutcome out;
+  const std::vector<KinematicSample> kin = kinematics_from_poses(local);
+  out.assessment = backend::assess(kin, world.map(), config);
+  const tracking::Reference ref(kin, config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
+  out.tracking = tracking::track(ref, world.ground(), config, config.tracking.seed, true,
+                                 config.bench.pair_timeout_s);
+  metrics::PairRecord& r = out.record;
+  r.variant = "track";
+  r.pair.start = {poses.front().x, poses.front().y, poses.front().yaw};
+  r.pair.goal = {poses.back().x, poses.back().y, poses.back().yaw};
+  r.status = out.tracking.status;
+  r.message = out.tracking.message;
+  metrics::set_assessment(r, out.assessment);
+  metrics::set_tracking(r, out.tracking);
   return out;
 }
 

@@ -164,6 +164,11 @@ std::vector<std::string> World::warnings() const {
   return w;
 }
 
+std::string World::outside_map(double x, double y) const {
+  return "(" + format_double(x) + ", " + format_double(y) + ") is outside the map " +
+         area_text(frame().bounds) + " (the cloud spans " + report_.cropped_extent.text() + ")";
+}
+
 std::vector<PosePair> scenario_pairs(const config::Scenario& sc, const World& world) {
   const TerrainFrame& frame = world.frame();
   std::vector<PosePair> pairs;

@@ -75,6 +75,18 @@ TEST(PairedStatistics, OnlyPairsBothVariantsHaveCount) {
   EXPECT_EQ(cell(s, 1, "kappa_paired_pairs"), 10);
 }
 
+TEST(PairedStatistics, TheMeanTrackingErrorHasAnIntervalAroundIt) {
+  const auto s =
+      metrics::summarize(two_variants(70, [](int, double e) { return e; }), {"base", "other"}, 1.0);
+  const double mean = cell(s, 0, "tracking_error_mean_m");
+  EXPECT_NEAR(mean, 0.004, 1e-9);  // 1..7 mm, ten times each
+  EXPECT_LT(cell(s, 0, "tracking_error_mean_ci_lo_m"), mean);
+  EXPECT_GT(cell(s, 0, "tracking_error_mean_ci_hi_m"), mean);
+  // Standard error 2 mm / sqrt(70) = 0.24 mm: the interval is about +-0.47 mm.
+  EXPECT_NEAR(cell(s, 0, "tracking_error_mean_ci_hi_m") - cell(s, 0, "tracking_error_mean_ci_lo_m"),
+              2 * 1.96 * 0.002 / std::sqrt(70.0), 0.0002);
+}
+
 TEST(PairedStatistics, ANamedBaselineIsComparedInsteadOfTheFirstVariant) {
   auto t = two_variants(20, [](int, double e) { return 2 * e; });
   const std::size_t rows = t.rows.size();

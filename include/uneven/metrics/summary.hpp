@@ -11,7 +11,8 @@ namespace uneven::metrics {
 /// One summary row per variant, in `variants` order (variants without rows get zero counts).
 /// Timings, kappa, duration and length over ok rows; plan_ms_mean_all over rows that reached the
 /// planner;
-/// tracking error over tracked rows; *_common over the pairs every variant tracked;
+/// tracking error over tracked rows (its mean with a seeded 95 % bootstrap interval,
+/// tracking_error_mean_ci_lo_m / _hi_m); *_common over the pairs every variant tracked;
 /// max_rel_violation_max over rows with a trajectory; track_ms_mean and the median real-time
 /// factor of the tracking simulation ((duration + settle_s) / track time) over tracked rows.
 /// Each variant is compared with its baseline (`baselines[i]`, empty or absent: the first

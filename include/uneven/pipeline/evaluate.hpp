@@ -42,4 +42,19 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
                           const frontend::FrontEnd& front_end, const PosePair& pair,
                           const PairOptions& options);
 
+/// What tracking an external trajectory produced (`uneven track`).
+struct TrajectoryOutcome {
+  metrics::PairRecord record;         ///< variant "track", its limits and tracking columns
+  backend::Assessment assessment;     ///< the trajectory's limits on the map (local frame)
+  tracking::TrackingResult tracking;  ///< with its log
+};
+
+/// Tracks a time-stamped trajectory given in the cloud's frame (`source` names it in errors):
+/// speed and steering feed-forward by finite differences (CONTRACT.md section 10), the limits
+/// assessed on the world's map, the robot of config.tracking.plant. Throws InputError naming
+/// `source` when the first sample lies off the map.
+TrajectoryOutcome evaluate_trajectory(const World& world, const config::Config& config,
+                                      const std::vector<TimedPose>& poses,
+                                      const std::string& source);
+
 }  // namespace uneven::pipeline

@@ -40,6 +40,10 @@ class World {
   /// The local frame: origin and map area in the cloud's coordinates.
   const TerrainFrame& frame() const { return report_.frame; }
 
+  /// "(x, y) is outside the map [x0, x1] x [y0, y1] (the cloud spans ...)", cloud frame: the
+  /// message of every off-map pose error.
+  std::string outside_map(double x, double y) const;
+
   /// What the map holds against what the cloud offers.
   struct Coverage {
     double ground_share = 0.0;        ///< xy cells of the map with ground (a plane fit) [-]
