@@ -38,6 +38,11 @@ void set_tracking(PairRecord& r, const tracking::TrackingResult& t) {
   r.final_position_error_m = t.final_position_error_m;
   r.final_yaw_error_rad = t.final_yaw_error_rad;
   r.mpc_ms_mean = t.mpc_ms_mean;
+  if (t.plant == config::PlantKind::kBullet && t.physics_steps > 0) {
+    const double wheel_steps = 4.0 * static_cast<double>(t.physics_steps);
+    r.wheels_airborne_share = static_cast<double>(t.wheel_steps_airborne) / wheel_steps;
+    r.wheels_sliding_share = static_cast<double>(t.wheel_steps_sliding) / wheel_steps;
+  }
 }
 
 std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map,
@@ -113,6 +118,8 @@ const std::vector<std::string>& record_columns() {
                                                 "final_position_error_m",
                                                 "final_yaw_error_rad",
                                                 "mpc_ms_mean",
+                                                "wheels_airborne_share",
+                                                "wheels_sliding_share",
                                                 "outer_iterations",
                                                 "solver_evaluations",
                                                 "solver_result",
@@ -161,6 +168,8 @@ std::string to_csv_row(const PairRecord& r) {
                    r.cross_track_mean_m, r.final_position_error_m, r.final_yaw_error_rad})
     s += "," + (r.tracked ? num(v) : std::string());
   s += "," + (r.tracked ? num(r.mpc_ms_mean, "%.4f") : std::string());
+  for (double v : {r.wheels_airborne_share, r.wheels_sliding_share})
+    s += "," + (r.tracked && v >= 0 ? num(v, "%.4f") : std::string());
   s += "," + (r.has_trajectory ? std::to_string(r.outer_iterations) : std::string());
   s += "," + (r.has_trajectory ? std::to_string(r.solver_evaluations) : std::string());
   s += "," + csv_text(r.solver_result);

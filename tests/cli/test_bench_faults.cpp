@@ -16,6 +16,32 @@ TEST_F(BenchFaults, TheBulletPlantGivesTheSameRowsWhateverJobsIs) {
   EXPECT_EQ(one, comparable_rows(dir("two") + "/runs.csv"));
   ASSERT_EQ(bench(dir("kin"), "--jobs 2").status, 0);
   EXPECT_NE(one, comparable_rows(dir("kin") + "/runs.csv"));  // another robot, other errors
+  // The bullet rows say how often wheels left the ground or slid; the kinematic rows leave it
+  // empty.
+  auto column = [](const std::string& runs_csv, const std::string& name) {
+    const auto lines = split(read_text(runs_csv), '\n');
+    const auto header = split(lines[0], ',');
+    const auto at = std::find(header.begin(), header.end(), name);
+    const auto err = std::find(header.begin(), header.end(), "tracking_error_mean_m");
+    std::vector<std::string> cells;  // the column's cells of the tracked rows
+    for (std::size_t i = 1; i < lines.size(); ++i) {
+      if (lines[i].empty() || at == header.end()) continue;
+      const auto row = split(lines[i], ',');
+      if (!row[static_cast<std::size_t>(err - header.begin())].empty())
+        cells.push_back(row[static_cast<std::size_t>(at - header.begin())]);
+    }
+    return cells;
+  };
+  const auto sliding = column(dir("one") + "/runs.csv", "wheels_sliding_share");
+  ASSERT_FALSE(sliding.empty());
+  for (const auto& cell : sliding) {
+    const double share = parse_double(cell).value_or(-1.0);
+    EXPECT_GE(share, 0.0) << cell;
+    EXPECT_LE(share, 1.0) << cell;
+  }
+  const auto kin_sliding = column(dir("kin") + "/runs.csv", "wheels_sliding_share");
+  ASSERT_FALSE(kin_sliding.empty());
+  for (const auto& cell : kin_sliding) EXPECT_EQ(cell, "");
   // uneven track drives the bullet plant along an external trajectory CSV.
   for (const auto& e : std::filesystem::directory_iterator(dir("one") + "/trajectories")) {
     const auto tr =

@@ -35,6 +35,9 @@ struct PairRecord {
   double tracking_error_mean_m = 0, tracking_error_max_m = 0, tracking_error_rmse_m = 0,
          cross_track_mean_m = 0, final_position_error_m = 0, final_yaw_error_rad = 0,
          mpc_ms_mean = 0;
+  /// The bullet plant's wheel-steps without ground contact and at the friction limit, as shares
+  /// of all wheel-steps (negative: the kinematic plant, which has neither; written empty).
+  double wheels_airborne_share = -1, wheels_sliding_share = -1;
 };
 
 /// Fills the trajectory columns of `r` from a dense assessment (and sets has_trajectory).
