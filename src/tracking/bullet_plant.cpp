@@ -410,7 +410,7 @@ class BulletPlant final : public Plant {
     const double h = dt / n;
     for (int k = 0; k < n; ++k) {
       const MotorCommand& cmd = command_at(time_);
-      servo(cmd.steer_setpoint, h);
+      steer_ = steer_servo(steer_, cmd.steer_setpoint, h, vehicle_cfg_);
       vehicle_->set_inputs(wheel_angles(), drive_force(cmd), cmd.brake);
       world_->stepSimulation(h, 0);  // maxSubSteps 0: exactly one step of h
       time_ += h;
@@ -433,17 +433,6 @@ class BulletPlant final : public Plant {
     while (pending_.size() > 1 && pending_[1].first <= due) pending_.pop_front();
     if (pending_.empty() || pending_.front().first > due) return initial_;
     return pending_.front().second;
-  }
-
-  /// The steering servo of CONTRACT.md section 10: first-order lag, rate and angle limits.
-  void servo(double setpoint, double h) {
-    const double max_steer = vehicle_cfg_.max_steer_rad,
-                 max_rate = vehicle_cfg_.max_steer_rate_radps;
-    const double target = std::clamp(setpoint, -max_steer, max_steer);
-    const double rate = vehicle_cfg_.steer_lag_s > 0.0
-                            ? (target - steer_) / vehicle_cfg_.steer_lag_s
-                            : (target - steer_) / h;
-    steer_ = std::clamp(steer_ + std::clamp(rate, -max_rate, max_rate) * h, -max_steer, max_steer);
   }
 
   /// Ackermann: each front wheel points at the turning centre on the rear axle's line.

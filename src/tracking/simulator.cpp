@@ -59,21 +59,23 @@ Contact Simulator::contact(double x, double y, double yaw) {
   return c;
 }
 
+double steer_servo(double steer, double setpoint, double h, const config::VehicleConfig& vehicle) {
+  const double max_steer = vehicle.max_steer_rad, max_rate = vehicle.max_steer_rate_radps;
+  const double target = std::clamp(setpoint, -max_steer, max_steer);
+  const double rate =
+      vehicle.steer_lag_s > 0.0 ? (target - steer) / vehicle.steer_lag_s : (target - steer) / h;
+  return std::clamp(steer + std::clamp(rate, -max_rate, max_rate) * h, -max_steer, max_steer);
+}
+
 void Simulator::step(VehicleState& s, const MotorCommand& u, double dt) {
   const double h = dt / substeps_;
-  const double max_steer = vehicle_.max_steer_rad, max_rate = vehicle_.max_steer_rate_radps;
   for (int i = 0; i < substeps_; ++i) {
     const Contact c = contact(s.x, s.y, s.yaw);
     const double accel =
         std::clamp(u.accel, -limits_.a_lon_mps2, limits_.a_lon_mps2) - kGravity * c.sin_vphi_x;
     const double v0 = s.v;
     s.v = u.brake ? 0.0 : std::clamp(s.v + accel * h, -limits_.v_max_mps, limits_.v_max_mps);
-    // First-order lag towards the setpoint; without lag the servo moves as fast as its rate allows.
-    const double target = std::clamp(u.steer_setpoint, -max_steer, max_steer);
-    const double rate = vehicle_.steer_lag_s > 0.0 ? (target - s.steer) / vehicle_.steer_lag_s
-                                                   : (target - s.steer) / h;
-    s.steer =
-        std::clamp(s.steer + std::clamp(rate, -max_rate, max_rate) * h, -max_steer, max_steer);
+    s.steer = steer_servo(s.steer, u.steer_setpoint, h, vehicle_);
     // Trapezoidal speed over the substep; yaw at the midpoint.
     const double v = 0.5 * (v0 + s.v);
     const double yaw_rate = v * std::tan(s.steer) / vehicle_.wheelbase_m * c.cos_xi;

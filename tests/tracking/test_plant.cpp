@@ -17,7 +17,6 @@
 namespace uneven {
 namespace {
 
-using test::drive;
 using test::plane_points;
 using tracking::Ground;
 using tracking::MotorCommand;
@@ -120,8 +119,7 @@ INSTANTIATE_TEST_SUITE_P(At100And500Hz, BulletPhysics, ::testing::Values(100.0, 
                          });
 
 tracking::Reference s_curve(const config::Config& c) {
-  const auto poses = drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
-  return tracking::Reference(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
+  return tracking::Reference(kinematics_from_poses(test::s_curve_poses()), c.vehicle.wheelbase_m,
                              c.vehicle.max_steer_rad);
 }
 

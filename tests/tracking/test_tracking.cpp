@@ -76,7 +76,7 @@ TEST(Tracking, FeasibleTrajectoryOnFlatGroundIsTrackedWithinACentimetre) {
   // and < 3 cm max.
   config::Config c = flat_config();
   const Ground ground(plane_points(0.0), c.mapping);
-  const auto poses = drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
+  const auto poses = test::s_curve_poses();
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
   const auto r = tracking::track(ref, ground, c, 1, true);
@@ -93,7 +93,7 @@ TEST(Tracking, FeasibleTrajectoryOnFlatGroundIsTrackedWithinACentimetre) {
 TEST(Tracking, TheAuthorsProtocolStartsHalfAWheelbaseBackAndMeasuresAgainstTheReferenceAhead) {
   config::Config c = flat_config();
   const Ground ground(plane_points(0.0), c.mapping);
-  const auto poses = drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
+  const auto poses = test::s_curve_poses();
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
   const auto ours = tracking::track(ref, ground, c, 1, true);
@@ -114,7 +114,7 @@ TEST(Tracking, ReversingIsTrackedAsWellAsDrivingForward) {
   // by pi, so the reference speed is -0.4 m/s and the steering mirrored.
   config::Config c = flat_config();
   const Ground ground(plane_points(0.0), c.mapping);
-  auto poses = drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
+  auto poses = test::s_curve_poses();
   for (TimedPose& p : poses) p.yaw += kPi;
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);

@@ -40,4 +40,9 @@ inline std::vector<TimedPose> drive(double v_cruise, double duration, Kappa kapp
   return poses;
 }
 
+/// The tests' feasible S-curve: 0.4 m/s for 8 s, kappa = 1.2 sin(0.8 t) (below kappa_max 2.1).
+inline std::vector<TimedPose> s_curve_poses() {
+  return drive(0.4, 8.0, [](double t) { return 1.2 * std::sin(0.8 * t); });
+}
+
 }  // namespace uneven::test

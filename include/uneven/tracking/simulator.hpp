@@ -54,6 +54,11 @@ struct MotorCommand {
   bool brake = false;           ///< hold the wheels (the kinematic plant stops at once)
 };
 
+/// The steering servo both plants share (CONTRACT.md section 10): a first-order lag towards the
+/// setpoint (without lag, as fast as the rate allows), rate and angle limits. Returns the
+/// steering angle after h seconds.
+double steer_servo(double steer, double setpoint, double h, const config::VehicleConfig& vehicle);
+
 class Simulator {
  public:
   /// Reads `vehicle` and `limits` (the robot's own limits) and `tracking.sim_substeps`.
