@@ -88,7 +88,7 @@ backend:                       # trajectory optimisation (DESIGN.md section 4)
   inner_max_evaluations: 100   # PHR: L-BFGS evaluations per outer iteration [-]
   lbfgs_memory: 16             # L-BFGS stored corrections [-]
   inner_ftol_rel: 1.0e-6       # PHR: L-BFGS stops when the objective changes by less than this, relatively [-]
-  auglag_max_evaluations: 3000 # AUGLAG: total evaluations [-]
+  auglag_max_evaluations: 2000 # AUGLAG: total evaluations (PHR's budget: 20 x 100) [-]
   dense_refinements: 2         # re-solve with twice the samples when a limit is exceeded between them [-]
   time_limit_s: 2.0            # safety net per query in CPU time, per 20 m of path beyond 20 m; exceeding it is a timeout [s]
 

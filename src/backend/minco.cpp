@@ -45,6 +45,22 @@ void BandedLu::solve(Eigen::MatrixXd& b) const {
   }
 }
 
+void BandedLu::solve_column(double* x, int first) const {
+  for (int j = first; j < n_; ++j) {
+    const double xj = x[j];
+    if (xj == 0.0) continue;
+    const int i_max = std::min(j + lower_, n_ - 1);
+    for (int i = j + 1; i <= i_max; ++i) x[i] -= at(i, j) * xj;
+  }
+  for (int j = n_ - 1; j >= 0; --j) {
+    x[j] /= at(j, j);
+    const double xj = x[j];
+    if (xj == 0.0) continue;
+    const int i_min = std::max(0, j - upper_);
+    for (int i = i_min; i < j; ++i) x[i] -= at(i, j) * xj;
+  }
+}
+
 void BandedLu::solve_transposed(Eigen::MatrixXd& b) const {
   for (int j = 0; j < n_; ++j) {
     b.row(j) /= at(j, j);
@@ -200,11 +216,13 @@ void Minco::propagate(Eigen::MatrixXd& gd_c, Eigen::VectorXd& gd_t,
              lambda.row(r + 2).dot(derivs_.row(3));
 }
 
-Eigen::MatrixXd Minco::waypoint_sensitivity(int i) const {
-  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(6 * n_, 1);
-  e(6 * i + 5, 0) = 1.0;  // the waypoint row of junction i
-  a_.solve(e);
-  return e;
+void Minco::waypoint_sensitivities(Eigen::MatrixXd& out) const {
+  out.setZero(6 * n_, std::max(0, n_ - 1));
+  for (int i = 0; i + 1 < n_; ++i) {
+    double* col = out.col(i).data();
+    col[6 * i + 5] = 1.0;  // the waypoint row of junction i
+    a_.solve_column(col, 6 * i + 5);
+  }
 }
 
 Eigen::MatrixXd Minco::uniform_time_sensitivity() const {

@@ -26,7 +26,8 @@ struct Context {
   TrajectoryProblem* problem = nullptr;
   const Penalty* penalty = nullptr;
   nlopt::opt* opt = nullptr;
-  int evaluations = 0;
+  int evaluations = 0, value_only_evaluations = 0;
+  double tolerance = 0.0;
   std::string error;
   // PHR: the convergence test of the outer loop, applied at every inner iterate when on.
   double early_tolerance = 0.0;
@@ -36,8 +37,12 @@ struct Context {
   // maxtime is wall-clock, which machine load would turn into a different status).
   const CpuBudget* budget = nullptr;
   bool out_of_time = false;
-  // AUGLAG: the Jacobians of the last x, shared by the equality and inequality callbacks.
-  std::vector<double> last_x, h, h_jac, g, g_jac;
+  // AUGLAG: the aggregates' sharpness and scale, their values and Jacobian at last_x, and
+  // the end of each of its outer iterations (a value-only objective call) tested for
+  // convergence when `auglag_stop` is on.
+  double aggregate_rho = 0.0, constraint_scale = 1.0;
+  std::vector<double> last_x, values, jac;
+  bool auglag_stop = false;
 };
 
 bool all_finite(const double* v, std::size_t n) {
@@ -52,15 +57,35 @@ double residual(const TrajectoryProblem& p, const Penalty* pen) {
   for (double h : p.equality_values()) r = std::max(r, std::abs(h));
   const auto& g = p.inequality_values();
   for (std::size_t i = 0; i < g.size(); ++i) {
-    const double floor = pen ? -pen->mu[i] / pen->rho : -HUGE_VAL;
+    const double floor = pen ? -pen->mu[i] / pen->rho : 0.0;
     r = std::max(r, std::abs(std::max(g[i], floor)));
   }
   return r;
 }
 
+/// The residual per constraint type at the last evaluate, for the debug log.
+std::string describe_residuals(const TrajectoryProblem& problem, const Penalty* pen) {
+  double hmax = 0.0, gmax[kIneqCount] = {0, 0, 0, 0, 0, 0, 0};
+  for (double h : problem.equality_values()) hmax = std::max(hmax, std::abs(h));
+  const auto& gv = problem.inequality_values();
+  for (std::size_t i = 0; i < gv.size(); ++i)
+    gmax[i % kIneqCount] =
+        std::max(gmax[i % kIneqCount], std::max(gv[i], pen ? -pen->mu[i] / pen->rho : 0.0));
+  char line[224];
+  std::snprintf(line, sizeof line,
+                ", residual %.3g (h %.2g; g speed %.2g lon %.2g lat %.2g curv %.2g att %.2g rough "
+                "%.2g map %.2g), T %.3f s",
+                residual(problem, pen), hmax, gmax[0], gmax[1], gmax[2], gmax[3], gmax[4], gmax[5],
+                gmax[6], problem.cost_terms().time);
+  return line;
+}
+
 double objective(unsigned n, const double* x, double* grad, void* data) {
   auto& ctx = *static_cast<Context*>(data);
   ++ctx.evaluations;
+  // AUGLAG evaluates the objective without gradient only at the start and after each of its
+  // outer iterations (its subproblems ask for the gradient).
+  if (!grad) ++ctx.value_only_evaluations;
   try {
     const double f = ctx.problem->evaluate(x, grad, ctx.penalty);
     if (!std::isfinite(f) || (grad && !all_finite(grad, n))) {
@@ -68,7 +93,15 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
       ctx.opt->force_stop();
       return HUGE_VAL;
     }
-    if (ctx.early_tolerance > 0.0 && residual(*ctx.problem, ctx.penalty) < ctx.early_tolerance) {
+    if (ctx.auglag_stop && !grad && ctx.value_only_evaluations > 1 &&
+        residual(*ctx.problem, nullptr) < ctx.tolerance) {
+      // AUGLAG keeps its multipliers to itself, so PHR's test cannot be applied: its first
+      // outer iterate within tolerance ends the solve (README "Back end", the two drivers).
+      ctx.early = true;
+      ctx.early_x.assign(x, x + n);
+      ctx.opt->force_stop();
+    } else if (ctx.early_tolerance > 0.0 &&
+               residual(*ctx.problem, ctx.penalty) < ctx.early_tolerance) {
       ctx.early = true;
       ctx.early_x.assign(x, x + n);
       ctx.opt->force_stop();
@@ -84,35 +117,26 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   }
 }
 
-void refresh_jacobians(Context& ctx, unsigned n, const double* x) {
-  if (ctx.last_x.size() == n && std::memcmp(ctx.last_x.data(), x, n * sizeof(double)) == 0) return;
-  ctx.problem->constraint_jacobians(x, ctx.h, ctx.h_jac, ctx.g, ctx.g_jac);
-  ctx.last_x.assign(x, x + n);
-}
-
-/// AUGLAG's constraints: NLopt refuses more equalities than variables, so the non-holonomic
-/// equality of each sample becomes the pair h <= 0, -h <= 0 after the inequalities.
-void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                 void* data) {
+/// AUGLAG's constraints: the per-piece aggregates of TrajectoryProblem::aggregate_constraints
+/// (NLopt evaluates the objective and the constraints in separate callbacks; the values at the
+/// last x are kept for a call without gradient at the same point).
+void aggregated_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                            void* data) {
   auto& ctx = *static_cast<Context*>(data);
   try {
-    refresh_jacobians(ctx, n, x);
-    const std::size_t ng = ctx.g.size(), nh = ctx.h.size();
-    if (m != ng + 2 * nh) throw std::logic_error("constraint count mismatch");
-    std::copy(ctx.g.begin(), ctx.g.end(), result);
-    for (std::size_t i = 0; i < nh; ++i) {
-      result[ng + i] = ctx.h[i];
-      result[ng + nh + i] = -ctx.h[i];
+    const bool same = ctx.last_x.size() == n &&
+                      std::memcmp(ctx.last_x.data(), x, n * sizeof(double)) == 0 &&
+                      ctx.jac.size() == static_cast<std::size_t>(m) * n;
+    if (!same) {
+      ctx.problem->aggregate_constraints(x, ctx.aggregate_rho, ctx.values, ctx.jac);
+      ctx.last_x.assign(x, x + n);
     }
-    if (grad) {
-      std::copy(ctx.g_jac.begin(), ctx.g_jac.end(), grad);
-      double* hp = grad + ng * n;
-      double* hm = grad + (ng + nh) * n;
-      for (std::size_t i = 0; i < nh * n; ++i) {
-        hp[i] = ctx.h_jac[i];
-        hm[i] = -ctx.h_jac[i];
-      }
-    }
+    if (ctx.values.size() != m) throw std::logic_error("constraint count mismatch");
+    if (!all_finite(ctx.values.data(), m) || (grad && !all_finite(ctx.jac.data(), ctx.jac.size())))
+      throw std::runtime_error("non-finite constraint or constraint gradient");
+    for (unsigned i = 0; i < m; ++i) result[i] = ctx.constraint_scale * ctx.values[i];
+    if (grad)
+      for (std::size_t i = 0; i < ctx.jac.size(); ++i) grad[i] = ctx.constraint_scale * ctx.jac[i];
   } catch (const std::exception& e) {
     ctx.error = e.what();
     ctx.opt->force_stop();
@@ -169,6 +193,120 @@ bool run(nlopt::opt& opt, std::vector<double>& x, Context& ctx, std::string& err
 
 namespace {
 
+/// What a driver leaves for the final checks.
+struct DriverOutcome {
+  bool converged = false, timed_out = false;
+  double residual = 0.0;
+  std::string error;
+};
+
+/// Our PHR outer loop around NLopt's L-BFGS: rho <- min(growth rho, rho_max),
+/// lambda <- lambda + rho h, mu <- max(0, mu + rho g), one multiplier per sample and constraint.
+DriverOutcome solve_phr(TrajectoryProblem& problem, const config::BackendConfig& be, Context& ctx,
+                        std::vector<double>& x, BackendResult& result) {
+  DriverOutcome out;
+  const unsigned n = static_cast<unsigned>(problem.dim());
+  Penalty pen;
+  pen.rho = be.phr_rho_init;
+  pen.lambda.assign(static_cast<std::size_t>(problem.samples()), 0.0);
+  pen.mu.assign(static_cast<std::size_t>(problem.samples()) * kIneqCount, 0.0);
+  ctx.penalty = &pen;
+  for (int outer = 0; outer < be.max_outer_iterations; ++outer) {
+    nlopt::opt opt(nlopt::LD_LBFGS, n);
+    ctx.opt = &opt;
+    opt.set_vector_storage(static_cast<unsigned>(be.lbfgs_memory));
+    opt.set_min_objective(objective, &ctx);
+    opt.set_maxeval(be.inner_max_evaluations);
+    opt.set_ftol_rel(be.inner_ftol_rel);
+    result.outer_iterations = outer + 1;
+    // From the second outer iteration on (multipliers in place), the convergence test is
+    // applied at every inner iterate: an inner solve that reaches it stops there instead of
+    // running to its evaluation cap (same criterion; README "Back end" has the measurement).
+    if (outer >= 1) ctx.early_tolerance = be.constraint_tolerance;
+    if (!run(opt, x, ctx, out.error, out.timed_out, result.solver_result)) break;
+    if (ctx.early) x = ctx.early_x;
+    problem.evaluate(x.data(), nullptr, &pen);
+    out.residual = residual(problem, &pen);
+    result.trace.push_back({pen.rho, out.residual, ctx.evaluations, problem.cost_terms().time});
+    if (log::level() <= log::Level::kDebug) {
+      char head[96];
+      std::snprintf(head, sizeof head, "phr outer %d: %s, rho %.3g, evaluations %d", outer,
+                    result.solver_result.c_str(), pen.rho, ctx.evaluations);
+      log::debug(head + describe_residuals(problem, &pen));
+    }
+    if (out.residual < be.constraint_tolerance) {
+      out.converged = true;
+      break;
+    }
+    if (out.timed_out || ctx.budget->exhausted()) {
+      out.timed_out = true;
+      break;
+    }
+    const auto& h = problem.equality_values();
+    const auto& g = problem.inequality_values();
+    for (std::size_t i = 0; i < h.size(); ++i) pen.lambda[i] += pen.rho * h[i];
+    for (std::size_t i = 0; i < g.size(); ++i)
+      pen.mu[i] = std::max(0.0, pen.mu[i] + pen.rho * g[i]);
+    pen.rho = std::min(pen.rho * be.phr_rho_growth, be.phr_rho_max);
+  }
+  return out;
+}
+
+/// NLopt's AUGLAG (Birgin-Martinez PHR) with L-BFGS inside. NLopt's vector constraints take a
+/// dense Jacobian, so what it sees is small: per x-y piece, one smooth maximum of each
+/// inequality type over the piece's samples and the norm of its side slips
+/// (TrajectoryProblem::aggregate_constraints), pieces x 8 rows instead of samples x 9.
+DriverOutcome solve_auglag(TrajectoryProblem& problem, const config::BackendConfig& be,
+                           Context& ctx, std::vector<double>& x, BackendResult& result) {
+  DriverOutcome out;
+  const unsigned n = static_cast<unsigned>(problem.dim());
+  // Sharpness: a smooth maximum exceeds the piece's maximum by at most ln(N) / rho, here
+  // kAggregateSlack of the (normalised) limit: a feasible aggregate is that much conservative
+  // at most, where a whole piece runs at the limit.
+  constexpr double kAggregateSlack = 0.005;
+  ctx.aggregate_rho = std::log(static_cast<double>(problem.samples_per_piece())) / kAggregateSlack;
+  // Scale: NLopt starts its penalty at 2 |f| / sum c+^2 clamped to [1e-6, 10]; the constraints
+  // scaled by s = sqrt(phr_rho_init / 1e-6) make that at least phr_rho_init in the constraints'
+  // own units, where PHR starts (unscaled, AUGLAG started ~1e4 times softer and spent its
+  // evaluations growing the penalty: README "Back end" has the sweep).
+  constexpr double kNloptMinPenalty = 1e-6;
+  ctx.constraint_scale = std::sqrt(be.phr_rho_init / kNloptMinPenalty);
+  ctx.tolerance = be.constraint_tolerance;
+  ctx.auglag_stop = true;
+  try {
+    nlopt::opt local(nlopt::LD_LBFGS, n);
+    local.set_vector_storage(static_cast<unsigned>(be.lbfgs_memory));
+    local.set_ftol_rel(be.inner_ftol_rel);
+    local.set_maxeval(be.inner_max_evaluations);
+    nlopt::opt opt(nlopt::AUGLAG, n);
+    ctx.opt = &opt;
+    opt.set_local_optimizer(local);
+    opt.set_min_objective(objective, &ctx);
+    const unsigned m = static_cast<unsigned>(problem.pieces() * TrajectoryProblem::kAggregateRows);
+    opt.add_inequality_mconstraint(
+        aggregated_constraints, &ctx,
+        std::vector<double>(m, ctx.constraint_scale * be.constraint_tolerance));
+    opt.set_maxeval(be.auglag_max_evaluations);
+    opt.set_ftol_rel(1e-10);  // the tolerance test above ends it; this only guards a stall
+    const bool ran = run(opt, x, ctx, out.error, out.timed_out, result.solver_result);
+    if (ran && ctx.early) x = ctx.early_x;
+    // Value-only evaluations: one at the start, one after each outer iteration.
+    result.outer_iterations = std::max(1, ctx.value_only_evaluations - 1);
+    if (ran) {
+      problem.evaluate(x.data(), nullptr, nullptr);
+      out.residual = residual(problem, nullptr);
+      out.converged = out.residual < be.constraint_tolerance;
+      if (log::level() <= log::Level::kDebug)
+        log::debug("auglag: " + result.solver_result + ", outer iterations " +
+                   std::to_string(result.outer_iterations) + ", evaluations " +
+                   std::to_string(ctx.evaluations) + describe_residuals(problem, nullptr));
+    }
+  } catch (const std::exception& e) {
+    out.error = std::string("nlopt setup: ") + e.what();
+  }
+  return out;
+}
+
 /// One solve from x (updated in place) with the configuration's sample count.
 BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
                     const config::Config& config, std::vector<double>& x, double time_limit_s) {
@@ -180,6 +318,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   if (x.empty()) x.assign(problem.initial_point().data(), problem.initial_point().data() + n);
   try {
     problem.set_scale_from(x.data());
+    result.cost_initial = problem.cost();
   } catch (const std::exception& e) {
     result.message = std::string("evaluating the initial guess failed: ") + e.what();
     return result;
@@ -189,100 +328,15 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   ctx.budget = &budget;
   ctx.problem = &problem;
   ctx.early_x.reserve(n);  // no allocation inside the callbacks
-  std::string error;
-  bool timed_out = false;
-  bool converged = false;
-  double res = 0.0;
-
-  if (be.driver == config::BackendDriver::kPhr) {
-    // PHR: rho <- min(growth rho, rho_max), lambda <- lambda + rho h, mu <- max(0, mu + rho g).
-    Penalty pen;
-    pen.rho = be.phr_rho_init;
-    pen.lambda.assign(static_cast<std::size_t>(problem.samples()), 0.0);
-    pen.mu.assign(static_cast<std::size_t>(problem.samples()) * kIneqCount, 0.0);
-    ctx.penalty = &pen;
-    for (int outer = 0; outer < be.max_outer_iterations; ++outer) {
-      nlopt::opt opt(nlopt::LD_LBFGS, n);
-      ctx.opt = &opt;
-      opt.set_vector_storage(static_cast<unsigned>(be.lbfgs_memory));
-      opt.set_min_objective(objective, &ctx);
-      opt.set_maxeval(be.inner_max_evaluations);
-      opt.set_ftol_rel(be.inner_ftol_rel);
-      result.outer_iterations = outer + 1;
-      // From the second outer iteration on (multipliers in place), the convergence test is
-      // applied at every inner iterate: an inner solve that reaches it stops there instead of
-      // running to its evaluation cap (same criterion; README "Back end" has the measurement).
-      if (outer >= 1) ctx.early_tolerance = be.constraint_tolerance;
-      if (!run(opt, x, ctx, error, timed_out, result.solver_result)) break;
-      if (ctx.early) x = ctx.early_x;
-      problem.evaluate(x.data(), nullptr, &pen);
-      res = residual(problem, &pen);
-      result.trace.push_back({pen.rho, res, ctx.evaluations, problem.cost_terms().time});
-      if (log::level() <= log::Level::kDebug) {
-        double hmax = 0.0, gmax[kIneqCount] = {0, 0, 0, 0, 0, 0, 0};
-        for (double h : problem.equality_values()) hmax = std::max(hmax, std::abs(h));
-        const auto& gv = problem.inequality_values();
-        for (std::size_t i = 0; i < gv.size(); ++i)
-          gmax[i % kIneqCount] =
-              std::max(gmax[i % kIneqCount], std::max(gv[i], -pen.mu[i] / pen.rho));
-        char line[256];
-        std::snprintf(
-            line, sizeof line,
-            "phr outer %d: rho %.3g, evaluations %d, residual %.3g (h %.2g; g speed %.2g lon %.2g "
-            "lat %.2g curv %.2g att %.2g rough %.2g map %.2g), T %.3f s",
-            outer, pen.rho, ctx.evaluations, res, hmax, gmax[0], gmax[1], gmax[2], gmax[3], gmax[4],
-            gmax[5], gmax[6], problem.cost_terms().time);
-        log::debug(line);
-      }
-      if (res < be.constraint_tolerance) {
-        converged = true;
-        break;
-      }
-      if (timed_out || budget.exhausted()) {
-        timed_out = true;
-        break;
-      }
-      const auto& h = problem.equality_values();
-      const auto& g = problem.inequality_values();
-      for (std::size_t i = 0; i < h.size(); ++i) pen.lambda[i] += pen.rho * h[i];
-      for (std::size_t i = 0; i < g.size(); ++i)
-        pen.mu[i] = std::max(0.0, pen.mu[i] + pen.rho * g[i]);
-      pen.rho = std::min(pen.rho * be.phr_rho_growth, be.phr_rho_max);
-    }
-  } else {
-    // NLopt's AUGLAG (Birgin-Martinez PHR) with L-BFGS inside and vector constraints.
-    try {
-      nlopt::opt local(nlopt::LD_LBFGS, n);
-      local.set_vector_storage(static_cast<unsigned>(be.lbfgs_memory));
-      local.set_ftol_rel(1e-10);
-      local.set_xtol_rel(1e-10);
-      local.set_maxeval(be.inner_max_evaluations);
-      nlopt::opt opt(nlopt::AUGLAG, n);
-      ctx.opt = &opt;
-      opt.set_local_optimizer(local);
-      opt.set_min_objective(objective, &ctx);
-      const unsigned ns = static_cast<unsigned>(problem.samples());
-      const unsigned m = ns * kIneqCount + 2 * ns;
-      opt.add_inequality_mconstraint(constraints, &ctx,
-                                     std::vector<double>(m, be.constraint_tolerance));
-      opt.set_maxeval(be.auglag_max_evaluations);
-      opt.set_ftol_rel(1e-10);
-      opt.set_xtol_rel(1e-10);
-      result.outer_iterations = 1;
-      if (run(opt, x, ctx, error, timed_out, result.solver_result)) {
-        problem.evaluate(x.data(), nullptr, nullptr);
-        res = residual(problem, nullptr);
-        converged = res < be.constraint_tolerance;
-      }
-    } catch (const std::exception& e) {
-      error = std::string("nlopt setup: ") + e.what();
-    }
-  }
+  const DriverOutcome out = be.driver == config::BackendDriver::kPhr
+                                ? solve_phr(problem, be, ctx, x, result)
+                                : solve_auglag(problem, be, ctx, x, result);
+  const double res = out.residual;
   result.evaluations = ctx.evaluations;
   result.residual = res;
-  if (!error.empty()) {
+  if (!out.error.empty()) {
     result.status = PlanStatus::kError;
-    result.message = error;
+    result.message = out.error;
     result.time_ms = ms_since(t0);
     return result;
   }
@@ -298,6 +352,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
     result.time_ms = ms_since(t0);
     return result;
   }
+  result.cost_final = problem.cost();
   result.cost_jerk = problem.cost_terms().jerk;
   result.cost_roughness = problem.cost_terms().roughness;
   result.total_time_s = problem.cost_terms().time;
@@ -307,7 +362,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   const double viol = result.assessment.max_rel_violation();
   result.time_ms = ms_since(t0);
   char buf[200];
-  if (timed_out && !converged) {
+  if (out.timed_out && !out.converged) {
     result.status = PlanStatus::kTimeout;
     std::snprintf(buf, sizeof buf, "CPU time limit %.3g s reached (residual %.3g)", be.time_limit_s,
                   res);
@@ -315,7 +370,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
     result.status = PlanStatus::kInfeasible;
     std::snprintf(buf, sizeof buf, "limits violated on dense resampling: %s (residual %.3g)",
                   result.assessment.violated().c_str(), res);
-  } else if (!converged) {
+  } else if (!out.converged) {
     result.status = PlanStatus::kNotConverged;
     std::snprintf(buf, sizeof buf, "residual %.3g above tolerance %.3g after %d outer iterations",
                   res, be.constraint_tolerance, result.outer_iterations);
@@ -345,12 +400,14 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
   std::vector<double> x;
   BackendResult r;
   int evaluations = 0, outer = 0;
+  double cost_initial = 0.0;
   std::vector<BackendResult::OuterIteration> trace;
   const CpuBudget budget(config.backend.time_limit_s);
   for (int round = 0; round <= config.backend.dense_refinements; ++round) {
     const double left = budget.left_s();
     if (round > 0 && left <= 0.0) break;
     r = solve(guess, map, cfg, x, std::max(1e-3, left));
+    if (round == 0) cost_initial = r.cost_initial;
     evaluations += r.evaluations;
     outer += r.outer_iterations;
     trace.insert(trace.end(), r.trace.begin(), r.trace.end());
@@ -358,6 +415,7 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
     cfg.backend.samples_per_piece = std::min(128, 2 * cfg.backend.samples_per_piece);
   }
   r.evaluations = evaluations;
+  r.cost_initial = cost_initial;
   r.outer_iterations = outer;
   r.trace = std::move(trace);
   r.time_ms = ms_since(t0);
@@ -417,6 +475,8 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     joined.residual = std::max(joined.residual, r.residual);
     joined.cost_jerk += r.cost_jerk;
     joined.cost_roughness += r.cost_roughness;
+    joined.cost_initial += r.cost_initial;
+    joined.cost_final += r.cost_final;
     joined.total_time_s += r.total_time_s;
     const std::string where = "segment " + std::to_string(i + 1) + "/" +
                               std::to_string(segments.size()) +

@@ -1,6 +1,7 @@
 #include "problem.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace uneven::backend {
@@ -317,6 +318,12 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
   return f + penalty;
 }
 
+double TrajectoryProblem::cost() const {
+  const auto& be = cfg_.backend;
+  return be.weight_jerk * terms_.jerk + be.weight_roughness * terms_.roughness +
+         be.weight_time * terms_.time;
+}
+
 void TrajectoryProblem::set_scale_from(const double* x) {
   f_scale_ = 1.0;
   std::vector<double> g(static_cast<std::size_t>(dim_));
@@ -336,113 +343,125 @@ Trajectory TrajectoryProblem::trajectory(const double* x) {
   return t;
 }
 
-void TrajectoryProblem::constraint_jacobians(const double* x, std::vector<double>& h,
-                                             std::vector<double>& h_jac, std::vector<double>& g,
-                                             std::vector<double>& g_jac) {
-  // Forward sensitivities: d(coefficients)/dx by one banded solve per decision variable, then
-  // each sample's local partials chained through them. NLopt's vector constraints need this
-  // dense m x n Jacobian (../shared/STACK.md).
+void TrajectoryProblem::aggregate_constraints(const double* x, double rho,
+                                              std::vector<double>& values,
+                                              std::vector<double>& jac) {
   set_parameters(x);
-  const int n = dim_, nxy = 2 * (m_ - 1), nyaw = omega_ - 1;
-  h.assign(static_cast<std::size_t>(samples_), 0.0);
-  g.assign(static_cast<std::size_t>(samples_) * kIneqCount, 0.0);
-  h_jac.assign(static_cast<std::size_t>(samples_) * n, 0.0);
-  g_jac.assign(static_cast<std::size_t>(samples_) * kIneqCount * n, 0.0);
-  // dC_xy/dq: waypoint i moves both channels alike (channel d only for its own coordinate).
-  std::vector<Eigen::MatrixXd> s_xy(static_cast<std::size_t>(m_ - 1)),
-      s_yaw(static_cast<std::size_t>(omega_ - 1));
-  for (int i = 0; i < m_ - 1; ++i) s_xy[static_cast<std::size_t>(i)] = xy_.waypoint_sensitivity(i);
-  for (int i = 0; i < omega_ - 1; ++i)
-    s_yaw[static_cast<std::size_t>(i)] = yaw_.waypoint_sensitivity(i);
+  constexpr int kRows = kAggregateRows;
+  const int n = dim_, nxy = 2 * (m_ - 1), ns = k_ + 1;
+  values.assign(static_cast<std::size_t>(m_) * kRows, 0.0);
+  jac.assign(static_cast<std::size_t>(m_) * kRows * n, 0.0);
+  // Forward sensitivities d(coefficients)/dx: one banded solve per waypoint and one for T_s.
+  xy_.waypoint_sensitivities(s_xy_);
+  yaw_.waypoint_sensitivities(s_yaw_);
   const double dts = dtime_dtau(x[n - 1]);
   const Eigen::MatrixXd st_xy = xy_.uniform_time_sensitivity() * dts;
   const Eigen::MatrixXd st_yaw = yaw_.uniform_time_sensitivity() * dts;
   const double h_step = ts_ / m_ / k_, t_yaw = ts_ / omega_;
   const Eigen::MatrixXd& cxy = xy_.coeffs();
   const Eigen::MatrixXd& cyaw = yaw_.coeffs();
+  std::vector<SamplePoint> pts;
+  pts.reserve(static_cast<std::size_t>(ns));
+  std::vector<int> yks(static_cast<std::size_t>(ns));
+  std::vector<double> fracs(static_cast<std::size_t>(ns)), weight(static_cast<std::size_t>(ns));
+  std::vector<std::array<double, kRows>> val(static_cast<std::size_t>(ns));
+  std::vector<std::array<SampleGrad, kRows>> local(static_cast<std::size_t>(ns));
   double unit[kIneqCount];
+  // Per piece: each row's gradient with respect to the piece's x-y coefficients (per axis), its
+  // yaw pieces' coefficients, and the samples' explicit dependence on T_s.
+  Eigen::Matrix<double, kRows, 6> gx, gy;
+  Eigen::MatrixXd gyaw;
+  Eigen::Matrix<double, kRows, 1> g_ts;
   for (int i = 0; i < m_; ++i) {
-    for (int j = 0; j <= k_; ++j) {
-      const int s = i * (k_ + 1) + j;
-      int yk;
-      double frac;
-      yaw_location(i, j, yk, frac);
-      const SamplePoint sp(cxy, cyaw, i, j * h_step, yk, frac * t_yaw);
-      const Basis& bx = sp.bx;
-      const Basis& by = sp.by;
-      const auto& p = sp.p;
-      const auto& th = sp.th;
+    pts.clear();
+    for (int j = 0; j < ns; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      yaw_location(i, j, yks[ju], fracs[ju]);
+      pts.emplace_back(cxy, cyaw, i, j * h_step, yks[ju], fracs[ju] * t_yaw);
+      const auto& p = pts.back().p;
+      const auto& th = pts.back().th;
       const SampleIn in{p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1], th[0], th[1]};
       SampleOut out;
       SampleCache cache;
       forward(in, out, cache);
-      // Local partials of each constraint (q = -1: the equality).
-      SampleGrad local[kIneqCount + 1];
-      for (int q = -1; q < kIneqCount; ++q) {
+      const auto s = static_cast<std::size_t>(i * ns + j);
+      h_[s] = out.h;
+      for (int q = 0; q < kIneqCount; ++q) {
+        g_[s * kIneqCount + static_cast<std::size_t>(q)] = out.g[q];
+        val[ju][static_cast<std::size_t>(q)] = out.g[q];
         for (double& u : unit) u = 0.0;
-        if (q >= 0) unit[q] = 1.0;
-        backward(in, out, cache, q < 0 ? 1.0 : 0.0, unit, 0.0, local[q + 1]);
+        unit[q] = 1.0;
+        backward(in, out, cache, 0.0, unit, 0.0, local[ju][static_cast<std::size_t>(q)]);
       }
-      h[static_cast<std::size_t>(s)] = out.h;
-      for (int q = 0; q < kIneqCount; ++q)
-        g[static_cast<std::size_t>(s) * kIneqCount + q] = out.g[q];
-      auto row = [&](int q) {
-        return q < 0 ? &h_jac[static_cast<std::size_t>(s) * n]
-                     : &g_jac[(static_cast<std::size_t>(s) * kIneqCount + q) * n];
-      };
-      // x-y waypoints.
+      for (double& u : unit) u = 0.0;
+      backward(in, out, cache, 1.0, unit, 0.0, local[ju][kIneqCount]);
+      val[ju][kIneqCount] = out.h;
+    }
+    const int yk_lo = *std::min_element(yks.begin(), yks.end());
+    const int yk_span = *std::max_element(yks.begin(), yks.end()) - yk_lo + 1;
+    gx.setZero();
+    gy.setZero();
+    gyaw.setZero(kRows, 6 * yk_span);
+    g_ts.setZero();
+    for (int r = 0; r < kRows; ++r) {
+      const auto ru = static_cast<std::size_t>(r);
+      // Each row is a weighted sum of its samples' gradients: the softmax weights of the smooth
+      // maximum, or h_s / ||h|| for the norm (weight[j] / sum below).
+      double sum = 0.0;
+      double& value = values[static_cast<std::size_t>(i * kRows + r)];
+      if (r < kIneqCount) {
+        double vmax = -HUGE_VAL;
+        for (int j = 0; j < ns; ++j) vmax = std::max(vmax, val[static_cast<std::size_t>(j)][ru]);
+        for (int j = 0; j < ns; ++j) {
+          const auto ju = static_cast<std::size_t>(j);
+          weight[ju] = std::exp(rho * (val[ju][ru] - vmax));
+          sum += weight[ju];
+        }
+        value = vmax + std::log(sum) / rho;
+      } else {
+        double squares = 0.0;
+        for (int j = 0; j < ns; ++j) {
+          const auto ju = static_cast<std::size_t>(j);
+          weight[ju] = val[ju][ru];
+          squares += weight[ju] * weight[ju];
+        }
+        value = std::sqrt(squares);
+        sum = std::max(value, 1e-300);  // the norm's gradient at h = 0 is taken as 0
+      }
+      for (int j = 0; j < ns; ++j) {
+        const auto ju = static_cast<std::size_t>(j);
+        const double w = weight[ju] / sum;
+        const SampleGrad& lg = local[ju][ru];
+        const SamplePoint& sp = pts[ju];
+        const int yc = 6 * (yks[ju] - yk_lo);
+        for (int k = 0; k < 6; ++k) {
+          gx(r, k) += w * (lg.x * sp.bx.b[0][k] + lg.vx * sp.bx.b[1][k] + lg.ax * sp.bx.b[2][k]);
+          gy(r, k) += w * (lg.y * sp.bx.b[0][k] + lg.vy * sp.bx.b[1][k] + lg.ay * sp.bx.b[2][k]);
+          gyaw(r, yc + k) += w * (lg.th * sp.by.b[0][k] + lg.om * sp.by.b[1][k]);
+        }
+        const auto& p = sp.p;
+        const double d_xy = lg.x * p[1][0] + lg.y * p[1][1] + lg.vx * p[2][0] + lg.vy * p[2][1] +
+                            lg.ax * p[3][0] + lg.ay * p[3][1];
+        g_ts(r) +=
+            w * (d_xy * j / (m_ * k_) + (lg.th * sp.th[1] + lg.om * sp.th[2]) * fracs[ju] / omega_);
+      }
+    }
+    // Chained to x: small dense products with the piece's rows of the sensitivities.
+    const Eigen::Matrix<double, kRows, Eigen::Dynamic> jx = gx * s_xy_.middleRows(6 * i, 6);
+    const Eigen::Matrix<double, kRows, Eigen::Dynamic> jy = gy * s_xy_.middleRows(6 * i, 6);
+    const Eigen::Matrix<double, kRows, Eigen::Dynamic> jyaw =
+        gyaw * s_yaw_.middleRows(6 * yk_lo, 6 * yk_span);
+    const Eigen::Matrix<double, kRows, 1> jts = g_ts * dts + gx * st_xy.block(6 * i, 0, 6, 1) +
+                                                gy * st_xy.block(6 * i, 1, 6, 1) +
+                                                gyaw * st_yaw.middleRows(6 * yk_lo, 6 * yk_span);
+    for (int r = 0; r < kRows; ++r) {
+      double* row = &jac[static_cast<std::size_t>(i * kRows + r) * static_cast<std::size_t>(n)];
       for (int w = 0; w < m_ - 1; ++w) {
-        const Eigen::MatrixXd& sc = s_xy[static_cast<std::size_t>(w)];
-        double dpos = 0, dvel = 0, dacc = 0;
-        for (int k = 0; k < 6; ++k) {
-          const double v = sc(6 * i + k, 0);
-          dpos += bx.b[0][k] * v;
-          dvel += bx.b[1][k] * v;
-          dacc += bx.b[2][k] * v;
-        }
-        for (int q = -1; q < kIneqCount; ++q) {
-          const SampleGrad& lg = local[q + 1];
-          row(q)[2 * w] += lg.x * dpos + lg.vx * dvel + lg.ax * dacc;
-          row(q)[2 * w + 1] += lg.y * dpos + lg.vy * dvel + lg.ay * dacc;
-        }
+        row[2 * w] = jx(r, w);
+        row[2 * w + 1] = jy(r, w);
       }
-      // Yaw waypoints.
-      for (int w = 0; w < omega_ - 1; ++w) {
-        const Eigen::MatrixXd& sc = s_yaw[static_cast<std::size_t>(w)];
-        double dth = 0, dom = 0;
-        for (int k = 0; k < 6; ++k) {
-          dth += by.b[0][k] * sc(6 * yk + k, 0);
-          dom += by.b[1][k] * sc(6 * yk + k, 0);
-        }
-        for (int q = -1; q < kIneqCount; ++q) {
-          const SampleGrad& lg = local[q + 1];
-          row(q)[nxy + w] += lg.th * dth + lg.om * dom;
-        }
-      }
-      // tau: coefficients move with T_s, and so do the samples' local times.
-      double dpos[2] = {0, 0}, dvel[2] = {0, 0}, dacc[2] = {0, 0}, dth = 0, dom = 0;
-      const double lt_xy = static_cast<double>(j) / (m_ * k_) * dts, lt_yaw = frac / omega_ * dts;
-      for (int d = 0; d < 2; ++d) {
-        for (int k = 0; k < 6; ++k) {
-          dpos[d] += bx.b[0][k] * st_xy(6 * i + k, d);
-          dvel[d] += bx.b[1][k] * st_xy(6 * i + k, d);
-          dacc[d] += bx.b[2][k] * st_xy(6 * i + k, d);
-        }
-        dpos[d] += p[1][d] * lt_xy;
-        dvel[d] += p[2][d] * lt_xy;
-        dacc[d] += p[3][d] * lt_xy;
-      }
-      for (int k = 0; k < 6; ++k) {
-        dth += by.b[0][k] * st_yaw(6 * yk + k, 0);
-        dom += by.b[1][k] * st_yaw(6 * yk + k, 0);
-      }
-      dth += th[1] * lt_yaw;
-      dom += th[2] * lt_yaw;
-      for (int q = -1; q < kIneqCount; ++q) {
-        const SampleGrad& lg = local[q + 1];
-        row(q)[nxy + nyaw] += lg.x * dpos[0] + lg.y * dpos[1] + lg.vx * dvel[0] + lg.vy * dvel[1] +
-                              lg.ax * dacc[0] + lg.ay * dacc[1] + lg.th * dth + lg.om * dom;
-      }
+      for (int w = 0; w < omega_ - 1; ++w) row[nxy + w] = jyaw(r, w);
+      row[n - 1] = jts(r);
     }
   }
 }

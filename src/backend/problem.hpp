@@ -54,11 +54,23 @@ class TrajectoryProblem {
   const std::vector<double>& inequality_values() const { return g_; }
   /// Unscaled cost terms of the last evaluate.
   const CostTerms& cost_terms() const { return terms_; }
+  /// The unscaled objective of the last evaluate: weighted jerk, roughness and time, no penalty.
+  double cost() const;
 
-  /// Jacobians of every constraint with respect to x (dense, row-major m x n) and values, for
-  /// NLopt's vector constraints; by forward sensitivities through MINCO.
-  void constraint_jacobians(const double* x, std::vector<double>& h, std::vector<double>& h_jac,
-                            std::vector<double>& g, std::vector<double>& g_jac);
+  /// The constraints aggregated per x-y piece for NLopt's AUGLAG. Per piece, one row per
+  /// inequality type: the smooth maximum (Kreisselmeier-Steinhauser) over the piece's samples,
+  /// G = max + ln(sum exp(rho (g - max))) / rho, which exceeds the maximum by at most
+  /// ln(samples) / rho; then one row for the equality: the Euclidean norm of the piece's side
+  /// slips h [m/s], which bounds every |h|. So a row <= tol implies every sample within tol.
+  /// `values` gets pieces x kAggregateRows values, `jac` their exact gradients (dense,
+  /// row-major): with respect to the piece's coefficients, chained through MINCO's sensitivities.
+  /// Records the sample values as evaluate() does.
+  static constexpr int kAggregateRows = kIneqCount + 1;
+  void aggregate_constraints(const double* x, double rho, std::vector<double>& values,
+                             std::vector<double>& jac);
+  int pieces() const { return m_; }
+  /// Samples per x-y piece (the aggregates' count N).
+  int samples_per_piece() const { return k_ + 1; }
 
   /// The trajectory at x.
   Trajectory trajectory(const double* x);
@@ -99,6 +111,7 @@ class TrajectoryProblem {
   Eigen::VectorXd x0_;
   // Scratch, sized once.
   Eigen::MatrixXd q_xy_, q_yaw_, gd_c_xy_, gd_c_yaw_, gd_q_xy_, gd_q_yaw_;
+  Eigen::MatrixXd s_xy_, s_yaw_;  // waypoint sensitivities (aggregate_constraints)
   Eigen::VectorXd t_xy_, t_yaw_, gd_t_xy_, gd_t_yaw_;
   std::vector<double> h_, g_;
   double ts_ = 0.0;

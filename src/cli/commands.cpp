@@ -312,6 +312,11 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
                 r.outer_iterations, r.outer_iterations == 1 ? "" : "s", r.solver_evaluations,
                 r.solver_result.c_str(), trace.empty() ? "" : "; residual per outer iteration ",
                 trace.c_str());
+    if (r.has_trajectory)
+      std::printf(
+          "cost         %.4g at the initial guess, %.4g returned (weighted jerk + roughness "
+          "+ time)\n",
+          r.cost_initial, r.cost_final);
   }
   if (!outputs.path.empty()) {
     const auto stretches = split_at_cusps(outputs.path);

@@ -123,6 +123,8 @@ const std::vector<std::string>& record_columns() {
                                                 "outer_iterations",
                                                 "solver_evaluations",
                                                 "solver_result",
+                                                "cost_initial",
+                                                "cost_final",
                                                 "message"};
   return cols;
 }
@@ -173,6 +175,8 @@ std::string to_csv_row(const PairRecord& r) {
   s += "," + (r.has_trajectory ? std::to_string(r.outer_iterations) : std::string());
   s += "," + (r.has_trajectory ? std::to_string(r.solver_evaluations) : std::string());
   s += "," + csv_text(r.solver_result);
+  for (double v : {r.cost_initial, r.cost_final})
+    s += "," + (r.has_trajectory ? num(v) : std::string());
   s += "," + csv_text(r.message) + "\n";
   return s;
 }

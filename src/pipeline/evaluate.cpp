@@ -37,6 +37,8 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   metrics::set_assessment(r, plan.back.assessment);
   r.outer_iterations = plan.back.outer_iterations;
   r.solver_evaluations = plan.back.evaluations;
+  r.cost_initial = plan.back.cost_initial;
+  r.cost_final = plan.back.cost_final;
   if (options.keep_outputs) out.trajectory = plan.back.trajectory;
 
   const auto t0 = std::chrono::steady_clock::now();

@@ -107,8 +107,11 @@ TEST(Minco, GradientsMatchFiniteDifferences) {
 TEST(Minco, SensitivitiesMatchFiniteDifferences) {
   MincoCase s = make_setup(5, 1, 4);
   const double h = 1e-6;
+  Eigen::MatrixXd all;
+  s.minco.waypoint_sensitivities(all);
+  ASSERT_EQ(all.cols(), 4);
   for (int i = 0; i < 4; ++i) {
-    const Eigen::MatrixXd sens = s.minco.waypoint_sensitivity(i);
+    const Eigen::MatrixXd sens = all.col(i);
     Minco p = s.minco, m = s.minco;
     Eigen::MatrixXd ip = s.inner, im = s.inner;
     ip(0, i) += h;

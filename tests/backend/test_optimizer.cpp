@@ -163,5 +163,24 @@ TEST(Optimizer, AuglagDriverAlsoSolvesTheFlatCase) {
   EXPECT_LE(r.assessment.max_rel_violation(), 0.02) << r.message;
 }
 
+TEST(Optimizer, AuglagAndPhrBothConvergeOnHillsToTrajectoriesOfAlmostTheSameDuration) {
+  // NLopt's AUGLAG on the per-piece aggregates and our PHR on every sample: both within
+  // tolerance, both lower the objective from the guess, and they end at nearly the same optimum.
+  const mapping::TerrainMap map = test::hills_map();
+  BackendResult r[2];
+  for (int d = 0; d < 2; ++d) {
+    config::Config cfg = test_config();
+    cfg.backend.driver = d == 0 ? config::BackendDriver::kPhr : config::BackendDriver::kAuglag;
+    const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
+    r[d] = optimize(guess, map, cfg);
+    ASSERT_EQ(r[d].status, PlanStatus::kOk) << "driver " << d << ": " << r[d].message;
+    EXPECT_LT(r[d].residual, cfg.backend.constraint_tolerance);
+    EXPECT_LE(r[d].assessment.max_rel_violation(), 0.02);
+    EXPECT_LT(r[d].cost_final, r[d].cost_initial) << "driver " << d;
+  }
+  EXPECT_NEAR(r[1].total_time_s, r[0].total_time_s, 0.05 * r[0].total_time_s);
+  EXPECT_GE(r[1].outer_iterations, 1);  // counted from AUGLAG's value-only evaluations
+}
+
 }  // namespace
 }  // namespace uneven::backend

@@ -115,39 +115,57 @@ TEST_F(ProblemTest, AugmentedLagrangianGradientOnBothSidesOfACusp) {
   }
 }
 
-TEST_F(ProblemTest, ConstraintJacobiansMatchFiniteDifferences) {
+TEST_F(ProblemTest, AggregatedConstraintsBoundEachPieceAndMatchFiniteDifferences) {
   config::Config cfg;
-  cfg.backend.samples_per_piece = 4;
+  cfg.backend.samples_per_piece = 6;
+  cfg.limits.v_max_mps = 0.15;  // active constraints, so that the maxima move
   const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
   TrajectoryProblem p(guess, *map_, cfg);
-  Rng rng(5);
+  Rng rng(11);
   const auto x = perturbed(p, rng, 0.02);
-  std::vector<double> h, hj, g, gj;
-  p.constraint_jacobians(x.data(), h, hj, g, gj);
-  const int n = p.dim();
-  const double step = 1e-6;
-  for (int i = 0; i < n; ++i) {
-    std::vector<double> xp = x, xm = x;
-    xp[static_cast<std::size_t>(i)] += step;
-    xm[static_cast<std::size_t>(i)] -= step;
-    p.evaluate(xp.data(), nullptr, nullptr);
-    const auto hp = p.equality_values();
-    const auto gp = p.inequality_values();
-    p.evaluate(xm.data(), nullptr, nullptr);
-    const auto hm = p.equality_values();
-    const auto gm = p.inequality_values();
-    for (std::size_t s = 0; s < hp.size(); ++s) {
-      const double fd = (hp[s] - hm[s]) / (2 * step);
-      ASSERT_NEAR(hj[s * n + i], fd, 1e-4 * std::max(1.0, std::abs(fd))) << "h " << s << " x " << i;
-    }
-    for (std::size_t s = 0; s < gp.size(); ++s) {
-      if (s % kIneqCount == kBounds) continue;  // piecewise linear; checked by value below
-      const double fd = (gp[s] - gm[s]) / (2 * step);
-      ASSERT_NEAR(gj[s * n + i], fd, 1e-4 * std::max(1.0, std::abs(fd))) << "g " << s << " x " << i;
+  const double rho = 40.0;
+  std::vector<double> v, jac;
+  p.aggregate_constraints(x.data(), rho, v, jac);
+  constexpr int kRows = TrajectoryProblem::kAggregateRows;
+  const int n = p.dim(), ns = p.samples_per_piece();
+  ASSERT_EQ(v.size(), static_cast<std::size_t>(p.pieces() * kRows));
+  // Each inequality row lies within [max, max + ln(N) / rho] of its piece's sample values; the
+  // equality row is the norm of the piece's side slips.
+  p.evaluate(x.data(), nullptr, nullptr);
+  const auto h = p.equality_values();
+  const auto g = p.inequality_values();
+  int active = 0;
+  for (int i = 0; i < p.pieces(); ++i) {
+    double squares = 0.0;
+    for (int j = 0; j < ns; ++j)
+      squares += h[static_cast<std::size_t>(i * ns + j)] * h[static_cast<std::size_t>(i * ns + j)];
+    EXPECT_NEAR(v[static_cast<std::size_t>(i * kRows + kIneqCount)], std::sqrt(squares), 1e-15);
+    for (int r = 0; r < kIneqCount; ++r) {
+      double vmax = -HUGE_VAL;
+      for (int j = 0; j < ns; ++j)
+        vmax = std::max(vmax, g[static_cast<std::size_t>((i * ns + j) * kIneqCount + r)]);
+      active += vmax > 0.0;
+      const double a = v[static_cast<std::size_t>(i * kRows + r)];
+      EXPECT_GE(a, vmax - 1e-12) << "piece " << i << " row " << r;
+      EXPECT_LE(a, vmax + std::log(ns) / rho + 1e-12) << "piece " << i << " row " << r;
     }
   }
-  p.evaluate(x.data(), nullptr, nullptr);
-  for (std::size_t s = 0; s < g.size(); ++s) EXPECT_DOUBLE_EQ(g[s], p.inequality_values()[s]);
+  EXPECT_GT(active, 0);
+  const double step = 1e-6;
+  for (int k = 0; k < n; ++k) {
+    std::vector<double> xp = x, xm = x, vp, vm, unused;
+    xp[static_cast<std::size_t>(k)] += step;
+    xm[static_cast<std::size_t>(k)] -= step;
+    p.aggregate_constraints(xp.data(), rho, vp, unused);
+    p.aggregate_constraints(xm.data(), rho, vm, unused);
+    for (std::size_t r = 0; r < v.size(); ++r) {
+      if (static_cast<int>(r % kRows) == kBounds) continue;  // piecewise linear, as above
+      const double fd = (vp[r] - vm[r]) / (2 * step);
+      ASSERT_NEAR(jac[r * static_cast<std::size_t>(n) + static_cast<std::size_t>(k)], fd,
+                  1e-4 * std::max(1.0, std::abs(fd)))
+          << "row " << r << " x " << k;
+    }
+  }
 }
 
 }  // namespace

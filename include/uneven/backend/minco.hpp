@@ -23,6 +23,9 @@ class BandedLu {
   void solve(Eigen::MatrixXd& b) const;
   /// Solves A^T X = B in place.
   void solve_transposed(Eigen::MatrixXd& b) const;
+  /// Solves A x = b in place for one contiguous column whose entries above `first` are zero
+  /// (the forward substitution starts there).
+  void solve_column(double* x, int first) const;
 
  private:
   int n_ = 0, lower_ = 0, upper_ = 0;
@@ -50,8 +53,9 @@ class Minco {
   /// the gradient with respect to the interior waypoints (D x (N - 1)). gd_c is consumed.
   void propagate(Eigen::MatrixXd& gd_c, Eigen::VectorXd& gd_t, Eigen::MatrixXd& gd_inner) const;
 
-  /// d(coefficients)/d(interior waypoint i), the same for every channel (6N x 1).
-  Eigen::MatrixXd waypoint_sensitivity(int i) const;
+  /// d(coefficients)/d(interior waypoint i), the same for every channel: column i of `out`
+  /// (6N x (N - 1)).
+  void waypoint_sensitivities(Eigen::MatrixXd& out) const;
   /// d(coefficients)/dT when every duration is T / N (6N x D).
   Eigen::MatrixXd uniform_time_sensitivity() const;
 

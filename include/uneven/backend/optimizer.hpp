@@ -23,7 +23,7 @@ struct BackendResult {
   bool has_trajectory = false;  ///< the best accepted iterate (also for kNotConverged, kInfeasible)
   Trajectory trajectory;
   Assessment assessment;     ///< dense resampling of `trajectory`
-  int outer_iterations = 0;  ///< PHR outer iterations (AUGLAG: 1)
+  int outer_iterations = 0;  ///< PHR outer iterations (AUGLAG: 1, its own are not reported)
   /// NLopt's outcome of the last solve (the last inner L-BFGS for PHR, AUGLAG's own; of a path
   /// with cusps, the segment whose status is reported): its name
   /// from nlopt_result_to_string, e.g. FTOL_REACHED, MAXEVAL_REACHED, FORCED_STOP (our callback
@@ -40,6 +40,9 @@ struct BackendResult {
   double time_ms = 0.0;
   double residual = 0.0;  ///< final normalised constraint residual at the samples
   double cost_jerk = 0.0, cost_roughness = 0.0, total_time_s = 0.0;
+  /// The objective (weighted jerk + roughness + time, no penalty) at the initial guess and at the
+  /// returned trajectory; of a path with cusps, summed over the segments.
+  double cost_initial = 0.0, cost_final = 0.0;
 };
 
 /// The path length that one backend.time_limit_s covers: the pipeline gives a longer path

@@ -147,7 +147,7 @@ struct BackendConfig {
   int lbfgs_memory = 16;               ///< L-BFGS stored corrections
   double inner_ftol_rel =
       1e-6;  ///< PHR: L-BFGS stops when the relative change of the objective is below
-  int auglag_max_evaluations = 3000;  ///< AUGLAG: total evaluations
+  int auglag_max_evaluations = 2000;  ///< AUGLAG: total evaluations (PHR's: 20 x 100)
   int dense_refinements = 2;          ///< re-solves with twice the samples after a dense violation
   double time_limit_s = 2.0;  ///< safety net per query, CPU time, per 20 m of path (at least) [s]
 };

@@ -31,6 +31,9 @@ struct PairRecord {
   int outer_iterations = 0,
       solver_evaluations = 0;  ///< back end: PHR outer iterations, evaluations
   std::string solver_result;   ///< NLopt's outcome of the back end's last solve (empty: not run)
+  /// The back end's objective (weighted jerk + roughness + time) at its initial guess and at the
+  /// returned trajectory.
+  double cost_initial = 0, cost_final = 0;
   bool tracked = false;
   double tracking_error_mean_m = 0, tracking_error_max_m = 0, tracking_error_rmse_m = 0,
          cross_track_mean_m = 0, final_position_error_m = 0, final_yaw_error_rad = 0,
