@@ -79,6 +79,7 @@ configure_file(src/core/version.cpp.in ${CMAKE_BINARY_DIR}/generated/version.cpp
 # --- One library per module; dependencies point one way (README "Architecture"). ---
 add_library(uneven_core
   src/core/log.cpp
+  src/core/files.cpp
   src/core/progress.cpp
   src/core/hash.cpp
   src/core/text.cpp
@@ -203,11 +204,11 @@ endif()
 
 # Benchmarks, run on demand (scripts/), not part of the test suite.
 if(UNEVEN_BUILD_BENCHMARKS)
-  add_executable(bench_frontend tests/bench/bench_frontend.cpp)
+  add_executable(bench_frontend src/tools/bench_frontend.cpp)
   target_link_libraries(bench_frontend PRIVATE uneven_pipeline uneven_backend uneven_frontend uneven_mapping uneven_config uneven_core
                         uneven_warnings)
 
-  add_executable(bench_planner tests/bench/bench_planner.cpp)
+  add_executable(bench_planner src/tools/bench_planner.cpp)
   target_link_libraries(bench_planner PRIVATE uneven_pipeline uneven_mapping uneven_config uneven_core
                         uneven_warnings)
 endif()

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "uneven/core/types.hpp"
+
 namespace uneven::backend {
 
 double Assessment::max_rel_violation() const {
@@ -28,7 +30,6 @@ std::string Assessment::violated() const {
 
 std::vector<DenseSample> dense_samples(const std::vector<KinematicSample>& samples,
                                        const mapping::TerrainMap& map) {
-  constexpr double kGravity = 9.81;
   std::vector<DenseSample> out;
   out.reserve(samples.size());
   for (const KinematicSample& k : samples) {

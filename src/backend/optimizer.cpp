@@ -18,8 +18,6 @@ namespace {
 /// Longer than any trajectory on a map: a total time beyond it means the solve diverged [s].
 constexpr double kMaxDurationS = 1e4;
 
-double ms_since(std::chrono::steady_clock::time_point t0) { return elapsed_ms(t0); }
-
 /// Shared by the NLopt callbacks: exceptions and non-finite values never cross into NLopt
 /// (its C++ wrapper would lose the message); they are recorded and the solver is stopped.
 struct Context {
@@ -337,7 +335,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   if (!out.error.empty()) {
     result.status = PlanStatus::kError;
     result.message = out.error;
-    result.time_ms = ms_since(t0);
+    result.time_ms = elapsed_ms(t0);
     return result;
   }
   // The returned trajectory is the final accepted iterate, re-checked densely.
@@ -349,7 +347,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
                   problem.cost_terms().time, guess.total_time_s);
     result.status = PlanStatus::kError;
     result.message = buf;
-    result.time_ms = ms_since(t0);
+    result.time_ms = elapsed_ms(t0);
     return result;
   }
   result.cost_final = problem.cost();
@@ -360,13 +358,13 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   result.has_trajectory = true;
   result.assessment = assess(result.trajectory, map, config);
   const double viol = result.assessment.max_rel_violation();
-  result.time_ms = ms_since(t0);
+  result.time_ms = elapsed_ms(t0);
   char buf[200];
   if (out.timed_out && !out.converged) {
     result.status = PlanStatus::kTimeout;
     std::snprintf(buf, sizeof buf, "CPU time limit %.3g s reached (residual %.3g)", be.time_limit_s,
                   res);
-  } else if (viol > 0.02) {
+  } else if (viol > kDenseTolerance) {
     result.status = PlanStatus::kInfeasible;
     std::snprintf(buf, sizeof buf, "limits violated on dense resampling: %s (residual %.3g)",
                   result.assessment.violated().c_str(), res);
@@ -418,7 +416,7 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
   r.cost_initial = cost_initial;
   r.outer_iterations = outer;
   r.trace = std::move(trace);
-  r.time_ms = ms_since(t0);
+  r.time_ms = elapsed_ms(t0);
   return r;
 }
 
@@ -489,7 +487,7 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     }
     if (!r.has_trajectory) {
       joined.message = worst_message;
-      joined.time_ms = ms_since(t0);
+      joined.time_ms = elapsed_ms(t0);
       return joined;  // nothing to join: the outcome is this segment's
     }
     joined.trajectory.append(r.trajectory);
@@ -497,7 +495,7 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
   joined.has_trajectory = true;
   joined.assessment = assess(joined.trajectory, map, config);
   const double viol = joined.assessment.max_rel_violation();
-  if (joined.status == PlanStatus::kOk && viol > 0.02) {
+  if (joined.status == PlanStatus::kOk && viol > kDenseTolerance) {
     // Each segment passed on its own; a join cannot add a violation, but the check is the contract.
     joined.status = PlanStatus::kInfeasible;
     worst_message = "limits violated on dense resampling: " + joined.assessment.violated();
@@ -514,7 +512,7 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
   } else {
     joined.message = worst_message;
   }
-  joined.time_ms = ms_since(t0);
+  joined.time_ms = elapsed_ms(t0);
   return joined;
 }
 

@@ -4,10 +4,11 @@
 #include <array>
 #include <cmath>
 
+#include "uneven/core/types.hpp"
+
 namespace uneven::backend {
 
 namespace {
-constexpr double kGravity = 9.81;
 constexpr double kSpeedEps = 1e-6;  // keeps d|v|/dv finite at rest [m^2/s^2]
 
 /// Powers of t and the rows of the derivative basis at t (value, 1st, 2nd, 3rd).

@@ -25,8 +25,10 @@
 #include "uneven/bench/folder.hpp"
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
+#include "uneven/core/clock.hpp"
 #include "uneven/core/cpus.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/files.hpp"
 #include "uneven/core/install.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/progress.hpp"
@@ -66,15 +68,6 @@ extern "C" void on_sigint(int) {
     return;
   }
   if (now - first > 1000000000LL) _exit(130);
-}
-
-std::string now_text(const char* format = "%Y-%m-%dT%H:%M:%SZ") {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[40];
-  std::strftime(buf, sizeof buf, format, &tm);
-  return buf;
 }
 
 std::string host_name() {
@@ -170,14 +163,6 @@ std::string pairs_text(const std::vector<PosePair>& pairs) {
     s += buf;
   }
   return s;
-}
-
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw RunError(path + ": cannot create file");
-  out << text;
-  out.flush();
-  if (!out) throw RunError(path + ": write failed (disk full?)");
 }
 
 /// First differing line of two texts, for the --resume refusal.
@@ -285,7 +270,7 @@ std::string paired_section(const CsvTable& summary) {
 
 void write_report(const std::string& dir, const CsvTable& summary, const Provenance& p) {
   std::string s = "# Benchmark report: " + p.title + "\n\n";
-  s += "Written by `" + p.writer + "` on " + now_text() + " (commit " + git_commit() +
+  s += "Written by `" + p.writer + "` on " + utc_now() + " (commit " + git_commit() +
        "). Definitions: README, \"Metrics\".\n\n";
   if (!p.complete)
     s += "**Incomplete** (`complete: false`): " + p.why_incomplete +
@@ -311,7 +296,7 @@ void write_report(const std::string& dir, const CsvTable& summary, const Provena
        "`config.yaml`, "
        "`variants.yaml`, `meta.yaml`.\n" +
        figure_links(dir);
-  write_file(dir + "/report.md", s);
+  write_text_file(dir + "/report.md", s);
 }
 
 void finish_folder(const std::string& dir, const std::vector<std::string>& names,
@@ -415,7 +400,7 @@ void write_ompl_log(const std::string& dir, const std::string& path) {
     }
     s += std::to_string(count) + " runs\n" + rows + ".\n";
   }
-  write_file(path, s);
+  write_text_file(path, s);
 }
 
 void parse_shard(const std::string& text, int& k, int& n) {
@@ -444,7 +429,7 @@ int run_bench(const BenchOptions& o) {
     sc.pairs.count = o.pairs;
   }
   const std::string dir =
-      o.out.empty() ? "results/runs/" + sc.name + "-" + now_text("%Y%m%d-%H%M%S") : o.out;
+      o.out.empty() ? "results/runs/" + sc.name + "-" + utc_now("%Y%m%d-%H%M%S") : o.out;
   const int jobs_cfg = o.jobs >= 0 ? o.jobs : sc.config.bench.jobs;
   const int jobs = resolve_jobs(jobs_cfg);  // 0: the CPUs this process may use
 
@@ -517,9 +502,9 @@ int run_bench(const BenchOptions& o) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw RunError(dir + ": cannot create the results folder: " + ec.message());
-    write_file(dir + "/config.yaml", config_text);
-    write_file(dir + "/variants.yaml", variants_text);
-    write_file(dir + "/pairs.csv", pairs_csv_text);
+    write_text_file(dir + "/config.yaml", config_text);
+    write_text_file(dir + "/variants.yaml", variants_text);
+    write_text_file(dir + "/pairs.csv", pairs_csv_text);
   }
   const bool save_trajectories = o.save_trajectories || o.plots;
   if (save_trajectories) {
@@ -527,7 +512,7 @@ int run_bench(const BenchOptions& o) {
     fs::create_directories(dir + "/tracking");
     mapping::export_ply(base.world->map(), base.world->frame(), 0.0, dir + "/map.ply");
   }
-  const std::string started = now_text();
+  const std::string started = utc_now();
   // The local frame of the base map: every pose in the folder is in the cloud's frame, this
   // origin is what the planner subtracted (CONTRACT.md section 12).
   const TerrainFrame& frame = base.world->frame();
@@ -550,7 +535,7 @@ int run_bench(const BenchOptions& o) {
       m += "  - variant: " + yaml_quote(sc.variants[i].name) +
            "\n    identity: " + variant_maps[i]->world->report().identity +
            "\n    path: " + yaml_quote(variant_maps[i]->world->report().cache_path) + "\n";
-    write_file(dir + "/meta.yaml", m);
+    write_text_file(dir + "/meta.yaml", m);
   };
   write_meta("", false);
 
@@ -624,12 +609,12 @@ int run_bench(const BenchOptions& o) {
       }
       if (save_trajectories && outcome.trajectory) {
         try {
-          write_file(
+          write_text_file(
               dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id),
               metrics::trajectory_csv(*outcome.trajectory, m.world->map(), m.world->frame()));
           if (!outcome.tracking.log.empty())
-            write_file(dir + "/tracking/" + trajectory_name(t.variant, t.pair->id),
-                       metrics::tracking_csv(outcome.tracking, m.world->frame()));
+            write_text_file(dir + "/tracking/" + trajectory_name(t.variant, t.pair->id),
+                            metrics::tracking_csv(outcome.tracking, m.world->frame()));
         } catch (const std::exception& e) {
           std::lock_guard<std::mutex> lock(write_mutex);
           if (write_error.empty()) write_error = e.what();
@@ -673,7 +658,7 @@ int run_bench(const BenchOptions& o) {
     prov.why_incomplete =
         "shard " + std::to_string(o.shard_index) + "/" + std::to_string(o.shard_count) + " only";
   finish_folder(dir, names, prov);
-  write_meta(now_text(), interrupted);
+  write_meta(utc_now(), interrupted);
   std::printf("results      %s: %zu rows written this session, %d not ok\n", dir.c_str(), written,
               not_ok.load());
   for (const auto& m : maps)
@@ -807,9 +792,9 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool
   if (ec) throw RunError(out + ": cannot create the folder: " + ec.message());
   if (fs::exists(out + "/runs.csv"))
     throw InputError(out + " already holds runs.csv; merge into a new folder");
-  write_file(out + "/config.yaml", config_text);
-  write_file(out + "/variants.yaml", variants_text);
-  write_file(out + "/pairs.csv", pairs_csv_text);
+  write_text_file(out + "/config.yaml", config_text);
+  write_text_file(out + "/variants.yaml", variants_text);
+  write_text_file(out + "/pairs.csv", pairs_csv_text);
   metrics::write_csv(out + "/runs.csv", merged);
   std::string meta = "merged_from:\n";
   for (const auto& d : dirs) meta += "  - " + yaml_quote(d) + "\n";
@@ -817,11 +802,11 @@ int run_merge(const std::vector<std::string>& dirs, const std::string& out, bool
   const std::string scenario = first_meta["scenario"] && first_meta["scenario"].IsScalar()
                                    ? first_meta["scenario"].Scalar()
                                    : std::string();
-  meta += "scenario: " + yaml_quote(scenario) + "\nmerged_at: " + now_text() +
+  meta += "scenario: " + yaml_quote(scenario) + "\nmerged_at: " + utc_now() +
           "\ngit_commit: " + yaml_quote(git_commit()) +
           "\ncomplete: " + (why.empty() ? "true" : "false") + "\n";
   if (!why.empty()) meta += "missing: " + yaml_quote(why) + "\n";
-  write_file(out + "/meta.yaml", meta);
+  write_text_file(out + "/meta.yaml", meta);
   Provenance prov;
   prov.title =
       (scenario.empty() ? fs::path(out).filename().string() : fs::path(scenario).stem().string()) +

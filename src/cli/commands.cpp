@@ -13,6 +13,7 @@
 #include "uneven/core/clock.hpp"
 #include "uneven/core/csv.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/files.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/path.hpp"
 #include "uneven/core/text.hpp"
@@ -182,15 +183,6 @@ int run_scene_generate(const CommonOptions&, const SceneOptions& o) {
 
 namespace {
 
-std::string timestamp() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
-  return buf;
-}
-
 std::string outside_map(double x, double y, const pipeline::World& world) {
   return world.outside_map(x, y);
 }
@@ -201,18 +193,10 @@ void make_folder(const std::string& dir) {
   if (ec) throw RunError(dir + ": cannot create the output folder: " + ec.message());
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw RunError(path + ": cannot create file");
-  out << text;
-  out.flush();
-  if (!out) throw RunError(path + ": write failed (disk full?)");
-}
-
 void write_metrics(const std::string& path, const metrics::PairRecord& r) {
   std::string header;
   for (const auto& c : metrics::record_columns()) header += (header.empty() ? "" : ",") + c;
-  write_text(path, header + "\n" + metrics::to_csv_row(r));
+  write_text_file(path, header + "\n" + metrics::to_csv_row(r));
 }
 
 void print_tracking(const tracking::TrackingResult& tr) {
@@ -284,14 +268,17 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   const metrics::PairRecord& r = outputs.record;
 
   const std::string dir =
-      o.out.empty() ? "results/runs/" + sc.name + "-plan-" + timestamp() : o.out;
+      o.out.empty() ? "results/runs/" + sc.name + "-plan-" + utc_now("%Y%m%d-%H%M%S") : o.out;
   make_folder(dir);
-  write_text(dir + "/config.yaml", config::to_yaml(sc.config));
+  write_text_file(dir + "/config.yaml", config::to_yaml(sc.config));
   const TerrainFrame& frame = world.frame();
-  if (!outputs.path.empty()) write_text(dir + "/path.csv", metrics::path_csv(outputs.path, frame));
+  if (!outputs.path.empty())
+    write_text_file(dir + "/path.csv", metrics::path_csv(outputs.path, frame));
   if (outputs.trajectory)
-    write_text(dir + "/trajectory.csv", metrics::trajectory_csv(*outputs.trajectory, map, frame));
-  if (r.tracked) write_text(dir + "/tracking.csv", metrics::tracking_csv(outputs.tracking, frame));
+    write_text_file(dir + "/trajectory.csv",
+                    metrics::trajectory_csv(*outputs.trajectory, map, frame));
+  if (r.tracked)
+    write_text_file(dir + "/tracking.csv", metrics::tracking_csv(outputs.tracking, frame));
   write_metrics(dir + "/metrics.csv", r);
 
   const auto& p = r.pair;
@@ -350,10 +337,10 @@ int run_track(const CommonOptions& common, const TrackOptions& o) {
   const tracking::TrackingResult& tr = out.tracking;
 
   const std::string dir =
-      o.out.empty() ? "results/runs/" + sc.name + "-track-" + timestamp() : o.out;
+      o.out.empty() ? "results/runs/" + sc.name + "-track-" + utc_now("%Y%m%d-%H%M%S") : o.out;
   make_folder(dir);
-  write_text(dir + "/config.yaml", config::to_yaml(sc.config));
-  write_text(dir + "/tracking.csv", metrics::tracking_csv(tr, world.frame()));
+  write_text_file(dir + "/config.yaml", config::to_yaml(sc.config));
+  write_text_file(dir + "/tracking.csv", metrics::tracking_csv(tr, world.frame()));
   write_metrics(dir + "/metrics.csv", r);
   std::printf(
       "trajectory   %s: %zu samples, %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m\n",

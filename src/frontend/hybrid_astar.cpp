@@ -29,8 +29,6 @@ struct OpenEntry {
   bool operator<(const OpenEntry& o) const { return f > o.f; }  // min-heap
 };
 
-double ms_since(std::chrono::steady_clock::time_point t0) { return elapsed_ms(t0); }
-
 /// Pose after driving arc length `s` forward with curvature `kappa` (exact bicycle kinematics).
 Pose2 drive(const Pose2& p, double kappa, double s) {
   if (std::abs(kappa) < 1e-9) return {p.x + s * std::cos(p.yaw), p.y + s * std::sin(p.yaw), p.yaw};
@@ -148,7 +146,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
     }
   }
   result.iterations = expansions;
-  result.time_ms = ms_since(t0);
+  result.time_ms = elapsed_ms(t0);
   if (reached < 0) {
     result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
     result.message = "hybrid_astar: no path after " + std::to_string(expansions) + " expansions" +
@@ -171,7 +169,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
   result.status = PlanStatus::kOk;
   result.length_m = path_length(path);
   result.path = std::move(path);
-  result.first_solution_ms = result.time_ms = ms_since(t0);
+  result.first_solution_ms = result.time_ms = elapsed_ms(t0);
   return result;
 }
 

@@ -4,6 +4,8 @@
 #include <cassert>
 #include <cmath>
 
+#include "uneven/core/types.hpp"
+
 namespace uneven::mapping {
 
 bool TerrainMap::blocked(const CellValue& v, std::uint8_t flag, const config::LimitsConfig& limits,
@@ -272,7 +274,6 @@ bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, doub
 }
 
 double TerrainMap::gravity_along_body(double a, double b, double yaw) {
-  constexpr double kGravity = 9.81;
   // sin vphi_x = -t c / sqrt(1 - t^2) with t = a cos(yaw) + b sin(yaw) (terrain_factors).
   const double t = a * std::cos(yaw) + b * std::sin(yaw);
   const double c = std::sqrt(std::max(0.0, 1.0 - a * a - b * b));

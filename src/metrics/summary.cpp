@@ -11,7 +11,9 @@
 #include <optional>
 #include <set>
 
+#include "uneven/backend/assess.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/files.hpp"
 #include "uneven/core/random.hpp"
 #include "uneven/core/stats.hpp"
 #include "uneven/core/text.hpp"
@@ -212,7 +214,8 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
       }
       const auto vi = number(row, c.viol);
       if (vi) viol.push_back(*vi);
-      if ((ok || st == "tracking_diverged") && vi && *vi <= 0.02) ++plan_success;
+      if ((ok || st == "tracking_diverged") && vi && *vi <= backend::kDenseTolerance)
+        ++plan_success;
       if (const auto x = number(row, c.track_err)) err.push_back(*x);
       if (const auto tm = number(row, c.track_ms)) {
         track.push_back(*tm);
@@ -300,17 +303,7 @@ void write_csv(const std::string& path, const CsvTable& table) {
   };
   line(table.header);
   for (const auto& r : table.rows) line(r);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw RunError(path + ": cannot create file");
-    out << text;
-    out.flush();
-    if (!out) throw RunError(path + ": write failed (disk full?)");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw RunError(path + ": cannot move into place: " + ec.message());
+  write_text_file_atomically(path, text);
 }
 
 std::string markdown_table(const CsvTable& table, const std::vector<std::string>& columns) {

@@ -11,6 +11,10 @@
 
 namespace uneven::backend {
 
+/// How far a returned trajectory may exceed each limit on the dense re-check, relative to the
+/// limit: beyond it a plan is `infeasible` (the constraint samples cannot see between them).
+constexpr double kDenseTolerance = 0.02;
+
 struct Assessment {
   double duration_s = 0.0, length_m = 0.0;
   double kappa_mean = 0.0,

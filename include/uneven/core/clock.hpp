@@ -3,6 +3,7 @@
 /// into a `timeout`) measures the CPU time of the thread doing the work, so that the load of the
 /// machine cannot change a status (CONTRACT.md sections 9 and 12).
 #include <chrono>
+#include <string>
 
 namespace uneven {
 
@@ -10,6 +11,10 @@ namespace uneven {
 inline double elapsed_ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
+
+/// The current UTC time by strftime `format`: ISO 8601 by default, "%Y%m%d-%H%M%S" for folder
+/// names.
+std::string utc_now(const char* format = "%Y-%m-%dT%H:%M:%SZ");
 
 /// CPU time consumed so far by the calling thread [s].
 double thread_cpu_seconds();

@@ -7,6 +7,8 @@ namespace uneven {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
+/// Standard gravity, the one value every stage uses [m/s^2].
+constexpr double kGravity = 9.81;
 
 /// Planar pose in the map frame: position [m], heading [rad] (counter-clockwise from +x).
 struct Pose2 {

@@ -13,8 +13,6 @@
 
 namespace uneven::tracking {
 
-constexpr double kGravity = 9.81;
-
 /// The simulator's ground truth: the preprocessed cloud with its index and the mapping's plane
 /// fit (with at least three points per fit: fewer fix no plane and count as unseen, flat
 /// ground). Immutable after construction; share one between threads.

@@ -1,0 +1,77 @@
+#pragma once
+// Private to the front-end module: the OMPL sampler of the RRT-family front ends.
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "uneven/core/types.hpp"
+
+namespace uneven::frontend::ompl_detail {
+
+namespace ob = ompl::base;
+
+/// Uniform SE(2) sampling from an RNG seeded per query, so results do not depend on the order in
+/// which threads create OMPL objects (CONTRACT.md section 9).
+/// Where the uniform sampler also draws poses: the straight lines through the start and the
+/// goal along their headings (a car leaves its start and reaches its goal along them; near the
+/// border or between steep slopes nearly nothing else connects, and a uniform sample rarely
+/// falls there).
+struct EndpointLines {
+  Pose2 start, goal;
+  double probability = 0.0;  ///< of a sample on one of the lines instead of a uniform one
+  double length_m = 0.0;     ///< how far along the line from the endpoint
+  bool reverse =
+      false;  ///< lines on both sides (Reeds-Shepp), else only where a forward car drives
+};
+
+class SeededSe2Sampler : public ob::StateSampler {
+ public:
+  SeededSe2Sampler(const ob::StateSpace* space, std::uint32_t seed, const EndpointLines& lines = {})
+      : ob::StateSampler(space), lines_(lines) {
+    rng_.setLocalSeed(seed);
+    const auto* se2 = space->as<ob::SE2StateSpace>();
+    bounds_ = se2->getBounds();
+  }
+  void sampleUniform(ob::State* state) override {
+    auto* s = state->as<ob::SE2StateSpace::StateType>();
+    if (lines_.probability > 0.0 && rng_.uniform01() < lines_.probability) {
+      // Start: ahead of it (behind too when reversing); goal: behind it (ahead too).
+      const bool at_goal = rng_.uniform01() < 0.5;
+      const Pose2& e = at_goal ? lines_.goal : lines_.start;
+      double d = rng_.uniformReal(0.0, lines_.length_m) * (at_goal ? -1.0 : 1.0);
+      if (lines_.reverse && rng_.uniform01() < 0.5) d = -d;
+      s->setXY(clampx(e.x + d * std::cos(e.yaw), 0), clampx(e.y + d * std::sin(e.yaw), 1));
+      s->setYaw(wrap_angle(e.yaw));
+      return;
+    }
+    s->setXY(rng_.uniformReal(bounds_.low[0], bounds_.high[0]),
+             rng_.uniformReal(bounds_.low[1], bounds_.high[1]));
+    s->setYaw(rng_.uniformReal(-kPi, kPi));
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    auto* s = state->as<ob::SE2StateSpace::StateType>();
+    const auto* n = near->as<ob::SE2StateSpace::StateType>();
+    s->setXY(clampx(n->getX() + rng_.uniformReal(-distance, distance), 0),
+             clampx(n->getY() + rng_.uniformReal(-distance, distance), 1));
+    s->setYaw(wrap_angle(n->getYaw() + rng_.uniformReal(-distance, distance)));
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double sd) override {
+    auto* s = state->as<ob::SE2StateSpace::StateType>();
+    const auto* m = mean->as<ob::SE2StateSpace::StateType>();
+    s->setXY(clampx(rng_.gaussian(m->getX(), sd), 0), clampx(rng_.gaussian(m->getY(), sd), 1));
+    s->setYaw(wrap_angle(rng_.gaussian(m->getYaw(), sd)));
+  }
+
+ private:
+  EndpointLines lines_;
+  double clampx(double v, int axis) const {
+    return std::min(std::max(v, bounds_.low[axis]), bounds_.high[axis]);
+  }
+  ob::RealVectorBounds bounds_{2};
+};
+
+}  // namespace uneven::frontend::ompl_detail
