@@ -1,9 +1,10 @@
 // Front-end benchmark (issue 4): success rate, time and path length of each front end on a
 // scenario's random pairs (whose starts and goals lie in the largest traversable region).
 // Usage: bench_frontend SCENARIO.yaml [--pairs N] [--planners a,b,...] [--set KEY=VALUE]...
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cstdio>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -22,27 +23,17 @@
 using namespace uneven;
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENARIO.yaml [--pairs N] [--planners a,b] [--set K=V]...\n",
-                 argv[0]);
-    return 2;
-  }
-  std::string scenario = argv[1];
+  CLI::App app{"The front ends alone on a scenario's random pairs, one thread"};
+  std::string scenario, planner_list = "rrtstar,informed_rrtstar,bitstar,hybrid_astar";
   int pairs_override = -1;
-  std::vector<std::string> planners = {"rrtstar", "informed_rrtstar", "bitstar", "hybrid_astar"};
   std::vector<std::string> sets;
-  for (int i = 2; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc)
-      pairs_override = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--planners") && i + 1 < argc)
-      planners = split(argv[++i], ',');
-    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc)
-      sets.push_back(argv[++i]);
-    else {
-      std::fprintf(stderr, "unknown argument %s\n", argv[i]);
-      return 2;
-    }
-  }
+  app.add_option("scenario", scenario, "Scenario YAML")->required();
+  app.add_option("--pairs", pairs_override, "Random pairs (overrides the scenario's count)");
+  app.add_option("--planners", planner_list, "Front ends to run, comma-separated")
+      ->capture_default_str();
+  app.add_option("--set", sets, "Override a configuration key: KEY=VALUE (repeatable)");
+  CLI11_PARSE(app, argc, argv);
+  const std::vector<std::string> planners = split(planner_list, ',');
   log::set_level(log::Level::kWarn);
   try {
     const bench_tools::Setup setup = bench_tools::load_setup(scenario, sets, pairs_override);

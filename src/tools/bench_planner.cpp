@@ -1,9 +1,10 @@
 // Planner benchmark (issue 5): front end + back end on a scenario's random pairs, summarised as
 // success, timings (mean, median, p95; front/back), mean |kappa| and the worst dense violation.
 // Usage: bench_planner SCENARIO.yaml [--pairs N] [--set KEY=VALUE]... [--csv FILE]
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <map>
 #include <string>
@@ -21,27 +22,15 @@
 using namespace uneven;
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: %s SCENARIO.yaml [--pairs N] [--set K=V]... [--csv FILE]\n",
-                 argv[0]);
-    return 2;
-  }
-  const std::string scenario = argv[1];
+  CLI::App app{"Front end + back end on a scenario's random pairs, one thread"};
+  std::string scenario, csv;
   int pairs_override = -1;
   std::vector<std::string> sets;
-  std::string csv;
-  for (int i = 2; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc)
-      pairs_override = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc)
-      sets.push_back(argv[++i]);
-    else if (!std::strcmp(argv[i], "--csv") && i + 1 < argc)
-      csv = argv[++i];
-    else {
-      std::fprintf(stderr, "unknown argument %s\n", argv[i]);
-      return 2;
-    }
-  }
+  app.add_option("scenario", scenario, "Scenario YAML")->required();
+  app.add_option("--pairs", pairs_override, "Random pairs (overrides the scenario's count)");
+  app.add_option("--set", sets, "Override a configuration key: KEY=VALUE (repeatable)");
+  app.add_option("--csv", csv, "Also write one row per pair to this file");
+  CLI11_PARSE(app, argc, argv);
   log::set_level(log::Level::kWarn);
   try {
     const bench_tools::Setup setup = bench_tools::load_setup(scenario, sets, pairs_override);
