@@ -2,7 +2,6 @@
 // scenario's random pairs (whose starts and goals lie in the largest traversable region).
 // Usage: bench_frontend SCENARIO.yaml [--pairs N] [--planners a,b,...] [--set KEY=VALUE]...
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cstdio>
 #include <string>

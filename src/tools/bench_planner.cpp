@@ -2,7 +2,6 @@
 // success, timings (mean, median, p95; front/back), mean |kappa| and the worst dense violation.
 // Usage: bench_planner SCENARIO.yaml [--pairs N] [--set KEY=VALUE]... [--csv FILE]
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
