@@ -2,12 +2,16 @@
 // Helpers shared by the test files: temporary folders, shared data lookup, running the CLI.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "uneven/core/status.hpp"
 
@@ -17,6 +21,32 @@ inline void PrintTo(PlanStatus s, std::ostream* os) { *os << status_name(s); }
 }  // namespace uneven
 
 namespace uneven::test {
+
+/// Central differences of a function of a vector along coordinate i:
+/// (f(x + h e_i) - f(x - h e_i)) / (2 h) for each of f's outputs. F maps
+/// std::vector<double> to std::vector<double> (or to double: one output).
+template <typename F>
+std::vector<double> central_difference(F&& f, std::vector<double> x, std::size_t i,
+                                       double h = 1e-6) {
+  auto values = [&f](const std::vector<double>& at) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(f(at))>, double>)
+      return std::vector<double>{f(at)};
+    else
+      return f(at);
+  };
+  x[i] += h;
+  const std::vector<double> up = values(x);
+  x[i] -= 2 * h;
+  const std::vector<double> down = values(x);
+  std::vector<double> d(up.size());
+  for (std::size_t k = 0; k < d.size(); ++k) d[k] = (up[k] - down[k]) / (2 * h);
+  return d;
+}
+
+/// The tolerance of every gradient check: relative to the difference, absolute below 1.
+inline double fd_tolerance(double fd, double relative) {
+  return relative * std::max(1.0, std::abs(fd));
+}
 
 /// A fresh folder under the system temp dir, removed at destruction.
 class TempDir {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "test_support.hpp"
 #include "uneven/backend/minco.hpp"
 #include "uneven/core/random.hpp"
 #include "uneven/core/trajectory.hpp"
@@ -83,24 +84,25 @@ TEST(Minco, GradientsMatchFiniteDifferences) {
   Eigen::MatrixXd gq;
   Eigen::VectorXd gt;
   cost(s, s.inner, s.t, w, &gq, &gt);
-  const double h = 1e-6;
-  for (int d = 0; d < 2; ++d)
-    for (int i = 0; i < s.inner.cols(); ++i) {
-      Eigen::MatrixXd p = s.inner, m = s.inner;
-      p(d, i) += h;
-      m(d, i) -= h;
-      const double fd =
-          (cost(s, p, s.t, w, nullptr, nullptr) - cost(s, m, s.t, w, nullptr, nullptr)) / (2 * h);
-      EXPECT_NEAR(gq(d, i), fd, 1e-5 * std::max(1.0, std::abs(fd)));
-    }
-  for (int i = 0; i < s.t.size(); ++i) {
-    Eigen::VectorXd p = s.t, m = s.t;
-    p[i] += h;
-    m[i] -= h;
-    const double fd =
-        (cost(s, s.inner, p, w, nullptr, nullptr) - cost(s, s.inner, m, w, nullptr, nullptr)) /
-        (2 * h);
-    EXPECT_NEAR(gt[i], fd, 1e-5 * std::max(1.0, std::abs(fd))) << "duration " << i;
+  // The cost as a function of the waypoints (column-major) and of the durations.
+  const std::vector<double> q(s.inner.data(), s.inner.data() + s.inner.size());
+  const std::vector<double> t(s.t.data(), s.t.data() + s.t.size());
+  auto of_waypoints = [&](const std::vector<double>& v) {
+    return cost(s, Eigen::Map<const Eigen::MatrixXd>(v.data(), s.inner.rows(), s.inner.cols()), s.t,
+                w, nullptr, nullptr);
+  };
+  auto of_durations = [&](const std::vector<double>& v) {
+    return cost(s, s.inner, Eigen::Map<const Eigen::VectorXd>(v.data(), s.t.size()), w, nullptr,
+                nullptr);
+  };
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const double fd = test::central_difference(of_waypoints, q, i)[0];
+    EXPECT_NEAR(gq.data()[i], fd, test::fd_tolerance(fd, 1e-5)) << "waypoint entry " << i;
+  }
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double fd = test::central_difference(of_durations, t, i)[0];
+    EXPECT_NEAR(gt[static_cast<Eigen::Index>(i)], fd, test::fd_tolerance(fd, 1e-5))
+        << "duration " << i;
   }
 }
 

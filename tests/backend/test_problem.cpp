@@ -2,6 +2,7 @@
 
 #include "backend_fixtures.hpp"
 #include "problem.hpp"
+#include "test_support.hpp"
 
 namespace uneven::backend {
 namespace {
@@ -34,15 +35,10 @@ Penalty random_penalty(const TrajectoryProblem& p, Rng& rng) {
 void check_gradient(TrajectoryProblem& p, const std::vector<double>& x, const Penalty* pen) {
   std::vector<double> g(x.size());
   p.evaluate(x.data(), g.data(), pen);
-  const double h = 1e-6;
+  auto f = [&](const std::vector<double>& at) { return p.evaluate(at.data(), nullptr, pen); };
   for (std::size_t i = 0; i < x.size(); ++i) {
-    std::vector<double> xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    const double fd =
-        (p.evaluate(xp.data(), nullptr, pen) - p.evaluate(xm.data(), nullptr, pen)) / (2 * h);
-    EXPECT_NEAR(g[i], fd, 1e-4 * std::max(1.0, std::abs(fd)))
-        << "variable " << i << " of " << x.size();
+    const double fd = test::central_difference(f, x, i)[0];
+    EXPECT_NEAR(g[i], fd, test::fd_tolerance(fd, 1e-4)) << "variable " << i << " of " << x.size();
   }
 }
 
@@ -50,8 +46,9 @@ TEST_F(ProblemTest, TimeMapIsC1AndInvertible) {
   for (double t : {0.2, 0.9, 1.0, 1.7, 25.0})
     EXPECT_NEAR(time_from_tau(tau_from_time(t)), t, 1e-12);
   for (double tau : {-2.0, -1e-3, 0.0, 1e-3, 3.0}) {
-    const double h = 1e-6;
-    EXPECT_NEAR(dtime_dtau(tau), (time_from_tau(tau + h) - time_from_tau(tau - h)) / (2 * h), 1e-6);
+    const double fd = test::central_difference(
+        [](const std::vector<double>& t) { return time_from_tau(t[0]); }, {tau}, 0)[0];
+    EXPECT_NEAR(dtime_dtau(tau), fd, 1e-6);
   }
 }
 
@@ -151,18 +148,17 @@ TEST_F(ProblemTest, AggregatedConstraintsBoundEachPieceAndMatchFiniteDifferences
     }
   }
   EXPECT_GT(active, 0);
-  const double step = 1e-6;
+  auto rows = [&](const std::vector<double>& at) {
+    std::vector<double> values, unused;
+    p.aggregate_constraints(at.data(), rho, values, unused);
+    return values;
+  };
   for (int k = 0; k < n; ++k) {
-    std::vector<double> xp = x, xm = x, vp, vm, unused;
-    xp[static_cast<std::size_t>(k)] += step;
-    xm[static_cast<std::size_t>(k)] -= step;
-    p.aggregate_constraints(xp.data(), rho, vp, unused);
-    p.aggregate_constraints(xm.data(), rho, vm, unused);
+    const auto fd = test::central_difference(rows, x, static_cast<std::size_t>(k));
     for (std::size_t r = 0; r < v.size(); ++r) {
-      if (static_cast<int>(r % kRows) == kBounds) continue;  // piecewise linear, as above
-      const double fd = (vp[r] - vm[r]) / (2 * step);
-      ASSERT_NEAR(jac[r * static_cast<std::size_t>(n) + static_cast<std::size_t>(k)], fd,
-                  1e-4 * std::max(1.0, std::abs(fd)))
+      if (static_cast<int>(r % kRows) == kBounds) continue;  // piecewise linear
+      ASSERT_NEAR(jac[r * static_cast<std::size_t>(n) + static_cast<std::size_t>(k)], fd[r],
+                  test::fd_tolerance(fd[r], 1e-4))
           << "row " << r << " x " << k;
     }
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "map_fixtures.hpp"
+#include "test_support.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/mapping/components.hpp"
 
@@ -28,19 +29,18 @@ void check_gradient(const TerrainMap& map, double x, double y, double yaw) {
   TerrainSample s;
   ASSERT_TRUE(map.sample(x, y, yaw, s));
   const auto analytic = channels(s);
-  const double h = 1e-6;
+  auto values = [&map](const std::vector<double>& pose) {
+    TerrainSample at;
+    EXPECT_TRUE(map.sample(pose[0], pose[1], pose[2], at));
+    std::vector<double> v;
+    for (const auto& c : channels(at)) v.push_back(c.first);
+    return v;
+  };
   for (int axis = 0; axis < 3; ++axis) {
-    double p[3] = {x, y, yaw}, m[3] = {x, y, yaw};
-    p[axis] += h;
-    m[axis] -= h;
-    TerrainSample sp, sm;
-    ASSERT_TRUE(map.sample(p[0], p[1], p[2], sp));
-    ASSERT_TRUE(map.sample(m[0], m[1], m[2], sm));
-    const auto cp = channels(sp), cm = channels(sm);
+    const auto fd = test::central_difference(values, {x, y, yaw}, static_cast<std::size_t>(axis));
     for (size_t c = 0; c < analytic.size(); ++c) {
-      const double fd = (cp[c].first - cm[c].first) / (2 * h);
       const double an = analytic[c].second[axis];
-      EXPECT_NEAR(an, fd, 1e-5 * std::max(1.0, std::abs(fd)))
+      EXPECT_NEAR(an, fd[c], test::fd_tolerance(fd[c], 1e-5))
           << "channel " << c << " axis " << axis << " at (" << x << ", " << y << ", " << yaw << ")";
     }
   }
