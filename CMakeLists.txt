@@ -168,7 +168,9 @@ target_link_libraries(uneven_pipeline PUBLIC uneven_metrics uneven_frontend unev
                       uneven_tracking PRIVATE uneven_warnings)
 
 # Bench: batches (tasks, threads, resume, shards, results folder), merge and the check gate.
-add_library(uneven_bench src/bench/runner.cpp src/bench/check.cpp src/bench/folder.cpp)
+add_library(uneven_bench src/bench/runner.cpp src/bench/merge.cpp src/bench/report.cpp
+  src/bench/folder_text.cpp src/bench/ompl_log.cpp src/bench/signals.cpp src/bench/spawn.cpp
+  src/bench/check.cpp src/bench/folder.cpp)
 target_link_libraries(uneven_bench PUBLIC uneven_pipeline
                       PRIVATE uneven_warnings yaml-cpp Threads::Threads)
 target_compile_definitions(uneven_bench PRIVATE UNEVEN_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
