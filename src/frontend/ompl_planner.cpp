@@ -19,6 +19,7 @@
 
 #include "ompl_curves.hpp"
 #include "ompl_sampler.hpp"
+#include "uneven/config/loader.hpp"
 #include "uneven/core/clock.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/text.hpp"
@@ -102,20 +103,12 @@ OmplFrontEnd::OmplFrontEnd(const config::Config& config, const mapping::TerrainM
       map_(map),
       checker_(map, config.frontend.occupancy, config.frontend.require_standstill),
       radius_m_(turning_radius(config.vehicle) * config.frontend.turning_radius_factor),
-      step_m_(config.frontend.check_step_cells * map.spec().xy_resolution) {
+      step_m_(config.frontend.check_step_cells * map.spec().xy_resolution),
+      name_(config::value_text(config, "frontend.planner")) {  // the configuration's own word
   install_log_bridge();
 }
 
-const char* OmplFrontEnd::name() const {
-  switch (config_.frontend.planner) {
-    case config::FrontEndKind::kInformedRrtStar:
-      return "informed_rrtstar";
-    case config::FrontEndKind::kBitStar:
-      return "bitstar";
-    default:
-      return "rrtstar";
-  }
-}
+const char* OmplFrontEnd::name() const { return name_.c_str(); }
 
 FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::uint64_t seed) const {
   const auto t0 = std::chrono::steady_clock::now();

@@ -1,5 +1,7 @@
 #pragma once
 // Private to the front-end module: the OMPL-backed front end (its header drags in no OMPL).
+#include <string>
+
 #include "uneven/frontend/front_end.hpp"
 
 namespace uneven::frontend {
@@ -16,6 +18,7 @@ class OmplFrontEnd : public FrontEnd {
   PoseChecker checker_;
   double radius_m_;
   double step_m_;
+  std::string name_;
 };
 
 }  // namespace uneven::frontend
