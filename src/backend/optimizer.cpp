@@ -305,13 +305,15 @@ DriverOutcome solve_auglag(TrajectoryProblem& problem, const config::BackendConf
   return out;
 }
 
-/// One solve from x (updated in place) with the configuration's sample count.
+/// One solve from x (updated in place) with `samples_per_piece` and `time_limit_s` of CPU time
+/// (`stated_limit_s`: the limit a timeout message names).
 BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
-                    const config::Config& config, std::vector<double>& x, double time_limit_s) {
+                    const config::Config& config, std::vector<double>& x, int samples_per_piece,
+                    double time_limit_s, double stated_limit_s) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto& be = config.backend;
   BackendResult result;
-  TrajectoryProblem problem(guess, map, config);
+  TrajectoryProblem problem(guess, map, config, samples_per_piece);
   const unsigned n = static_cast<unsigned>(problem.dim());
   if (x.empty()) x.assign(problem.initial_point().data(), problem.initial_point().data() + n);
   try {
@@ -362,7 +364,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   char buf[200];
   if (out.timed_out && !out.converged) {
     result.status = PlanStatus::kTimeout;
-    std::snprintf(buf, sizeof buf, "CPU time limit %.3g s reached (residual %.3g)", be.time_limit_s,
+    std::snprintf(buf, sizeof buf, "CPU time limit %.3g s reached (residual %.3g)", stated_limit_s,
                   res);
   } else if (viol > kDenseTolerance) {
     result.status = PlanStatus::kInfeasible;
@@ -381,10 +383,9 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   return result;
 }
 
-}  // namespace
-
-BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
-                       const config::Config& config) {
+/// optimize() within `time_limit_s` of CPU time.
+BackendResult optimize_within(const InitialGuess& guess, const mapping::TerrainMap& map,
+                              const config::Config& config, double time_limit_s) {
   const auto t0 = std::chrono::steady_clock::now();
   if (guess.xy_pieces() < 1 || guess.yaw_pieces() < 1 || !(guess.total_time_s > 0.0)) {
     BackendResult r;
@@ -394,23 +395,23 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
   // A limit can be exceeded between the constraint samples (the terrain varies at the grid's
   // scale). Then the solve continues from its result with twice the samples: the decision
   // vector does not depend on the sample count.
-  config::Config cfg = config;
+  int samples_per_piece = config.backend.samples_per_piece;
   std::vector<double> x;
   BackendResult r;
   int evaluations = 0, outer = 0;
   double cost_initial = 0.0;
   std::vector<BackendResult::OuterIteration> trace;
-  const CpuBudget budget(config.backend.time_limit_s);
+  const CpuBudget budget(time_limit_s);
   for (int round = 0; round <= config.backend.dense_refinements; ++round) {
     const double left = budget.left_s();
     if (round > 0 && left <= 0.0) break;
-    r = solve(guess, map, cfg, x, std::max(1e-3, left));
+    r = solve(guess, map, config, x, samples_per_piece, std::max(1e-3, left), time_limit_s);
     if (round == 0) cost_initial = r.cost_initial;
     evaluations += r.evaluations;
     outer += r.outer_iterations;
     trace.insert(trace.end(), r.trace.begin(), r.trace.end());
     if (r.status != PlanStatus::kInfeasible) break;
-    cfg.backend.samples_per_piece = std::min(128, 2 * cfg.backend.samples_per_piece);
+    samples_per_piece = std::min(128, 2 * samples_per_piece);
   }
   r.evaluations = evaluations;
   r.cost_initial = cost_initial;
@@ -418,6 +419,13 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
   r.trace = std::move(trace);
   r.time_ms = elapsed_ms(t0);
   return r;
+}
+
+}  // namespace
+
+BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
+                       const config::Config& config) {
+  return optimize_within(guess, map, config, config.backend.time_limit_s);
 }
 
 namespace {
@@ -456,8 +464,7 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
   for (std::size_t i = 0; i < segments.size(); ++i) {
     // The segments share the time limit; a segment that starts with none left still gets a
     // minimal budget, so that it reports a timeout rather than no trajectory.
-    config::Config cfg = config;
-    cfg.backend.time_limit_s = std::max(1e-3, budget.left_s());
+    const double limit_s = std::max(1e-3, budget.left_s());
     if (log::level() <= log::Level::kDebug) {
       char line[160];
       std::snprintf(line, sizeof line,
@@ -466,7 +473,7 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
                     segments[i].length_m, segments[i].xy_pieces(), segments[i].total_time_s);
       log::debug(line);
     }
-    const BackendResult r = optimize(segments[i], map, cfg);
+    const BackendResult r = optimize_within(segments[i], map, config, limit_s);
     joined.evaluations += r.evaluations;
     joined.outer_iterations += r.outer_iterations;
     joined.trace.insert(joined.trace.end(), r.trace.begin(), r.trace.end());

@@ -57,11 +57,11 @@ double tau_from_time(double t) {
 }
 
 TrajectoryProblem::TrajectoryProblem(const InitialGuess& guess, const mapping::TerrainMap& map,
-                                     const config::Config& config)
+                                     const config::Config& config, int samples_per_piece)
     : map_(map), cfg_(config) {
   m_ = guess.xy_pieces();
   omega_ = guess.yaw_pieces();
-  k_ = cfg_.backend.samples_per_piece;
+  k_ = samples_per_piece;
   dim_ = 2 * (m_ - 1) + (omega_ - 1) + 1;
   samples_ = m_ * (k_ + 1);
   kappa_max_ = std::tan(cfg_.vehicle.max_steer_rad) / cfg_.vehicle.wheelbase_m;
