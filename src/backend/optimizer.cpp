@@ -450,7 +450,12 @@ int severity(PlanStatus s) {
 
 BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
                        const config::Config& config) {
-  if (segments.size() == 1) return optimize(segments.front(), map, config);
+  return optimize(segments, map, config, config.backend.time_limit_s);
+}
+
+BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
+                       const config::Config& config, double time_limit_s) {
+  if (segments.size() == 1) return optimize_within(segments.front(), map, config, time_limit_s);
   const auto t0 = std::chrono::steady_clock::now();
   BackendResult joined;
   if (segments.empty()) {
@@ -458,7 +463,7 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     return joined;
   }
   joined.status = PlanStatus::kOk;
-  const CpuBudget budget(config.backend.time_limit_s);
+  const CpuBudget budget(time_limit_s);
   int worst = -1;
   std::string worst_message;
   for (std::size_t i = 0; i < segments.size(); ++i) {

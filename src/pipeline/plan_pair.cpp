@@ -34,12 +34,7 @@ PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
   double length = 0.0;
   for (const InitialGuess& g : guesses) length += g.length_m;
   const double scale = std::max(1.0, length / backend::kTimeLimitLength_m);
-  config::Config scaled;
-  if (scale > 1.0) {
-    scaled = config;
-    scaled.backend.time_limit_s *= scale;
-  }
-  r.back = backend::optimize(guesses, map, scale > 1.0 ? scaled : config);
+  r.back = backend::optimize(guesses, map, config, config.backend.time_limit_s * scale);
   const auto t3 = std::chrono::steady_clock::now();
   r.back_end_ms = ms(t2, t3);
   r.plan_ms = ms(t0, t3);

@@ -60,5 +60,9 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
 /// the assessment, costs and counts are the joined trajectory's. One guess = optimize(guess).
 BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
                        const config::Config& config);
+/// The same within `time_limit_s` of CPU time instead of backend.time_limit_s (the pipeline
+/// scales the limit with the path's length).
+BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
+                       const config::Config& config, double time_limit_s);
 
 }  // namespace uneven::backend
