@@ -61,14 +61,14 @@ std::vector<DenseSample> dense_samples(const Trajectory& tr, const mapping::Terr
 }
 
 Assessment assess(const std::vector<KinematicSample>& kinematics, const mapping::TerrainMap& map,
-                  const config::Config& cfg) {
+                  const config::Config& cfg, std::vector<DenseSample>* dense) {
   Assessment a;
   const auto& lim = cfg.limits;
   const double kappa_max = std::tan(cfg.vehicle.max_steer_rad) / cfg.vehicle.wheelbase_m;
   a.duration_s = kinematics.empty() ? 0.0 : kinematics.back().t - kinematics.front().t;
   double kappa_sum = 0.0;
   int kappa_count = 0;
-  const auto samples = dense_samples(kinematics, map);
+  auto samples = dense_samples(kinematics, map);
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const DenseSample& d = samples[i];
     if (i > 0) a.length_m += std::hypot(d.x - samples[i - 1].x, d.y - samples[i - 1].y);
@@ -100,6 +100,7 @@ Assessment assess(const std::vector<KinematicSample>& kinematics, const mapping:
   for (double* v : {&a.viol_speed, &a.viol_lon, &a.viol_lat, &a.viol_curvature, &a.viol_attitude,
                     &a.viol_roughness})
     *v = std::max(0.0, *v);
+  if (dense) *dense = std::move(samples);
   return a;
 }
 

@@ -358,7 +358,8 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   result.total_time_s = problem.cost_terms().time;
   result.trajectory = problem.trajectory(x.data());
   result.has_trajectory = true;
-  result.assessment = assess(result.trajectory, map, config);
+  result.kinematics = sample_kinematics(result.trajectory, kDenseStep_s);
+  result.assessment = assess(result.kinematics, map, config, &result.dense);
   const double viol = result.assessment.max_rel_violation();
   result.time_ms = elapsed_ms(t0);
   char buf[200];
@@ -505,7 +506,8 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     joined.trajectory.append(r.trajectory);
   }
   joined.has_trajectory = true;
-  joined.assessment = assess(joined.trajectory, map, config);
+  joined.kinematics = sample_kinematics(joined.trajectory, kDenseStep_s);
+  joined.assessment = assess(joined.kinematics, map, config, &joined.dense);
   const double viol = joined.assessment.max_rel_violation();
   if (joined.status == PlanStatus::kOk && viol > kDenseTolerance) {
     // Each segment passed on its own; a join cannot add a violation, but the check is the contract.

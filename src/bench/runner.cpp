@@ -259,9 +259,8 @@ int run_bench(const BenchOptions& o) {
       }
       if (save_trajectories && outcome.trajectory) {
         try {
-          write_text_file(
-              dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id),
-              metrics::trajectory_csv(*outcome.trajectory, m.world->map(), m.world->frame()));
+          write_text_file(dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id),
+                          metrics::trajectory_csv(outcome.dense, m.world->frame()));
           if (!outcome.tracking.log.empty())
             write_text_file(dir + "/tracking/" + trajectory_name(t.variant, t.pair->id),
                             metrics::tracking_csv(outcome.tracking, m.world->frame()));

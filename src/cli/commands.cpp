@@ -275,8 +275,7 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   if (!outputs.path.empty())
     write_text_file(dir + "/path.csv", metrics::path_csv(outputs.path, frame));
   if (outputs.trajectory)
-    write_text_file(dir + "/trajectory.csv",
-                    metrics::trajectory_csv(*outputs.trajectory, map, frame));
+    write_text_file(dir + "/trajectory.csv", metrics::trajectory_csv(outputs.dense, frame));
   if (r.tracked)
     write_text_file(dir + "/tracking.csv", metrics::tracking_csv(outputs.tracking, frame));
   write_metrics(dir + "/metrics.csv", r);

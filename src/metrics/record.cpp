@@ -45,11 +45,11 @@ void set_tracking(PairRecord& r, const tracking::TrackingResult& t) {
   }
 }
 
-std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map,
+std::string trajectory_csv(const std::vector<backend::DenseSample>& dense,
                            const TerrainFrame& frame) {
   std::string text = "t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n";
   char buf[256], last_t[32] = "";
-  for (const auto& d : backend::dense_samples(trajectory, map)) {
+  for (const auto& d : dense) {
     char t[32];
     std::snprintf(t, sizeof t, "%.6f", d.t);
     if (std::strcmp(t, last_t) == 0)

@@ -39,11 +39,18 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   r.solver_evaluations = plan.back.evaluations;
   r.cost_initial = plan.back.cost_initial;
   r.cost_final = plan.back.cost_final;
-  if (options.keep_outputs) out.trajectory = plan.back.trajectory;
+  if (options.keep_outputs) {
+    out.trajectory = plan.back.trajectory;
+    out.dense = plan.back.dense;
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
-  const tracking::Reference ref(sample_kinematics(plan.back.trajectory, config.tracking.sim_dt_s),
-                                config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
+  // The reference from the dense check's samples when the simulator runs at their spacing.
+  const tracking::Reference ref(
+      config.tracking.sim_dt_s == backend::kDenseStep_s
+          ? plan.back.kinematics
+          : sample_kinematics(plan.back.trajectory, config.tracking.sim_dt_s),
+      config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
   const double left_s = std::max(0.0, pair_budget.left_s());
   out.tracking =
       tracking::track(ref, world.ground(), config, pair_stream_seed(config.tracking.seed, pair.id),

@@ -14,6 +14,8 @@ namespace uneven::backend {
 /// How far a returned trajectory may exceed each limit on the dense re-check, relative to the
 /// limit: beyond it a plan is `infeasible` (the constraint samples cannot see between them).
 constexpr double kDenseTolerance = 0.02;
+/// The dense re-check's spacing [s]: samples every this often and at the end.
+constexpr double kDenseStep_s = 0.01;
 
 struct Assessment {
   double duration_s = 0.0, length_m = 0.0;
@@ -47,13 +49,13 @@ std::vector<DenseSample> dense_samples(const std::vector<KinematicSample>& sampl
                                        const mapping::TerrainMap& map);
 /// Samples every `dt` seconds and at the end.
 std::vector<DenseSample> dense_samples(const Trajectory& trajectory, const mapping::TerrainMap& map,
-                                       double dt = 0.01);
+                                       double dt = kDenseStep_s);
 
-/// Metrics and limit violations over the samples.
+/// Metrics and limit violations over the samples; their dense samples into `dense` when given.
 Assessment assess(const std::vector<KinematicSample>& samples, const mapping::TerrainMap& map,
-                  const config::Config& config);
+                  const config::Config& config, std::vector<DenseSample>* dense = nullptr);
 /// Resamples every `dt` seconds (and at the end).
 Assessment assess(const Trajectory& trajectory, const mapping::TerrainMap& map,
-                  const config::Config& config, double dt = 0.01);
+                  const config::Config& config, double dt = kDenseStep_s);
 
 }  // namespace uneven::backend

@@ -22,7 +22,11 @@ struct BackendResult {
   std::string message;
   bool has_trajectory = false;  ///< the best accepted iterate (also for kNotConverged, kInfeasible)
   Trajectory trajectory;
-  Assessment assessment;     ///< dense resampling of `trajectory`
+  Assessment assessment;  ///< dense resampling of `trajectory`
+  /// The samples behind `assessment` (every kDenseStep_s and at the end): computed once, shared
+  /// by the tracking reference and trajectory.csv.
+  std::vector<KinematicSample> kinematics;
+  std::vector<DenseSample> dense;
   int outer_iterations = 0;  ///< PHR outer iterations (AUGLAG: 1, its own are not reported)
   /// NLopt's outcome of the last solve (the last inner L-BFGS for PHR, AUGLAG's own; of a path
   /// with cusps, the segment whose status is reported): its name

@@ -48,10 +48,10 @@ void set_assessment(PairRecord& r, const backend::Assessment& a);
 /// Fills the tracking columns of `r` (and sets tracked) unless the run timed out.
 void set_tracking(PairRecord& r, const tracking::TrackingResult& t);
 
-/// The trajectory (local frame) densely sampled (0.01 s) as
+/// A trajectory's dense samples (local frame; BackendResult::dense, every 0.01 s) as
 /// `t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma` in the cloud's frame, the format `uneven track`
 /// reads (times strictly increasing).
-std::string trajectory_csv(const Trajectory& trajectory, const mapping::TerrainMap& map,
+std::string trajectory_csv(const std::vector<backend::DenseSample>& dense,
                            const TerrainFrame& frame);
 
 /// A tracking run's log (local frame) as `t,x,y,z,yaw,v,steer,ref_x,ref_y,error` in the cloud's

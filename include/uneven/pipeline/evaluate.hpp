@@ -27,9 +27,10 @@ struct PairOptions {
 struct PairOutcome {
   metrics::PairRecord record;
   // In the local frame (World::frame() maps them to the cloud's; the metrics writers do).
-  Path path;                             ///< the front end's path (when found)
-  std::optional<Trajectory> trajectory;  ///< the back end's trajectory (when returned)
-  tracking::TrackingResult tracking;     ///< the tracking run (its log only with keep_outputs)
+  Path path;                                ///< the front end's path (when found)
+  std::optional<Trajectory> trajectory;     ///< the back end's trajectory (when returned)
+  std::vector<backend::DenseSample> dense;  ///< its dense samples, with keep_outputs
+  tracking::TrackingResult tracking;        ///< the tracking run (its log only with keep_outputs)
   std::vector<backend::BackendResult::OuterIteration> solver_trace;  ///< with keep_outputs
 };
 
