@@ -25,22 +25,22 @@ struct Context {
   const Penalty* penalty = nullptr;
   nlopt::opt* opt = nullptr;
   int evaluations = 0, value_only_evaluations = 0;
-  double tolerance = 0.0;
   std::string error;
-  // PHR: the convergence test of the outer loop, applied at every inner iterate when on.
+  // The convergence test applied during a solve when on (> 0): residual(problem, penalty) below
+  // it stops the solve at x. PHR tests every inner iterate; AUGLAG, which keeps its multipliers
+  // to itself (penalty null: plain violation), only the end of each of its outer iterations
+  // (a value-only objective call after the first).
   double early_tolerance = 0.0;
+  bool early_at_outer_ends = false;
   bool early = false;
   std::vector<double> early_x;
   // The safety net: CPU time of this thread, checked after every evaluation (NLopt's own
   // maxtime is wall-clock, which machine load would turn into a different status).
   const CpuBudget* budget = nullptr;
   bool out_of_time = false;
-  // AUGLAG: the aggregates' sharpness and scale, their values and Jacobian at last_x, and
-  // the end of each of its outer iterations (a value-only objective call) tested for
-  // convergence when `auglag_stop` is on.
+  // AUGLAG: the aggregates' sharpness and scale, their values and Jacobian at last_x.
   double aggregate_rho = 0.0, constraint_scale = 1.0;
   std::vector<double> last_x, values, jac;
-  bool auglag_stop = false;
 };
 
 bool all_finite(const double* v, std::size_t n) {
@@ -91,15 +91,9 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
       ctx.opt->force_stop();
       return HUGE_VAL;
     }
-    if (ctx.auglag_stop && !grad && ctx.value_only_evaluations > 1 &&
-        residual(*ctx.problem, nullptr) < ctx.tolerance) {
-      // AUGLAG keeps its multipliers to itself, so PHR's test cannot be applied: its first
-      // outer iterate within tolerance ends the solve (README "Back end", the two drivers).
-      ctx.early = true;
-      ctx.early_x.assign(x, x + n);
-      ctx.opt->force_stop();
-    } else if (ctx.early_tolerance > 0.0 &&
-               residual(*ctx.problem, ctx.penalty) < ctx.early_tolerance) {
+    const bool test_here = ctx.early_tolerance > 0.0 &&
+                           (!ctx.early_at_outer_ends || (!grad && ctx.value_only_evaluations > 1));
+    if (test_here && residual(*ctx.problem, ctx.penalty) < ctx.early_tolerance) {
       ctx.early = true;
       ctx.early_x.assign(x, x + n);
       ctx.opt->force_stop();
@@ -269,8 +263,9 @@ DriverOutcome solve_auglag(TrajectoryProblem& problem, const config::BackendConf
   // evaluations growing the penalty: README "Back end" has the sweep).
   constexpr double kNloptMinPenalty = 1e-6;
   ctx.constraint_scale = std::sqrt(be.phr_rho_init / kNloptMinPenalty);
-  ctx.tolerance = be.constraint_tolerance;
-  ctx.auglag_stop = true;
+  // Its first outer iterate within tolerance ends the solve (README "Back end", the drivers).
+  ctx.early_tolerance = be.constraint_tolerance;
+  ctx.early_at_outer_ends = true;
   try {
     nlopt::opt local(nlopt::LD_LBFGS, n);
     local.set_vector_storage(static_cast<unsigned>(be.lbfgs_memory));

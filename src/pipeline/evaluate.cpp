@@ -46,11 +46,11 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
 
   const auto t0 = std::chrono::steady_clock::now();
   // The reference from the dense check's samples when the simulator runs at their spacing.
-  const tracking::Reference ref(
-      config.tracking.sim_dt_s == backend::kDenseStep_s
-          ? plan.back.kinematics
-          : sample_kinematics(plan.back.trajectory, config.tracking.sim_dt_s),
-      config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
+  std::vector<KinematicSample> resampled;
+  if (config.tracking.sim_dt_s != backend::kDenseStep_s)
+    resampled = sample_kinematics(plan.back.trajectory, config.tracking.sim_dt_s);
+  const tracking::Reference ref(resampled.empty() ? plan.back.kinematics : resampled,
+                                config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
   const double left_s = std::max(0.0, pair_budget.left_s());
   out.tracking =
       tracking::track(ref, world.ground(), config, pair_stream_seed(config.tracking.seed, pair.id),

@@ -23,19 +23,16 @@ using namespace uneven;
 
 int main(int argc, char** argv) {
   CLI::App app{"The front ends alone on a scenario's random pairs, one thread"};
-  std::string scenario, planner_list = "rrtstar,informed_rrtstar,bitstar,hybrid_astar";
-  int pairs_override = -1;
-  std::vector<std::string> sets;
-  app.add_option("scenario", scenario, "Scenario YAML")->required();
-  app.add_option("--pairs", pairs_override, "Random pairs (overrides the scenario's count)");
+  bench_tools::SetupOptions so;
+  std::string planner_list = "rrtstar,informed_rrtstar,bitstar,hybrid_astar";
+  bench_tools::add_setup_options(app, so);
   app.add_option("--planners", planner_list, "Front ends to run, comma-separated")
       ->capture_default_str();
-  app.add_option("--set", sets, "Override a configuration key: KEY=VALUE (repeatable)");
   CLI11_PARSE(app, argc, argv);
   const std::vector<std::string> planners = split(planner_list, ',');
   log::set_level(log::Level::kWarn);
   try {
-    const bench_tools::Setup setup = bench_tools::load_setup(scenario, sets, pairs_override);
+    const bench_tools::Setup setup = bench_tools::load_setup(so);
     const config::Scenario& sc = setup.scenario;
     const mapping::TerrainMap& map = setup.world->map();
     const std::vector<PosePair>& pairs = setup.local_pairs;

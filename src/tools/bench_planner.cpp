@@ -22,17 +22,14 @@ using namespace uneven;
 
 int main(int argc, char** argv) {
   CLI::App app{"Front end + back end on a scenario's random pairs, one thread"};
-  std::string scenario, csv;
-  int pairs_override = -1;
-  std::vector<std::string> sets;
-  app.add_option("scenario", scenario, "Scenario YAML")->required();
-  app.add_option("--pairs", pairs_override, "Random pairs (overrides the scenario's count)");
-  app.add_option("--set", sets, "Override a configuration key: KEY=VALUE (repeatable)");
+  bench_tools::SetupOptions so;
+  std::string csv;
+  bench_tools::add_setup_options(app, so);
   app.add_option("--csv", csv, "Also write one row per pair to this file");
   CLI11_PARSE(app, argc, argv);
   log::set_level(log::Level::kWarn);
   try {
-    const bench_tools::Setup setup = bench_tools::load_setup(scenario, sets, pairs_override);
+    const bench_tools::Setup setup = bench_tools::load_setup(so);
     const config::Scenario& sc = setup.scenario;
     const mapping::TerrainMap& map = setup.world->map();
     const std::vector<PosePair>& pairs = setup.local_pairs;
