@@ -1,9 +1,14 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
 #include "test_support.hpp"
 #include "uneven/config/loader.hpp"
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/error.hpp"
+#include "uneven/core/text.hpp"
 
 namespace uneven::config {
 namespace {
@@ -117,6 +122,74 @@ TEST(Config, ValidationRejectsBadValues) {
   bad("tracking.latency_s=-0.01", {"tracking.latency_s", "[0, 1]"});
   EXPECT_NO_THROW(load_config("", {"tracking.plant=bullet", "tracking.physics_hz=500"}));
   EXPECT_NO_THROW(load_config("", {}));
+}
+
+/// `value` as the key's YAML: the number itself, or a list holding it first (the other elements
+/// keep their default) for list keys.
+std::string override_of(const Config& c, const std::string& key, double value) {
+  const std::string text = value_text(c, key);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", value);  // exact: an open end must stay the end
+  const std::string v = buf;
+  // mapping.origin is the one ranged key whose default is `auto`: three numbers.
+  if (text == "auto") return key + "=[" + v + ", " + v + ", " + v + "]";
+  if (text[0] != '[') return key + "=" + v;
+  return key + "=[" + v + text.substr(text.find_first_of(",]"));
+}
+
+TEST(Config, EverySchemaRangeRejectsTheValuesJustOutsideIt) {
+  // The schema's ranges are what validate enforces: each end of each range, stepped over by
+  // one, is an error naming the key and what the range expects; a closed end itself passes.
+  int ranged = 0;
+  for (const auto& key : parameter_keys()) {
+    const auto range = parameter_range(key);
+    if (!range) continue;
+    ++ranged;
+    ASSERT_FALSE(range->expected.empty()) << key;
+    for (const bool low_end : {true, false}) {
+      const double end = low_end ? range->lo : range->hi;
+      if (!std::isfinite(end)) continue;
+      const bool open = low_end ? range->lo_open : range->hi_open;
+      const double step = std::max(1.0, std::round(std::abs(end) * 1e-3));  // whole: int keys
+      const double outside = open ? end : (low_end ? end - step : end + step);
+      Config c;
+      apply_set(c, override_of(c, key, outside));
+      expect_input_error([&] { check_ranges(c); }, {"--set: " + key, range->expected});
+      if (!open) {
+        Config inside;
+        apply_set(inside, override_of(inside, key, end));
+        EXPECT_NO_THROW(check_ranges(inside)) << key << " = " << end;
+      }
+    }
+  }
+  EXPECT_GT(ranged, 80);
+  EXPECT_NO_THROW(check_ranges(Config{}));
+}
+
+TEST(Config, EveryNumericKeyDeclaresItsRange) {
+  // A new numeric key without a range would go unchecked: only the seeds (any integer >= 0,
+  // checked as they are read) have none.
+  std::vector<std::string> unranged;
+  const Config c;
+  for (const auto& key : parameter_keys()) {
+    const std::string text = value_text(c, key);
+    const bool numeric = parse_double(text) || (text[0] == '[' && text != "[]");
+    if (numeric && !parameter_range(key)) unranged.push_back(key);
+  }
+  EXPECT_EQ(unranged, (std::vector<std::string>{"frontend.seed", "tracking.seed"}));
+}
+
+TEST(Config, ValidationRelatesKeysBeyondTheirRanges) {
+  auto bad = [](std::initializer_list<std::string> sets, std::initializer_list<std::string> frags) {
+    expect_input_error([&] { load_config("", sets); }, frags);
+  };
+  bad({"backend.boundary_speed_mps=2", "limits.v_max_mps=1"},
+      {"backend.boundary_speed_mps", "limits.v_max_mps"});
+  bad({"backend.phr_rho_init=10", "backend.phr_rho_max=5"}, {"backend.phr_rho_max", ">= backend"});
+  bad({"frontend.planner=hybrid_astar", "frontend.state_space=dubins",
+       "frontend.hybrid_steer_samples=4"},
+      {"frontend.hybrid_steer_samples = 4", "odd"});
+  bad({"mapping.crop_box=[0, 1, 0, 1, 2, 1]"}, {"mapping.crop_box", "each min < max"});
 }
 
 TEST(Scenario, ResolvesPathsAndAppliesOverridesInOrder) {
