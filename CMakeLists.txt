@@ -163,7 +163,7 @@ target_link_libraries(uneven_metrics PUBLIC uneven_backend uneven_tracking uneve
 
 # Pipeline: the world of a scenario, and one pair through every stage.
 add_library(uneven_pipeline src/pipeline/world.cpp src/pipeline/plan_pair.cpp
-            src/pipeline/evaluate.cpp)
+            src/pipeline/evaluate.cpp src/pipeline/outputs.cpp src/pipeline/tools.cpp)
 target_link_libraries(uneven_pipeline PUBLIC uneven_metrics uneven_frontend uneven_backend
                       uneven_tracking PRIVATE uneven_warnings)
 
@@ -176,7 +176,8 @@ target_link_libraries(uneven_bench PUBLIC uneven_pipeline
 target_compile_definitions(uneven_bench PRIVATE UNEVEN_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 
 add_executable(uneven src/cli/main.cpp src/cli/commands.cpp)
-target_link_libraries(uneven PRIVATE uneven_bench uneven_pipeline uneven_metrics uneven_tracking uneven_backend uneven_frontend uneven_mapping uneven_terrain uneven_config uneven_core
+# The CLI parses arguments and calls the library: pipeline, bench, config and core only.
+target_link_libraries(uneven PRIVATE uneven_bench uneven_pipeline uneven_config uneven_core
                       uneven_warnings CLI11::CLI11 Threads::Threads)
 set_target_properties(uneven PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

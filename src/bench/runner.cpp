@@ -244,7 +244,7 @@ int run_bench(const BenchOptions& o) {
       PairRecord& rec = outcome.record;
       try {
         auto& fe = front_ends[t.variant];
-        if (!fe) fe = frontend::make_front_end(v.config, m.world->map());
+        if (!fe) fe = m.world->make_front_end(v.config);
         pipeline::PairOptions po;
         po.variant = v.name;
         po.deadline_s = v.config.bench.pair_timeout_s;

@@ -164,6 +164,10 @@ std::vector<std::string> World::warnings() const {
   return w;
 }
 
+std::unique_ptr<frontend::FrontEnd> World::make_front_end(const config::Config& config) const {
+  return frontend::make_front_end(config, *map_);
+}
+
 std::string World::outside_map(double x, double y) const {
   return "(" + format_double(x) + ", " + format_double(y) + ") is outside the map " +
          area_text(frame().bounds) + " (the cloud spans " + report_.cropped_extent.text() + ")";

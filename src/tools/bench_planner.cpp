@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
     const config::Scenario& sc = setup.scenario;
     const mapping::TerrainMap& map = setup.world->map();
     const std::vector<PosePair>& pairs = setup.local_pairs;
-    const auto fe = frontend::make_front_end(sc.config, map);
+    const auto fe = setup.world->make_front_end(sc.config);
     std::ofstream out;
     if (!csv.empty()) {
       out.open(csv);

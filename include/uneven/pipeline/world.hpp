@@ -12,6 +12,7 @@
 #include "uneven/config/scenario.hpp"
 #include "uneven/core/frame.hpp"
 #include "uneven/core/types.hpp"
+#include "uneven/frontend/front_end.hpp"
 #include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/query.hpp"
 #include "uneven/tracking/simulator.hpp"
@@ -39,6 +40,9 @@ class World {
   const mapping::ObtainReport& report() const { return report_; }
   /// The local frame: origin and map area in the cloud's coordinates.
   const TerrainFrame& frame() const { return report_.frame; }
+
+  /// A front end on this world's map for `config` (a front end is used by one thread at a time).
+  std::unique_ptr<frontend::FrontEnd> make_front_end(const config::Config& config) const;
 
   /// "(x, y) is outside the map [x0, x1] x [y0, y1] (the cloud spans ...)", cloud frame: the
   /// message of every off-map pose error.
