@@ -61,7 +61,7 @@ std::vector<DenseSample> dense_samples(const Trajectory& tr, const mapping::Terr
 }
 
 Assessment assess(const std::vector<KinematicSample>& kinematics, const mapping::TerrainMap& map,
-                  const config::Config& cfg, std::vector<DenseSample>* dense) {
+                  const config::BackEndOptions& cfg, std::vector<DenseSample>* dense) {
   Assessment a;
   const auto& lim = cfg.limits;
   const double kappa_max = std::tan(cfg.vehicle.max_steer_rad) / cfg.vehicle.wheelbase_m;
@@ -104,8 +104,8 @@ Assessment assess(const std::vector<KinematicSample>& kinematics, const mapping:
   return a;
 }
 
-Assessment assess(const Trajectory& tr, const mapping::TerrainMap& map, const config::Config& cfg,
-                  double dt) {
+Assessment assess(const Trajectory& tr, const mapping::TerrainMap& map,
+                  const config::BackEndOptions& cfg, double dt) {
   return assess(sample_kinematics(tr, dt), map, cfg);
 }
 

@@ -303,8 +303,8 @@ DriverOutcome solve_auglag(TrajectoryProblem& problem, const config::BackendConf
 /// One solve from x (updated in place) with `samples_per_piece` and `time_limit_s` of CPU time
 /// (`stated_limit_s`: the limit a timeout message names).
 BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
-                    const config::Config& config, std::vector<double>& x, int samples_per_piece,
-                    double time_limit_s, double stated_limit_s) {
+                    const config::BackEndOptions& config, std::vector<double>& x,
+                    int samples_per_piece, double time_limit_s, double stated_limit_s) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto& be = config.backend;
   BackendResult result;
@@ -381,7 +381,7 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
 
 /// optimize() within `time_limit_s` of CPU time.
 BackendResult optimize_within(const InitialGuess& guess, const mapping::TerrainMap& map,
-                              const config::Config& config, double time_limit_s) {
+                              const config::BackEndOptions& config, double time_limit_s) {
   const auto t0 = std::chrono::steady_clock::now();
   if (guess.xy_pieces() < 1 || guess.yaw_pieces() < 1 || !(guess.total_time_s > 0.0)) {
     BackendResult r;
@@ -420,7 +420,7 @@ BackendResult optimize_within(const InitialGuess& guess, const mapping::TerrainM
 }  // namespace
 
 BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
-                       const config::Config& config) {
+                       const config::BackEndOptions& config) {
   return optimize_within(guess, map, config, config.backend.time_limit_s);
 }
 
@@ -445,12 +445,12 @@ int severity(PlanStatus s) {
 }  // namespace
 
 BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
-                       const config::Config& config) {
+                       const config::BackEndOptions& config) {
   return optimize(segments, map, config, config.backend.time_limit_s);
 }
 
 BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
-                       const config::Config& config, double time_limit_s) {
+                       const config::BackEndOptions& config, double time_limit_s) {
   if (segments.size() == 1) return optimize_within(segments.front(), map, config, time_limit_s);
   const auto t0 = std::chrono::steady_clock::now();
   BackendResult joined;

@@ -57,7 +57,7 @@ double tau_from_time(double t) {
 }
 
 TrajectoryProblem::TrajectoryProblem(const InitialGuess& guess, const mapping::TerrainMap& map,
-                                     const config::Config& config, int samples_per_piece)
+                                     const config::BackEndOptions& config, int samples_per_piece)
     : map_(map), cfg_(config) {
   m_ = guess.xy_pieces();
   omega_ = guess.yaw_pieces();

@@ -37,9 +37,9 @@ class TrajectoryProblem {
   /// `samples_per_piece` K (K + 1 constraint samples per x-y piece; the dense refinement passes
   /// more than backend.samples_per_piece). `config` must outlive the problem.
   TrajectoryProblem(const InitialGuess& guess, const mapping::TerrainMap& map,
-                    const config::Config& config, int samples_per_piece);
+                    const config::BackEndOptions& config, int samples_per_piece);
   TrajectoryProblem(const InitialGuess& guess, const mapping::TerrainMap& map,
-                    const config::Config& config)
+                    const config::BackEndOptions& config)
       : TrajectoryProblem(guess, map, config, config.backend.samples_per_piece) {}
 
   int dim() const { return dim_; }
@@ -109,7 +109,7 @@ class TrajectoryProblem {
   void yaw_location(int i, int j, int& k, double& frac) const;
 
   const mapping::TerrainMap& map_;
-  const config::Config& cfg_;
+  const config::BackEndOptions& cfg_;
   int m_, omega_, k_, dim_, samples_;
   double kappa_max_, f_scale_ = 1.0;
   Minco xy_, yaw_;

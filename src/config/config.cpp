@@ -28,6 +28,12 @@ double yaw_origin(const MappingConfig& m) {
   return m.yaw_layout == YawLayout::kReference ? -(kPi + 0.025) : -kPi;
 }
 
+FrontEndOptions front_end_options(const Config& c) { return {c.vehicle, c.frontend}; }
+BackEndOptions back_end_options(const Config& c) { return {c.vehicle, c.limits, c.backend}; }
+TrackingOptions tracking_options(const Config& c) {
+  return {c.vehicle, c.limits, c.mapping, c.tracking};
+}
+
 namespace {
 
 std::string origin_of(const Config& c, const std::string& key) {

@@ -3,7 +3,7 @@
 
 namespace uneven::frontend {
 
-std::unique_ptr<FrontEnd> make_front_end(const config::Config& config,
+std::unique_ptr<FrontEnd> make_front_end(const config::FrontEndOptions& config,
                                          const mapping::TerrainMap& map) {
   if (config.frontend.planner == config::FrontEndKind::kHybridAStar)
     return std::make_unique<HybridAStar>(config, map);

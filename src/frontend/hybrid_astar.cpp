@@ -39,7 +39,7 @@ Pose2 drive(const Pose2& p, double kappa, double s) {
 
 }  // namespace
 
-HybridAStar::HybridAStar(const config::Config& config, const mapping::TerrainMap& map)
+HybridAStar::HybridAStar(const config::FrontEndOptions& config, const mapping::TerrainMap& map)
     : config_(config),
       map_(map),
       checker_(map, config.frontend.occupancy, config.frontend.require_standstill),

@@ -98,13 +98,24 @@ std::uint32_t stream_seed(std::uint64_t seed, std::uint64_t salt) {
 
 }  // namespace
 
-OmplFrontEnd::OmplFrontEnd(const config::Config& config, const mapping::TerrainMap& map)
+namespace {
+
+/// The configuration's own word for frontend.planner ("rrtstar", ...), from the schema.
+std::string planner_word(const config::FrontendConfig& frontend) {
+  config::Config c;
+  c.frontend = frontend;
+  return config::value_text(c, "frontend.planner");
+}
+
+}  // namespace
+
+OmplFrontEnd::OmplFrontEnd(const config::FrontEndOptions& config, const mapping::TerrainMap& map)
     : config_(config),
       map_(map),
       checker_(map, config.frontend.occupancy, config.frontend.require_standstill),
       radius_m_(turning_radius(config.vehicle) * config.frontend.turning_radius_factor),
       step_m_(config.frontend.check_step_cells * map.spec().xy_resolution),
-      name_(config::value_text(config, "frontend.planner")) {  // the configuration's own word
+      name_(planner_word(config.frontend)) {
   install_log_bridge();
 }
 

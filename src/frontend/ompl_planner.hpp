@@ -8,12 +8,12 @@ namespace uneven::frontend {
 
 class OmplFrontEnd : public FrontEnd {
  public:
-  OmplFrontEnd(const config::Config& config, const mapping::TerrainMap& map);
+  OmplFrontEnd(const config::FrontEndOptions& config, const mapping::TerrainMap& map);
   FrontEndResult plan(const Pose2& start, const Pose2& goal, std::uint64_t seed) const override;
   const char* name() const override;
 
  private:
-  config::Config config_;
+  config::FrontEndOptions config_;
   const mapping::TerrainMap& map_;
   PoseChecker checker_;
   double radius_m_;

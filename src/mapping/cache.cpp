@@ -399,7 +399,7 @@ void write_cache(const std::string& path, const PoseMap& map, const CacheIdentit
   }
 }
 
-ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config& c,
+ObtainedMap obtain_terrain(const std::string& terrain_path, const config::MappingConfig& mapping,
                            const ObtainOptions& options, ObtainReport* report,
                            std::vector<Point3>* points) {
   ObtainReport rep;
@@ -409,11 +409,11 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config
   terrain::PreprocessReport pre;
   {
     const terrain::WorldCloud raw = terrain::load_cloud(terrain_path, &load);
-    prepared = terrain::preprocess(raw, c.mapping, terrain_path, &pre);
+    prepared = terrain::preprocess(raw, mapping, terrain_path, &pre);
   }  // the double-precision copy is released before the build
   const terrain::Cloud& cloud = prepared.cloud;
   const TerrainFrame& frame = prepared.frame;
-  const CacheIdentity identity = make_identity(cloud.points, c.mapping, frame);
+  const CacheIdentity identity = make_identity(cloud.points, mapping, frame);
   rep.frame = frame;
   rep.cloud_extent = pre.input_extent;
   rep.cropped_extent = pre.cropped_extent;
@@ -424,20 +424,20 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config
   rep.dropped_nonfinite = load.dropped_nonfinite;
   rep.points_used = cloud.points.size();
   rep.identity = hex64(identity.hash());
-  const GridSpec spec = GridSpec::from_config(c.mapping, frame.local_bounds());
+  const GridSpec spec = GridSpec::from_config(mapping, frame.local_bounds());
   ObtainedMap out;
 
   // A grid larger than mapping.memory_mb is computed in tiles as the queries need them.
   const double whole_mb =
       static_cast<double>(spec.cell_count()) * (sizeof(CellValue) + 2) / (1024.0 * 1024.0);
-  if (whole_mb > c.mapping.memory_mb) {
+  if (whole_mb > mapping.memory_mb) {
     rep.tiled = true;
-    rep.tile_cells = c.mapping.tile_cells;
-    rep.tile_yaws = c.mapping.tile_yaws;
+    rep.tile_cells = mapping.tile_cells;
+    rep.tile_yaws = mapping.tile_yaws;
     rep.cache_path = options.cache_path.empty()
-                         ? cache_folder(c.mapping.cache_dir) + "/" + rep.identity + "-" +
-                               std::to_string(c.mapping.tile_cells) + "x" +
-                               std::to_string(c.mapping.tile_yaws) + ".tiles"
+                         ? cache_folder(mapping.cache_dir) + "/" + rep.identity + "-" +
+                               std::to_string(mapping.tile_cells) + "x" +
+                               std::to_string(mapping.tile_yaws) + ".tiles"
                          : options.cache_path;
     std::error_code ec;
     if (options.rebuild) fs::remove_all(rep.cache_path, ec);
@@ -450,10 +450,10 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config
     TiledSource src;
     src.points = cloud.points;
     src.spec = spec;
-    src.mapping = c.mapping;
-    src.options.tile_cells = c.mapping.tile_cells;
-    src.options.tile_yaws = c.mapping.tile_yaws;
-    src.options.memory_bytes = static_cast<std::size_t>(c.mapping.memory_mb * 1024.0 * 1024.0);
+    src.mapping = mapping;
+    src.options.tile_cells = mapping.tile_cells;
+    src.options.tile_yaws = mapping.tile_yaws;
+    src.options.memory_bytes = static_cast<std::size_t>(mapping.memory_mb * 1024.0 * 1024.0);
     src.options.folder = rep.cache_path;
     src.options.identity = identity.hash();
     out.tiled = std::move(src);
@@ -462,7 +462,7 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config
     return out;
   }
 
-  rep.cache_path = options.cache_path.empty() ? default_cache_path(identity, c.mapping.cache_dir)
+  rep.cache_path = options.cache_path.empty() ? default_cache_path(identity, mapping.cache_dir)
                                               : options.cache_path;
   PoseMap& map = out.whole;
   bool need_build = true;
@@ -484,7 +484,7 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config
   }
   if (need_build) {
     BuildStats stats;
-    map = build_pose_map(cloud.points, spec, c.mapping, options.jobs, options.progress, &stats);
+    map = build_pose_map(cloud.points, spec, mapping, options.jobs, options.progress, &stats);
     rep.build_seconds = stats.seconds;
     rep.threads = stats.threads;
     rep.built = true;
@@ -499,12 +499,12 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config
                 "place to keep the map)");
     }
     rep.write_seconds = seconds_since(t0);
-    if (rep.cache_written && c.mapping.cache_max_mb > 0.0 && options.cache_path.empty()) {
-      const auto cap = static_cast<std::uintmax_t>(c.mapping.cache_max_mb * 1024.0 * 1024.0);
+    if (rep.cache_written && mapping.cache_max_mb > 0.0 && options.cache_path.empty()) {
+      const auto cap = static_cast<std::uintmax_t>(mapping.cache_max_mb * 1024.0 * 1024.0);
       for (const CacheEntry& gone :
-           enforce_cache_cap(cache_folder(c.mapping.cache_dir), cap, rep.cache_path))
+           enforce_cache_cap(cache_folder(mapping.cache_dir), cap, rep.cache_path))
         log::info("cache        removed " + gone.path + " (least recently used; " +
-                  "mapping.cache_max_mb " + format_double(c.mapping.cache_max_mb) + ")");
+                  "mapping.cache_max_mb " + format_double(mapping.cache_max_mb) + ")");
     }
   }
   if (report) *report = rep;
@@ -512,13 +512,13 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config
   return out;
 }
 
-PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
+PoseMap obtain_map(const std::string& terrain_path, const config::MappingConfig& mapping,
                    const ObtainOptions& options, ObtainReport* report,
                    std::vector<Point3>* points) {
-  ObtainedMap m = obtain_terrain(terrain_path, c, options, report, points);
+  ObtainedMap m = obtain_terrain(terrain_path, mapping, options, report, points);
   if (m.tiled)
     throw InputError(terrain_path + ": the map exceeds mapping.memory_mb (" +
-                     format_double(c.mapping.memory_mb) +
+                     format_double(mapping.memory_mb) +
                      " MB) and is tiled; this tool needs the whole grid in memory (raise "
                      "mapping.memory_mb)");
   return std::move(m.whole);

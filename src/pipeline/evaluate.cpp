@@ -21,8 +21,8 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   metrics::PairRecord& r = out.record;
   r.variant = options.variant;
   r.pair = pair;
-  const PairPlan plan = plan_pair(front_end, world.map(), config, world.frame().to_local(pair),
-                                  pair_seed(config, pair.id));
+  const PairPlan plan = plan_pair(front_end, world.map(), config::back_end_options(config),
+                                  world.frame().to_local(pair), pair_seed(config, pair.id));
   r.status = plan.status;
   r.message = plan.message;
   r.planned = true;
@@ -52,9 +52,9 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   const tracking::Reference ref(resampled.empty() ? plan.back.kinematics : resampled,
                                 config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
   const double left_s = std::max(0.0, pair_budget.left_s());
-  out.tracking =
-      tracking::track(ref, world.ground(), config, pair_stream_seed(config.tracking.seed, pair.id),
-                      options.keep_outputs, left_s);
+  out.tracking = tracking::track(ref, world.ground(), config::tracking_options(config),
+                                 pair_stream_seed(config.tracking.seed, pair.id),
+                                 options.keep_outputs, left_s);
   const tracking::TrackingResult& tr = out.tracking;
   r.track_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -86,10 +86,10 @@ TrajectoryOutcome evaluate_trajectory(const World& world, const config::Config& 
   }
   TrajectoryOutcome out;
   const std::vector<KinematicSample> kin = kinematics_from_poses(local);
-  out.assessment = backend::assess(kin, world.map(), config);
+  out.assessment = backend::assess(kin, world.map(), config::back_end_options(config));
   const tracking::Reference ref(kin, config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
-  out.tracking = tracking::track(ref, world.ground(), config, config.tracking.seed, true,
-                                 config.bench.pair_timeout_s);
+  out.tracking = tracking::track(ref, world.ground(), config::tracking_options(config),
+                                 config.tracking.seed, true, config.bench.pair_timeout_s);
   metrics::PairRecord& r = out.record;
   r.variant = "track";
   r.pair.start = {poses.front().x, poses.front().y, poses.front().yaw};

@@ -12,7 +12,7 @@ std::uint64_t pair_seed(const config::Config& config, int pair_id) {
 }
 
 PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
-                   const config::Config& config, const PosePair& pair, std::uint64_t seed) {
+                   const config::BackEndOptions& config, const PosePair& pair, std::uint64_t seed) {
   const auto t0 = std::chrono::steady_clock::now();
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
   PairPlan r;

@@ -35,7 +35,7 @@ World::World(const std::string& terrain_path, const config::Config& config,
   oo.progress = options.progress;
   std::vector<Point3> points;
   mapping::ObtainedMap obtained =
-      mapping::obtain_terrain(terrain_path, config, oo, &report_, &points);
+      mapping::obtain_terrain(terrain_path, config.mapping, oo, &report_, &points);
   if (obtained.tiled)
     map_ = std::make_unique<mapping::TerrainMap>(std::move(*obtained.tiled), config.limits,
                                                  config.mapping.unknown_policy);
@@ -165,7 +165,7 @@ std::vector<std::string> World::warnings() const {
 }
 
 std::unique_ptr<frontend::FrontEnd> World::make_front_end(const config::Config& config) const {
-  return frontend::make_front_end(config, *map_);
+  return frontend::make_front_end(config::front_end_options(config), *map_);
 }
 
 std::string World::outside_map(double x, double y) const {

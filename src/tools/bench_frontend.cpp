@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
       config::apply_set(cfg, "frontend.planner=" + name);
       // Hybrid A*'s primitives drive forward: it is compared with the scenario's curves as is.
       if (name == "hybrid_astar") config::apply_set(cfg, "frontend.state_space=dubins");
-      const auto fe = frontend::make_front_end(cfg, map);
+      const auto fe = frontend::make_front_end(config::front_end_options(cfg), map);
       const frontend::PoseChecker checker(map, cfg.frontend.occupancy);
       std::vector<double> times, firsts, lengths, reverses;
       int ok = 0, invalid = 0, border_failures = 0, border_pairs = 0;

@@ -43,9 +43,10 @@ int main(int argc, char** argv) {
     std::map<std::string, int> counts;
     std::vector<double> plan, front, back, kappa, duration, viol;
     int path_found = 0;
+    const config::BackEndOptions back_end = config::back_end_options(sc.config);
     for (const auto& p : pairs) {
       const pipeline::PairPlan r =
-          pipeline::plan_pair(*fe, map, sc.config, p, pipeline::pair_seed(sc.config, p.id));
+          pipeline::plan_pair(*fe, map, back_end, p, pipeline::pair_seed(sc.config, p.id));
       ++counts[status_name(r.status)];
       if (r.front.status == PlanStatus::kOk) ++path_found;
       if (r.status == PlanStatus::kOk) {

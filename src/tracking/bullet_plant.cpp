@@ -175,7 +175,7 @@ struct Geometry {
   double sag;         ///< static compression per wheel [m]
   double com_height;  ///< centre of mass above the ground at rest [m]
 
-  explicit Geometry(const config::Config& c)
+  explicit Geometry(const config::TrackingOptions& c)
       : wheelbase(c.vehicle.wheelbase_m),
         track(c.tracking.track_m),
         radius(c.tracking.wheel_radius_m),
@@ -276,7 +276,7 @@ class TyreVehicle : public btRaycastVehicle {
 
 class BulletPlant final : public Plant {
  public:
-  BulletPlant(const Ground& ground, const config::Config& config, const PlantArea& area)
+  BulletPlant(const Ground& ground, const config::TrackingOptions& config, const PlantArea& area)
       : geo_(config),
         vehicle_cfg_(config.vehicle),
         limits_(config.limits),
@@ -482,7 +482,8 @@ class BulletPlant final : public Plant {
 
 }  // namespace
 
-std::unique_ptr<Plant> make_bullet_plant(const Ground& ground, const config::Config& config,
+std::unique_ptr<Plant> make_bullet_plant(const Ground& ground,
+                                         const config::TrackingOptions& config,
                                          const PlantArea& area) {
   return std::make_unique<BulletPlant>(ground, config, area);
 }

@@ -37,7 +37,8 @@ constexpr double kUnknownWallHeight = 0.3;
 HeightGrid build_height_grid(const mapping::PointIndex& index, const PlantArea& area, double res,
                              double scan_radius, config::UnknownPolicy policy);
 
-std::unique_ptr<Plant> make_bullet_plant(const Ground& ground, const config::Config& config,
+std::unique_ptr<Plant> make_bullet_plant(const Ground& ground,
+                                         const config::TrackingOptions& config,
                                          const PlantArea& area);
 
 }  // namespace uneven::tracking

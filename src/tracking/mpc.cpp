@@ -126,7 +126,7 @@ struct MpcController::Qp {
   }
 };
 
-MpcController::MpcController(const config::Config& config)
+MpcController::MpcController(const config::TrackingOptions& config)
     : qp_(std::make_unique<Qp>()),
       cfg_(config.tracking),
       wheelbase_(config.vehicle.wheelbase_m),

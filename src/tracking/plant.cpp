@@ -11,7 +11,7 @@ namespace {
 /// CONTRACT.md section 10's robot: the Simulator's state, measured without error.
 class KinematicPlant final : public Plant {
  public:
-  KinematicPlant(const Ground& ground, const config::Config& config)
+  KinematicPlant(const Ground& ground, const config::TrackingOptions& config)
       : sim_(ground.fitter(), config), v_max_(config.limits.v_max_mps) {}
 
   void reset(double x, double y, double yaw, double v_planar, double steer) override {
@@ -55,7 +55,7 @@ class KinematicPlant final : public Plant {
 
 }  // namespace
 
-std::unique_ptr<Plant> make_plant(const Ground& ground, const config::Config& config,
+std::unique_ptr<Plant> make_plant(const Ground& ground, const config::TrackingOptions& config,
                                   const PlantArea& area) {
   if (config.tracking.plant == config::PlantKind::kBullet)
     return make_bullet_plant(ground, config, area);

@@ -25,7 +25,7 @@ Ground::Ground(const std::vector<Point3>& points, const config::MappingConfig& m
                                                    std::max(0.05, 0.5 * mapping.ellipsoid[0]))),
       fitter_(std::make_unique<mapping::PlaneFitter>(*index_, contact_fit(mapping))) {}
 
-Simulator::Simulator(const mapping::PlaneFitter& ground, const config::Config& config)
+Simulator::Simulator(const mapping::PlaneFitter& ground, const config::TrackingOptions& config)
     : ground_(ground),
       vehicle_(config.vehicle),
       limits_(config.limits),

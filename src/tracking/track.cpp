@@ -14,8 +14,9 @@
 
 namespace uneven::tracking {
 
-TrackingResult track(const Reference& ref, const Ground& ground, const config::Config& config,
-                     std::uint64_t seed, bool keep_log, double max_cpu_s) {
+TrackingResult track(const Reference& ref, const Ground& ground,
+                     const config::TrackingOptions& config, std::uint64_t seed, bool keep_log,
+                     double max_cpu_s) {
   const auto wall0 = std::chrono::steady_clock::now();
   const CpuBudget budget(max_cpu_s);  // the safety net counts this thread's CPU time
   const auto& tc = config.tracking;

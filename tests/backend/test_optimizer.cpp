@@ -20,7 +20,7 @@ TEST(Optimizer, StraightFlatCaseHasASymmetricSpeedProfile) {
   config::Config cfg = test_config();
   const InitialGuess guess =
       frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend);
-  const BackendResult r = optimize(guess, map, cfg);
+  const BackendResult r = optimize(guess, map, config::back_end_options(cfg));
   ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
   const auto& a = r.assessment;
   EXPECT_LE(a.max_rel_violation(), 0.02);
@@ -54,7 +54,7 @@ TEST(Optimizer, ReversingStraightIsTheMirrorOfDrivingForward) {
                                                       cfg.backend, cfg.limits);
   ASSERT_EQ(guesses.size(), 1u);
   EXPECT_EQ(guesses[0].direction, -1);
-  const BackendResult r = optimize(guesses, map, cfg);
+  const BackendResult r = optimize(guesses, map, config::back_end_options(cfg));
   ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
   EXPECT_LE(r.assessment.max_rel_violation(), 0.02);
   EXPECT_NEAR(r.assessment.max_vx, cfg.limits.v_max_mps, 0.02);
@@ -70,7 +70,7 @@ TEST(Optimizer, ReversingStraightIsTheMirrorOfDrivingForward) {
   // both solves stop at the residual tolerance, not at the exact optimum: 2.2 % apart measured).
   const BackendResult fwd = optimize(
       frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend), map,
-      cfg);
+      config::back_end_options(cfg));
   ASSERT_EQ(fwd.status, PlanStatus::kOk) << fwd.message;
   EXPECT_NEAR(T, fwd.trajectory.duration(), 0.05 * T);
 }
@@ -84,7 +84,7 @@ TEST(Optimizer, CuspStopsAndJoinsTheSegmentsContinuously) {
   path.insert(path.end(), back.begin() + 1, back.end());
   const auto guesses = frontend::make_initial_guesses(path, cfg.backend, cfg.limits);
   ASSERT_EQ(guesses.size(), 2u);
-  const BackendResult r = optimize(guesses, map, cfg);
+  const BackendResult r = optimize(guesses, map, config::back_end_options(cfg));
   ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
   EXPECT_LE(r.assessment.max_rel_violation(), 0.02);
   EXPECT_NE(r.message.find("2 segments (1 reverse"), std::string::npos) << r.message;
@@ -122,12 +122,12 @@ TEST(Optimizer, FullModelRespectsBodyFrameLimitsOnASlopeWhereFlatDoesNot) {
   cfg.limits.a_lon_mps2 = 4.0;
   const InitialGuess guess =
       frontend::make_initial_guess(test::straight_path({-1.5, 0.1}, {1.5, 0.1}), cfg.backend);
-  const BackendResult full = optimize(guess, map, cfg);
+  const BackendResult full = optimize(guess, map, config::back_end_options(cfg));
   ASSERT_EQ(full.status, PlanStatus::kOk) << full.message;
   EXPECT_LE(full.assessment.viol_speed, 0.02);
   EXPECT_LE(full.assessment.viol_lon, 0.02);
   cfg.backend.terrain_model = config::TerrainModel::kFlat;
-  const BackendResult flat = optimize(guess, map, cfg);
+  const BackendResult flat = optimize(guess, map, config::back_end_options(cfg));
   ASSERT_TRUE(flat.has_trajectory) << flat.message;
   // Judged by the terrain (assess always uses the full model), the flat plan exceeds the limits.
   EXPECT_GT(flat.assessment.viol_speed, 0.03);
@@ -144,7 +144,7 @@ TEST(Optimizer, LimitsThatCannotBeMetGiveAStatus) {
   cfg.backend.max_outer_iterations = 4;
   const InitialGuess guess =
       frontend::make_initial_guess(test::straight_path({-1.5, 0.0}, {1.5, 0.0}), cfg.backend);
-  const BackendResult r = optimize(guess, map, cfg);
+  const BackendResult r = optimize(guess, map, config::back_end_options(cfg));
   EXPECT_NE(r.status, PlanStatus::kOk);
   EXPECT_TRUE(r.status == PlanStatus::kInfeasible || r.status == PlanStatus::kNotConverged)
       << r.message;
@@ -158,7 +158,7 @@ TEST(Optimizer, AuglagDriverAlsoSolvesTheFlatCase) {
   cfg.backend.driver = config::BackendDriver::kAuglag;
   const InitialGuess guess =
       frontend::make_initial_guess(test::straight_path({-1.0, 0.0}, {1.0, 0.2}), cfg.backend);
-  const BackendResult r = optimize(guess, map, cfg);
+  const BackendResult r = optimize(guess, map, config::back_end_options(cfg));
   ASSERT_TRUE(r.has_trajectory) << r.message;
   EXPECT_LE(r.assessment.max_rel_violation(), 0.02) << r.message;
 }
@@ -172,7 +172,7 @@ TEST(Optimizer, AuglagAndPhrBothConvergeOnHillsToTrajectoriesOfAlmostTheSameDura
     config::Config cfg = test_config();
     cfg.backend.driver = d == 0 ? config::BackendDriver::kPhr : config::BackendDriver::kAuglag;
     const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
-    r[d] = optimize(guess, map, cfg);
+    r[d] = optimize(guess, map, config::back_end_options(cfg));
     ASSERT_EQ(r[d].status, PlanStatus::kOk) << "driver " << d << ": " << r[d].message;
     EXPECT_LT(r[d].residual, cfg.backend.constraint_tolerance);
     EXPECT_LE(r[d].assessment.max_rel_violation(), 0.02);

@@ -60,7 +60,8 @@ TEST_F(ProblemTest, ObjectiveGradientMatchesFiniteDifferences) {
       cfg.backend.roughness_cost = rough;
       cfg.backend.samples_per_piece = 6;
       const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
-      TrajectoryProblem p(guess, *map_, cfg);
+      const config::BackEndOptions options = config::back_end_options(cfg);
+      TrajectoryProblem p(guess, *map_, options);
       Rng rng(7);
       check_gradient(p, perturbed(p, rng, 0.02), nullptr);
     }
@@ -74,7 +75,8 @@ TEST_F(ProblemTest, AugmentedLagrangianGradientIncludingSwitchPoints) {
   cfg.limits.v_max_mps = 0.15;
   cfg.limits.a_lat_mps2 = 0.3;
   const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
-  TrajectoryProblem p(guess, *map_, cfg);
+  const config::BackEndOptions options = config::back_end_options(cfg);
+  TrajectoryProblem p(guess, *map_, options);
   Rng rng(8);
   const auto x = perturbed(p, rng, 0.02);
   Penalty pen = random_penalty(p, rng);
@@ -103,7 +105,8 @@ TEST_F(ProblemTest, AugmentedLagrangianGradientOnBothSidesOfACusp) {
   const auto guesses = frontend::make_initial_guesses(path, cfg.backend, cfg.limits);
   ASSERT_EQ(guesses.size(), 2u);
   for (const InitialGuess& guess : guesses) {
-    TrajectoryProblem p(guess, *map_, cfg);
+    const config::BackEndOptions options = config::back_end_options(cfg);
+    TrajectoryProblem p(guess, *map_, options);
     Rng rng(9);
     const auto x = perturbed(p, rng, 0.02);
     Penalty pen = random_penalty(p, rng);
@@ -117,7 +120,8 @@ TEST_F(ProblemTest, AggregatedConstraintsBoundEachPieceAndMatchFiniteDifferences
   cfg.backend.samples_per_piece = 6;
   cfg.limits.v_max_mps = 0.15;  // active constraints, so that the maxima move
   const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
-  TrajectoryProblem p(guess, *map_, cfg);
+  const config::BackEndOptions options = config::back_end_options(cfg);
+  TrajectoryProblem p(guess, *map_, options);
   Rng rng(11);
   const auto x = perturbed(p, rng, 0.02);
   const double rho = 40.0;

@@ -62,7 +62,7 @@ mapping::TerrainMap* FrontEndTest::ring_ = nullptr;
 
 TEST_P(FrontEndTest, FindsAValidPathAroundTheHill) {
   const auto cfg = planner_config(GetParam());
-  const auto fe = make_front_end(cfg, *open_);
+  const auto fe = make_front_end(config::front_end_options(cfg), *open_);
   const PoseChecker checker(*open_, cfg.frontend.occupancy);
   ASSERT_FALSE(checker.valid(0.35, 0.0, 0.0)) << "the hill flank must be an obstacle";
   const Pose2 start{-2.0, -0.1, 0.0}, goal{2.0, 0.2, 0.3};
@@ -91,7 +91,7 @@ TEST_P(FrontEndTest, FindsAValidPathAroundTheHill) {
 }
 
 TEST_P(FrontEndTest, InvalidEndpointsAreStatuses) {
-  const auto fe = make_front_end(planner_config(GetParam()), *open_);
+  const auto fe = make_front_end(config::front_end_options(planner_config(GetParam())), *open_);
   FrontEndResult r = fe->plan({-9.0, 0.0, 0.0}, {2.0, 0.0, 0.0}, 1);
   EXPECT_EQ(r.status, PlanStatus::kInvalidStart);
   EXPECT_NE(r.message.find("outside the map"), std::string::npos) << r.message;
@@ -110,7 +110,7 @@ TEST_P(FrontEndTest, UnreachableGoalIsNoPath) {
   cfg.frontend.max_iterations = 1000;
   cfg.frontend.hybrid_max_expansions = 20000;
   cfg.frontend.time_limit_s = 60.0;
-  const auto fe = make_front_end(cfg, *ring_);
+  const auto fe = make_front_end(config::front_end_options(cfg), *ring_);
   // The goal is inside the ring: a region of its own, so the answer comes before any search.
   EXPECT_NE(ring_->region(-2.0, -2.0), ring_->region(1.5, 1.5));
   const FrontEndResult r = fe->plan({-2.0, -2.0, 0.0}, {1.5, 1.5, 0.0}, 3);
@@ -142,7 +142,8 @@ INSTANTIATE_TEST_SUITE_P(AllFrontEnds, FrontEndTest,
 
 TEST(FrontEndSeeds, SameSeedSamePathDifferentSeedDifferentPath) {
   const mapping::TerrainMap map = obstacle_map(false);
-  const auto fe = make_front_end(planner_config(config::FrontEndKind::kRrtStar), map);
+  const auto fe = make_front_end(
+      config::front_end_options(planner_config(config::FrontEndKind::kRrtStar)), map);
   const Pose2 start{-2.0, -0.1, 0.0}, goal{2.0, 0.2, 0.3};
   const auto a = fe->plan(start, goal, 11), b = fe->plan(start, goal, 11),
              c = fe->plan(start, goal, 12);
@@ -177,11 +178,12 @@ TEST(ReedsShepp, ReversesOutOfABorderAForwardCarCannotLeave) {
   config::Config cfg = planner_config(config::FrontEndKind::kRrtStar);
   cfg.frontend.max_iterations = 3000;
   const Pose2 start{2.3, 0.4, 0.0}, goal{-2.0, 0.0, kPi};
-  const FrontEndResult forward = make_front_end(cfg, map)->plan(start, goal, 5);
+  const FrontEndResult forward =
+      make_front_end(config::front_end_options(cfg), map)->plan(start, goal, 5);
   EXPECT_EQ(forward.status, PlanStatus::kNoPath) << forward.message;
 
   cfg.frontend.state_space = config::StateSpaceKind::kReedsShepp;
-  const auto fe = make_front_end(cfg, map);
+  const auto fe = make_front_end(config::front_end_options(cfg), map);
   const FrontEndResult r = fe->plan(start, goal, 5);
   ASSERT_EQ(r.status, PlanStatus::kOk) << r.message;
   EXPECT_DOUBLE_EQ(r.path.front().x, start.x);
@@ -220,9 +222,9 @@ TEST(ReedsShepp, AReversePenaltyMakesTheCarPreferDrivingForward) {
   const mapping::TerrainMap map = obstacle_map(false);
   config::Config cfg = planner_config(config::FrontEndKind::kRrtStar);
   cfg.frontend.state_space = config::StateSpaceKind::kReedsShepp;
-  const auto plain_fe = make_front_end(cfg, map);
+  const auto plain_fe = make_front_end(config::front_end_options(cfg), map);
   cfg.frontend.reverse_penalty = 4.0;
-  const auto weighted_fe = make_front_end(cfg, map);
+  const auto weighted_fe = make_front_end(config::front_end_options(cfg), map);
   const PoseChecker checker(map, cfg.frontend.occupancy);
   Rng rng(21);
   double plain = 0.0, weighted = 0.0, plain_length = 0.0, weighted_length = 0.0;
@@ -282,7 +284,7 @@ TEST(FrontEndStandstill, EveryPoseMustBeOneWhereTheRobotCanStand) {
   cfg.frontend.state_space = config::StateSpaceKind::kReedsShepp;
   for (const bool rule : {true, false}) {
     cfg.frontend.require_standstill = rule;
-    const auto fe = make_front_end(cfg, map);
+    const auto fe = make_front_end(config::front_end_options(cfg), map);
     const FrontEndResult across = fe->plan({-0.5, -1.0, kPi / 2}, {0.5, 1.0, kPi / 2}, 7);
     ASSERT_EQ(across.status, PlanStatus::kOk) << across.message;
     if (rule) {
@@ -313,7 +315,7 @@ TEST(FrontEndSampling, EndpointLinesReachAGoalAtTheEndOfACorridorInFewerIteratio
   long long iterations[2] = {0, 0};
   for (const double bias : {0.0, 0.1}) {
     cfg.frontend.endpoint_bias = bias;
-    const auto fe = make_front_end(cfg, map);
+    const auto fe = make_front_end(config::front_end_options(cfg), map);
     const PoseChecker checker(map, cfg.frontend.occupancy, cfg.frontend.require_standstill);
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
       const FrontEndResult r = fe->plan(start, goal, seed);
@@ -338,9 +340,11 @@ TEST(FrontEndSampling, AValidShortestCurveIsThePathWithoutATree) {
   for (const auto space : {config::StateSpaceKind::kDubins, config::StateSpaceKind::kReedsShepp}) {
     cfg.frontend.state_space = space;
     cfg.frontend.direct_curve = true;
-    const FrontEndResult direct = make_front_end(cfg, map)->plan(start, goal, 3);
+    const FrontEndResult direct =
+        make_front_end(config::front_end_options(cfg), map)->plan(start, goal, 3);
     cfg.frontend.direct_curve = false;
-    const FrontEndResult tree = make_front_end(cfg, map)->plan(start, goal, 3);
+    const FrontEndResult tree =
+        make_front_end(config::front_end_options(cfg), map)->plan(start, goal, 3);
     ASSERT_EQ(direct.status, PlanStatus::kOk) << direct.message;
     ASSERT_EQ(tree.status, PlanStatus::kOk) << tree.message;
     EXPECT_EQ(direct.iterations, 0);

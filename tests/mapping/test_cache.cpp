@@ -145,22 +145,22 @@ TEST(Cache, ObtainRebuildsStaleCachesUnlessForbidden) {
   o.cache_path = t.file("m.map");
   o.progress = false;
   ObtainReport rep;
-  obtain_map(t.file("t.pcd"), c, o, &rep);
+  obtain_map(t.file("t.pcd"), c.mapping, o, &rep);
   EXPECT_TRUE(rep.built);
-  obtain_map(t.file("t.pcd"), c, o, &rep);
+  obtain_map(t.file("t.pcd"), c.mapping, o, &rep);
   EXPECT_FALSE(rep.built);
   c.mapping.iterations = 3;
   o.no_rebuild = true;
   try {
-    obtain_map(t.file("t.pcd"), c, o, &rep);
+    obtain_map(t.file("t.pcd"), c.mapping, o, &rep);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("mapping.iterations"), std::string::npos) << e.what();
   }
   o.no_rebuild = false;
-  obtain_map(t.file("t.pcd"), c, o, &rep);
+  obtain_map(t.file("t.pcd"), c.mapping, o, &rep);
   EXPECT_TRUE(rep.built);
-  obtain_map(t.file("t.pcd"), c, o, &rep);
+  obtain_map(t.file("t.pcd"), c.mapping, o, &rep);
   EXPECT_FALSE(rep.built);
 }
 

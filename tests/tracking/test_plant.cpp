@@ -43,7 +43,7 @@ TEST_P(BulletPhysics, FreeRollingDownASlopeAcceleratesAtGSinTheta) {
   const double tilt = 0.2;
   const config::Config c = bullet_config(GetParam());
   const Ground ground(plane_points(tilt), c.mapping);
-  auto plant = tracking::make_plant(ground, c, area_of(3.0));
+  auto plant = tracking::make_plant(ground, config::tracking_options(c), area_of(3.0));
   plant->reset(1.5, 0.0, kPi, 0.0, 0.0);  // heading -x: downhill
   run(*plant, {}, 0.3);                   // the suspension settles
   const double v0 = plant->measure().v;
@@ -56,7 +56,7 @@ TEST_P(BulletPhysics, FreeRollingDownASlopeAcceleratesAtGSinTheta) {
 TEST_P(BulletPhysics, BrakedOnASlopeItHolds) {
   const config::Config c = bullet_config(GetParam());
   const Ground ground(plane_points(0.3), c.mapping);  // tan 0.3 = 0.31 < mu 1
-  auto plant = tracking::make_plant(ground, c, area_of(3.0));
+  auto plant = tracking::make_plant(ground, config::tracking_options(c), area_of(3.0));
   plant->reset(0.0, 0.0, kPi, 0.0, 0.0);
   MotorCommand brake;
   brake.brake = true;
@@ -72,7 +72,7 @@ TEST_P(BulletPhysics, OnASideSlopeItStaysBelowTheFrictionAngleAndSlidesAbove) {
     config::Config c = bullet_config(GetParam(), 7.0);
     c.tracking.friction_mu = 0.5;
     const Ground ground(plane_points(std::atan(tan_theta), 14.0), c.mapping);
-    auto plant = tracking::make_plant(ground, c, area_of(7.0));
+    auto plant = tracking::make_plant(ground, config::tracking_options(c), area_of(7.0));
     plant->reset(5.0, 0.0, 0.5 * kPi, 0.0, 0.0);  // heading +y: the slope falls to its right
     run(*plant, {}, 0.5);
     const auto p0 = plant->measure();
@@ -91,7 +91,7 @@ TEST_P(BulletPhysics, OnASideSlopeItStaysBelowTheFrictionAngleAndSlidesAbove) {
 TEST_P(BulletPhysics, ASlowCircleOnFlatGroundTurnsAtTheKinematicYawRate) {
   const config::Config c = bullet_config(GetParam());
   const Ground ground(plane_points(0.0), c.mapping);
-  auto plant = tracking::make_plant(ground, c, area_of(3.0));
+  auto plant = tracking::make_plant(ground, config::tracking_options(c), area_of(3.0));
   const double steer = 0.3, v_set = 0.2;
   plant->reset(0.0, -1.0, 0.0, v_set, steer);
   auto drive_for = [&](double seconds, double* expected_turn) {
@@ -127,9 +127,9 @@ TEST(BulletTracking, OnAPlaneTheBulletAndKinematicPlantsAgreeWithinMillimetres) 
   config::Config c = bullet_config(200.0);
   const Ground ground(plane_points(0.0), c.mapping);
   const auto ref = s_curve(c);
-  const auto bullet = tracking::track(ref, ground, c, 1, true);
+  const auto bullet = tracking::track(ref, ground, config::tracking_options(c), 1, true);
   c.tracking.plant = config::PlantKind::kKinematic;
-  const auto kinematic = tracking::track(ref, ground, c, 1, true);
+  const auto kinematic = tracking::track(ref, ground, config::tracking_options(c), 1, true);
   ASSERT_EQ(bullet.status, PlanStatus::kOk) << bullet.message;
   ASSERT_EQ(kinematic.status, PlanStatus::kOk) << kinematic.message;
   ASSERT_EQ(bullet.log.size(), kinematic.log.size());
@@ -150,9 +150,9 @@ TEST(BulletTracking, ErrorsAt200And500HzAgreeWithinFivePercentOnHills) {
   so.density = 900.0;
   const Ground ground(terrain::generate_scene(so).points, c.mapping);
   const auto ref = s_curve(c);
-  const auto at200 = tracking::track(ref, ground, c, 1);
+  const auto at200 = tracking::track(ref, ground, config::tracking_options(c), 1);
   c.tracking.physics_hz = 500.0;
-  const auto at500 = tracking::track(ref, ground, c, 1);
+  const auto at500 = tracking::track(ref, ground, config::tracking_options(c), 1);
   ASSERT_EQ(at200.status, PlanStatus::kOk) << at200.message;
   ASSERT_EQ(at500.status, PlanStatus::kOk) << at500.message;
   EXPECT_NEAR(at200.error_mean_m, at500.error_mean_m, 0.05 * at500.error_mean_m)
@@ -163,8 +163,8 @@ TEST(BulletTracking, TheSameRunGivesTheSameNumbers) {
   const config::Config c = bullet_config(200.0);
   const Ground ground(plane_points(0.1), c.mapping);
   const auto ref = s_curve(c);
-  const auto a = tracking::track(ref, ground, c, 3, true),
-             b = tracking::track(ref, ground, c, 3, true);
+  const auto a = tracking::track(ref, ground, config::tracking_options(c), 3, true),
+             b = tracking::track(ref, ground, config::tracking_options(c), 3, true);
   ASSERT_EQ(a.log.size(), b.log.size());
   for (std::size_t i = 0; i < a.log.size(); ++i) {
     ASSERT_EQ(a.log[i].x, b.log[i].x) << i;

@@ -30,7 +30,7 @@ TEST(Simulator, CoastingDownASlopeAcceleratesAtGSinPitchUntilTheSpeedLimit) {
   const double tilt = 0.2;
   config::Config c = flat_config();
   const Ground ground(plane_points(tilt), c.mapping);
-  tracking::Simulator sim(ground.fitter(), c);
+  tracking::Simulator sim(ground.fitter(), config::tracking_options(c));
   // Heading -x is downhill on this plane; the contact reports the nose-down pitch.
   const tracking::Contact contact = sim.contact(0.5, 0.0, kPi);
   EXPECT_NEAR(contact.sin_vphi_x, -std::sin(tilt), 2e-3);
@@ -59,7 +59,7 @@ TEST(Simulator, CoastingDownASlopeAcceleratesAtGSinPitchUntilTheSpeedLimit) {
 TEST(Simulator, SteeringFollowsItsLagAndRateLimit) {
   config::Config c = flat_config();
   const Ground ground(plane_points(0.0), c.mapping);
-  tracking::Simulator sim(ground.fitter(), c);
+  tracking::Simulator sim(ground.fitter(), config::tracking_options(c));
   tracking::VehicleState s;
   s.v = 0.3;
   sim.step(s, {0.0, 0.5}, 0.01);
@@ -79,7 +79,7 @@ TEST(Tracking, FeasibleTrajectoryOnFlatGroundIsTrackedWithinACentimetre) {
   const auto poses = test::s_curve_poses();
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
-  const auto r = tracking::track(ref, ground, c, 1, true);
+  const auto r = tracking::track(ref, ground, config::tracking_options(c), 1, true);
   EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
   EXPECT_LT(r.error_mean_m, 0.01);
   EXPECT_LT(r.error_max_m, 0.03);
@@ -96,9 +96,9 @@ TEST(Tracking, TheAuthorsProtocolStartsHalfAWheelbaseBackAndMeasuresAgainstTheRe
   const auto poses = test::s_curve_poses();
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
-  const auto ours = tracking::track(ref, ground, c, 1, true);
+  const auto ours = tracking::track(ref, ground, config::tracking_options(c), 1, true);
   c.tracking.protocol = config::TrackingProtocol::kAuthors;
-  const auto authors = tracking::track(ref, ground, c, 1, true);
+  const auto authors = tracking::track(ref, ground, config::tracking_options(c), 1, true);
   ASSERT_EQ(authors.status, PlanStatus::kOk) << authors.message;
   // The robot starts 0.13 m behind the reference's start, which is 0.02 s further on.
   const auto a0 = ref.at(0.02);
@@ -119,7 +119,7 @@ TEST(Tracking, ReversingIsTrackedAsWellAsDrivingForward) {
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
   EXPECT_LT(ref.at(4.0).v, -0.3);
-  const auto r = tracking::track(ref, ground, c, 1, true);
+  const auto r = tracking::track(ref, ground, config::tracking_options(c), 1, true);
   EXPECT_EQ(r.status, PlanStatus::kOk) << r.message;
   EXPECT_LT(r.error_mean_m, 0.01);
   EXPECT_LT(r.error_max_m, 0.03);
@@ -138,7 +138,7 @@ TEST(Tracking, TooFastReferenceDivergesAndCountsAtTheBound) {
       1.0, 6.0, [](double) { return 0.0; }, -2.8, 0.0);  // twice v_max
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
-  const auto r = tracking::track(ref, ground, c, 1);
+  const auto r = tracking::track(ref, ground, config::tracking_options(c), 1);
   EXPECT_EQ(r.status, PlanStatus::kTrackingDiverged);
   EXPECT_NE(r.message.find("exceeds tracking.divergence_m"), std::string::npos) << r.message;
   EXPECT_DOUBLE_EQ(r.error_max_m, 0.3);
@@ -154,8 +154,9 @@ TEST(Tracking, SameSeedSameNumbersDifferentSeedDifferentNoise) {
   const auto poses = drive(0.4, 5.0, [](double t) { return 0.8 * std::cos(t); });
   const tracking::Reference ref(kinematics_from_poses(poses), c.vehicle.wheelbase_m,
                                 c.vehicle.max_steer_rad);
-  const auto a = tracking::track(ref, ground, c, 7), b = tracking::track(ref, ground, c, 7),
-             d = tracking::track(ref, ground, c, 8);
+  const auto a = tracking::track(ref, ground, config::tracking_options(c), 7),
+             b = tracking::track(ref, ground, config::tracking_options(c), 7),
+             d = tracking::track(ref, ground, config::tracking_options(c), 8);
   EXPECT_EQ(a.error_mean_m, b.error_mean_m);
   EXPECT_EQ(a.error_max_m, b.error_max_m);
   EXPECT_EQ(a.final_position_error_m, b.final_position_error_m);

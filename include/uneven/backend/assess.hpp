@@ -53,9 +53,9 @@ std::vector<DenseSample> dense_samples(const Trajectory& trajectory, const mappi
 
 /// Metrics and limit violations over the samples; their dense samples into `dense` when given.
 Assessment assess(const std::vector<KinematicSample>& samples, const mapping::TerrainMap& map,
-                  const config::Config& config, std::vector<DenseSample>* dense = nullptr);
+                  const config::BackEndOptions& config, std::vector<DenseSample>* dense = nullptr);
 /// Resamples every `dt` seconds (and at the end).
 Assessment assess(const Trajectory& trajectory, const mapping::TerrainMap& map,
-                  const config::Config& config, double dt = kDenseStep_s);
+                  const config::BackEndOptions& config, double dt = kDenseStep_s);
 
 }  // namespace uneven::backend

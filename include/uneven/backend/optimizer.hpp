@@ -55,7 +55,7 @@ constexpr double kTimeLimitLength_m = 20.0;
 
 /// Optimises from the initial guess with backend.driver. Never throws for algorithm outcomes.
 BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
-                       const config::Config& config);
+                       const config::BackEndOptions& config);
 
 /// Optimises a path with cusps: one guess per direction of travel (frontend::
 /// make_initial_guesses), each solved in order within one backend.time_limit_s, and joined into
@@ -63,10 +63,10 @@ BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map
 /// status is the worst segment's (error, timeout, infeasible, not converged, ok, in that order);
 /// the assessment, costs and counts are the joined trajectory's. One guess = optimize(guess).
 BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
-                       const config::Config& config);
+                       const config::BackEndOptions& config);
 /// The same within `time_limit_s` of CPU time instead of backend.time_limit_s (the pipeline
 /// scales the limit with the path's length).
 BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
-                       const config::Config& config, double time_limit_s);
+                       const config::BackEndOptions& config, double time_limit_s);
 
 }  // namespace uneven::backend

@@ -2,7 +2,9 @@
 /// The resolved configuration of every stage: one struct per section of configs/default.yaml.
 ///
 /// The member defaults here are the documented defaults; configs/default.yaml states the same
-/// values with comments (a test keeps the two equal). Stages take their section by const reference.
+/// values with comments (a test keeps the two equal). Each stage takes its own options (the
+/// sections it reads, below), built from a Config by one function each; the mapping takes its
+/// section (and the limits) directly.
 /// Units are SI and radians throughout.
 #include <array>
 #include <cstdint>
@@ -222,6 +224,29 @@ struct Config {
 /// How far outside the map area a cloud point can still change a cell [m]: the ellipsoid's
 /// largest semi-axis plus the forward offset and one cell (the auto crop box's margin).
 double plane_fit_reach(const MappingConfig& m);
+
+/// What the front end reads: the vehicle's turning circle and its own section.
+struct FrontEndOptions {
+  VehicleConfig vehicle;
+  FrontendConfig frontend;
+};
+/// What the back end (optimiser and dense assessment) reads.
+struct BackEndOptions {
+  VehicleConfig vehicle;
+  LimitsConfig limits;
+  BackendConfig backend;
+};
+/// What tracking reads: the robot, the limits it reports against, the contact plane fit's
+/// mapping parameters and its own section.
+struct TrackingOptions {
+  VehicleConfig vehicle;
+  LimitsConfig limits;
+  MappingConfig mapping;
+  TrackingConfig tracking;
+};
+FrontEndOptions front_end_options(const Config& c);
+BackEndOptions back_end_options(const Config& c);
+TrackingOptions tracking_options(const Config& c);
 
 /// Number of yaw cells of the layout in force.
 int yaw_cell_count(const MappingConfig& m);

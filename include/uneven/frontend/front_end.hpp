@@ -98,7 +98,7 @@ FrontEndResult check_endpoints(const PoseChecker& checker, const Pose2& start, c
 long long first_invalid_pose(const PoseChecker& checker, const Path& path, double step_m);
 
 /// The front end named by config.frontend.planner, planning on `map` (kept by reference).
-std::unique_ptr<FrontEnd> make_front_end(const config::Config& config,
+std::unique_ptr<FrontEnd> make_front_end(const config::FrontEndOptions& config,
                                          const mapping::TerrainMap& map);
 
 }  // namespace uneven::frontend

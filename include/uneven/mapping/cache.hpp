@@ -116,7 +116,7 @@ struct ObtainedMap {
 /// written) as below, a larger one is returned as a tiled source whose tiles go to the folder
 /// `<cache folder>/<identity>-<tile_cells>x<tile_yaws>.tiles` (or options.cache_path). `rebuild`
 /// removes that folder first; `no_rebuild` requires it to hold tiles.
-ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config& c,
+ObtainedMap obtain_terrain(const std::string& terrain_path, const config::MappingConfig& mapping,
                            const ObtainOptions& options, ObtainReport* report = nullptr,
                            std::vector<Point3>* points = nullptr);
 
@@ -124,7 +124,7 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Config
 /// corrupt cache is rebuilt with a warning naming what differs; with `no_rebuild` it throws
 /// InputError instead. `points`, when given, receives the preprocessed cloud in the local frame
 /// (the simulator's ground truth). A map beyond mapping.memory_mb is an InputError here.
-PoseMap obtain_map(const std::string& terrain_path, const config::Config& c,
+PoseMap obtain_map(const std::string& terrain_path, const config::MappingConfig& mapping,
                    const ObtainOptions& options, ObtainReport* report = nullptr,
                    std::vector<Point3>* points = nullptr);
 

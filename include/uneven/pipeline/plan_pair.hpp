@@ -17,10 +17,11 @@ struct PairPlan {
   double plan_ms = 0.0;  ///< front end + initial guess + back end (CONTRACT.md section 8)
 };
 
-/// Plans `pair` with the front end `fe` (made for `map` and `config`). `seed` picks the front
-/// end's RNG stream. Never throws for planning outcomes.
+/// Plans `pair` with the front end `fe` (made for `map`), the initial guesses and the back end
+/// of `back_end`. `seed` picks the front end's RNG stream. Never throws for planning outcomes.
 PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
-                   const config::Config& config, const PosePair& pair, std::uint64_t seed);
+                   const config::BackEndOptions& back_end, const PosePair& pair,
+                   std::uint64_t seed);
 
 /// The per-pair seed of a run: mixes the configured seed and the pair id.
 std::uint64_t pair_seed(const config::Config& config, int pair_id);

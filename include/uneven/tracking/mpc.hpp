@@ -32,7 +32,7 @@ struct MpcStats {
 
 class MpcController {
  public:
-  explicit MpcController(const config::Config& config);
+  explicit MpcController(const config::TrackingOptions& config);
   ~MpcController();
   MpcController(const MpcController&) = delete;
   MpcController& operator=(const MpcController&) = delete;

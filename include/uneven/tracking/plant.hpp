@@ -51,7 +51,7 @@ class Plant {
 /// The plant `config.tracking.plant` names, on `ground` (which must outlive it); `area` bounds
 /// where the run can go (the bullet plant's terrain). Throws InputError when the bullet plant's
 /// heightfield would be too large (more than 4e7 nodes).
-std::unique_ptr<Plant> make_plant(const Ground& ground, const config::Config& config,
+std::unique_ptr<Plant> make_plant(const Ground& ground, const config::TrackingOptions& config,
                                   const PlantArea& area);
 
 }  // namespace uneven::tracking

@@ -61,7 +61,7 @@ class Simulator {
  public:
   /// Reads `vehicle` and `limits` (the robot's own limits) and `tracking.sim_substeps`.
   /// Keeps a reference to `ground`, which must outlive the simulator.
-  Simulator(const mapping::PlaneFitter& ground, const config::Config& config);
+  Simulator(const mapping::PlaneFitter& ground, const config::TrackingOptions& config);
 
   /// The plane fit at the pose and its attitude factors. The last pose's contact is kept: the
   /// drive reads it before a step and the step's first substep needs it again.

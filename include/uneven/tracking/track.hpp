@@ -46,7 +46,8 @@ struct TrackingResult {
 /// `seed` selects the noise stream. A run that uses more than `max_cpu_s` of the thread's CPU
 /// time stops as kTimeout (a safety net). Never throws for tracking outcomes; throws InputError
 /// when the plant cannot be built (a heightfield beyond its size limit).
-TrackingResult track(const Reference& reference, const Ground& ground, const config::Config& config,
-                     std::uint64_t seed, bool keep_log = false, double max_cpu_s = 1e9);
+TrackingResult track(const Reference& reference, const Ground& ground,
+                     const config::TrackingOptions& config, std::uint64_t seed,
+                     bool keep_log = false, double max_cpu_s = 1e9);
 
 }  // namespace uneven::tracking
