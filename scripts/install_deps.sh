@@ -9,7 +9,7 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev libtbb-dev libxxhash-dev libnanoflann-dev
   libgtest-dev libgmock-dev libbullet-dev
   python3 python3-matplotlib ompl-demos parallel
-  clang libclang-rt-14-dev clang-format
+  clang libclang-rt-14-dev clang-format clang-tidy
 )
 
 missing=()

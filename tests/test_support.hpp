@@ -16,8 +16,10 @@
 #include "uneven/core/status.hpp"
 
 namespace uneven {
-/// Readable statuses in test failure messages.
-inline void PrintTo(PlanStatus s, std::ostream* os) { *os << status_name(s); }
+/// Readable statuses in test failure messages (GoogleTest looks up this name).
+inline void PrintTo(PlanStatus s, std::ostream* os) {  // NOLINT(readability-identifier-naming)
+  *os << status_name(s);
+}
 }  // namespace uneven
 
 namespace uneven::test {

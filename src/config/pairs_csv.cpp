@@ -18,7 +18,7 @@ std::vector<PosePair> parse_pairs_csv(const std::string& text, const std::string
   std::map<std::string, size_t> col;
   const auto header = split(trim(lines[li]), ',');
   for (size_t i = 0; i < header.size(); ++i) col[trim(header[i])] = i;
-  static const char* kRequired[] = {"sx", "sy", "syaw", "gx", "gy", "gyaw"};
+  static const char* const kRequired[] = {"sx", "sy", "syaw", "gx", "gy", "gyaw"};
   for (const char* c : kRequired)
     if (!col.count(c))
       throw InputError(name + ":" + std::to_string(li + 1) + ": missing column '" + c +

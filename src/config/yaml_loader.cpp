@@ -287,7 +287,7 @@ Param make_enum(std::string key, Access access, std::vector<std::pair<std::strin
   [](Config & c) -> auto& { return c.path; }
 
 const std::vector<Param>& schema() {
-  static const std::vector<Param> params = {
+  static const std::vector<Param> kParams = {
       make_double("vehicle.wheelbase_m", UNEVEN_FIELD(vehicle.wheelbase_m), positive()),
       make_double("vehicle.max_steer_rad", UNEVEN_FIELD(vehicle.max_steer_rad),
                   ValueRange{0.0, kPi / 2, true, true, "a value in (0, pi/2)"}),
@@ -481,7 +481,7 @@ const std::vector<Param>& schema() {
                at_least(0, "an integer >= 0 (0 = all cores)")),
       make_double("bench.pair_timeout_s", UNEVEN_FIELD(bench.pair_timeout_s), positive()),
   };
-  return params;
+  return kParams;
 }
 
 #undef UNEVEN_FIELD

@@ -103,7 +103,9 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     const auto [qx, qy] = cell_of(q);
     const int max_ring = std::max({qx - lo_x_, hi_x_ - qx, qy - lo_y_, hi_y_ - qy, 0});
     std::priority_queue<Hit> best;  // max-heap of the k best so far
-    const auto [px, py] = xy_(q);
+    // Plain locals, not a structured binding: a lambda may not capture one (C++17).
+    const auto q_xy = xy_(q);
+    const double px = q_xy.first, py = q_xy.second;
     auto consider = [&](int cx, int cy) {
       const auto it = cells_.find(key(cx, cy));
       if (it == cells_.end()) return;

@@ -109,12 +109,12 @@ constexpr std::array<std::pair<const char*, const char*>, 3> kPairedMetrics{
 }  // namespace
 
 const std::vector<std::string>& paired_metric_names() {
-  static const std::vector<std::string> names = [] {
+  static const std::vector<std::string> kNames = [] {
     std::vector<std::string> v;
     for (const auto& m : kPairedMetrics) v.push_back(m.first);
     return v;
   }();
-  return names;
+  return kNames;
 }
 
 CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants, double settle_s,

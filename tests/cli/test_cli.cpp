@@ -11,7 +11,7 @@ namespace {
 using test::run_uneven;
 using test::TempDir;
 
-const char* kSmallMap = "--set 'mapping.bounds=[-1, 1, -1, 1]' --set mapping.yaw_cells=8";
+const char* const kSmallMap = "--set 'mapping.bounds=[-1, 1, -1, 1]' --set mapping.yaw_cells=8";
 
 TEST(Cli, VersionAndHelp) {
   auto r = run_uneven("--version");

@@ -43,7 +43,7 @@ std::vector<Row> read_rows(const std::string& path) {
 double num(const Row& r, const std::string& key) { return std::stod(r.at(key)); }
 
 constexpr double kShiftX = 512345.6, kShiftY = 4123456.4, kShiftZ = 87.0;
-const char* kShift = "512345.6,4123456.4,87";
+const char* const kShift = "512345.6,4123456.4,87";
 
 /// A scenario on `terrain` with the test's mapping settings and the given pairs section.
 std::string scenario(const std::string& terrain, const std::string& pairs) {
