@@ -56,6 +56,200 @@ std::string mapping_signature(const config::Config& c) {
   return s;
 }
 
+/// The files that identify a run, with the text this run writes into them.
+using FolderFiles = std::vector<std::pair<std::string, std::string>>;
+
+/// A resumed folder: checks that its identifying files are this run's, drops a row cut by a kill
+/// and returns the (variant, pair id) rows already written.
+std::set<std::pair<std::string, int>> rows_done(const std::string& dir, const FolderFiles& files) {
+  for (const auto& [file, text] : files) {
+    const std::string have =
+        fs::exists(dir + "/" + file) ? read_file(dir + "/" + file) : std::string();
+    if (have != text)
+      throw InputError("--resume: " + dir + "/" + file + " differs from this run's (" +
+                       first_difference(have, text) +
+                       "); resume only with the same scenario, configuration and --set");
+  }
+  const std::string runs_path = dir + "/runs.csv";
+  bool partial = false;
+  const CsvTable runs = read_csv(runs_path, &partial);
+  if (partial) {
+    // A row cut by a kill: drop it so the pair runs again.
+    const std::string text = read_file(runs_path);
+    fs::resize_file(runs_path, text.find_last_of('\n') + 1);
+    log::warn(runs_path +
+              ": dropped an incomplete last row (the previous run was killed while writing it)");
+  }
+  if (!runs.rows.empty() && runs.header != metrics::record_columns())
+    throw InputError("--resume: " + runs_path + " has other columns than this version writes");
+  std::set<std::pair<std::string, int>> done;
+  const int cv = runs.column("variant"), cp = runs.column("pair_id");
+  for (const auto& r : runs.rows)
+    done.insert({r[static_cast<std::size_t>(cv)],
+                 static_cast<int>(parse_int(r[static_cast<std::size_t>(cp)]).value_or(-1))});
+  return done;
+}
+
+/// A fresh folder: refuses one that holds a run, creates it and writes the identifying files.
+void start_folder(const std::string& dir, const FolderFiles& files) {
+  const std::string runs_path = dir + "/runs.csv";
+  if (fs::exists(runs_path) && fs::file_size(runs_path) > 0)
+    throw InputError(
+        dir +
+        " already holds a run (runs.csv); add --resume to continue it or choose another --out");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw RunError(dir + ": cannot create the results folder: " + ec.message());
+  for (const auto& [file, text] : files) write_text_file(dir + "/" + file, text);
+}
+
+/// runs.csv opened for appending (header first when empty): each row is written and flushed
+/// whole under a lock, so a kill leaves every finished row readable. The first failure is kept
+/// and reported by close().
+class RowSink {
+ public:
+  explicit RowSink(std::string path) : path_(std::move(path)) {
+    file_ = std::fopen(path_.c_str(), "ab");
+    if (!file_) throw RunError(path_ + ": cannot open for writing");
+    if (std::ftell(file_) == 0) {
+      std::string header;
+      for (const auto& c : metrics::record_columns()) header += (header.empty() ? "" : ",") + c;
+      write_line(header + "\n");
+    }
+  }
+  RowSink(const RowSink&) = delete;
+  RowSink& operator=(const RowSink&) = delete;
+  ~RowSink() {
+    if (file_) std::fclose(file_);
+  }
+
+  /// Appends one row; false (and a stop request) when the write failed.
+  bool write(const PairRecord& r) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!write_line(metrics::to_csv_row(r))) {
+      fail(path_ + ": write failed (disk full?)");
+      return false;
+    }
+    ++written_;
+    return true;
+  }
+  /// Records a failure beside the rows (a trajectory file that could not be written).
+  void fail(const std::string& why) {
+    if (error_.empty()) error_ = why;
+    request_stop();
+  }
+  std::size_t written() const { return written_; }
+  /// Closes the file; throws RunError naming the first failure and the rows that are safe.
+  void close() {
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (!error_.empty() || !closed)
+      throw RunError((error_.empty() ? path_ + ": close failed (disk full?)" : error_) + "; " +
+                     std::to_string(written_) + " rows of this session are in " + path_);
+  }
+
+ private:
+  bool write_line(const std::string& line) {
+    return std::fputs(line.c_str(), file_) >= 0 && std::fflush(file_) == 0;
+  }
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  std::mutex mutex_;
+  std::string error_;
+  std::size_t written_ = 0;
+};
+
+void print_tile_stats(const mapping::TerrainMap& map) {
+  const mapping::TileStore* tiles = map.tiles();
+  if (!tiles) return;
+  const mapping::TileStats st = tiles->stats();
+  std::printf(
+      "tiles        %lld cells fitted in %lld new tiles, %lld tiles read back, %lld "
+      "left memory; peak %.0f MB resident (mapping.memory_mb %g)\n",
+      static_cast<long long>(st.cells_computed), static_cast<long long>(st.tiles_created),
+      static_cast<long long>(st.tiles_loaded), static_cast<long long>(st.tiles_evicted),
+      static_cast<double>(st.peak_resident_bytes) / 1048576.0,
+      tiles->options().memory_bytes / 1048576.0);
+}
+
+/// scripts/plot_run.py on a finished folder (UNEVEN_PYTHON, UNEVEN_SCRIPTS_DIR override where).
+void run_plot_script(const std::string& dir) {
+  const char* py = std::getenv("UNEVEN_PYTHON");
+  const char* scripts = std::getenv("UNEVEN_SCRIPTS_DIR");
+  // The source tree's scripts, or the installed ones once the checkout is gone.
+  std::string scripts_dir = scripts ? scripts : UNEVEN_SCRIPTS_DIR;
+  if (!scripts && !fs::exists(scripts_dir + "/plot_run.py") && !installed_data_dir().empty())
+    scripts_dir = installed_data_dir() + "/scripts";
+  // An argument vector, no shell: the folder name may hold quotes, ';' or '$( )'.
+  const std::vector<std::string> argv = {py ? py : "/usr/bin/python3", scripts_dir + "/plot_run.py",
+                                         dir};
+  const int rc = run_program(argv);
+  if (rc != 0)
+    throw RunError("--plots: " + argv[0] + " " + argv[1] + " on " + dir + " exited with " +
+                   std::to_string(rc) + "; the results in " + dir +
+                   " are complete, the figures are not");
+}
+
+/// One row: the pair through the pipeline with the variant's configuration (the thread's front
+/// end made on first use). An exception becomes an `error` row, so the batch carries on.
+pipeline::PairOutcome evaluate_task(const config::Variant& v, const pipeline::World& world,
+                                    std::unique_ptr<frontend::FrontEnd>& front_end,
+                                    const PosePair& pair, bool keep_outputs) {
+  try {
+    if (!front_end) front_end = world.make_front_end(v.config);
+    pipeline::PairOptions po;
+    po.variant = v.name;
+    po.deadline_s = v.config.bench.pair_timeout_s;
+    po.keep_outputs = keep_outputs;
+    return pipeline::evaluate_pair(world, v.config, *front_end, pair, po);
+  } catch (const std::exception& e) {
+    pipeline::PairOutcome outcome;
+    outcome.record.variant = v.name;
+    outcome.record.pair = pair;
+    outcome.record.status = PlanStatus::kError;
+    outcome.record.message = std::string("unexpected error: ") + e.what();
+    return outcome;
+  }
+}
+
+/// trajectories/ and tracking/ files of one row (--save-trajectories), cloud frame.
+void save_outputs(const std::string& dir, std::size_t variant, const pipeline::PairOutcome& out,
+                  const TerrainFrame& frame) {
+  const std::string name = trajectory_name(variant, out.record.pair.id);
+  write_text_file(dir + "/trajectories/" + name, metrics::trajectory_csv(out.dense, frame));
+  if (!out.tracking.log.empty())
+    write_text_file(dir + "/tracking/" + name, metrics::tracking_csv(out.tracking, frame));
+}
+
+/// The worlds of a run: one per distinct mapping configuration, built on first request (the
+/// base configuration's first: pairs are drawn on it, CONTRACT.md section 6).
+class Worlds {
+ public:
+  Worlds(std::string terrain, int jobs) : terrain_(std::move(terrain)), jobs_(jobs) {}
+  const MapBundle& for_config(const config::Config& c) {
+    const std::string sig = mapping_signature(c);
+    for (const auto& m : maps_)
+      if (m->signature == sig) return *m;
+    auto m = std::make_unique<MapBundle>();
+    m->signature = sig;
+    pipeline::WorldOptions wo;
+    wo.jobs = jobs_;
+    m->world = std::make_unique<pipeline::World>(terrain_, c, wo);
+    const mapping::ObtainReport& rep = m->world->report();
+    log::info("map          " + std::string(rep.built ? "built" : "loaded") + " " + rep.cache_path);
+    for (const auto& line : m->world->describe()) log::debug(line);
+    for (const auto& w : m->world->warnings()) log::warn(w);
+    maps_.push_back(std::move(m));
+    return *maps_.back();
+  }
+  const std::vector<std::unique_ptr<MapBundle>>& all() const { return maps_; }
+
+ private:
+  std::string terrain_;
+  int jobs_;
+  std::vector<std::unique_ptr<MapBundle>> maps_;
+};
+
 }  // namespace
 
 void parse_shard(const std::string& text, int& k, int& n) {
@@ -85,26 +279,10 @@ int run_bench(const BenchOptions& o) {
 
   // Maps: one per distinct mapping configuration, the base configuration's first (pairs are
   // drawn on it, CONTRACT.md section 6).
-  std::vector<std::unique_ptr<MapBundle>> maps;
-  auto map_for = [&](const config::Config& c) -> const MapBundle& {
-    const std::string sig = mapping_signature(c);
-    for (const auto& m : maps)
-      if (m->signature == sig) return *m;
-    auto m = std::make_unique<MapBundle>();
-    m->signature = sig;
-    pipeline::WorldOptions wo;
-    wo.jobs = jobs;
-    m->world = std::make_unique<pipeline::World>(sc.terrain, c, wo);
-    const mapping::ObtainReport& rep = m->world->report();
-    log::info("map          " + std::string(rep.built ? "built" : "loaded") + " " + rep.cache_path);
-    for (const auto& line : m->world->describe()) log::debug(line);
-    for (const auto& w : m->world->warnings()) log::warn(w);
-    maps.push_back(std::move(m));
-    return *maps.back();
-  };
-  const MapBundle& base = map_for(sc.config);
+  Worlds maps(sc.terrain, jobs);
+  const MapBundle& base = maps.for_config(sc.config);
   std::vector<const MapBundle*> variant_maps;
-  for (const auto& v : sc.variants) variant_maps.push_back(&map_for(v.config));
+  for (const auto& v : sc.variants) variant_maps.push_back(&maps.for_config(v.config));
 
   const std::vector<PosePair> pairs = pipeline::scenario_pairs(sc, *base.world);
 
@@ -113,49 +291,17 @@ int run_bench(const BenchOptions& o) {
   const std::string variants_text = variants_yaml(sc.variants);
   const std::string pairs_csv_text = pairs_text(pairs);
   const std::string runs_path = dir + "/runs.csv";
-  std::set<std::pair<std::string, int>> done;
   const bool resume = o.resume && fs::exists(dir + "/config.yaml");
   if (o.resume && !resume)  // a requeued job's first start: nothing to resume yet
     log::info("--resume: " + dir + " holds no run yet; starting it");
-  if (resume) {
-    for (const auto& [file, text] :
-         {std::pair<std::string, std::string>{"config.yaml", config_text},
-          {"variants.yaml", variants_text},
-          {"pairs.csv", pairs_csv_text}}) {
-      const std::string have =
-          fs::exists(dir + "/" + file) ? read_file(dir + "/" + file) : std::string();
-      if (have != text)
-        throw InputError("--resume: " + dir + "/" + file + " differs from this run's (" +
-                         first_difference(have, text) +
-                         "); resume only with the same scenario, configuration and --set");
-    }
-    bool partial = false;
-    const CsvTable runs = read_csv(runs_path, &partial);
-    if (partial) {
-      // A row cut by a kill: drop it so the pair runs again.
-      const std::string text = read_file(runs_path);
-      fs::resize_file(runs_path, text.find_last_of('\n') + 1);
-      log::warn(runs_path +
-                ": dropped an incomplete last row (the previous run was killed while writing it)");
-    }
-    if (!runs.rows.empty() && runs.header != metrics::record_columns())
-      throw InputError("--resume: " + runs_path + " has other columns than this version writes");
-    const int cv = runs.column("variant"), cp = runs.column("pair_id");
-    for (const auto& r : runs.rows)
-      done.insert({r[static_cast<std::size_t>(cv)],
-                   static_cast<int>(parse_int(r[static_cast<std::size_t>(cp)]).value_or(-1))});
-  } else {
-    if (fs::exists(runs_path) && fs::file_size(runs_path) > 0)
-      throw InputError(
-          dir +
-          " already holds a run (runs.csv); add --resume to continue it or choose another --out");
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) throw RunError(dir + ": cannot create the results folder: " + ec.message());
-    write_text_file(dir + "/config.yaml", config_text);
-    write_text_file(dir + "/variants.yaml", variants_text);
-    write_text_file(dir + "/pairs.csv", pairs_csv_text);
-  }
+  const FolderFiles identifying = {{"config.yaml", config_text},
+                                   {"variants.yaml", variants_text},
+                                   {"pairs.csv", pairs_csv_text}};
+  std::set<std::pair<std::string, int>> done;
+  if (resume)
+    done = rows_done(dir, identifying);
+  else
+    start_folder(dir, identifying);
   const bool save_trajectories = o.save_trajectories || o.plots;
   if (save_trajectories) {
     fs::create_directories(dir + "/trajectories");
@@ -207,15 +353,7 @@ int run_bench(const BenchOptions& o) {
   std::vector<std::string> names;
   for (const auto& v : sc.variants) names.push_back(v.name);
 
-  std::FILE* runs = std::fopen(runs_path.c_str(), "ab");
-  if (!runs) throw RunError(runs_path + ": cannot open for writing");
-  if (std::ftell(runs) == 0) {
-    std::string header;
-    for (const auto& c : metrics::record_columns()) header += (header.empty() ? "" : ",") + c;
-    header += "\n";
-    std::fputs(header.c_str(), runs);
-    std::fflush(runs);
-  }
+  RowSink sink(runs_path);
   log::info("bench        " + std::to_string(tasks.size()) + " rows to run (" +
             std::to_string(sc.variants.size()) + " variants x " + std::to_string(pairs.size()) +
             " pairs" +
@@ -227,9 +365,6 @@ int run_bench(const BenchOptions& o) {
 
   std::atomic<std::size_t> next{0};
   std::atomic<int> not_ok{0};
-  std::mutex write_mutex;
-  std::string write_error;
-  std::size_t written = 0;
   Progress progress("bench", static_cast<std::int64_t>(tasks.size()));
   auto worker = [&]() {
     std::map<std::size_t, std::unique_ptr<frontend::FrontEnd>> front_ends;
@@ -240,47 +375,19 @@ int run_bench(const BenchOptions& o) {
       const Task& t = tasks[i];
       const config::Variant& v = sc.variants[t.variant];
       const MapBundle& m = *variant_maps[t.variant];
-      pipeline::PairOutcome outcome;
-      PairRecord& rec = outcome.record;
-      try {
-        auto& fe = front_ends[t.variant];
-        if (!fe) fe = m.world->make_front_end(v.config);
-        pipeline::PairOptions po;
-        po.variant = v.name;
-        po.deadline_s = v.config.bench.pair_timeout_s;
-        po.keep_outputs = save_trajectories;
-        outcome = pipeline::evaluate_pair(*m.world, v.config, *fe, *t.pair, po);
-      } catch (const std::exception& e) {
-        outcome = pipeline::PairOutcome{};
-        rec.variant = v.name;
-        rec.pair = *t.pair;
-        rec.status = PlanStatus::kError;
-        rec.message = std::string("unexpected error: ") + e.what();
-      }
+      auto& fe = front_ends[t.variant];
+      const pipeline::PairOutcome outcome =
+          evaluate_task(v, *m.world, fe, *t.pair, save_trajectories);
+      const PairRecord& rec = outcome.record;
       if (save_trajectories && outcome.trajectory) {
         try {
-          write_text_file(dir + "/trajectories/" + trajectory_name(t.variant, t.pair->id),
-                          metrics::trajectory_csv(outcome.dense, m.world->frame()));
-          if (!outcome.tracking.log.empty())
-            write_text_file(dir + "/tracking/" + trajectory_name(t.variant, t.pair->id),
-                            metrics::tracking_csv(outcome.tracking, m.world->frame()));
+          save_outputs(dir, t.variant, outcome, m.world->frame());
         } catch (const std::exception& e) {
-          std::lock_guard<std::mutex> lock(write_mutex);
-          if (write_error.empty()) write_error = e.what();
-          request_stop();
+          sink.fail(e.what());
         }
       }
       if (rec.status != PlanStatus::kOk) ++not_ok;
-      const std::string line = metrics::to_csv_row(rec);
-      {
-        std::lock_guard<std::mutex> lock(write_mutex);
-        if (std::fputs(line.c_str(), runs) < 0 || std::fflush(runs) != 0) {
-          if (write_error.empty()) write_error = runs_path + ": write failed (disk full?)";
-          request_stop();
-          return;
-        }
-        ++written;
-      }
+      if (!sink.write(rec)) return;
       progress.set_note(std::to_string(not_ok.load()) + " not ok");
       progress.advance();
     }
@@ -291,10 +398,8 @@ int run_bench(const BenchOptions& o) {
     threads.emplace_back(worker);
   for (auto& th : threads) th.join();
   progress.finish();
-  const bool closed = std::fclose(runs) == 0;
-  if (!write_error.empty() || !closed)
-    throw RunError((write_error.empty() ? runs_path + ": close failed (disk full?)" : write_error) +
-                   "; " + std::to_string(written) + " rows of this session are in " + runs_path);
+  sink.close();
+  const std::size_t written = sink.written();
   const bool interrupted = stop_requested();
   Provenance prov;
   prov.title = sc.name;
@@ -310,17 +415,7 @@ int run_bench(const BenchOptions& o) {
   write_meta(utc_now(), interrupted);
   std::printf("results      %s: %zu rows written this session, %d not ok\n", dir.c_str(), written,
               not_ok.load());
-  for (const auto& m : maps)
-    if (const mapping::TileStore* tiles = m->world->map().tiles()) {
-      const mapping::TileStats st = tiles->stats();
-      std::printf(
-          "tiles        %lld cells fitted in %lld new tiles, %lld tiles read back, %lld "
-          "left memory; peak %.0f MB resident (mapping.memory_mb %g)\n",
-          static_cast<long long>(st.cells_computed), static_cast<long long>(st.tiles_created),
-          static_cast<long long>(st.tiles_loaded), static_cast<long long>(st.tiles_evicted),
-          static_cast<double>(st.peak_resident_bytes) / 1048576.0,
-          tiles->options().memory_bytes / 1048576.0);
-    }
+  for (const auto& m : maps.all()) print_tile_stats(m->world->map());
   if (interrupted) {
     std::fprintf(
         stderr,
@@ -331,20 +426,7 @@ int run_bench(const BenchOptions& o) {
   }
   if (!o.ompl_log.empty()) write_ompl_log(dir, o.ompl_log);
   if (o.plots) {
-    const char* py = std::getenv("UNEVEN_PYTHON");
-    const char* scripts = std::getenv("UNEVEN_SCRIPTS_DIR");
-    // The source tree's scripts, or the installed ones once the checkout is gone.
-    std::string scripts_dir = scripts ? scripts : UNEVEN_SCRIPTS_DIR;
-    if (!scripts && !fs::exists(scripts_dir + "/plot_run.py") && !installed_data_dir().empty())
-      scripts_dir = installed_data_dir() + "/scripts";
-    // An argument vector, no shell: the folder name may hold quotes, ';' or '$( )'.
-    const std::vector<std::string> argv = {py ? py : "/usr/bin/python3",
-                                           scripts_dir + "/plot_run.py", dir};
-    const int rc = run_program(argv);
-    if (rc != 0)
-      throw RunError("--plots: " + argv[0] + " " + argv[1] + " on " + dir + " exited with " +
-                     std::to_string(rc) + "; the results in " + dir +
-                     " are complete, the figures are not");
+    run_plot_script(dir);
     finish_folder(dir, names, prov);  // report.md with the figure links
   }
   const CsvTable summary = read_csv(dir + "/summary.csv");

@@ -22,6 +22,7 @@
 #include "uneven/config/loader.hpp"
 #include "uneven/core/clock.hpp"
 #include "uneven/core/log.hpp"
+#include "uneven/core/random.hpp"
 #include "uneven/core/text.hpp"
 #include "xy_grid_nn.hpp"
 
@@ -87,13 +88,9 @@ class Seeded : public Base {
   }
 };
 
+/// OMPL's RNG takes a non-zero 32-bit seed.
 std::uint32_t stream_seed(std::uint64_t seed, std::uint64_t salt) {
-  // splitmix64 finaliser: nearby seeds give unrelated streams.
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (salt + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return static_cast<std::uint32_t>(z & 0xffffffffu) | 1u;
+  return static_cast<std::uint32_t>(derive_seed(seed, salt) & 0xffffffffu) | 1u;
 }
 
 }  // namespace
@@ -121,28 +118,29 @@ OmplFrontEnd::OmplFrontEnd(const config::FrontEndOptions& config, const mapping:
 
 const char* OmplFrontEnd::name() const { return name_.c_str(); }
 
-FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::uint64_t seed) const {
-  const auto t0 = std::chrono::steady_clock::now();
-  FrontEndResult result = check_endpoints(checker_, start, goal);
-  if (result.status != PlanStatus::kOk) return result;
-  const auto& fc = config_.frontend;
-  const mapping::GridSpec& g = map_.spec();
+namespace {
 
+/// The pair's curve space: Reeds-Shepp or Dubins curves of `radius_m`, sampled around the pair
+/// (not over a field map of hundreds of metres; on the 10 m scenes the box holds the whole map).
+struct CurveSpace {
   std::shared_ptr<ob::SE2StateSpace> space;
   const CurveSampler* curves = nullptr;
-  const ReedsSheppSpace* reeds_shepp = nullptr;
+  const ReedsSheppSpace* reeds_shepp = nullptr;  ///< set for Reeds-Shepp curves
+};
+CurveSpace make_curve_space(const config::FrontendConfig& fc, const mapping::GridSpec& g,
+                            double radius_m, const Pose2& start, const Pose2& goal,
+                            std::uint64_t seed) {
+  CurveSpace cs;
   if (fc.state_space == config::StateSpaceKind::kReedsShepp) {
-    auto rs = std::make_shared<ReedsSheppSpace>(radius_m_);
-    curves = rs.get();
-    reeds_shepp = rs.get();
-    space = rs;
+    auto rs = std::make_shared<ReedsSheppSpace>(radius_m);
+    cs.curves = rs.get();
+    cs.reeds_shepp = rs.get();
+    cs.space = rs;
   } else {
-    auto dubins = std::make_shared<DubinsSpace>(radius_m_);
-    curves = dubins.get();
-    space = dubins;
+    auto dubins = std::make_shared<DubinsSpace>(radius_m);
+    cs.curves = dubins.get();
+    cs.space = dubins;
   }
-  // Samples around the pair, not over a field map of hundreds of metres (on the 10 m scenes the
-  // box holds the whole map). The budget grows with the distance in the same spirit.
   const double distance = std::hypot(goal.x - start.x, goal.y - start.y);
   const double margin = fc.sampling_margin_m + 0.25 * distance;
   ob::RealVectorBounds bounds(2);
@@ -150,14 +148,118 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   bounds.setHigh(0, std::min(g.x_max(), std::max(start.x, goal.x) + margin));
   bounds.setLow(1, std::max(g.y_min, std::min(start.y, goal.y) - margin));
   bounds.setHigh(1, std::min(g.y_max(), std::max(start.y, goal.y) + margin));
-  space->setBounds(bounds);
-  const long long max_iterations =
-      std::max<long long>(fc.max_iterations, std::llround(fc.iterations_per_m * distance));
+  cs.space->setBounds(bounds);
   const std::uint32_t sampler_seed = stream_seed(seed, 1);
-  EndpointLines lines{start, goal, fc.endpoint_bias, 3.0 * radius_m_, reeds_shepp != nullptr};
-  space->setStateSamplerAllocator([sampler_seed, lines](const ob::StateSpace* s) {
+  EndpointLines lines{start, goal, fc.endpoint_bias, 3.0 * radius_m, cs.reeds_shepp != nullptr};
+  cs.space->setStateSamplerAllocator([sampler_seed, lines](const ob::StateSpace* s) {
     return std::make_shared<SeededSe2Sampler>(s, sampler_seed, lines);
   });
+  return cs;
+}
+
+/// Grows the configured tree until its first solution plus frontend.refine_iterations, the
+/// iteration budget (growing with the distance) or the CPU-time safety net. Fills the result's
+/// iterations and first-solution time; on failure also its status and message.
+std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const char* name,
+                                        const ob::SpaceInformationPtr& si,
+                                        const ob::ProblemDefinitionPtr& pdef, std::uint64_t seed,
+                                        double distance, std::chrono::steady_clock::time_point t0,
+                                        FrontEndResult& result) {
+  ob::PlannerPtr planner;
+  std::function<bool()> has_solution;  // RRT* and BIT* report solutions to pdef only at the end
+  const std::uint32_t planner_seed = stream_seed(seed, 2);
+  auto rrt_family = [&](auto p) {
+    p->setRange(fc.range_m);
+    p->setGoalBias(fc.goal_bias);
+    p->setRewireFactor(fc.rewire_factor);
+    has_solution = [p] { return std::isfinite(p->bestCost().value()); };
+    planner = p;
+  };
+  if (fc.planner == config::FrontEndKind::kInformedRrtStar) {
+    rrt_family(std::make_shared<Seeded<og::InformedRRTstar>>(si, planner_seed));
+  } else if (fc.planner == config::FrontEndKind::kBitStar) {
+    auto p = std::make_shared<og::BITstar>(si, "kBITstar");
+    has_solution = [p] { return std::isfinite(p->bestCost().value()); };
+    planner = p;
+  } else {
+    rrt_family(std::make_shared<Seeded<og::RRTstar>>(si, planner_seed));
+  }
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  // Iteration budgets decide the result; the wall clock is only a safety net.
+  const long long max_iterations =
+      std::max<long long>(fc.max_iterations, std::llround(fc.iterations_per_m * distance));
+  long long iterations = 0, first_iteration = -1;
+  double first_ms = 0.0;
+  bool timed_out = false;
+  // CPU time: machine load cannot change a status. Like the iteration budget, the safety net
+  // grows with the pair (per 20 m of start-goal distance, never less than time_limit_s).
+  const double time_limit_s = fc.time_limit_s * std::max(1.0, distance / 20.0);
+  const CpuBudget budget(time_limit_s);
+  ob::PlannerTerminationCondition ptc([&] {
+    ++iterations;
+    if (first_iteration < 0 && has_solution()) {
+      first_iteration = iterations;
+      first_ms = elapsed_ms(t0);
+    }
+    if (first_iteration >= 0 && iterations - first_iteration >= fc.refine_iterations) return true;
+    if (iterations >= max_iterations) return true;
+    if ((iterations & 63) == 0 && budget.exhausted()) {
+      timed_out = true;
+      return true;
+    }
+    return false;
+  });
+  const ob::PlannerStatus ps = planner->solve(ptc);
+  result.iterations = iterations;
+  result.first_solution_ms = first_ms;
+  if (ps != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
+    result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
+    result.message = std::string(name) + ": no path after " + std::to_string(iterations) +
+                     " iterations" +
+                     (timed_out ? " (CPU time limit " + format_double(time_limit_s) + " s)" : "");
+    return {};
+  }
+  const auto& solution = pdef->getSolutionPath()->as<og::PathGeometric>()->getStates();
+  return {solution.begin(), solution.end()};
+}
+
+/// Greedy shortcutting: from each kept state, jump to the farthest state the curve reaches
+/// validly. Deterministic, and never longer (Dubins and Reeds-Shepp curves are the shortest);
+/// with a reverse penalty (`weighted`) a shortcut must also not cost more than what it skips.
+std::vector<const ob::State*> shortcut(const std::vector<const ob::State*>& states,
+                                       const ob::SpaceInformation& si,
+                                       const ob::OptimizationObjective& objective, bool weighted) {
+  // Cost along the solution up to each state, so a shortcut compares with one subtraction.
+  std::vector<double> along(states.size(), 0.0);
+  if (weighted)
+    for (std::size_t k = 1; k < states.size(); ++k)
+      along[k] = along[k - 1] + objective.motionCost(states[k - 1], states[k]).value();
+  auto not_costlier = [&](std::size_t a, std::size_t b) {
+    if (!weighted) return true;  // plain length: the curve is never longer
+    return objective.motionCost(states[a], states[b]).value() <= along[b] - along[a] + 1e-9;
+  };
+  std::vector<const ob::State*> kept{states.front()};
+  std::size_t i = 0;
+  while (i + 1 < states.size()) {
+    std::size_t j = states.size() - 1;
+    while (j > i + 1 && !(not_costlier(i, j) && si.checkMotion(states[i], states[j]))) --j;
+    kept.push_back(states[j]);
+    i = j;
+  }
+  return kept;
+}
+
+}  // namespace
+
+FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::uint64_t seed) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  FrontEndResult result = check_endpoints(checker_, start, goal);
+  if (result.status != PlanStatus::kOk) return result;
+  const auto& fc = config_.frontend;
+  const CurveSpace cs = make_curve_space(fc, map_.spec(), radius_m_, start, goal, seed);
+  const std::shared_ptr<ob::SE2StateSpace>& space = cs.space;
   auto si = std::make_shared<ob::SpaceInformation>(space);
   const PoseChecker& checker = checker_;
   si->setStateValidityChecker([&checker](const ob::State* st) {
@@ -166,7 +268,7 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   });
   // Motions are checked every step_m_ along the curve (a fraction of a grid cell).
   si->setMotionValidator(
-      std::make_shared<CurveValidator>(si, *curves, checker_, radius_m_, step_m_));
+      std::make_shared<CurveValidator>(si, *cs.curves, checker_, radius_m_, step_m_));
   si->setStateValidityCheckingResolution(step_m_ / space->getMaximumExtent());
   si->setup();
 
@@ -179,9 +281,9 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   // A tiny threshold: a solution ends exactly at the goal state (sampled by goal biasing).
   pdef->setStartAndGoalStates(s, gl, 1e-9);
   ob::OptimizationObjectivePtr objective;
-  const bool weighted = reeds_shepp && fc.reverse_penalty != 1.0;
+  const bool weighted = cs.reeds_shepp && fc.reverse_penalty != 1.0;
   if (weighted)
-    objective = std::make_shared<ReverseWeightedLength>(si, *reeds_shepp, fc.reverse_penalty);
+    objective = std::make_shared<ReverseWeightedLength>(si, *cs.reeds_shepp, fc.reverse_penalty);
   else
     objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
   pdef->setOptimizationObjective(objective);
@@ -195,93 +297,20 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     result.iterations = 0;
     result.first_solution_ms = elapsed_ms(t0);
   } else {
-    ob::PlannerPtr planner;
-    std::function<bool()> has_solution;  // RRT* and BIT* report solutions to pdef only at the end
-    const std::uint32_t planner_seed = stream_seed(seed, 2);
-    auto rrt_family = [&](auto p) {
-      p->setRange(fc.range_m);
-      p->setGoalBias(fc.goal_bias);
-      p->setRewireFactor(fc.rewire_factor);
-      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
-      planner = p;
-    };
-    if (fc.planner == config::FrontEndKind::kInformedRrtStar) {
-      rrt_family(std::make_shared<Seeded<og::InformedRRTstar>>(si, planner_seed));
-    } else if (fc.planner == config::FrontEndKind::kBitStar) {
-      auto p = std::make_shared<og::BITstar>(si, "kBITstar");
-      has_solution = [p] { return std::isfinite(p->bestCost().value()); };
-      planner = p;
-    } else {
-      rrt_family(std::make_shared<Seeded<og::RRTstar>>(si, planner_seed));
-    }
-    planner->setProblemDefinition(pdef);
-    planner->setup();
-
-    // Iteration budgets decide the result; the wall clock is only a safety net.
-    long long iterations = 0, first_iteration = -1;
-    double first_ms = 0.0;
-    bool timed_out = false;
-    // CPU time: machine load cannot change a status. Like the iteration budget, the safety net
-    // grows with the pair (per 20 m of start-goal distance, never less than time_limit_s).
-    const double time_limit_s = fc.time_limit_s * std::max(1.0, distance / 20.0);
-    const CpuBudget budget(time_limit_s);
-    ob::PlannerTerminationCondition ptc([&] {
-      ++iterations;
-      if (first_iteration < 0 && has_solution()) {
-        first_iteration = iterations;
-        first_ms = elapsed_ms(t0);
-      }
-      if (first_iteration >= 0 && iterations - first_iteration >= fc.refine_iterations) return true;
-      if (iterations >= max_iterations) return true;
-      if ((iterations & 63) == 0 && budget.exhausted()) {
-        timed_out = true;
-        return true;
-      }
-      return false;
-    });
-    const ob::PlannerStatus ps = planner->solve(ptc);
-    result.iterations = iterations;
-    result.first_solution_ms = first_ms;
-    if (ps != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
-      result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
-      result.message = std::string(name()) + ": no path after " + std::to_string(iterations) +
-                       " iterations" +
-                       (timed_out ? " (CPU time limit " + format_double(time_limit_s) + " s)" : "");
+    const double distance = std::hypot(goal.x - start.x, goal.y - start.y);
+    states = grow_tree(fc, name(), si, pdef, seed, distance, t0, result);
+    if (states.empty()) {
       result.time_ms = elapsed_ms(t0);
       return result;
     }
-    auto* solution = pdef->getSolutionPath()->as<og::PathGeometric>();
-    states.assign(solution->getStates().begin(), solution->getStates().end());
-  }
-  if (fc.simplify && !direct) {
-    // Greedy shortcutting: from each kept state, jump to the farthest state the curve reaches
-    // validly. Deterministic, and never longer (Dubins and Reeds-Shepp curves are the shortest);
-    // with a reverse penalty a shortcut must also not cost more than the states it skips.
-    // Cost along the solution up to each state, so a shortcut compares with one subtraction.
-    std::vector<double> along(states.size(), 0.0);
-    if (weighted)
-      for (std::size_t k = 1; k < states.size(); ++k)
-        along[k] = along[k - 1] + objective->motionCost(states[k - 1], states[k]).value();
-    auto not_costlier = [&](std::size_t a, std::size_t b) {
-      if (!weighted) return true;  // plain length: the curve is never longer
-      return objective->motionCost(states[a], states[b]).value() <= along[b] - along[a] + 1e-9;
-    };
-    std::vector<const ob::State*> kept{states.front()};
-    std::size_t i = 0;
-    while (i + 1 < states.size()) {
-      std::size_t j = states.size() - 1;
-      while (j > i + 1 && !(not_costlier(i, j) && si->checkMotion(states[i], states[j]))) --j;
-      kept.push_back(states[j]);
-      i = j;
-    }
-    states = kept;
+    if (fc.simplify) states = shortcut(states, *si, *objective, weighted);
   }
   // Densify along the curves (cusps included), ending exactly at the goal.
   Path path{pose_of(states.front())};
   std::vector<CurvePoint> points;
   double length = 0.0;
   for (std::size_t k = 0; k + 1 < states.size(); ++k) {
-    length += curves->sample(pose_of(states[k]), pose_of(states[k + 1]), step_m_, points);
+    length += cs.curves->sample(pose_of(states[k]), pose_of(states[k + 1]), step_m_, points);
     for (const CurvePoint& p : points) path.push_back(p.pose);
   }
   path.front() = {start.x, start.y, wrap_angle(start.yaw)};

@@ -29,7 +29,7 @@ TrackingResult track(const Reference& ref, const Ground& ground,
       make_plant(ground, config,
                  PlantArea{box[0] - margin, box[1] + margin, box[2] - margin, box[3] + margin});
   MpcController mpc(config);
-  Rng rng(seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL);
+  Rng rng(derive_seed(seed, 3));  // the noise stream of the pair's tracking seed
   auto noise = [&rng](double sd) { return sd > 0.0 ? sd * rng.normal() : 0.0; };
 
   const ReferenceState r0 = ref.at(0.0);

@@ -82,6 +82,20 @@ TEST(Random, SameSeedSameSequence) {
 
 namespace uneven {
 
+TEST(Random, DerivedSeedsAreSplitmix64Streams) {
+  // The first splitmix64 output from state 0 is 0xE220A8397B1DCDAF (Steele, Lea and Flood 2014;
+  // the reference value of Vigna's splitmix64.c): salt 0 of seed 0 is exactly that.
+  EXPECT_EQ(derive_seed(0, 0), 0xE220A8397B1DCDAFULL);
+  // Nearby seeds and salts give unrelated values (about half the bits differ).
+  for (std::uint64_t seed : {1ULL, 2ULL, 1000003ULL})
+    for (std::uint64_t salt : {1ULL, 2ULL, 3ULL}) {
+      const int differing =
+          __builtin_popcountll(derive_seed(seed, salt) ^ derive_seed(seed + 1, salt));
+      EXPECT_GT(differing, 12) << seed << " " << salt;
+      EXPECT_NE(derive_seed(seed, salt), derive_seed(seed, salt + 1));
+    }
+}
+
 TEST(Stats, MeanAndQuantiles) {
   EXPECT_EQ(mean_of({}), 0.0);
   EXPECT_EQ(quantile_of({}, 0.5), 0.0);

@@ -28,6 +28,16 @@ class Rng {
   std::mt19937_64 engine_;
 };
 
+/// A seed for the independent stream `salt` of `seed` (the splitmix64 finaliser: nearby seeds
+/// and salts give unrelated streams). The front end's sampler and planner and the tracking noise
+/// draw from streams of the pair's seed this way.
+inline std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t salt) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (salt + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
 /// The RNG seed of one pair of a run: the configured seed mixed with the pair id, so every pair
 /// has its own stream whatever the order or thread it runs in (CONTRACT.md section 9).
 inline std::uint64_t pair_stream_seed(std::uint64_t seed, int pair_id) {
