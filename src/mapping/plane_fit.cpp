@@ -32,6 +32,7 @@ void PlaneFitter::gather_column(double x, double y, FitWorkspace& ws) const {
     ws.dz.push_back(pts[i].z);
   });
   ws.mask.resize(ws.dx.size());
+  ws.inside.resize(ws.dx.size());
 }
 
 namespace {
@@ -84,23 +85,32 @@ PlaneFit PlaneFitter::fit(double x, double y, double yaw, FitWorkspace& ws) cons
     const float* __restrict dxs = ws.dx.data();
     const float* __restrict dys = ws.dy.data();
     const float* __restrict dzs = ws.dz.data();
-    float* __restrict mask = ws.mask.data();
+    std::int32_t* __restrict mask = ws.mask.data();
     for (std::size_t j = 0; j < n_cand; ++j) {
       const float dx = dxs[j] - qx, dy = dys[j] - qy, dz = dzs[j] - qz;
       const float u = r00 * dx + r01 * dy + r02 * dz;
       const float v = r10 * dx + r11 * dy + r12 * dz;
       const float w = r20 * dx + r21 * dy + r22 * dz;
-      mask[j] = (u * u + v * v + w * w < 1.0f) ? 1.0f : 0.0f;
+      mask[j] = (u * u + v * v + w * w < 1.0f) ? 1 : 0;
+    }
+    // The members, in candidate order (branch-free): about a fifth of the column's candidates
+    // lie in the ellipsoid, so the moments below run over those only. Skipping a candidate adds
+    // what it added before (zero), so the sums are the same to the bit.
+    std::uint32_t* __restrict inside = ws.inside.data();
+    std::size_t members = 0;
+    for (std::size_t j = 0; j < n_cand; ++j) {
+      inside[members] = static_cast<std::uint32_t>(j);
+      members += static_cast<std::size_t>(mask[j]);
     }
     // Moments relative to the query point, in double (offsets are below a metre, so the
     // one-pass covariance loses nothing that matters).
     double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-    for (std::size_t j = 0; j < n_cand; ++j) {
-      const double mk = mask[j];
-      const double dx = (static_cast<double>(dxs[j]) - qx) * mk;
-      const double dy = (static_cast<double>(dys[j]) - qy) * mk;
-      const double dz = (static_cast<double>(dzs[j]) - qz) * mk;
-      n += mk;
+    for (std::size_t k = 0; k < members; ++k) {
+      const std::uint32_t j = inside[k];
+      const double dx = static_cast<double>(dxs[j]) - qx;
+      const double dy = static_cast<double>(dys[j]) - qy;
+      const double dz = static_cast<double>(dzs[j]) - qz;
+      n += 1.0;
       sx += dx;
       sy += dy;
       sz += dz;

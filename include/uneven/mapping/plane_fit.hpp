@@ -21,9 +21,10 @@ struct PlaneFit {
 
 /// Reusable scratch space, one per thread, so fitting allocates nothing per cell.
 struct FitWorkspace {
-  std::vector<float> dx, dy, dz;  ///< candidate points relative to the column centre
-  std::vector<float> mask;
-  double cx = 0.0, cy = 0.0;  ///< column centre the candidates are relative to
+  std::vector<float> dx, dy, dz;      ///< candidate points relative to the column centre
+  std::vector<std::int32_t> mask;     ///< 1 where a candidate lies inside the ellipsoid
+  std::vector<std::uint32_t> inside;  ///< the candidates inside the ellipsoid
+  double cx = 0.0, cy = 0.0;          ///< column centre the candidates are relative to
 };
 
 /// Fits with the parameters of `m`. Thread-safe with one workspace per thread.
