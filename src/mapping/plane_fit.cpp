@@ -37,6 +37,33 @@ void PlaneFitter::gather_column(double x, double y, FitWorkspace& ws) const {
 
 namespace {
 
+/// The candidates inside the ellipsoid (|R (d - q)| < 1, strict, rows of R scaled by the inverse
+/// semi-axes), their indices in candidate order in `inside`; returns their count. Branch-free,
+/// so the membership test vectorises; built for AVX2 as well, picked at run time where the CPU
+/// has it (AVX2 without FMA: the same float operations, so the same members). The moments then
+/// run over the members only: skipping a candidate adds what it added before (zero), so the
+/// sums are the same to the bit as summing every candidate times a 0/1 mask.
+__attribute__((target_clones("avx2", "default"))) std::size_t ellipsoid_members(
+    const float* __restrict dxs, const float* __restrict dys, const float* __restrict dzs,
+    std::size_t n, float qx, float qy, float qz, const float* r, std::int32_t* __restrict mask,
+    std::uint32_t* __restrict inside) {
+  const float r00 = r[0], r01 = r[1], r02 = r[2], r10 = r[3], r11 = r[4], r12 = r[5], r20 = r[6],
+              r21 = r[7], r22 = r[8];
+  for (std::size_t j = 0; j < n; ++j) {
+    const float dx = dxs[j] - qx, dy = dys[j] - qy, dz = dzs[j] - qz;
+    const float u = r00 * dx + r01 * dy + r02 * dz;
+    const float v = r10 * dx + r11 * dy + r12 * dz;
+    const float w = r20 * dx + r21 * dy + r22 * dz;
+    mask[j] = (u * u + v * v + w * w < 1.0f) ? 1 : 0;
+  }
+  std::size_t members = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    inside[members] = static_cast<std::uint32_t>(j);
+    members += static_cast<std::size_t>(mask[j]);
+  }
+  return members;
+}
+
 /// Body frame from the normal and the heading (DESIGN.md 2): y_b = normalize(z_b x x_yaw),
 /// x_b = y_b x z_b. A normal parallel to the heading (only after a degenerate fit) falls back to
 /// the horizontal lateral axis instead of dividing by zero.
@@ -85,23 +112,10 @@ PlaneFit PlaneFitter::fit(double x, double y, double yaw, FitWorkspace& ws) cons
     const float* __restrict dxs = ws.dx.data();
     const float* __restrict dys = ws.dy.data();
     const float* __restrict dzs = ws.dz.data();
-    std::int32_t* __restrict mask = ws.mask.data();
-    for (std::size_t j = 0; j < n_cand; ++j) {
-      const float dx = dxs[j] - qx, dy = dys[j] - qy, dz = dzs[j] - qz;
-      const float u = r00 * dx + r01 * dy + r02 * dz;
-      const float v = r10 * dx + r11 * dy + r12 * dz;
-      const float w = r20 * dx + r21 * dy + r22 * dz;
-      mask[j] = (u * u + v * v + w * w < 1.0f) ? 1 : 0;
-    }
-    // The members, in candidate order (branch-free): about a fifth of the column's candidates
-    // lie in the ellipsoid, so the moments below run over those only. Skipping a candidate adds
-    // what it added before (zero), so the sums are the same to the bit.
-    std::uint32_t* __restrict inside = ws.inside.data();
-    std::size_t members = 0;
-    for (std::size_t j = 0; j < n_cand; ++j) {
-      inside[members] = static_cast<std::uint32_t>(j);
-      members += static_cast<std::size_t>(mask[j]);
-    }
+    const float rows[9] = {r00, r01, r02, r10, r11, r12, r20, r21, r22};
+    const std::uint32_t* __restrict inside = ws.inside.data();
+    const std::size_t members = ellipsoid_members(dxs, dys, dzs, n_cand, qx, qy, qz, rows,
+                                                  ws.mask.data(), ws.inside.data());
     // Moments relative to the query point, in double (offsets are below a metre, so the
     // one-pass covariance loses nothing that matters).
     double n = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
