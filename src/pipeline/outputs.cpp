@@ -1,7 +1,6 @@
 #include "uneven/pipeline/outputs.hpp"
 
 #include <algorithm>
-#include <cstdarg>
 #include <cstdio>
 #include <filesystem>
 
@@ -10,21 +9,12 @@
 #include "uneven/core/files.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/path.hpp"
+#include "uneven/core/text.hpp"
 #include "uneven/metrics/record.hpp"
 #include "uneven/tracking/reference.hpp"
 
 namespace uneven::pipeline {
 namespace {
-
-/// printf into a std::string (the summary lines are formatted numbers).
-[[gnu::format(printf, 1, 2)]] std::string line(const char* format, ...) {
-  char buf[1024];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buf, sizeof buf, format, args);
-  va_end(args);
-  return buf;
-}
 
 void make_folder(const std::string& dir) {
   std::error_code ec;
@@ -39,12 +29,12 @@ void write_metrics(const std::string& path, const metrics::PairRecord& r) {
 }
 
 void describe_tracking(const tracking::TrackingResult& tr, std::vector<std::string>& lines) {
-  lines.push_back(
-      line("tracking     %s: error mean %.4f m, rmse %.4f m, max %.4f m, cross-track %.4f m, final "
-           "%.4f m / %.3f rad",
-           status_name(tr.status), tr.error_mean_m, tr.error_rmse_m, tr.error_max_m,
-           tr.cross_track_mean_m, tr.final_position_error_m, tr.final_yaw_error_rad));
-  lines.push_back(line(
+  lines.push_back(printf_text(
+      "tracking     %s: error mean %.4f m, rmse %.4f m, max %.4f m, cross-track %.4f m, final "
+      "%.4f m / %.3f rad",
+      status_name(tr.status), tr.error_mean_m, tr.error_rmse_m, tr.error_max_m,
+      tr.cross_track_mean_m, tr.final_position_error_m, tr.final_yaw_error_rad));
+  lines.push_back(printf_text(
       "simulated    %.2f s in %.3f s wall (%.0fx real time), MPC %.3f ms mean / %.3f ms max per "
       "period, constrained %ld, fallbacks %ld",
       tr.simulated_s, tr.wall_s, tr.wall_s > 0 ? tr.simulated_s / tr.wall_s : 0.0, tr.mpc_ms_mean,
@@ -52,10 +42,10 @@ void describe_tracking(const tracking::TrackingResult& tr, std::vector<std::stri
   if (tr.plant == config::PlantKind::kBullet) {
     const double wheel_steps = 4.0 * std::max(1L, tr.physics_steps);
     lines.push_back(
-        line("plant        bullet: %ld physics steps, wheels airborne %.2f %%, "
-             "sliding %.2f %%",
-             tr.physics_steps, 100.0 * tr.wheel_steps_airborne / wheel_steps,
-             100.0 * tr.wheel_steps_sliding / wheel_steps));
+        printf_text("plant        bullet: %ld physics steps, wheels airborne %.2f %%, "
+                    "sliding %.2f %%",
+                    tr.physics_steps, 100.0 * tr.wheel_steps_airborne / wheel_steps,
+                    100.0 * tr.wheel_steps_sliding / wheel_steps));
   }
   if (tr.unknown_contacts > 0)
     log::warn(std::to_string(tr.unknown_contacts) +
@@ -111,40 +101,40 @@ std::vector<std::string> describe_plan(const PairOutcome& outcome, const config:
   const metrics::PairRecord& r = outcome.record;
   std::vector<std::string> lines;
   const auto& p = r.pair;
-  lines.push_back(line("pair         %d: (%.3f, %.3f, %.3f) -> (%.3f, %.3f, %.3f)", p.id, p.start.x,
-                       p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw));
-  lines.push_back(line("status       %s: %s", status_name(r.status), r.message.c_str()));
-  lines.push_back(line("time         front end %.1f ms, back end %.1f ms, total %.1f ms",
-                       r.front_end_ms, r.back_end_ms, r.plan_ms));
+  lines.push_back(printf_text("pair         %d: (%.3f, %.3f, %.3f) -> (%.3f, %.3f, %.3f)", p.id,
+                              p.start.x, p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw));
+  lines.push_back(printf_text("status       %s: %s", status_name(r.status), r.message.c_str()));
+  lines.push_back(printf_text("time         front end %.1f ms, back end %.1f ms, total %.1f ms",
+                              r.front_end_ms, r.back_end_ms, r.plan_ms));
   if (!r.solver_result.empty()) {
     std::string trace;
     for (const auto& it : outcome.solver_trace)
-      trace += line("%s%.2g", trace.empty() ? "" : " ", it.residual);
-    lines.push_back(line("solver       %s: %d outer iteration%s, %d evaluations, NLopt %s%s%s",
-                         config.backend.driver == config::BackendDriver::kPhr ? "PHR" : "AUGLAG",
-                         r.outer_iterations, r.outer_iterations == 1 ? "" : "s",
-                         r.solver_evaluations, r.solver_result.c_str(),
-                         trace.empty() ? "" : "; residual per outer iteration ", trace.c_str()));
+      trace += printf_text("%s%.2g", trace.empty() ? "" : " ", it.residual);
+    lines.push_back(printf_text(
+        "solver       %s: %d outer iteration%s, %d evaluations, NLopt %s%s%s",
+        config.backend.driver == config::BackendDriver::kPhr ? "PHR" : "AUGLAG", r.outer_iterations,
+        r.outer_iterations == 1 ? "" : "s", r.solver_evaluations, r.solver_result.c_str(),
+        trace.empty() ? "" : "; residual per outer iteration ", trace.c_str()));
     if (r.has_trajectory)
       lines.push_back(
-          line("cost         %.4g at the initial guess, %.4g returned (weighted jerk "
-               "+ roughness + time)",
-               r.cost_initial, r.cost_final));
+          printf_text("cost         %.4g at the initial guess, %.4g returned (weighted jerk "
+                      "+ roughness + time)",
+                      r.cost_initial, r.cost_final));
   }
   if (!outcome.path.empty()) {
     const auto stretches = split_at_cusps(outcome.path);
     const long reverse = std::count_if(stretches.begin(), stretches.end(),
                                        [](const PathSegment& s) { return s.direction < 0; });
-    lines.push_back(line("path         %.2f m, %zu stretch%s (%ld reversing, %zu cusp%s)",
-                         path_length(outcome.path), stretches.size(),
-                         stretches.size() == 1 ? "" : "es", reverse, stretches.size() - 1,
-                         stretches.size() == 2 ? "" : "s"));
+    lines.push_back(printf_text("path         %.2f m, %zu stretch%s (%ld reversing, %zu cusp%s)",
+                                path_length(outcome.path), stretches.size(),
+                                stretches.size() == 1 ? "" : "es", reverse, stretches.size() - 1,
+                                stretches.size() == 2 ? "" : "s"));
   }
   if (r.has_trajectory)
     lines.push_back(
-        line("trajectory   %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m, "
-             "worst violation %.4f",
-             r.length_m, r.duration_s, r.max_vx, r.kappa_mean, r.max_rel_violation));
+        printf_text("trajectory   %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m, "
+                    "worst violation %.4f",
+                    r.length_m, r.duration_s, r.max_vx, r.kappa_mean, r.max_rel_violation));
   if (r.tracked) describe_tracking(outcome.tracking, lines);
   return lines;
 }
@@ -153,11 +143,11 @@ std::vector<std::string> describe_track(const TrajectoryOutcome& outcome, const 
                                         std::size_t samples) {
   const backend::Assessment& a = outcome.assessment;
   std::vector<std::string> lines;
-  lines.push_back(line(
+  lines.push_back(printf_text(
       "trajectory   %s: %zu samples, %.2f m in %.2f s, max v_x %.3f m/s, mean |kappa| %.3f 1/m",
       source.c_str(), samples, a.length_m, a.duration_s, a.max_vx, a.kappa_mean));
-  lines.push_back(line("limits       worst relative violation %.4f (%s)", a.max_rel_violation(),
-                       a.violated().c_str()));
+  lines.push_back(printf_text("limits       worst relative violation %.4f (%s)",
+                              a.max_rel_violation(), a.violated().c_str()));
   describe_tracking(outcome.tracking, lines);
   return lines;
 }

@@ -1,7 +1,6 @@
 #include "uneven/pipeline/world.hpp"
 
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <unordered_set>
 
@@ -10,19 +9,6 @@
 #include "uneven/mapping/components.hpp"
 
 namespace uneven::pipeline {
-namespace {
-
-std::string printf_text(const char* format, ...) __attribute__((format(printf, 1, 2)));
-std::string printf_text(const char* format, ...) {
-  char buf[1024];
-  va_list args;
-  va_start(args, format);
-  std::vsnprintf(buf, sizeof buf, format, args);
-  va_end(args);
-  return buf;
-}
-
-}  // namespace
 
 World::World(const std::string& terrain_path, const config::Config& config,
              const WorldOptions& options)

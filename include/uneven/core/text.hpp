@@ -21,6 +21,8 @@ std::string expand_env(const std::string& s, const std::string& what);
 
 /// Formats a double with up to 9 significant digits, shortest form ("0.05", "1e-06").
 std::string format_double(double v);
+/// printf into a string (summary lines of formatted numbers; at most 1023 characters).
+std::string printf_text(const char* format, ...) __attribute__((format(printf, 1, 2)));
 
 /// Empty for a yaw within a full turn; else a hint that yaws are radians ("yaw 90 is more than a
 /// full turn: yaws are radians (90 degrees would be 1.5708)"), for a warning.
