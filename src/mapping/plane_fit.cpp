@@ -67,8 +67,8 @@ __attribute__((target_clones("avx2", "default"))) std::size_t ellipsoid_members(
 /// Body frame from the normal and the heading (DESIGN.md 2): y_b = normalize(z_b x x_yaw),
 /// x_b = y_b x z_b. A normal parallel to the heading (only after a degenerate fit) falls back to
 /// the horizontal lateral axis instead of dividing by zero.
-void body_frame(const Eigen::Vector3d& zb, double yaw, Eigen::Vector3d& xb, Eigen::Vector3d& yb) {
-  const Eigen::Vector3d xyaw(std::cos(yaw), std::sin(yaw), 0.0);
+void body_frame(const Eigen::Vector3d& zb, const Eigen::Vector3d& xyaw, Eigen::Vector3d& xb,
+                Eigen::Vector3d& yb) {
   yb = zb.cross(xyaw);
   const double n = yb.norm();
   yb = n > 1e-12 ? Eigen::Vector3d(yb / n) : Eigen::Vector3d(-xyaw.y(), xyaw.x(), 0.0);
@@ -86,10 +86,11 @@ PlaneFit PlaneFitter::fit(double x, double y, double yaw, FitWorkspace& ws) cons
 
   PlaneFit fit;
   Eigen::Vector3d zb(0.0, 0.0, 1.0);
+  const Eigen::Vector3d xyaw(std::cos(yaw), std::sin(yaw), 0.0);  // the heading, once per pose
   double z = 0.0;
   for (int it = 0; it < m_.iterations; ++it) {
     Eigen::Vector3d xb, yb;
-    body_frame(zb, yaw, xb, yb);
+    body_frame(zb, xyaw, xb, yb);
     // The forward shift uses x_b's horizontal components as they are (not renormalised), as the
     // authors do: on a slope it is shorter than forward_offset.
     const double px = x + xb.x() * m_.forward_offset_m;
