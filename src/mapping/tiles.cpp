@@ -1,6 +1,7 @@
 #include "uneven/mapping/tiles.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <tbb/parallel_for.h>
@@ -425,6 +426,41 @@ std::shared_ptr<Tile> TileStore::load_tile(int bx, int by, int band,
   return t;
 }
 
+void TileStore::cut_torn_tail(int fd, std::int64_t chunk) const {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return;
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  std::uint64_t& known = whole_end_[chunk];
+  std::uint64_t pos = known <= size ? known : 0;  // a smaller file was removed and begun again
+  while (pos < size) {
+    RecordHead hd{};
+    const bool head =
+        size - pos >= sizeof hd &&
+        ::pread(fd, &hd, sizeof hd, static_cast<off_t>(pos)) == static_cast<ssize_t>(sizeof hd);
+    if (head && hd.magic != kRecordMagic) break;  // damage no writer of ours makes: readers skip it
+    if (head && hd.bytes >= sizeof(RecordHead) + 8 && hd.bytes <= size - pos) {
+      pos += hd.bytes;
+      continue;
+    }
+    if (head && hd.bytes < sizeof(RecordHead) + 8) break;
+    // The file ends inside this record. A killed writer's write is a prefix of one record, so
+    // no record head follows in it; if one does, the bytes are other damage and stay.
+    std::vector<unsigned char> rest(size - pos);
+    if (::pread(fd, rest.data(), rest.size(), static_cast<off_t>(pos)) !=
+        static_cast<ssize_t>(rest.size()))
+      break;
+    bool later_head = false;
+    for (std::size_t j = 4; j + 4 <= rest.size() && !later_head; ++j)
+      later_head = std::memcmp(rest.data() + j, &kRecordMagic, 4) == 0;
+    if (!later_head && ::ftruncate(fd, static_cast<off_t>(pos)) == 0) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.torn_tails_cut;
+    }
+    break;
+  }
+  known = pos < size ? size : pos;
+}
+
 bool TileStore::write(const Tile& t) const {
   t.dirty.store(false, std::memory_order_relaxed);  // cells computed from here on mark it again
   const std::size_t n = t.cell_count();
@@ -470,10 +506,13 @@ bool TileStore::write(const Tile& t) const {
     std::lock_guard<std::mutex> lock(append_);
     std::error_code ec;
     fs::create_directories(options_.folder, ec);
-    const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    const int fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) {
       error = errno;
     } else {
+      // Appends and cuts of other processes wait for this one (released by close, or by death).
+      ::flock(fd, LOCK_EX);
+      cut_torn_tail(fd, chunk_key(t.bx, t.by));
       const ssize_t w = ::write(fd, record.data(), record.size());
       if (w == static_cast<ssize_t>(record.size()))
         ok = true;
@@ -481,9 +520,11 @@ bool TileStore::write(const Tile& t) const {
         error = w < 0 ? errno : ENOSPC;
       // After an append the offset is the end of this record, whoever else appends.
       const off_t end = ok ? ::lseek(fd, 0, SEEK_CUR) : -1;
-      if (end >= static_cast<off_t>(record.size()))
+      if (end >= static_cast<off_t>(record.size())) {
         written = {static_cast<std::uint64_t>(end) - record.size(),
                    static_cast<std::uint32_t>(record.size())};
+        whole_end_[chunk_key(t.bx, t.by)] = static_cast<std::uint64_t>(end);
+      }
       if (::close(fd) != 0 && ok) {
         ok = false;
         error = errno;

@@ -63,15 +63,14 @@ std::string prebuild_tiles(const World& world, const config::MappingConfig& mapp
   const auto t0 = std::chrono::steady_clock::now();
   tiles->prebuild(jobs, true);
   const mapping::TileStats st = tiles->stats();
-  char line[512];
-  std::snprintf(line, sizeof line,
-                "tiles        %d x %d x %d in %.1f s: %lld cells fitted, %lld tiles read back, "
-                "%lld damaged records skipped, %lld tiles saved -> %s",
-                tiles->tiles_x(), tiles->tiles_y(), tiles->yaw_bands(), elapsed_ms(t0) / 1000.0,
-                static_cast<long long>(st.cells_computed), static_cast<long long>(st.tiles_loaded),
-                static_cast<long long>(st.records_rejected),
-                static_cast<long long>(st.tiles_written), tiles->options().folder.c_str());
-  return line;
+  return printf_text(
+      "tiles        %d x %d x %d in %.1f s: %lld cells fitted, %lld tiles read back, "
+      "%lld damaged records skipped, %lld killed runs' partial records cut, %lld tiles "
+      "saved -> %s",
+      tiles->tiles_x(), tiles->tiles_y(), tiles->yaw_bands(), elapsed_ms(t0) / 1000.0,
+      static_cast<long long>(st.cells_computed), static_cast<long long>(st.tiles_loaded),
+      static_cast<long long>(st.records_rejected), static_cast<long long>(st.torn_tails_cut),
+      static_cast<long long>(st.tiles_written), tiles->options().folder.c_str());
 }
 
 std::string cache_folder_of(const std::string& dir, const config::MappingConfig& mapping) {

@@ -201,6 +201,61 @@ TEST(TiledMap, SavedTilesAreReadBackAndDamagedRecordsSkipped) {
   }
 }
 
+/// Whether the chunk file is a sequence of whole records, walked by their heads' sizes.
+bool whole_records_only(const std::string& chunk) {
+  const std::string bytes = test::read_text(chunk);
+  std::size_t pos = 0;
+  while (pos < bytes.size()) {
+    std::uint32_t bytes_of_record = 0;
+    if (bytes.size() - pos < 56 || bytes.compare(pos, 4, "UTR3") != 0) return false;
+    std::memcpy(&bytes_of_record, bytes.data() + pos + 4, 4);
+    if (bytes_of_record < 64 || bytes_of_record > bytes.size() - pos) return false;
+    pos += bytes_of_record;
+  }
+  return true;
+}
+
+TEST(TiledMap, AKilledWritersPartialRecordIsCutBeforeTheNextAppend) {
+  // Three runs each fit a third of the cells. After the first and the second, a killed writer's
+  // last write is simulated: a prefix of a record, shorter than a record head, then longer.
+  // Each next run cuts it off before it appends, so the file stays whole records and no later
+  // reader meets damage in the middle of it.
+  test::TempDir dir;
+  const std::string folder = dir.file("tiles");
+  const std::string chunk = folder + "/0_0.chunk";
+  const Terrain t;
+  const TerrainMap full = t.full();
+  const GridSpec& g = t.spec;
+  std::vector<std::int64_t> thirds[3];
+  for (std::int64_t c = 0; c < g.cell_count(); ++c)
+    thirds[(c % g.nyaw + c / g.nyaw) % 3].push_back(c);
+  std::string first_record;
+  for (int run = 0; run < 3; ++run) {
+    const TerrainMap tiled = t.tiled(folder);
+    EXPECT_EQ(compare_cells(full, tiled, thirds[run], 2), 0) << "run " << run;
+    tiled.tiles()->flush();
+    const TileStats st = tiled.tiles()->stats();
+    EXPECT_EQ(st.records_rejected, 0) << "run " << run;
+    EXPECT_EQ(st.torn_tails_cut, run == 0 ? 0 : 1) << "run " << run;
+    EXPECT_TRUE(whole_records_only(chunk)) << "run " << run;
+    if (run == 0) {
+      const std::string bytes = test::read_text(chunk);
+      std::uint32_t n = 0;
+      std::memcpy(&n, bytes.data() + 4, 4);
+      first_record = bytes.substr(0, n);
+      ASSERT_GT(first_record.size(), 1000u);
+    }
+    if (run < 2) {
+      std::ofstream out(chunk, std::ios::app | std::ios::binary);
+      out << first_record.substr(0, run == 0 ? 20 : 1000);
+    }
+  }
+  const TerrainMap last = t.tiled(folder);
+  EXPECT_EQ(compare_cells(full, last, all_cells(g), 2), 0);
+  EXPECT_EQ(last.tiles()->stats().cells_computed, 0);
+  EXPECT_EQ(last.tiles()->stats().records_rejected, 0);
+}
+
 TEST(TiledMap, AChunkFileOfGarbageIsReadSafely) {
   // Random bytes, with record heads planted that claim sizes beyond the file or cells that do
   // not fit: every one is rejected without reading past the data (ASan in CI), and the values are

@@ -12,8 +12,10 @@
 /// file holds a chunk of about kChunkCells x kChunkCells xy cells (whole tiles) at every yaw band
 /// (a planner touches thousands of small tiles: one file each would be mostly file-system overhead)
 /// as a sequence of records, each one tile's computed cells with the map's identity and a checksum,
-/// appended with one write. A killed run leaves at most a torn last record, which a reader skips
-/// (it resumes at the next valid record), so no damaged tile is ever read. Beyond `memory_bytes`
+/// appended with one write under an exclusive flock. A killed run leaves at most a torn last
+/// record: a reader stops before it, and the next writer cuts it off before appending (else every
+/// later read would meet it mid-file). Other damage is skipped (the reader resumes at the next
+/// valid record), so no damaged tile is ever read. Beyond `memory_bytes`
 /// the least recently fetched tiles leave memory.
 #include <atomic>
 #include <condition_variable>
@@ -81,6 +83,7 @@ struct TileStats {
   std::int64_t tiles_evicted = 0;     ///< tiles dropped from memory over the budget
   std::int64_t records_rejected = 0;  ///< torn, damaged or foreign records (cells recomputed)
   std::int64_t write_failures = 0;
+  std::int64_t torn_tails_cut = 0;  ///< killed writers' partial records cut off before an append
   std::size_t resident_bytes = 0;
   std::size_t peak_resident_bytes = 0;
 };
@@ -147,6 +150,9 @@ class TileStore {
   std::shared_ptr<Tile> load_tile(int bx, int by, int band,
                                   const std::vector<RecordRef>& refs) const;
   void compute_cell(const Tile& t, int ix, int iy, int k, std::size_t i) const;
+  /// Cuts a killed writer's partial last record off the chunk file `fd` (locked exclusively),
+  /// walking the record heads from where this process last knew the file to be whole.
+  void cut_torn_tail(int fd, std::int64_t chunk) const;
   /// Appends the tile's computed cells to its chunk file; true when written.
   bool write(const Tile& t) const;
   /// Inserts a fetched tile (mutex_ held) and returns the tiles that leave memory.
@@ -172,7 +178,8 @@ class TileStore {
     std::unordered_map<std::int64_t, std::vector<RecordRef>> records;  // valid ones, by tile
   };
   mutable std::unordered_map<std::int64_t, Chunk> chunks_;
-  mutable std::mutex append_;            // one appending writer at a time in this process
+  mutable std::mutex append_;  // one appending writer at a time in this process
+  mutable std::unordered_map<std::int64_t, std::uint64_t> whole_end_;  // by chunk, under append_
   mutable std::list<std::int64_t> lru_;  // most recently fetched first
   mutable TileStats stats_;
   mutable std::atomic<std::int64_t> cells_computed_{0};
