@@ -11,18 +11,17 @@
 #include <functional>
 #include <limits>
 #include <queue>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
 namespace uneven::frontend::ompl_detail {
 
 /// Exact nearest neighbours under the curve distance (Dubins or Reeds-Shepp): elements are
-/// bucketed by (x, y), and since such a curve is never shorter than the straight line, rings of
-/// buckets are searched outward until the next ring is farther (in the plane) than the k-th best
-/// curve distance.
-/// Each distance is computed once per query (OMPL's linear structure re-computes them inside a
-/// sort), and ties keep insertion order, so results are deterministic.
+/// bucketed by (x, y) in a dense grid that grows with their extent, and since such a curve is never
+/// shorter than the straight line, rings of buckets are searched outward until the next ring is
+/// farther (in the plane) than the k-th best curve distance. Each distance is computed once per
+/// query (OMPL's linear structure re-computes them inside a sort), and ties keep insertion order,
+/// so results are deterministic.
 template <typename T>
 class XyGridNN : public ompl::NearestNeighbors<T> {
  public:
@@ -30,14 +29,18 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
   XyGridNN(XyFn xy, double cell) : xy_(std::move(xy)), cell_(cell) {}
   bool reportsSortedResults() const override { return true; }
   void clear() override {
-    cells_.clear();
+    heads_.clear();
+    nodes_.clear();
     all_.clear();
-    seq_ = 0;
+    nx_ = ny_ = 0;
     have_ = false;
   }
   void add(const T& d) override {
     const auto [cx, cy] = cell_of(d);
-    cells_[key(cx, cy)].push_back({d, seq_++});
+    cover(cx, cy);
+    std::int32_t& head = heads_[slot(cx, cy)];
+    nodes_.push_back({d, nodes_.size(), head});
+    head = static_cast<std::int32_t>(nodes_.size() - 1);
     all_.push_back(d);
     if (!have_) {
       lo_x_ = hi_x_ = cx;
@@ -51,15 +54,16 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
   }
   bool remove(const T& d) override {
     const auto [cx, cy] = cell_of(d);
-    auto it = cells_.find(key(cx, cy));
-    if (it == cells_.end()) return false;
-    auto& v = it->second;
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (v[i].value == d) {
-        v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
+    if (!inside(cx, cy)) return false;
+    for (std::int32_t* link = &heads_[slot(cx, cy)]; *link >= 0;
+         link = &nodes_[static_cast<std::size_t>(*link)].next) {
+      Node& n = nodes_[static_cast<std::size_t>(*link)];
+      if (n.value == d) {
+        *link = n.next;  // unlinked; its storage stays until clear()
         all_.erase(std::find(all_.begin(), all_.end(), d));
         return true;
       }
+    }
     return false;
   }
   T nearest(const T& q) const override {
@@ -78,9 +82,12 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
   void list(std::vector<T>& data) const override { data = all_; }
 
  private:
-  struct Item {
+  /// An element in its cell's list (newest first; the order within a cell does not matter:
+  /// hits are ranked by distance, then insertion).
+  struct Node {
     T value;
     std::size_t seq;
+    std::int32_t next;  // the cell's next node, -1 at the end
   };
   struct Hit {
     double d;
@@ -92,10 +99,40 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     const auto [x, y] = xy_(d);
     return {static_cast<int>(std::floor(x / cell_)), static_cast<int>(std::floor(y / cell_))};
   }
-  static std::int64_t key(int cx, int cy) {
-    return static_cast<std::int64_t>(
-        (static_cast<std::uint64_t>(static_cast<std::uint32_t>(cx)) << 32) |
-        static_cast<std::uint32_t>(cy));
+  bool inside(int cx, int cy) const {
+    return cx >= ox_ && cx < ox_ + nx_ && cy >= oy_ && cy < oy_ + ny_;
+  }
+  std::size_t slot(int cx, int cy) const {
+    return static_cast<std::size_t>(cx - ox_) * static_cast<std::size_t>(ny_) +
+           static_cast<std::size_t>(cy - oy_);
+  }
+  /// Grows the dense array of cells to hold (cx, cy), with room on the side it grew (half the
+  /// extent, at least kGrowCells) so that a growing tree re-lays it a few times only.
+  void cover(int cx, int cy) {
+    if (inside(cx, cy)) return;
+    int x0 = ox_, x1 = ox_ + nx_, y0 = oy_, y1 = oy_ + ny_;  // half-open
+    if (nx_ == 0) {
+      x0 = cx - kGrowCells;
+      x1 = cx + kGrowCells + 1;
+      y0 = cy - kGrowCells;
+      y1 = cy + kGrowCells + 1;
+    }
+    const int gx = std::max(kGrowCells, nx_ / 2), gy = std::max(kGrowCells, ny_ / 2);
+    if (cx < x0) x0 = cx - gx;
+    if (cx >= x1) x1 = cx + gx + 1;
+    if (cy < y0) y0 = cy - gy;
+    if (cy >= y1) y1 = cy + gy + 1;
+    std::vector<std::int32_t> heads(
+        static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(y1 - y0), -1);
+    for (int x = ox_; x < ox_ + nx_; ++x)
+      for (int y = oy_; y < oy_ + ny_; ++y)
+        heads[static_cast<std::size_t>(x - x0) * static_cast<std::size_t>(y1 - y0) +
+              static_cast<std::size_t>(y - y0)] = heads_[slot(x, y)];
+    heads_ = std::move(heads);
+    ox_ = x0;
+    oy_ = y0;
+    nx_ = x1 - x0;
+    ny_ = y1 - y0;
   }
   void search(const T& q, std::size_t k, double radius, std::vector<T>& out) const {
     out.clear();
@@ -107,9 +144,10 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     const auto q_xy = xy_(q);
     const double px = q_xy.first, py = q_xy.second;
     auto consider = [&](int cx, int cy) {
-      const auto it = cells_.find(key(cx, cy));
-      if (it == cells_.end()) return;
-      for (const Item& item : it->second) {
+      if (!inside(cx, cy)) return;
+      for (std::int32_t i = heads_[slot(cx, cy)]; i >= 0;
+           i = nodes_[static_cast<std::size_t>(i)].next) {
+        const Node& item = nodes_[static_cast<std::size_t>(i)];
         // The straight line is a lower bound: skip the curve (tens of trigonometric calls for
         // Reeds-Shepp) when even it cannot enter the result (equal may still win a tie on seq).
         const auto [ix, iy] = xy_(item.value);
@@ -153,11 +191,16 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     for (auto it = hits.rbegin(); it != hits.rend(); ++it) out.push_back(it->value);
   }
 
+  static constexpr int kGrowCells = 16;
+
   XyFn xy_;
   double cell_;
-  std::unordered_map<std::int64_t, std::vector<Item>> cells_;
+  // Cells in a dense array over the elements' extent (an empty cell costs one load: a ring
+  // search crosses many), each the head of its list of nodes.
+  std::vector<std::int32_t> heads_;
+  int ox_ = 0, oy_ = 0, nx_ = 0, ny_ = 0;  // the array's first cell and size
+  std::vector<Node> nodes_;
   std::vector<T> all_;
-  std::size_t seq_ = 0;
   bool have_ = false;
   int lo_x_ = 0, hi_x_ = 0, lo_y_ = 0, hi_y_ = 0;
 };

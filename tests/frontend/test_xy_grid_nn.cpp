@@ -37,6 +37,12 @@ TEST(XyGridNN, NearestKAndRadiusQueriesEqualOmplsLinearSearch) {
   };
   for (int i = 0; i < 1500; ++i) {
     store.push_back(std::make_unique<Pt>(point()));
+    // Now and then one far out on either side, so that the grid grows its cells in every
+    // direction while it holds elements.
+    if (i % 150 == 149) {
+      store.back()->x += (i / 150 % 2 ? -1 : 1) * (12.0 + i / 100);
+      store.back()->y += (i / 300 % 2 ? -1 : 1) * (9.0 + i / 120);
+    }
     grid.add(store.back().get());
     linear.add(store.back().get());
     // Every so often remove one, as RRT* never does but the interface allows.
