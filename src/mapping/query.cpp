@@ -222,10 +222,12 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
   const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
   const double sx[2] = {-ax.df, ax.df}, sy[2] = {-ay.df, ay.df}, st[2] = {-at.df, at.df};
+  CellValue corner[8];
+  corners(xs, ys, ts, corner);
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < 2; ++k) {
-        const CellValue& c = cell(xs[i], ys[j], ts[k]);
+        const CellValue& c = corner[(i * 2 + j) * 2 + k];
         const double ch[4] = {c.z, c.sigma, c.a, c.b};
         const double w = wx[i] * wy[j] * wt[k];
         const double gx = sx[i] * wy[j] * wt[k], gy = wx[i] * sy[j] * wt[k],
@@ -261,10 +263,12 @@ bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, doub
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
   const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
   sigma = a = b = 0.0;
+  CellValue corner[8];
+  corners(xs, ys, ts, corner);
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 2; ++j)
       for (int k = 0; k < 2; ++k) {
-        const CellValue& c = cell(xs[i], ys[j], ts[k]);
+        const CellValue& c = corner[(i * 2 + j) * 2 + k];
         const double w = wx[i] * wy[j] * wt[k];
         sigma += w * c.sigma;
         a += w * c.a;

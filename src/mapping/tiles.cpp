@@ -57,13 +57,16 @@ std::size_t record_bytes(std::size_t n, std::size_t computed) {
 std::atomic<std::uint64_t> g_next_serial{1};
 
 /// A thread's recent tiles: most reads hit here and take no lock. Each entry keeps its tile
-/// alive, so a tile the store drops is freed once no thread holds it.
+/// alive, so a tile the store drops is freed once no thread holds it. 1024 entries (4 MB of
+/// tiles held at most per thread) cover the tiles along a 100 m path, which one evaluation of
+/// the back end samples end to end.
 struct Handle {
   std::uint64_t serial = 0;
   std::int64_t key = -1;
   std::shared_ptr<Tile> hold;
 };
-constexpr std::size_t kHandles = 64;
+constexpr int kHandleBits = 10;
+constexpr std::size_t kHandles = std::size_t{1} << kHandleBits;
 thread_local std::array<Handle, kHandles> t_handles;
 
 /// The column a thread gathered last, for the store that gathered it.
@@ -102,20 +105,46 @@ std::string TileStore::chunk_path(int bx, int by) const {
          std::to_string(by / chunk_tiles_) + ".chunk";
 }
 
-const Tile& TileStore::cell_at(int ix, int iy, int k, std::size_t& i) const {
-  const int bx = ix / options_.tile_cells, by = iy / options_.tile_cells;
-  const int band = k / options_.tile_yaws;
+const Tile& TileStore::held(int bx, int by, int band) const {
   const std::int64_t key = tile_key(bx, by, band);
-  Handle& h = t_handles[static_cast<std::size_t>(key * 0x9E3779B97F4A7C15ull >> 58) % kHandles];
+  Handle& h =
+      t_handles[static_cast<std::size_t>(key * 0x9E3779B97F4A7C15ull >> (64 - kHandleBits))];
   if (h.serial != serial_ || h.key != key) {
     h.hold = fetch(bx, by, band);
     h.serial = serial_;
     h.key = key;
   }
-  const Tile& t = *h.hold;
+  return *h.hold;
+}
+
+const Tile& TileStore::cell_at(int ix, int iy, int k, std::size_t& i) const {
+  const Tile& t = held(ix / options_.tile_cells, iy / options_.tile_cells, k / options_.tile_yaws);
   i = t.local(ix, iy, k);
   if (t.state[i].load(std::memory_order_acquire) != 1) compute_cell(t, ix, iy, k, i);
   return t;
+}
+
+void TileStore::corners(const int xs[2], const int ys[2], const int ks[2], CellValue out[8]) const {
+  const int bx[2] = {xs[0] / options_.tile_cells, xs[1] / options_.tile_cells};
+  const int by[2] = {ys[0] / options_.tile_cells, ys[1] / options_.tile_cells};
+  const int band[2] = {ks[0] / options_.tile_yaws, ks[1] / options_.tile_yaws};
+  const Tile* t = nullptr;
+  std::int64_t key = -1;
+  int n = 0;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) {
+        // A tile is used only until the next lookup, which may release it.
+        const std::int64_t next = tile_key(bx[i], by[j], band[k]);
+        if (next != key) {
+          t = &held(bx[i], by[j], band[k]);
+          key = next;
+        }
+        const std::size_t c = t->local(xs[i], ys[j], ks[k]);
+        if (t->state[c].load(std::memory_order_acquire) != 1)
+          compute_cell(*t, xs[i], ys[j], ks[k], c);
+        out[n++] = t->cells[c];
+      }
 }
 
 void TileStore::compute_cell(const Tile& t, int ix, int iy, int k, std::size_t i) const {

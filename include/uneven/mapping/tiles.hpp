@@ -108,6 +108,9 @@ class TileStore {
   /// in it. Thread-safe. The reference stays valid until this thread's next call.
   const Tile& cell_at(int ix, int iy, int k, std::size_t& i) const;
 
+  /// The eight cells of an interpolation, (xs[i], ys[j], ks[k]) in that loop order, computed:
+  /// one tile lookup per distinct tile among them (most often one or two). Thread-safe.
+  void corners(const int xs[2], const int ys[2], const int ks[2], CellValue out[8]) const;
   /// The nyaw values of one xy cell fitted directly, bypassing the tiles (identical values):
   /// for scattered probes such as drawing pairs. Thread-safe.
   void fit_column(int ix, int iy, CellValue* cells, std::uint8_t* flags) const;
@@ -139,6 +142,9 @@ class TileStore {
     return static_cast<std::int64_t>(bx / chunk_tiles_) * (nby_ / chunk_tiles_ + 1) +
            by / chunk_tiles_;
   }
+  /// The tile (bx, by, band) from this thread's handles or the store; valid until this
+  /// thread's next call.
+  const Tile& held(int bx, int by, int band) const;
   std::shared_ptr<Tile> fetch(int bx, int by, int band) const;
   std::shared_ptr<Tile> allocate(int bx, int by, int band) const;
   /// The valid records of the chunk file of (bx, by), by tile (bad records counted, skipped).
