@@ -533,9 +533,13 @@ bool TileStore::write(const Tile& t) const {
   RecordRef written{0, 0};
   {
     std::lock_guard<std::mutex> lock(append_);
-    std::error_code ec;
-    fs::create_directories(options_.folder, ec);
-    const int fd = ::open(path.c_str(), O_RDWR | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+    constexpr int kFlags = O_RDWR | O_APPEND | O_CREAT | O_CLOEXEC;
+    int fd = ::open(path.c_str(), kFlags, 0644);
+    if (fd < 0 && errno == ENOENT) {  // the folder's first tile (or it was removed meanwhile)
+      std::error_code ec;
+      fs::create_directories(options_.folder, ec);
+      fd = ::open(path.c_str(), kFlags, 0644);
+    }
     if (fd < 0) {
       error = errno;
     } else {
