@@ -222,23 +222,32 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
   const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
   const double sx[2] = {-ax.df, ax.df}, sy[2] = {-ay.df, ay.df}, st[2] = {-at.df, at.df};
-  CellValue corner[8];
-  corners(xs, ys, ts, corner);
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k) {
-        const CellValue& c = corner[(i * 2 + j) * 2 + k];
-        const double ch[4] = {c.z, c.sigma, c.a, c.b};
-        const double w = wx[i] * wy[j] * wt[k];
-        const double gx = sx[i] * wy[j] * wt[k], gy = wx[i] * sy[j] * wt[k],
-                     gt = wx[i] * wy[j] * st[k];
-        for (int q = 0; q < 4; ++q) {
-          v[q] += w * ch[q];
-          dvx[q] += gx * ch[q];
-          dvy[q] += gy * ch[q];
-          dvt[q] += gt * ch[q];
+  // One accumulation, instantiated for the whole grid (cells read in place) and for tiles
+  // (the eight cells fetched together).
+  auto blend = [&](auto&& corner) {
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k) {
+          const CellValue& c = corner(i, j, k);
+          const double ch[4] = {c.z, c.sigma, c.a, c.b};
+          const double w = wx[i] * wy[j] * wt[k];
+          const double gx = sx[i] * wy[j] * wt[k], gy = wx[i] * sy[j] * wt[k],
+                       gt = wx[i] * wy[j] * st[k];
+          for (int q = 0; q < 4; ++q) {
+            v[q] += w * ch[q];
+            dvx[q] += gx * ch[q];
+            dvy[q] += gy * ch[q];
+            dvt[q] += gt * ch[q];
+          }
         }
-      }
+  };
+  if (tiles_) {
+    CellValue c8[8];
+    tiles_->corners(xs, ys, ts, c8);
+    blend([&](int i, int j, int k) -> const CellValue& { return c8[(i * 2 + j) * 2 + k]; });
+  } else {
+    blend([&](int i, int j, int k) -> const CellValue& { return map_.at(xs[i], ys[j], ts[k]); });
+  }
   s.z = v[0];
   s.sigma = v[1];
   s.a = v[2];
@@ -263,17 +272,24 @@ bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, doub
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
   const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
   sigma = a = b = 0.0;
-  CellValue corner[8];
-  corners(xs, ys, ts, corner);
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k) {
-        const CellValue& c = corner[(i * 2 + j) * 2 + k];
-        const double w = wx[i] * wy[j] * wt[k];
-        sigma += w * c.sigma;
-        a += w * c.a;
-        b += w * c.b;
-      }
+  auto blend = [&](auto&& corner) {
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k) {
+          const CellValue& c = corner(i, j, k);
+          const double w = wx[i] * wy[j] * wt[k];
+          sigma += w * c.sigma;
+          a += w * c.a;
+          b += w * c.b;
+        }
+  };
+  if (tiles_) {
+    CellValue c8[8];
+    tiles_->corners(xs, ys, ts, c8);
+    blend([&](int i, int j, int k) -> const CellValue& { return c8[(i * 2 + j) * 2 + k]; });
+  } else {
+    blend([&](int i, int j, int k) -> const CellValue& { return map_.at(xs[i], ys[j], ts[k]); });
+  }
   return true;
 }
 

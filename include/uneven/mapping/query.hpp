@@ -58,14 +58,6 @@ class TerrainMap {
     }
     return map_.at(ix, iy, k);
   }
-  /// The eight cells (xs[i], ys[j], ks[k]) of an interpolation, in that loop order.
-  void corners(const int xs[2], const int ys[2], const int ks[2], CellValue out[8]) const {
-    if (tiles_) return tiles_->corners(xs, ys, ks, out);
-    int n = 0;
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j)
-        for (int k = 0; k < 2; ++k) out[n++] = map_.at(xs[i], ys[j], ks[k]);
-  }
   std::uint8_t flag(int ix, int iy, int k) const {
     if (tiles_) {
       std::size_t i;
