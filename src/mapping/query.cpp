@@ -198,7 +198,32 @@ Axis ring_axis(double yaw, double origin, double res, int n) {
   return {i0, (i0 + 1) % n, u - i0, 1.0 / res};
 }
 
+/// The interpolation axes of a pose; false off the map or not finite.
+bool locate(const GridSpec& g, double x, double y, double yaw, Axis& ax, Axis& ay, Axis& at) {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
+    return false;
+  ax = clamp_axis(x, g.x_min, g.xy_resolution, g.nx);
+  ay = clamp_axis(y, g.y_min, g.xy_resolution, g.ny);
+  at = g.yaw_periodic ? ring_axis(yaw, g.yaw_min, g.yaw_resolution, g.nyaw)
+                      : clamp_axis(wrap_angle(yaw), g.yaw_min, g.yaw_resolution, g.nyaw);
+  return true;
+}
+
 }  // namespace
+
+// One accumulation instantiated twice: for the whole grid (cells read in place) and for tiles
+// (the eight cells fetched together, one lookup per distinct tile).
+template <class Visit>
+void TerrainMap::visit_corners(const int xs[2], const int ys[2], const int ts[2],
+                               Visit&& visit) const {
+  if (tiles_) {
+    CellValue c8[8];
+    tiles_->corners(xs, ys, ts, c8);
+    visit([&](int i, int j, int k) -> const CellValue& { return c8[(i * 2 + j) * 2 + k]; });
+  } else {
+    visit([&](int i, int j, int k) -> const CellValue& { return map_.at(xs[i], ys[j], ts[k]); });
+  }
+}
 
 bool TerrainMap::sample(double x, double y, double yaw, TerrainSample& s) const {
   return sample(x, y, yaw, std::cos(yaw), std::sin(yaw), s);
@@ -206,24 +231,13 @@ bool TerrainMap::sample(double x, double y, double yaw, TerrainSample& s) const 
 
 bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double sin_yaw,
                         TerrainSample& s) const {
-  const GridSpec& g = spec_;
-  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
-    return false;
-  const Axis ax = clamp_axis(x, g.x_min, g.xy_resolution, g.nx);
-  const Axis ay = clamp_axis(y, g.y_min, g.xy_resolution, g.ny);
-  Axis at;
-  if (g.yaw_periodic) {
-    at = ring_axis(yaw, g.yaw_min, g.yaw_resolution, g.nyaw);
-  } else {
-    at = clamp_axis(wrap_angle(yaw), g.yaw_min, g.yaw_resolution, g.nyaw);
-  }
+  Axis ax, ay, at;
+  if (!locate(spec_, x, y, yaw, ax, ay, at)) return false;
   // Corner values of the four channels.
   double v[4] = {0, 0, 0, 0}, dvx[4] = {0, 0, 0, 0}, dvy[4] = {0, 0, 0, 0}, dvt[4] = {0, 0, 0, 0};
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
   const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
   const double sx[2] = {-ax.df, ax.df}, sy[2] = {-ay.df, ay.df}, st[2] = {-at.df, at.df};
-  // One accumulation, instantiated for the whole grid (cells read in place) and for tiles
-  // (the eight cells fetched together).
   auto blend = [&](auto&& corner) {
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j)
@@ -241,13 +255,7 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
           }
         }
   };
-  if (tiles_) {
-    CellValue c8[8];
-    tiles_->corners(xs, ys, ts, c8);
-    blend([&](int i, int j, int k) -> const CellValue& { return c8[(i * 2 + j) * 2 + k]; });
-  } else {
-    blend([&](int i, int j, int k) -> const CellValue& { return map_.at(xs[i], ys[j], ts[k]); });
-  }
+  visit_corners(xs, ys, ts, blend);
   s.z = v[0];
   s.sigma = v[1];
   s.a = v[2];
@@ -262,13 +270,8 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
 
 bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, double& a,
                              double& b) const {
-  const GridSpec& g = spec_;
-  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
-    return false;
-  const Axis ax = clamp_axis(x, g.x_min, g.xy_resolution, g.nx);
-  const Axis ay = clamp_axis(y, g.y_min, g.xy_resolution, g.ny);
-  const Axis at = g.yaw_periodic ? ring_axis(yaw, g.yaw_min, g.yaw_resolution, g.nyaw)
-                                 : clamp_axis(wrap_angle(yaw), g.yaw_min, g.yaw_resolution, g.nyaw);
+  Axis ax, ay, at;
+  if (!locate(spec_, x, y, yaw, ax, ay, at)) return false;
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
   const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
   sigma = a = b = 0.0;
@@ -283,13 +286,7 @@ bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, doub
           b += w * c.b;
         }
   };
-  if (tiles_) {
-    CellValue c8[8];
-    tiles_->corners(xs, ys, ts, c8);
-    blend([&](int i, int j, int k) -> const CellValue& { return c8[(i * 2 + j) * 2 + k]; });
-  } else {
-    blend([&](int i, int j, int k) -> const CellValue& { return map_.at(xs[i], ys[j], ts[k]); });
-  }
+  visit_corners(xs, ys, ts, blend);
   return true;
 }
 

@@ -78,6 +78,54 @@ thread_local Gathered t_gathered;
 
 }  // namespace
 
+/// The memory of tiles: blocks of the full tile's size carved from 2 MB slabs mapped populated,
+/// and the blocks of tiles that left memory reused for the next ones. A field run allocates
+/// millions of tiles while as many leave; a block from malloc cost its pages' first-touch
+/// faults one by one (with the heap's bookkeeping, ~20 % of a field run's planning on this
+/// kind of machine). Slabs are returned when the last tile and the store are gone.
+struct TileStore::BlockPool {
+  static constexpr std::size_t kSlabBytes = std::size_t{2} << 20;
+  std::size_t block_bytes = 0;  // a multiple of 64: blocks stay cache-line aligned
+  std::mutex mutex;
+  std::vector<unsigned char*> free;
+  std::vector<void*> slabs;
+  unsigned char* carve = nullptr;  // the rest of the newest slab
+  std::size_t carve_left = 0;
+
+  explicit BlockPool(std::size_t bytes) : block_bytes((bytes + 63) / 64 * 64) {}
+  ~BlockPool() {
+    for (void* s : slabs) ::munmap(s, slab_bytes());
+  }
+  BlockPool(const BlockPool&) = delete;
+  BlockPool& operator=(const BlockPool&) = delete;
+  std::size_t slab_bytes() const { return std::max(kSlabBytes, block_bytes); }
+
+  unsigned char* take() {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!free.empty()) {
+      unsigned char* b = free.back();
+      free.pop_back();
+      return b;
+    }
+    if (carve_left < block_bytes) {
+      void* slab = ::mmap(nullptr, slab_bytes(), PROT_READ | PROT_WRITE,
+                          MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+      if (slab == MAP_FAILED) throw std::bad_alloc();
+      slabs.push_back(slab);
+      carve = static_cast<unsigned char*>(slab);
+      carve_left = slab_bytes();
+    }
+    unsigned char* b = carve;
+    carve += block_bytes;
+    carve_left -= block_bytes;
+    return b;
+  }
+  void give(unsigned char* b) {
+    std::lock_guard<std::mutex> lock(mutex);
+    free.push_back(b);
+  }
+};
+
 TileStore::TileStore(const std::vector<Point3>& points, const GridSpec& spec,
                      const config::MappingConfig& m, TileOptions options)
     : spec_(spec), options_(std::move(options)), serial_(g_next_serial.fetch_add(1)) {
@@ -88,6 +136,9 @@ TileStore::TileStore(const std::vector<Point3>& points, const GridSpec& spec,
   nby_ = (spec_.ny + options_.tile_cells - 1) / options_.tile_cells;
   nbands_ = (spec_.nyaw + options_.tile_yaws - 1) / options_.tile_yaws;
   chunk_tiles_ = std::max(1, kChunkCells / options_.tile_cells);
+  pool_ = std::make_shared<BlockPool>(static_cast<std::size_t>(options_.tile_cells) *
+                                      options_.tile_cells * options_.tile_yaws *
+                                      (sizeof(CellValue) + 3));
   index_ = std::make_unique<PointIndex>(points, fit_bucket_m(m));
   fitter_ = std::make_unique<PlaneFitter>(*index_, m);
 }
@@ -291,16 +342,19 @@ std::shared_ptr<Tile> TileStore::allocate(int bx, int by, int band) const {
   t.h = std::min(options_.tile_cells, spec_.ny - t.y0);
   t.d = std::min(options_.tile_yaws, spec_.nyaw - t.k0);
   const std::size_t n = t.cell_count();
-  // One zeroed block: cells (16-byte aligned by new), flags, occupancy, states.
-  std::shared_ptr<unsigned char[]> block(new unsigned char[n * (sizeof(CellValue) + 3)]());
-  unsigned char* p = block.get();
+  // One block of the full tile's size (edge tiles use a prefix): cells (64-byte aligned),
+  // flags, occupancy, states. A cell's value is written before its state says computed, so only
+  // the bytes after the values are cleared.
+  unsigned char* p = pool_->take();
   t.cells = reinterpret_cast<CellValue*>(p);
   t.flags = p + n * sizeof(CellValue);
   t.occupancy = t.flags + n;
+  std::memset(t.flags, 0, 2 * n);
   unsigned char* states = t.occupancy + n;
   for (std::size_t j = 0; j < n; ++j) new (states + j) std::atomic<std::uint8_t>(0);
   t.state = reinterpret_cast<std::atomic<std::uint8_t>*>(states);
-  t.owner = std::shared_ptr<void>(block, block.get());
+  t.owner = std::shared_ptr<void>(
+      p, [pool = pool_](void* b) { pool->give(static_cast<unsigned char*>(b)); });
   return tile;
 }
 
@@ -330,7 +384,9 @@ TileStore::RecordIndex TileStore::index_chunk(int bx, int by) const {
     if (fd >= 0 && ::fstat(fd, &st) == 0) size = static_cast<std::size_t>(st.st_size);
   }
   if (fd < 0) return out;  // nothing saved yet
-  void* mapped = size > 0 ? ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0) : MAP_FAILED;
+  // Populated in one call: the walk touches every page, and a fault per page cost more than it.
+  void* mapped =
+      size > 0 ? ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0) : MAP_FAILED;
   ::close(fd);
   if (mapped == MAP_FAILED) return out;
   const std::unique_ptr<void, std::function<void(void*)>> unmap(
@@ -345,9 +401,18 @@ TileStore::RecordIndex TileStore::index_chunk(int bx, int by) const {
     std::memcpy(&hd, base + pos, sizeof hd);
     if (hd.magic == kRecordMagic && hd.bytes >= sizeof(RecordHead) + 8 && hd.bytes > size - pos)
       break;  // the file ends inside it: an append in progress, or a killed writer's last one
-    const std::string problem = hd.magic != kRecordMagic
-                                    ? "not a tile record"
-                                    : check_record(base + pos, size - pos, cbx, cby);
+    // A sound head and layout followed by the next record's head (or the end) is indexed
+    // unhashed; otherwise the checksum decides, and a bad record is resynchronised past.
+    std::string problem = hd.magic != kRecordMagic
+                              ? "not a tile record"
+                              : check_record(base + pos, size - pos, cbx, cby, false);
+    if (problem.empty()) {
+      const std::size_t end = pos + hd.bytes;
+      std::uint32_t next_magic = 0;
+      if (end + 4 <= size) std::memcpy(&next_magic, base + end, 4);
+      if (end != size && next_magic != kRecordMagic)
+        problem = check_record(base + pos, size - pos, cbx, cby);
+    }
     if (problem.empty()) {
       out[tile_key(hd.bx, hd.by, hd.band)].push_back({pos, hd.bytes});
       pos += hd.bytes;
@@ -366,30 +431,39 @@ TileStore::RecordIndex TileStore::index_chunk(int bx, int by) const {
     }
     pos = next + 4 <= size ? next : size;
   }
-  bool warn = false;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.chunks_read;
-    warn = rejected > 0 && stats_.records_rejected == 0;
-    stats_.records_rejected += rejected;
   }
-  if (warn)
-    log::warn(path + ": " + first_problem +
-              "; its cells are computed again (further bad "
-              "records of " +
-              options_.folder + " are only counted)");
+  count_rejected(rejected, path, first_problem);
   return out;
 }
 
+void TileStore::count_rejected(std::int64_t n, const std::string& path,
+                               const std::string& problem) const {
+  if (n == 0) return;
+  bool first = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    first = stats_.records_rejected == 0;
+    stats_.records_rejected += n;
+  }
+  if (first)
+    log::warn(path + ": " + problem + "; its cells are computed again (further bad records of " +
+              options_.folder + " are only counted)");
+}
+
 std::string TileStore::check_record(const unsigned char* rec, std::size_t available, int cbx,
-                                    int cby) const {
+                                    int cby, bool checksum) const {
   if (available < sizeof(RecordHead) + 8) return "truncated record";
   RecordHead hd;
   std::memcpy(&hd, rec, sizeof hd);
   if (hd.bytes < sizeof(RecordHead) + 8 || hd.bytes > available) return "bad record size";
-  std::uint64_t sum = 0;
-  std::memcpy(&sum, rec + hd.bytes - 8, 8);
-  if (hash_bytes(rec, hd.bytes - 8) != sum) return "record checksum mismatch";
+  if (checksum) {
+    std::uint64_t sum = 0;
+    std::memcpy(&sum, rec + hd.bytes - 8, 8);
+    if (hash_bytes(rec, hd.bytes - 8) != sum) return "record checksum mismatch";
+  }
   if (hd.version != static_cast<std::int32_t>(kTileFormatVersion) ||
       hd.identity != options_.identity)
     return "record of another map or format (identity or version differs)";
@@ -421,12 +495,18 @@ std::shared_ptr<Tile> TileStore::load_tile(int bx, int by, int band,
   std::shared_ptr<Tile> t;
   std::vector<unsigned char> rec;
   std::int64_t bad = 0;
+  std::string first_problem;
   for (const RecordRef& r : refs) {
     rec.resize(r.bytes);
-    if (::pread(fd, rec.data(), r.bytes, static_cast<off_t>(r.offset)) !=
-            static_cast<ssize_t>(r.bytes) ||
-        !check_record(rec.data(), r.bytes, bx / chunk_tiles_, by / chunk_tiles_).empty()) {
-      ++bad;  // changed since it was indexed (another process rewrote the folder)
+    // The checksum is checked here (indexing left it); a changed file (another process rewrote
+    // the folder) fails it too.
+    std::string problem =
+        ::pread(fd, rec.data(), r.bytes, static_cast<off_t>(r.offset)) ==
+                static_cast<ssize_t>(r.bytes)
+            ? check_record(rec.data(), r.bytes, bx / chunk_tiles_, by / chunk_tiles_)
+            : "record shorter than indexed";
+    if (!problem.empty()) {
+      if (bad++ == 0) first_problem = std::move(problem);
       continue;
     }
     if (!t) t = allocate(bx, by, band);
@@ -449,9 +529,11 @@ std::shared_ptr<Tile> TileStore::load_tile(int bx, int by, int band,
     }
   }
   ::close(fd);
-  std::lock_guard<std::mutex> lock(mutex_);
-  stats_.records_rejected += bad;
-  if (t) ++stats_.tiles_loaded;
+  count_rejected(bad, path, first_problem);
+  if (t) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.tiles_loaded;
+  }
   return t;
 }
 

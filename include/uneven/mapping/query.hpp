@@ -131,6 +131,9 @@ class TerrainMap {
  private:
   /// Trilinear interpolation of sigma, a and b only (no gradients); false off the map.
   bool interpolate(double x, double y, double yaw, double& sigma, double& a, double& b) const;
+  /// Calls visit(corner) with corner(i, j, k) the cell at (xs[i], ys[j], ts[k]).
+  template <class Visit>
+  void visit_corners(const int xs[2], const int ys[2], const int ts[2], Visit&& visit) const;
   /// g |sin vphi_x| for the normal (a, b) at heading `yaw` [m/s^2].
   static double gravity_along_body(double a, double b, double yaw);
   void label_regions();

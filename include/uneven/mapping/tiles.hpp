@@ -147,15 +147,20 @@ class TileStore {
   const Tile& held(int bx, int by, int band) const;
   std::shared_ptr<Tile> fetch(int bx, int by, int band) const;
   std::shared_ptr<Tile> allocate(int bx, int by, int band) const;
-  /// The valid records of the chunk file of (bx, by), by tile (bad records counted, skipped).
+  /// The records of the chunk file of (bx, by), by tile: bad heads and layouts counted and
+  /// skipped, checksums left to load_tile (most records of a chunk are never read).
   RecordIndex index_chunk(int bx, int by) const;
   /// Why the record at `rec` (with `available` readable bytes) is not a valid record of chunk
-  /// (cbx, cby); empty when it is. Reads nothing beyond `available`.
-  std::string check_record(const unsigned char* rec, std::size_t available, int cbx, int cby) const;
+  /// (cbx, cby); empty when it is. Reads nothing beyond `available`. Without `checksum` only its
+  /// head and layout are checked (the checksum is then checked when the tile is read).
+  std::string check_record(const unsigned char* rec, std::size_t available, int cbx, int cby,
+                           bool checksum = true) const;
   /// The tile built from its records (read again and checked), or null when none is valid.
   std::shared_ptr<Tile> load_tile(int bx, int by, int band,
                                   const std::vector<RecordRef>& refs) const;
   void compute_cell(const Tile& t, int ix, int iy, int k, std::size_t i) const;
+  /// Counts `n` bad records of the chunk file `path`; the run's first is logged with `problem`.
+  void count_rejected(std::int64_t n, const std::string& path, const std::string& problem) const;
   /// Cuts a killed writer's partial last record off the chunk file `fd` (locked exclusively),
   /// walking the record heads from where this process last knew the file to be whole.
   void cut_torn_tail(int fd, std::int64_t chunk) const;
@@ -171,6 +176,8 @@ class TileStore {
   std::uint64_t serial_ = 0;  // tells this store's thread-local handles from others'
   std::unique_ptr<PointIndex> index_;
   std::unique_ptr<PlaneFitter> fitter_;
+  struct BlockPool;
+  std::shared_ptr<BlockPool> pool_;  // shared with the tiles' deleters: tiles can outlive the store
 
   mutable std::mutex mutex_;
   mutable std::condition_variable ready_;
