@@ -136,6 +136,14 @@ TileStore::TileStore(const std::vector<Point3>& points, const GridSpec& spec,
   nby_ = (spec_.ny + options_.tile_cells - 1) / options_.tile_cells;
   nbands_ = (spec_.nyaw + options_.tile_yaws - 1) / options_.tile_yaws;
   chunk_tiles_ = std::max(1, kChunkCells / options_.tile_cells);
+  // Waiting tiles are memory beyond the budget: at most an eighth of it.
+  const std::size_t tile_bytes = static_cast<std::size_t>(options_.tile_cells) *
+                                     options_.tile_cells * options_.tile_yaws *
+                                     (sizeof(CellValue) + 3) +
+                                 320;
+  if (options_.memory_bytes > 0)
+    write_batch_ =
+        std::clamp<std::size_t>(options_.memory_bytes / (8 * tile_bytes), 1, kWriteBatch);
   pool_ = std::make_shared<BlockPool>(static_cast<std::size_t>(options_.tile_cells) *
                                       options_.tile_cells * options_.tile_yaws *
                                       (sizeof(CellValue) + 3));
@@ -160,7 +168,7 @@ const Tile& TileStore::held(int bx, int by, int band) const {
   const std::int64_t key = tile_key(bx, by, band);
   Handle& h =
       t_handles[static_cast<std::size_t>(key * 0x9E3779B97F4A7C15ull >> (64 - kHandleBits))];
-  if (h.serial != serial_ || h.key != key) {
+  if (h.serial != serial_ || h.key != key || !h.hold->resident.load(std::memory_order_relaxed)) {
     h.hold = fetch(bx, by, band);
     h.serial = serial_;
     h.key = key;
@@ -242,6 +250,12 @@ std::shared_ptr<Tile> TileStore::fetch(int bx, int by, int band) const {
       ready_.wait(lock);  // another thread is reading it
       continue;
     }
+    if (const auto p = pending_.find(key); p != pending_.end()) {
+      // It left memory with unsaved cells and waits to be written: it comes back as it is.
+      std::shared_ptr<Tile> back = std::move(p->second);
+      pending_.erase(p);
+      return admit(key, std::move(back), lock);
+    }
     if (!files) break;
     Chunk& chunk = chunks_[ck];
     if (chunk.state == Chunk::kRead) break;
@@ -297,12 +311,48 @@ std::shared_ptr<Tile> TileStore::fetch(int bx, int by, int band) const {
   }
   lock.lock();
   tiles_.erase(key);
+  return admit(key, std::move(tile), lock);
+}
+
+std::shared_ptr<Tile> TileStore::admit(std::int64_t key, std::shared_ptr<Tile> tile,
+                                       std::unique_lock<std::mutex>& lock) const {
+  std::vector<std::shared_ptr<Tile>> batch;
   std::vector<std::shared_ptr<Tile>> leaving = insert(key, tile);
+  tile = tiles_.find(key)->second.tile;  // another thread's copy when it came first
+  for (auto& t : leaving) {
+    // Without a folder a leaving tile is dropped (its cells are fitted again if asked for).
+    if (options_.folder.empty() || !t->dirty) continue;
+    pending_[tile_key(t->bx, t->by, t->band)] = std::move(t);
+  }
+  // Written in batches: one open, lock and cut per chunk file for all of its tiles, not per tile.
+  if (pending_.size() >= write_batch_ && !batch_writing_) {
+    batch_writing_ = true;
+    batch.reserve(pending_.size());
+    for (const auto& [k, t] : pending_) batch.push_back(t);
+  }
   ready_.notify_all();
   lock.unlock();
-  for (const auto& t : leaving)
-    if (t->dirty) write(*t);
+  if (!batch.empty()) {
+    try {
+      write(batch);
+    } catch (...) {
+      lock.lock();
+      batch_writing_ = false;
+      throw;
+    }
+    lock.lock();
+    forget_written(batch);
+    batch_writing_ = false;
+  }
   return tile;
+}
+
+void TileStore::forget_written(const std::vector<std::shared_ptr<Tile>>& written) const {
+  for (const auto& t : written) {
+    const auto it = pending_.find(tile_key(t->bx, t->by, t->band));
+    // A tile that came back and left again with new cells meanwhile still waits.
+    if (it != pending_.end() && it->second == t && !t->dirty) pending_.erase(it);
+  }
 }
 
 std::vector<std::shared_ptr<Tile>> TileStore::insert(std::int64_t key,
@@ -312,6 +362,7 @@ std::vector<std::shared_ptr<Tile>> TileStore::insert(std::int64_t key,
   Slot& slot = tiles_[key];
   stats_.resident_bytes += tile->memory_bytes();
   stats_.peak_resident_bytes = std::max(stats_.peak_resident_bytes, stats_.resident_bytes);
+  tile->resident.store(true, std::memory_order_relaxed);
   slot.tile = std::move(tile);
   lru_.push_front(key);
   slot.lru = lru_.begin();
@@ -322,6 +373,7 @@ std::vector<std::shared_ptr<Tile>> TileStore::insert(std::int64_t key,
     lru_.pop_back();
     const auto it = tiles_.find(old);
     stats_.resident_bytes -= it->second.tile->memory_bytes();
+    it->second.tile->resident.store(false, std::memory_order_relaxed);
     leaving.push_back(std::move(it->second.tile));
     tiles_.erase(it);
     ++stats_.tiles_evicted;
@@ -572,14 +624,14 @@ void TileStore::cut_torn_tail(int fd, std::int64_t chunk) const {
   known = pos < size ? size : pos;
 }
 
-bool TileStore::write(const Tile& t) const {
+std::vector<unsigned char> TileStore::make_record(const Tile& t) const {
   t.dirty.store(false, std::memory_order_relaxed);  // cells computed from here on mark it again
   const std::size_t n = t.cell_count();
   // A snapshot: computed cells never change; cells being computed are saved as not computed.
   std::vector<std::size_t> done;
   for (std::size_t j = 0; j < n; ++j)
     if (t.state[j].load(std::memory_order_acquire) == 1) done.push_back(j);
-  if (done.empty()) return false;
+  if (done.empty()) return {};
   std::vector<unsigned char> record(record_bytes(n, done.size()), 0);
   RecordHead hd{};
   hd.magic = kRecordMagic;
@@ -606,77 +658,102 @@ bool TileStore::write(const Tile& t) const {
   }
   const std::uint64_t digest = hash_bytes(record.data(), record.size() - 8);
   std::memcpy(record.data() + record.size() - 8, &digest, 8);
+  return record;
+}
 
-  // One write() with O_APPEND: readers see whole records or a torn last one, which they skip.
-  // No fsync: a record lost to a power cut fails its checksum and its cells are fitted again.
-  const std::string path = chunk_path(t.bx, t.by);
-  int error = 0;
-  bool ok = false;
-  RecordRef written{0, 0};
-  {
-    std::lock_guard<std::mutex> lock(append_);
-    constexpr int kFlags = O_RDWR | O_APPEND | O_CREAT | O_CLOEXEC;
-    int fd = ::open(path.c_str(), kFlags, 0644);
-    if (fd < 0 && errno == ENOENT) {  // the folder's first tile (or it was removed meanwhile)
-      std::error_code ec;
-      fs::create_directories(options_.folder, ec);
-      fd = ::open(path.c_str(), kFlags, 0644);
-    }
-    if (fd < 0) {
-      error = errno;
-    } else {
-      // Appends and cuts of other processes wait for this one (released by close, or by death).
-      ::flock(fd, LOCK_EX);
-      cut_torn_tail(fd, chunk_key(t.bx, t.by));
-      const ssize_t w = ::write(fd, record.data(), record.size());
-      if (w == static_cast<ssize_t>(record.size()))
-        ok = true;
-      else
-        error = w < 0 ? errno : ENOSPC;
-      // After an append the offset is the end of this record, whoever else appends.
-      const off_t end = ok ? ::lseek(fd, 0, SEEK_CUR) : -1;
-      if (end >= static_cast<off_t>(record.size())) {
-        written = {static_cast<std::uint64_t>(end) - record.size(),
-                   static_cast<std::uint32_t>(record.size())};
-        whole_end_[chunk_key(t.bx, t.by)] = static_cast<std::uint64_t>(end);
+std::size_t TileStore::write(std::vector<std::shared_ptr<Tile>> tiles) const {
+  if (options_.folder.empty()) return 0;
+  // In file order: each chunk file is opened, locked and cut once for all of its tiles.
+  std::sort(tiles.begin(), tiles.end(), [this](const auto& a, const auto& b) {
+    return std::make_pair(chunk_key(a->bx, a->by), tile_key(a->bx, a->by, a->band)) <
+           std::make_pair(chunk_key(b->bx, b->by), tile_key(b->bx, b->by, b->band));
+  });
+  std::size_t total = 0;
+  for (std::size_t first = 0; first < tiles.size();) {
+    const std::int64_t chunk = chunk_key(tiles[first]->bx, tiles[first]->by);
+    std::size_t last = first;
+    while (last < tiles.size() && chunk_key(tiles[last]->bx, tiles[last]->by) == chunk) ++last;
+    // One write() per record with O_APPEND: readers see whole records or a torn last one, which
+    // they skip. No fsync: a record lost to a power cut fails its checksum and is fitted again.
+    const std::string path = chunk_path(tiles[first]->bx, tiles[first]->by);
+    int error = 0;
+    std::int64_t failed = 0;
+    std::vector<std::pair<std::int64_t, RecordRef>> written;
+    {
+      std::lock_guard<std::mutex> lock(append_);
+      constexpr int kFlags = O_RDWR | O_APPEND | O_CREAT | O_CLOEXEC;
+      int fd = ::open(path.c_str(), kFlags, 0644);
+      if (fd < 0 && errno == ENOENT) {  // the folder's first tile (or it was removed meanwhile)
+        std::error_code ec;
+        fs::create_directories(options_.folder, ec);
+        fd = ::open(path.c_str(), kFlags, 0644);
       }
-      if (::close(fd) != 0 && ok) {
-        ok = false;
+      if (fd < 0) error = errno;
+      if (fd >= 0) {
+        // Appends and cuts of other processes wait for these (released by close, or by death).
+        ::flock(fd, LOCK_EX);
+        cut_torn_tail(fd, chunk);
+      }
+      for (std::size_t i = first; i < last; ++i) {
+        const Tile& t = *tiles[i];
+        const std::vector<unsigned char> record = make_record(t);
+        if (record.empty()) continue;
+        if (error != 0) {
+          ++failed;
+          continue;
+        }
+        const ssize_t w = ::write(fd, record.data(), record.size());
+        if (w != static_cast<ssize_t>(record.size())) {
+          error = w < 0 ? errno : ENOSPC;
+          ++failed;
+          continue;
+        }
+        // After an append the offset is the end of this record, whoever else appends.
+        const off_t end = ::lseek(fd, 0, SEEK_CUR);
+        if (end >= static_cast<off_t>(record.size())) {
+          written.push_back({tile_key(t.bx, t.by, t.band),
+                             {static_cast<std::uint64_t>(end) - record.size(),
+                              static_cast<std::uint32_t>(record.size())}});
+          whole_end_[chunk] = static_cast<std::uint64_t>(end);
+        }
+      }
+      if (fd >= 0 && ::close(fd) != 0 && error == 0) {
         error = errno;
+        failed += static_cast<std::int64_t>(written.size());
+        written.clear();
       }
     }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stats_.tiles_written += static_cast<std::int64_t>(written.size());
+      stats_.write_failures += failed;
+      // A tile that leaves memory is found again by its record (a chunk not indexed yet will
+      // find it when it is).
+      Chunk& c = chunks_[chunk];
+      if (c.state != Chunk::kUnread)
+        for (const auto& [key, ref] : written) c.records[key].push_back(ref);
+    }
+    total += written.size();
+    if (failed > 0 && !warned_write_.exchange(true))
+      log::warn(options_.folder + ": cannot save tiles (" + std::strerror(error) +
+                "); this run keeps its tiles in memory and later runs fit them again");
+    first = last;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (ok) {
-    ++stats_.tiles_written;
-    // A tile that leaves memory is found again by its record (a chunk not indexed yet will find
-    // it when it is).
-    Chunk& chunk = chunks_[chunk_key(t.bx, t.by)];
-    if (chunk.state != Chunk::kUnread && written.bytes > 0)
-      chunk.records[tile_key(t.bx, t.by, t.band)].push_back(written);
-    return true;
-  }
-  ++stats_.write_failures;
-  if (!warned_write_.exchange(true))
-    log::warn(options_.folder + ": cannot save tiles (" + std::strerror(error) +
-              "); this run keeps its tiles in memory and later runs fit them again");
-  return false;
+  return total;
 }
 
 void TileStore::flush() const {
   if (options_.folder.empty()) return;
-  std::vector<std::shared_ptr<Tile>> resident;
+  std::vector<std::shared_ptr<Tile>> unsaved;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [key, slot] : tiles_)
-      if (slot.tile && slot.tile->dirty) resident.push_back(slot.tile);
+      if (slot.tile && slot.tile->dirty) unsaved.push_back(slot.tile);
+    for (const auto& [key, t] : pending_) unsaved.push_back(t);
   }
-  // In file order, so that each chunk file is appended in one run of writes.
-  std::sort(resident.begin(), resident.end(), [this](const auto& a, const auto& b) {
-    return std::make_pair(chunk_key(a->bx, a->by), tile_key(a->bx, a->by, a->band)) <
-           std::make_pair(chunk_key(b->bx, b->by), tile_key(b->bx, b->by, b->band));
-  });
-  for (const auto& t : resident) write(*t);
+  write(unsaved);
+  std::lock_guard<std::mutex> lock(mutex_);
+  forget_written(unsaved);
 }
 
 void TileStore::prebuild(int jobs, bool progress) const {
@@ -691,6 +768,7 @@ void TileStore::prebuild(int jobs, bool progress) const {
     tbb::parallel_for(std::int64_t(0), total, [&](std::int64_t c) {
       const int cx = static_cast<int>(c / ncy), cy = static_cast<int>(c % ncy);
       const RecordIndex saved = index_chunk(cx * chunk_tiles_, cy * chunk_tiles_);
+      std::vector<std::shared_ptr<Tile>> filled;  // the chunk's tiles, written together
       for (int bx = cx * chunk_tiles_; bx < std::min(nbx_, (cx + 1) * chunk_tiles_); ++bx)
         for (int by = cy * chunk_tiles_; by < std::min(nby_, (cy + 1) * chunk_tiles_); ++by)
           for (int band = 0; band < nbands_; ++band) {
@@ -705,8 +783,9 @@ void TileStore::prebuild(int jobs, bool progress) const {
                   if (t->state[i].load(std::memory_order_acquire) != 1)
                     compute_cell(*t, ix, iy, k, i);
                 }
-            if (t->dirty) write(*t);
+            if (t->dirty) filled.push_back(std::move(t));
           }
+      write(std::move(filled));
       if (bar) bar->advance();
     });
   });

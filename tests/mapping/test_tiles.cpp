@@ -286,16 +286,46 @@ TEST(TiledMap, ATinyMemoryBudgetEvictsAndKeepsTheValues) {
   // About three tiles' worth: most fetches evict.
   const std::size_t tile_bytes = 8 * 8 * 3 * (sizeof(CellValue) + 3) + 320;
   const std::size_t budget = 3 * tile_bytes;
+  // Every third cell: nearly every read fetches a tile, and a tile that left memory is fetched
+  // again from its file rather than used from a thread's handle.
+  std::vector<std::int64_t> third;
+  for (std::int64_t c = 0; c < t.spec.cell_count(); c += 3) third.push_back(c);
   const TerrainMap tiled = t.tiled(dir.file("tiles"), budget);
-  EXPECT_EQ(compare_cells(full, tiled, all_cells(t.spec), 3), 0);
+  EXPECT_EQ(compare_cells(full, tiled, third, 2), 0);
   const TileStats st = tiled.tiles()->stats();
   EXPECT_GT(st.tiles_evicted, 100);
   EXPECT_LE(st.peak_resident_bytes, budget + tile_bytes);
   EXPECT_GT(st.tiles_loaded, 0);  // evicted tiles come back from their files
-  // Without a folder, evicted cells are simply computed again.
+  // Without a folder, evicted cells are simply computed again, and nothing is written anywhere
+  // (a folder-less store once appended its evicted tiles to files in "/").
   const TerrainMap memory_only = t.tiled("", budget);
   EXPECT_EQ(compare_cells(full, memory_only, all_cells(t.spec), 2), 0);
   EXPECT_GT(memory_only.tiles()->stats().cells_computed, t.spec.cell_count());
+  EXPECT_EQ(memory_only.tiles()->stats().tiles_written, 0);
+  EXPECT_EQ(memory_only.tiles()->stats().write_failures, 0);
+}
+
+TEST(TiledMap, TilesLeavingMemoryAreWrittenInBatchesAndNoCellIsLost) {
+  // A budget of 100 tiles: evicted tiles with new cells wait in batches of 12 (an eighth of the
+  // budget); some are fetched back while they wait. Every fitted cell still reaches the file:
+  // the next run fits none.
+  test::TempDir dir;
+  const std::string folder = dir.file("tiles");
+  const Terrain t;
+  const TerrainMap full = t.full();
+  const std::size_t tile_bytes = 8 * 8 * 3 * (sizeof(CellValue) + 3) + 320;
+  {
+    const TerrainMap tiled = t.tiled(folder, 100 * tile_bytes);
+    EXPECT_EQ(compare_cells(full, tiled, all_cells(t.spec), 1), 0);
+    const TileStats st = tiled.tiles()->stats();
+    EXPECT_GT(st.tiles_evicted, 100);
+    EXPECT_GT(st.tiles_written, 0);  // batches written while the run goes on
+    EXPECT_EQ(st.write_failures, 0);
+  }
+  const TerrainMap again = t.tiled(folder);
+  EXPECT_EQ(compare_cells(full, again, all_cells(t.spec), 2), 0);
+  EXPECT_EQ(again.tiles()->stats().cells_computed, 0);
+  EXPECT_EQ(again.tiles()->stats().records_rejected, 0);
 }
 
 TEST(TiledMap, PrebuildWritesEveryCell) {

@@ -16,7 +16,8 @@
 /// record: a reader stops before it, and the next writer cuts it off before appending (else every
 /// later read would meet it mid-file). Other damage is skipped (the reader resumes at the next
 /// valid record), so no damaged tile is ever read. Beyond `memory_bytes`
-/// the least recently fetched tiles leave memory.
+/// the least recently fetched tiles leave memory; those with unsaved cells wait (at most 256 of
+/// them, or an eighth of the budget) and are written together, one open and lock per chunk file.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -50,7 +51,10 @@ struct Tile {
   std::uint8_t* occupancy = nullptr;           ///< 1 = blocked under the map's limits
   std::atomic<std::uint8_t>* state = nullptr;  ///< 0 not computed, 1 computed, 2 being computed
   mutable std::atomic<bool> dirty{false};      ///< cells computed since it was read or written
-  std::shared_ptr<void> owner;                 ///< the memory behind the arrays
+  /// In the store's memory (not left over the budget): threads' handles drop a tile that left,
+  /// so that cells are not fitted into a copy the store no longer writes.
+  mutable std::atomic<bool> resident{false};
+  std::shared_ptr<void> owner;  ///< the memory behind the arrays
 
   std::size_t local(int ix, int iy, int k) const {
     return (static_cast<std::size_t>(ix - x0) * h + static_cast<std::size_t>(iy - y0)) * d +
@@ -164,10 +168,20 @@ class TileStore {
   /// Cuts a killed writer's partial last record off the chunk file `fd` (locked exclusively),
   /// walking the record heads from where this process last knew the file to be whole.
   void cut_torn_tail(int fd, std::int64_t chunk) const;
-  /// Appends the tile's computed cells to its chunk file; true when written.
-  bool write(const Tile& t) const;
+  /// The record of the tile's computed cells (empty when it has none); clears its dirty flag.
+  std::vector<unsigned char> make_record(const Tile& t) const;
+  /// Appends the tiles' computed cells to their chunk files, one open, lock and cut per file;
+  /// returns how many records were written. Nothing without a folder.
+  std::size_t write(std::vector<std::shared_ptr<Tile>> tiles) const;
   /// Inserts a fetched tile (mutex_ held) and returns the tiles that leave memory.
   std::vector<std::shared_ptr<Tile>> insert(std::int64_t key, std::shared_ptr<Tile> tile) const;
+  /// Makes `tile` resident under `lock` (held; it may be released meanwhile), queues the dirty
+  /// tiles that leave for writing and writes a batch when enough wait; returns `tile`.
+  std::shared_ptr<Tile> admit(std::int64_t key, std::shared_ptr<Tile> tile,
+                              std::unique_lock<std::mutex>& lock) const;
+  /// Drops the written tiles from pending_ (mutex_ held), unless they have new cells again.
+  void forget_written(const std::vector<std::shared_ptr<Tile>>& written) const;
+  static constexpr std::size_t kWriteBatch = 256;  ///< most tiles waiting before a batch is written
 
   GridSpec spec_;
   TileOptions options_;
@@ -194,6 +208,11 @@ class TileStore {
   mutable std::mutex append_;  // one appending writer at a time in this process
   mutable std::unordered_map<std::int64_t, std::uint64_t> whole_end_;  // by chunk, under append_
   mutable std::list<std::int64_t> lru_;  // most recently fetched first
+  // Tiles that left memory with unsaved cells, by key, until a batch writes them (a fetch
+  // meanwhile takes one back); batch_writing_ while a thread writes a batch.
+  mutable std::unordered_map<std::int64_t, std::shared_ptr<Tile>> pending_;
+  mutable bool batch_writing_ = false;
+  std::size_t write_batch_ = kWriteBatch;  // pending_ size that starts a batch
   mutable TileStats stats_;
   mutable std::atomic<std::int64_t> cells_computed_{0};
   mutable std::atomic<bool> warned_write_{false};
