@@ -539,11 +539,41 @@ std::string TileStore::check_record(const unsigned char* rec, std::size_t availa
   return "";
 }
 
+TileStore::OpenFile::~OpenFile() {
+  if (fd >= 0) ::close(fd);
+}
+
+std::shared_ptr<const TileStore::OpenFile> TileStore::open_for_reading(int bx, int by) const {
+  const std::int64_t chunk = chunk_key(bx, by);
+  {
+    std::lock_guard<std::mutex> lock(files_mutex_);
+    const auto it = open_files_.find(chunk);
+    if (it != open_files_.end()) {
+      file_lru_.splice(file_lru_.begin(), file_lru_, it->second);
+      return it->second->second;
+    }
+  }
+  const int fd = ::open(chunk_path(bx, by).c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return nullptr;
+  auto file = std::make_shared<OpenFile>();
+  file->fd = fd;
+  std::lock_guard<std::mutex> lock(files_mutex_);
+  if (open_files_.count(chunk)) return file;  // another thread opened it meanwhile: use ours once
+  file_lru_.emplace_front(chunk, file);
+  open_files_[chunk] = file_lru_.begin();
+  if (file_lru_.size() > kOpenFiles) {  // closed when its last reader is done
+    open_files_.erase(file_lru_.back().first);
+    file_lru_.pop_back();
+  }
+  return file;
+}
+
 std::shared_ptr<Tile> TileStore::load_tile(int bx, int by, int band,
                                            const std::vector<RecordRef>& refs) const {
   const std::string path = chunk_path(bx, by);
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return nullptr;
+  const std::shared_ptr<const OpenFile> file = open_for_reading(bx, by);
+  if (!file) return nullptr;
+  const int fd = file->fd;
   std::shared_ptr<Tile> t;
   std::vector<unsigned char> rec;
   std::int64_t bad = 0;
@@ -580,7 +610,6 @@ std::shared_ptr<Tile> TileStore::load_tile(int bx, int by, int band,
       ++q;
     }
   }
-  ::close(fd);
   count_rejected(bad, path, first_problem);
   if (t) {
     std::lock_guard<std::mutex> lock(mutex_);

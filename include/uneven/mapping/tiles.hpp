@@ -159,6 +159,19 @@ class TileStore {
   /// head and layout are checked (the checksum is then checked when the tile is read).
   std::string check_record(const unsigned char* rec, std::size_t available, int cbx, int cby,
                            bool checksum = true) const;
+  /// A chunk file open for reading, closed when the last holder lets go.
+  struct OpenFile {
+    int fd = -1;
+    OpenFile() = default;
+    OpenFile(const OpenFile&) = delete;
+    OpenFile& operator=(const OpenFile&) = delete;
+    ~OpenFile();
+  };
+  /// The chunk file of tile (bx, by) from the recently opened ones (a field run reads millions
+  /// of tiles from a few thousand files: an open and a close per tile read cost more than the
+  /// read), or null when it does not exist. Appends of any process are seen (same file).
+  std::shared_ptr<const OpenFile> open_for_reading(int bx, int by) const;
+  static constexpr std::size_t kOpenFiles = 64;
   /// The tile built from its records (read again and checked), or null when none is valid.
   std::shared_ptr<Tile> load_tile(int bx, int by, int band,
                                   const std::vector<RecordRef>& refs) const;
@@ -212,6 +225,9 @@ class TileStore {
   // meanwhile takes one back); batch_writing_ while a thread writes a batch.
   mutable std::unordered_map<std::int64_t, std::shared_ptr<Tile>> pending_;
   mutable bool batch_writing_ = false;
+  mutable std::mutex files_mutex_;  // guards the two below
+  mutable std::list<std::pair<std::int64_t, std::shared_ptr<const OpenFile>>> file_lru_;
+  mutable std::unordered_map<std::int64_t, decltype(file_lru_)::iterator> open_files_;
   std::size_t write_batch_ = kWriteBatch;  // pending_ size that starts a batch
   mutable TileStats stats_;
   mutable std::atomic<std::int64_t> cells_computed_{0};
