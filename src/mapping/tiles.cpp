@@ -136,17 +136,15 @@ TileStore::TileStore(const std::vector<Point3>& points, const GridSpec& spec,
   nby_ = (spec_.ny + options_.tile_cells - 1) / options_.tile_cells;
   nbands_ = (spec_.nyaw + options_.tile_yaws - 1) / options_.tile_yaws;
   chunk_tiles_ = std::max(1, kChunkCells / options_.tile_cells);
+  // A full tile's arrays (the pool's block), and what holding it costs (Tile::memory_bytes).
+  const std::size_t block_bytes = static_cast<std::size_t>(options_.tile_cells) *
+                                  options_.tile_cells * options_.tile_yaws *
+                                  (sizeof(CellValue) + 3);
   // Waiting tiles are memory beyond the budget: at most an eighth of it.
-  const std::size_t tile_bytes = static_cast<std::size_t>(options_.tile_cells) *
-                                     options_.tile_cells * options_.tile_yaws *
-                                     (sizeof(CellValue) + 3) +
-                                 320;
   if (options_.memory_bytes > 0)
     write_batch_ =
-        std::clamp<std::size_t>(options_.memory_bytes / (8 * tile_bytes), 1, kWriteBatch);
-  pool_ = std::make_shared<BlockPool>(static_cast<std::size_t>(options_.tile_cells) *
-                                      options_.tile_cells * options_.tile_yaws *
-                                      (sizeof(CellValue) + 3));
+        std::clamp<std::size_t>(options_.memory_bytes / (8 * (block_bytes + 320)), 1, kWriteBatch);
+  pool_ = std::make_shared<BlockPool>(block_bytes);
   index_ = std::make_unique<PointIndex>(points, fit_bucket_m(m));
   fitter_ = std::make_unique<PlaneFitter>(*index_, m);
 }
