@@ -103,6 +103,9 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
   Path shot;
   int reached = -1;
   bool timed_out = false;
+  // A tiled map labels no regions: half-way through the budget, test for a closed pocket.
+  const bool ask_pocket = map_.region(start.x, start.y) == mapping::TerrainMap::kRegionUnknown;
+  std::string pocket;
   while (!open.empty()) {
     const OpenEntry top = open.top();
     open.pop();
@@ -113,6 +116,10 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
     if ((expansions & 255) == 0 && budget.exhausted()) {
       timed_out = true;
       break;
+    }
+    if (ask_pocket && expansions == fc.hybrid_max_expansions / 2) {
+      pocket = closed_pocket_reason(map_, start, goal);
+      if (!pocket.empty()) break;
     }
     const Pose2 p = n.pose;
     const double g_cost = n.g;
@@ -150,7 +157,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
   if (reached < 0) {
     result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
     result.message = "hybrid_astar: no path after " + std::to_string(expansions) + " expansions" +
-                     (timed_out ? " (CPU time limit)" : "");
+                     (timed_out ? " (CPU time limit)" : "") + (pocket.empty() ? "" : ": " + pocket);
     return result;
   }
   // Reconstruct: primitives (densified) from the start, then the Dubins shot.

@@ -159,11 +159,14 @@ CurveSpace make_curve_space(const config::FrontendConfig& fc, const mapping::Gri
 
 /// Grows the configured tree until its first solution plus frontend.refine_iterations, the
 /// iteration budget (growing with the distance) or the CPU-time safety net. Fills the result's
-/// iterations and first-solution time; on failure also its status and message.
+/// iterations and first-solution time; on failure also its status and message. `no_path_reason`,
+/// when set, is asked once, when half the budget (at most frontend.max_iterations) has gone
+/// without a solution: a non-empty answer ends the search as no_path.
 std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const char* name,
                                         const ob::SpaceInformationPtr& si,
                                         const ob::ProblemDefinitionPtr& pdef, std::uint64_t seed,
                                         double distance, std::chrono::steady_clock::time_point t0,
+                                        const std::function<std::string()>& no_path_reason,
                                         FrontEndResult& result) {
   ob::PlannerPtr planner;
   std::function<bool()> has_solution;  // RRT* and BIT* report solutions to pdef only at the end
@@ -193,6 +196,8 @@ std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const 
   long long iterations = 0, first_iteration = -1;
   double first_ms = 0.0;
   bool timed_out = false;
+  const long long ask_at = std::min<long long>(fc.max_iterations, max_iterations / 2);
+  std::string reason;
   // CPU time: machine load cannot change a status. Like the iteration budget, the safety net
   // grows with the pair (per 20 m of start-goal distance, never less than time_limit_s).
   const double time_limit_s = fc.time_limit_s * std::max(1.0, distance / 20.0);
@@ -205,6 +210,10 @@ std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const 
     }
     if (first_iteration >= 0 && iterations - first_iteration >= fc.refine_iterations) return true;
     if (iterations >= max_iterations) return true;
+    if (iterations == ask_at && first_iteration < 0 && no_path_reason) {
+      reason = no_path_reason();
+      if (!reason.empty()) return true;
+    }
     if ((iterations & 63) == 0 && budget.exhausted()) {
       timed_out = true;
       return true;
@@ -218,7 +227,8 @@ std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const 
     result.status = timed_out ? PlanStatus::kTimeout : PlanStatus::kNoPath;
     result.message = std::string(name) + ": no path after " + std::to_string(iterations) +
                      " iterations" +
-                     (timed_out ? " (CPU time limit " + format_double(time_limit_s) + " s)" : "");
+                     (timed_out ? " (CPU time limit " + format_double(time_limit_s) + " s)" : "") +
+                     (reason.empty() ? "" : ": " + reason);
     return {};
   }
   const auto& solution = pdef->getSolutionPath()->as<og::PathGeometric>()->getStates();
@@ -298,7 +308,18 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     result.first_solution_ms = elapsed_ms(t0);
   } else {
     const double distance = std::hypot(goal.x - start.x, goal.y - start.y);
-    states = grow_tree(fc, name(), si, pdef, seed, distance, t0, result);
+    // A tiled map labels no regions (check_endpoints could not tell): a pair that has not met
+    // by half its budget is tested for an endpoint in a closed pocket.
+    std::function<std::string()> no_path_reason;
+    if (map_.region(start.x, start.y) == mapping::TerrainMap::kRegionUnknown)
+      no_path_reason = [&] {
+        const auto t_ask = std::chrono::steady_clock::now();
+        std::string why = closed_pocket_reason(map_, start, goal);
+        log::debug(printf_text("%s: closed-pocket test at half the budget in %.1f ms: %s", name(),
+                               elapsed_ms(t_ask), why.empty() ? "none found" : why.c_str()));
+        return why;
+      };
+    states = grow_tree(fc, name(), si, pdef, seed, distance, t0, no_path_reason, result);
     if (states.empty()) {
       result.time_ms = elapsed_ms(t0);
       return result;

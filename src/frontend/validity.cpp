@@ -2,7 +2,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "uneven/core/text.hpp"
 #include "uneven/frontend/front_end.hpp"
+#include "uneven/mapping/components.hpp"
 
 namespace uneven::frontend {
 
@@ -49,12 +51,6 @@ bool PoseChecker::segment_valid(const Pose2& a, const Pose2& b, double pad_xy,
 }
 
 namespace {
-std::string pose_text(const Pose2& p) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", p.x, p.y, p.yaw);
-  return buf;
-}
-
 /// Why a pose is not valid, or empty when it is.
 std::string why_invalid(const PoseChecker& c, const Pose2& p) {
   if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.yaw)) return "not finite";
@@ -83,19 +79,20 @@ FrontEndResult check_endpoints(const PoseChecker& checker, const Pose2& start, c
   const std::string ws = why_invalid(checker, start);
   if (!ws.empty()) {
     r.status = PlanStatus::kInvalidStart;
-    r.message = "start " + pose_text(start) + " is " + ws;
+    // No coordinates: the front end plans in the map's local frame, the user reads the cloud's.
+    r.message = "start is " + ws;
     return r;
   }
   const std::string wg = why_invalid(checker, goal);
   if (!wg.empty()) {
     r.status = PlanStatus::kInvalidGoal;
-    r.message = "goal " + pose_text(goal) + " is " + wg;
+    r.message = "goal is " + wg;
     return r;
   }
   if (std::hypot(goal.x - start.x, goal.y - start.y) < 1e-6 &&
       std::abs(wrap_angle(goal.yaw - start.yaw)) < 1e-6) {
     r.status = PlanStatus::kInvalidGoal;
-    r.message = "goal " + pose_text(goal) + " equals the start";
+    r.message = "goal equals the start";
     return r;
   }
   // Known without search: the whole budget would be spent finding nothing.
@@ -108,6 +105,21 @@ FrontEndResult check_endpoints(const PoseChecker& checker, const Pose2& start, c
   }
   r.status = PlanStatus::kOk;
   return r;
+}
+
+std::string closed_pocket_reason(const mapping::TerrainMap& map, const Pose2& start,
+                                 const Pose2& goal) {
+  const double cell_area = map.spec().xy_resolution * map.spec().xy_resolution;
+  const auto max_cells = static_cast<std::int64_t>(kPocketAreaM2 / cell_area);
+  const mapping::Pocket pocket =
+      mapping::closed_pocket(map, start.x, start.y, goal.x, goal.y, max_cells);
+  if (pocket.point < 0) return "";
+  const bool at_goal = pocket.point == 1;
+  return printf_text(
+      "the %s lies in a closed pocket of %.2f m^2 of ground free at some heading, without the %s "
+      "(no path at any heading)",
+      at_goal ? "goal" : "start", static_cast<double>(pocket.cells) * cell_area,
+      at_goal ? "start" : "goal");
 }
 
 long long first_invalid_pose(const PoseChecker& checker, const Path& path, double step_m) {

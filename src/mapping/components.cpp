@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <unordered_map>
 
 #include "uneven/core/error.hpp"
 #include "uneven/core/random.hpp"
@@ -44,6 +45,84 @@ std::vector<std::int64_t> largest_free_component(const TerrainMap& map) {
   }
   std::sort(best.begin(), best.end());
   return best;
+}
+
+namespace {
+
+/// A flood over the xy cells free at some yaw, one cell per step (closed_pocket).
+class Flood {
+ public:
+  Flood(const TerrainMap& map, std::int64_t first) : map_(map), g_(map.spec()) {
+    if (some_yaw_free(first)) {
+      known_.emplace(first, true);
+      stack_.push_back(first);
+    }
+  }
+  /// Visits one cell; false once no cell is left (the region is closed).
+  bool step(std::int64_t& cell) {
+    if (stack_.empty()) return false;
+    cell = stack_.back();
+    stack_.pop_back();
+    ++visited_;
+    const int ix = static_cast<int>(cell / g_.ny), iy = static_cast<int>(cell % g_.ny);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int jx = ix + dx, jy = iy + dy;
+        if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 || jx >= g_.nx || jy >= g_.ny) continue;
+        const std::int64_t k = static_cast<std::int64_t>(jx) * g_.ny + jy;
+        const auto [it, new_cell] = known_.try_emplace(k, false);  // each cell tested once
+        if (!new_cell) continue;
+        it->second = some_yaw_free(k);
+        if (it->second) stack_.push_back(k);
+      }
+    return true;
+  }
+  bool started() const { return visited_ > 0 || !stack_.empty(); }
+  std::int64_t visited() const { return visited_; }
+
+ private:
+  // The first free yaw ends the test, so open ground costs one yaw band of tiles and only
+  // blocked cells (a pocket's rim) are read at every yaw.
+  bool some_yaw_free(std::int64_t c) const {
+    const int ix = static_cast<int>(c / g_.ny), iy = static_cast<int>(c % g_.ny);
+    for (int k = 0; k < g_.nyaw; ++k)
+      if (map_.cell_traversable(ix, iy, k)) return true;
+    return false;
+  }
+  const TerrainMap& map_;
+  const GridSpec& g_;
+  std::unordered_map<std::int64_t, bool> known_;  // tested cells: free at some yaw?
+  std::vector<std::int64_t> stack_;
+  std::int64_t visited_ = 0;
+};
+
+}  // namespace
+
+Pocket closed_pocket(const TerrainMap& map, double x0, double y0, double x1, double y1,
+                     std::int64_t max_cells) {
+  const GridSpec& g = map.spec();
+  if (!std::isfinite(x0 + y0 + x1 + y1) || !g.contains(x0, y0) || !g.contains(x1, y1)) return {};
+  auto column = [&](double px, double py) {
+    const std::int64_t ix = std::min(g.nx - 1, static_cast<int>((px - g.x_min) / g.xy_resolution));
+    const std::int64_t iy = std::min(g.ny - 1, static_cast<int>((py - g.y_min) / g.xy_resolution));
+    return ix * g.ny + iy;
+  };
+  const std::int64_t cells[2] = {column(x0, y0), column(x1, y1)};
+  if (cells[0] == cells[1]) return {};
+  // Both ends flood in turn, so a pocket is found at the cost of the smaller region; a flood
+  // that meets the other end's cell proves nothing.
+  Flood floods[2] = {Flood(map, cells[0]), Flood(map, cells[1])};
+  bool open[2] = {floods[0].started(), floods[1].started()};
+  while (open[0] || open[1]) {
+    for (int side = 0; side < 2; ++side) {
+      if (!open[side]) continue;
+      std::int64_t c = -1;
+      if (!floods[side].step(c)) return {side, floods[side].visited()};
+      if (c == cells[1 - side]) return {};
+      if (floods[side].visited() > max_cells) open[side] = false;
+    }
+  }
+  return {};
 }
 
 namespace {

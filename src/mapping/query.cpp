@@ -113,16 +113,20 @@ TerrainMap::Fractions TerrainMap::fractions() const {
   Fractions f;
   const int nyaw = spec_.nyaw;
   std::size_t cells = 0, blocked_cells = 0, unknown = 0, ground_cols = 0, free_cols = 0, cols = 0;
+  std::size_t unknown_on_ground = 0;
   auto count_column = [&](const CellValue* v, const std::uint8_t* fl) {
     bool ground = false, column_free = true;
+    std::size_t column_unknown = 0;
     for (int k = 0; k < nyaw; ++k) {
       const bool u = (fl[k] & kUnknown) != 0;
       const bool b = blocked(v[k], fl[k], limits_, unknown_);
-      unknown += u;
+      column_unknown += u;
       blocked_cells += !u && b;
       ground = ground || !u;
       column_free = column_free && !b;
     }
+    unknown += column_unknown;
+    if (ground) unknown_on_ground += column_unknown;
     cells += static_cast<std::size_t>(nyaw);
     ground_cols += ground;
     free_cols += column_free;
@@ -152,6 +156,8 @@ TerrainMap::Fractions TerrainMap::fractions() const {
   f.free = 1.0 - f.blocked - f.unknown;
   f.free_columns = double(free_cols) / double(cols);
   f.ground_columns = double(ground_cols) / double(cols);
+  if (ground_cols > 0)
+    f.unknown_on_ground = double(unknown_on_ground) / double(ground_cols * std::size_t(nyaw));
   return f;
 }
 

@@ -8,6 +8,7 @@
 #include "uneven/core/error.hpp"
 #include "uneven/core/kinematics.hpp"
 #include "uneven/core/random.hpp"
+#include "uneven/core/text.hpp"
 #include "uneven/pipeline/plan_pair.hpp"
 #include "uneven/tracking/reference.hpp"
 
@@ -25,6 +26,14 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
                                   world.frame().to_local(pair), pair_seed(config, pair.id));
   r.status = plan.status;
   r.message = plan.message;
+  // The front end names the endpoint without coordinates (it plans in the local frame): the
+  // user reads the pose in the cloud's frame.
+  const bool start_bad = r.status == PlanStatus::kInvalidStart;
+  if ((start_bad || r.status == PlanStatus::kInvalidGoal) &&
+      r.message.rfind(start_bad ? "start " : "goal ", 0) == 0) {
+    const Pose2& p = start_bad ? pair.start : pair.goal;
+    r.message.insert(start_bad ? 5 : 4, printf_text(" (%.3f, %.3f, %.3f)", p.x, p.y, p.yaw));
+  }
   r.planned = true;
   r.front_end_ms = plan.front_end_ms;
   r.back_end_ms = plan.back_end_ms;

@@ -104,8 +104,10 @@ std::vector<std::string> World::describe() const {
       printf_text("cloud time   loaded, preprocessed and hashed in %.3f s", rep.cloud_seconds));
   lines.push_back(printf_text(
       "coverage     %.1f%% of the xy cells have ground; cells free %.1f%%, blocked %.1f%%, "
-      "unknown %.1f%% (counted as %s); xy cells free at every yaw %.1f%%%s",
+      "unknown %.1f%% (%.1f%% on scanned ground; counted as %s); xy cells free at every yaw "
+      "%.1f%%%s",
       100 * coverage_.ground_share, 100 * fr.free, 100 * fr.blocked, 100 * fr.unknown,
+      100 * fr.unknown_on_ground,
       mapping_.unknown_policy == config::UnknownPolicy::kFree ? "free" : "blocked",
       100 * fr.free_columns,
       fr.sampled_columns > 0 ? printf_text(" (estimated from %lld xy cells)",
@@ -130,16 +132,32 @@ std::vector<std::string> World::warnings() const {
                 "); the rest is unknown ground (mapping.unknown_policy). " +
                 (f.bounds_auto ? "The cloud covers its extent sparsely or in patches"
                                : "Set mapping.bounds to the scanned area, or auto"));
-  const double need = 2.0 * std::max(3, mapping_.min_points);
-  if (coverage_.points_per_fit < need)
-    w.push_back(where +
-                printf_text("the cloud has %.0f points/m^2 after the voxel grid: about %.1f "
-                            "points per plane-fit ellipsoid (mapping.ellipsoid %g x %g m), too "
-                            "few for mapping.min_points = %d (expected at least %.0f). Enlarge "
-                            "mapping.ellipsoid, lower mapping.voxel_leaf_m or use a denser cloud",
-                            coverage_.density_per_m2, coverage_.points_per_fit,
-                            mapping_.ellipsoid[0], mapping_.ellipsoid[1], mapping_.min_points,
-                            need));
+  // Points fall in an ellipsoid about as a Poisson count: the share of fits with fewer than
+  // min_points is what turns into unknown cells scattered over scanned ground (obstacles under
+  // the occupied policy). Warn above one fit in 200.
+  const int min_points = std::max(1, mapping_.min_points);
+  const double lambda = coverage_.points_per_fit;
+  double term = std::exp(-lambda), short_share = 0.0;
+  for (int j = 0; j < min_points; ++j) {
+    short_share += term;
+    term *= lambda / (j + 1);
+  }
+  if (short_share > 0.005)
+    w.push_back(
+        where +
+        printf_text(
+            "the cloud has %.0f points/m^2 after the voxel grid: about %.1f points per "
+            "plane-fit ellipsoid (mapping.ellipsoid %g x %g m), so about %.1f%% of the fits on "
+            "scanned ground hold fewer than mapping.min_points = %d and make unknown cells "
+            "(%.1f%% of the cells there, %s)%s. Enlarge mapping.ellipsoid, lower "
+            "mapping.voxel_leaf_m or use a denser cloud",
+            coverage_.density_per_m2, lambda, mapping_.ellipsoid[0], mapping_.ellipsoid[1],
+            100 * short_share, mapping_.min_points, 100 * fractions_.unknown_on_ground,
+            fractions_.sampled_columns > 0 ? "estimated" : "counted",
+            mapping_.unknown_policy == config::UnknownPolicy::kOccupied
+                ? "; with mapping.unknown_policy occupied they are obstacles scattered over "
+                  "open ground, where long paths fail or spend the front end's whole budget"
+                : ""));
   if (!f.bounds_auto && coverage_.map_share_of_cloud < 0.5)
     w.push_back(where +
                 printf_text("the map covers %.0f%% of the cloud's xy extent (map ",

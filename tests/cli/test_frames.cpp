@@ -128,6 +128,25 @@ TEST(Frames, AShiftedCloudPlansLikeTheOriginalWithPosesInItsOwnFrame) {
   EXPECT_GT(num(traj[0], "z"), kShiftZ - 1.0);
 }
 
+TEST(Frames, AnInvalidEndpointIsNamedInTheCloudsFrame) {
+  // A plane too steep to drive anywhere: the start is refused, and the message gives the pose
+  // as the user wrote it, not in the map's local frame (as it did before).
+  TempDir t;
+  ASSERT_EQ(run_uneven("scene generate --kind plane --tilt 0.9 --size 4 --density 300 --origin " +
+                       std::string(kShift) + " --out " + t.file("s.pcd"))
+                .status,
+            0);
+  test::write_text(t.file("s.yaml"),
+                   scenario("s.pcd", "{list: [{start: [0, 0, 0], goal: [1, 1, 0]}]}"));
+  const auto r =
+      run_uneven("plan " + t.file("s.yaml") +
+                 " --start 512345.2,4123456.7,0 --goal 512346.6,4123456.4,0 --out " + t.file("o"));
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.out.find("invalid_start: start (512345.200, 4123456.700, 0.000) is on "),
+            std::string::npos)
+      << r.out << r.err;
+}
+
 TEST(Frames, ARotatedAndShiftedPlanePlansTheRotatedPaths) {
   // A tree's samples are drawn in the map's own axes, so only paths that need no tree are
   // rotation-invariant: pairs in the middle of a tilted plane, where the shortest curve between
@@ -208,8 +227,9 @@ test::RunResult map_of(const TempDir& t, double size_m, double density, const st
 
 TEST(MapExtent, AutoBoundsFollowASmallerOrLargerCloud) {
   TempDir t;
-  // Larger than the old fixed 10 m square: all of it is mapped, and nothing warns.
-  auto r = map_of(t, 12.0, 100, "");
+  // Larger than the old fixed 10 m square: all of it is mapped, and nothing warns (at 300
+  // points/m^2: at 100 the thin fits would warn).
+  auto r = map_of(t, 12.0, 300, "");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("map          [-6, 6] x [-6, 6] m (auto: the cloud's extent)"),
             std::string::npos)
@@ -217,7 +237,7 @@ TEST(MapExtent, AutoBoundsFollowASmallerOrLargerCloud) {
   EXPECT_NE(r.out.find("240 x 240 x 8"), std::string::npos) << r.out;
   EXPECT_EQ(r.err.find("[warning]"), std::string::npos) << r.err;
   // The same cloud in a fixed 6 m square: the map covers a quarter of it, and says so.
-  r = map_of(t, 12.0, 100, "--set 'mapping.bounds=[-3, 3, -3, 3]'");
+  r = map_of(t, 12.0, 300, "--set 'mapping.bounds=[-3, 3, -3, 3]'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("the map covers 25% of the cloud's xy extent"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("mapping.bounds: auto"), std::string::npos) << r.err;
@@ -269,6 +289,23 @@ TEST(MapExtent, ACloudTooThinForThePlaneFitWarnsNamingTheKeys) {
   EXPECT_NE(r.err.find("points per plane-fit ellipsoid"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("mapping.min_points = 3"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("Enlarge mapping.ellipsoid"), std::string::npos) << r.err;
+}
+
+TEST(MapExtent, ACloudWhoseThinFitsScatterObstaclesWarnsAndADenseOneDoesNot) {
+  TempDir t;
+  // 100 points/m^2: 6.3 points per ellipse on average, but about 5 % of the fits hold fewer than
+  // three, scattered unknown cells that the occupied policy blocks.
+  const auto thin = map_of(t, 4.0, 100, "");
+  ASSERT_EQ(thin.status, 0) << thin.err;
+  EXPECT_NE(thin.err.find("about 6.3 points per plane-fit ellipsoid"), std::string::npos)
+      << thin.err;
+  EXPECT_NE(thin.err.find("with mapping.unknown_policy occupied they are obstacles scattered"),
+            std::string::npos)
+      << thin.err;
+  // 400 points/m^2: 25 per ellipse, a short fit once in millions.
+  const auto dense = map_of(t, 4.0, 400, "");
+  ASSERT_EQ(dense.status, 0) << dense.err;
+  EXPECT_EQ(dense.err.find("plane-fit ellipsoid"), std::string::npos) << dense.err;
 }
 
 }  // namespace

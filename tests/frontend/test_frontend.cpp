@@ -15,7 +15,8 @@ namespace {
 
 /// A 5 x 5 m map with a steep hill in the middle (its flanks exceed c_min) and, for the
 /// unreachable case, a steep circular ridge around (1.5, 1.5).
-mapping::TerrainMap obstacle_map(bool ring) {
+/// `tiled`: the same terrain as a tiled map computed on demand (no regions labelled).
+mapping::TerrainMap obstacle_map(bool ring, bool tiled = false) {
   auto f = [ring](double x, double y) {
     const double r = std::hypot(x, y);
     double z = 1.5 * std::exp(-r * r / (2 * 0.35 * 0.35));
@@ -29,6 +30,15 @@ mapping::TerrainMap obstacle_map(bool ring) {
   config::MappingConfig m;
   m.bounds = {-2.5, 2.5, -2.5, 2.5};
   m.yaw_cells = 32;
+  if (tiled) {
+    mapping::TiledSource src;
+    src.points = pts;
+    src.spec = mapping::GridSpec::from_config(m);
+    src.mapping = m;
+    src.options.tile_cells = 8;
+    src.options.tile_yaws = 4;
+    return mapping::TerrainMap(std::move(src), config::LimitsConfig{}, m.unknown_policy);
+  }
   return mapping::TerrainMap(mapping::build_pose_map(pts, m, 0, false), config::LimitsConfig{},
                              m.unknown_policy);
 }
@@ -120,6 +130,28 @@ TEST_P(FrontEndTest, UnreachableGoalIsNoPath) {
   EXPECT_EQ(r.iterations, 0);
   // Outside the ring the ground is one region: the search runs (and finds the path).
   EXPECT_EQ(ring_->region(-2.0, -2.0), ring_->region(2.0, -2.0));
+}
+
+TEST_P(FrontEndTest, AGoalInAClosedPocketOfATiledMapIsNoPathBeforeTheWholeBudget) {
+  auto cfg = planner_config(GetParam());
+  cfg.frontend.max_iterations = 4000;
+  cfg.frontend.hybrid_max_expansions = 40000;
+  cfg.frontend.time_limit_s = 300.0;
+  const mapping::TerrainMap tiled = obstacle_map(true, true);
+  ASSERT_NE(tiled.tiles(), nullptr);
+  EXPECT_EQ(tiled.region(1.5, 1.5), mapping::TerrainMap::kRegionUnknown);
+  const auto fe = make_front_end(config::front_end_options(cfg), tiled);
+  const FrontEndResult r = fe->plan({-2.0, -2.0, 0.0}, {1.5, 1.5, 0.0}, 3);
+  EXPECT_EQ(r.status, PlanStatus::kNoPath) << r.message;
+  EXPECT_NE(r.message.find("the goal lies in a closed pocket"), std::string::npos) << r.message;
+  // Asked once, half-way: the search stops there instead of running out its budget.
+  const long long budget = GetParam() == config::FrontEndKind::kHybridAStar
+                               ? cfg.frontend.hybrid_max_expansions
+                               : cfg.frontend.max_iterations;
+  EXPECT_EQ(r.iterations, budget / 2) << r.message;
+  // The open side of the same map is no pocket: the search goes on and finds its path.
+  const FrontEndResult open = fe->plan({-2.0, -2.0, 0.0}, {2.0, -2.0, 0.0}, 3);
+  EXPECT_EQ(open.status, PlanStatus::kOk) << open.message;
 }
 
 INSTANTIATE_TEST_SUITE_P(AllFrontEnds, FrontEndTest,

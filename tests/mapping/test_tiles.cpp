@@ -12,6 +12,8 @@
 
 #include "map_fixtures.hpp"
 #include "test_support.hpp"
+#include "uneven/core/random.hpp"
+#include "uneven/mapping/components.hpp"
 #include "uneven/mapping/tiles.hpp"
 
 namespace uneven::mapping {
@@ -26,12 +28,12 @@ struct Terrain {
   config::LimitsConfig limits;
   GridSpec spec;
 
-  Terrain() {
-    auto all = test::sample_surface(
-        [](double x, double y) {
+  Terrain()
+      : Terrain([](double x, double y) {
           return 0.2 * std::sin(2.1 * x) * std::cos(1.7 * y) + (x > 0.3 ? 0.04 : 0.0);
-        },
-        1.3, 0.02, 7);
+        }) {}
+  explicit Terrain(const std::function<double(double, double)>& surface) {
+    auto all = test::sample_surface(surface, 1.3, 0.02, 7);
     for (const Point3& p : all)
       if (std::hypot(p.x + 0.4, p.y - 0.3) > 0.35) points.push_back(p);
     mapping = test::small_grid();
@@ -326,6 +328,50 @@ TEST(TiledMap, TilesLeavingMemoryAreWrittenInBatchesAndNoCellIsLost) {
   EXPECT_EQ(compare_cells(full, again, all_cells(t.spec), 2), 0);
   EXPECT_EQ(again.tiles()->stats().cells_computed, 0);
   EXPECT_EQ(again.tiles()->stats().records_rejected, 0);
+}
+
+TEST(TiledMap, AClosedPocketIsWhatTheRegionsOfTheWholeGridSay) {
+  // Without a cap the local flood is the region test: a pocket is proven exactly when the whole
+  // grid's region labels differ, on the whole grid and on tiles alike (same cell count).
+  // Two steep rings close pockets on gentle slopes (with the usual hole of unknown ground).
+  const Terrain t([](double x, double y) {
+    const double r1 = std::hypot(x - 0.4, y + 0.3), r2 = std::hypot(x + 0.5, y + 0.6);
+    return 0.05 * std::sin(2.1 * x) + 0.6 * std::exp(-std::pow((r1 - 0.35) / 0.1, 2)) +
+           0.6 * std::exp(-std::pow((r2 - 0.3) / 0.1, 2));
+  });
+  const TerrainMap full = t.full();
+  const TerrainMap tiled = t.tiled("");
+  const std::int64_t all = t.spec.cell_count();
+  Rng rng(5);
+  int apart = 0, together = 0;
+  for (int n = 0; n < 300; ++n) {
+    const double x0 = rng.uniform(-1, 1), y0 = rng.uniform(-1, 1);
+    const double x1 = rng.uniform(-1, 1), y1 = rng.uniform(-1, 1);
+    const int r0 = full.region(x0, y0), r1 = full.region(x1, y1);
+    if (r0 < 0) continue;  // blocked at every yaw: check_endpoints says so first
+    if (r1 < 0) continue;
+    const Pocket p = closed_pocket(full, x0, y0, x1, y1, all);
+    EXPECT_EQ(p.point >= 0, r0 != r1) << x0 << " " << y0 << " -> " << x1 << " " << y1;
+    const Pocket on_tiles = closed_pocket(tiled, x0, y0, x1, y1, all);
+    EXPECT_EQ(on_tiles.point, p.point);
+    EXPECT_EQ(on_tiles.cells, p.cells);
+    (r0 != r1 ? apart : together)++;
+    if (p.point < 0) continue;
+    // The smaller region is the one found, and its size is its cell count in the labels.
+    std::int64_t sizes[2] = {0, 0};
+    for (int ix = 0; ix < t.spec.nx; ++ix)
+      for (int iy = 0; iy < t.spec.ny; ++iy) {
+        const int r = full.region(t.spec.x_center(ix), t.spec.y_center(iy));
+        sizes[0] += r == r0;
+        sizes[1] += r == r1;
+      }
+    EXPECT_EQ(p.cells, sizes[p.point]);
+    EXPECT_LE(p.cells, sizes[1 - p.point]);
+    // A cap below the pocket's size proves nothing.
+    EXPECT_EQ(closed_pocket(tiled, x0, y0, x1, y1, std::min(sizes[0], sizes[1]) - 1).point, -1);
+  }
+  EXPECT_GT(apart, 10);  // the terrain has separate regions, and connected pairs too
+  EXPECT_GT(together, 10);
 }
 
 TEST(TiledMap, PrebuildWritesEveryCell) {

@@ -92,6 +92,16 @@ double turning_radius(const config::VehicleConfig& v);
 /// in separate regions of traversable ground (TerrainMap::region), known without a search.
 FrontEndResult check_endpoints(const PoseChecker& checker, const Pose2& start, const Pose2& goal);
 
+/// The largest closed pocket that closed_pocket_reason looks for [m^2]: 200 000 cells at 5 cm.
+/// A flood over open ground stops there, after about a second of fitting on a cold tiled map.
+inline constexpr double kPocketAreaM2 = 500.0;
+
+/// Why no path joins start and goal when one of them lies in a closed pocket of at most
+/// kPocketAreaM2 of ground free at some heading (mapping::closed_pocket), or "" when neither
+/// does. For maps without region labels (tiled): check_endpoints knows the answer on the others.
+std::string closed_pocket_reason(const mapping::TerrainMap& map, const Pose2& start,
+                                 const Pose2& goal);
+
 /// Re-checks a path densely: every pose of the path fully (PoseChecker::valid), and the cell rule
 /// at poses interpolated between neighbours at most `step_m` apart. Returns the index of the
 /// first invalid pose found, or -1 when all are valid.

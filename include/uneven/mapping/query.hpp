@@ -122,6 +122,9 @@ class TerrainMap {
     double free = 0.0, blocked = 0.0, unknown = 0.0;
     double free_columns = 0.0;    ///< xy cells traversable at every yaw
     double ground_columns = 0.0;  ///< xy cells with ground (a plane fit) at some yaw: coverage
+    /// Unknown cells among those of the xy cells with ground: gaps of a thin cloud scattered over
+    /// scanned ground (an ellipsoid too small for mapping.min_points at some yaws), not holes.
+    double unknown_on_ground = 0.0;
     /// 0: counted over every cell. A tiled map estimates the shares from this many xy cells on a
     /// regular lattice, fitted directly (a count over every cell would build every tile).
     std::int64_t sampled_columns = 0;
