@@ -65,6 +65,12 @@ void install_log_bridge() {
 
 constexpr double kNnCellM = 0.5;
 
+/// Discs around the endpoints sampled like their heading lines (frontend.endpoint_bias): radius
+/// in turning radii (a three-point turn spans two or three), and the largest share of the
+/// sampling box they may cover to be sampled at all.
+constexpr double kEndpointDiscRadii = 5.0;
+constexpr double kEndpointDiscShare = 0.02;
+
 /// RRT* and informed RRT* whose own RNG (goal biasing) is seeded per query.
 /// They also use the grid nearest-neighbour structure.
 template <typename Base>
@@ -151,6 +157,14 @@ CurveSpace make_curve_space(const config::FrontendConfig& fc, const mapping::Gri
   cs.space->setBounds(bounds);
   const std::uint32_t sampler_seed = stream_seed(seed, 1);
   EndpointLines lines{start, goal, fc.endpoint_bias, 3.0 * radius_m, cs.reeds_shepp != nullptr};
+  // Around an endpoint that needs manoeuvres, a box of thousands of m^2 leaves a few uniform
+  // samples per m^2 over the whole budget (field200's pairs 28 and 37 failed after 17 764 and
+  // 33 649 iterations; with the discs their paths took 0.1 and 0.7 s). In a box of a 10 m scene
+  // the disc is a fifth of the box and adds nothing but other paths (measured over three seeds:
+  // 2 and 5 fewer of 600 pairs ok), so it is sampled only where it is a small part of the box.
+  const double disc_m = kEndpointDiscRadii * radius_m;
+  const double box_area = (bounds.high[0] - bounds.low[0]) * (bounds.high[1] - bounds.low[1]);
+  if (kPi * disc_m * disc_m < kEndpointDiscShare * box_area) lines.disc_m = disc_m;
   cs.space->setStateSamplerAllocator([sampler_seed, lines](const ob::StateSpace* s) {
     return std::make_shared<SeededSe2Sampler>(s, sampler_seed, lines);
   });

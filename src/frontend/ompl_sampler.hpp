@@ -25,7 +25,8 @@ struct EndpointLines {
   double probability = 0.0;  ///< of a sample on one of the lines instead of a uniform one
   double length_m = 0.0;     ///< how far along the line from the endpoint
   bool reverse =
-      false;  ///< lines on both sides (Reeds-Shepp), else only where a forward car drives
+      false;            ///< lines on both sides (Reeds-Shepp), else only where a forward car drives
+  double disc_m = 0.0;  ///< radius of the discs around the endpoints also sampled [m]; 0 = none
 };
 
 class SeededSe2Sampler : public ob::StateSampler {
@@ -46,6 +47,15 @@ class SeededSe2Sampler : public ob::StateSampler {
       if (lines_.reverse && rng_.uniform01() < 0.5) d = -d;
       s->setXY(clampx(e.x + d * std::cos(e.yaw), 0), clampx(e.y + d * std::sin(e.yaw), 1));
       s->setYaw(wrap_angle(e.yaw));
+      return;
+    }
+    if (lines_.disc_m > 0.0 && rng_.uniform01() < lines_.probability) {
+      // Around an endpoint, any heading: the manoeuvres that reach a tight pose.
+      const Pose2& e = rng_.uniform01() < 0.5 ? lines_.goal : lines_.start;
+      const double r = lines_.disc_m * std::sqrt(rng_.uniform01());
+      const double a = rng_.uniformReal(-kPi, kPi);
+      s->setXY(clampx(e.x + r * std::cos(a), 0), clampx(e.y + r * std::sin(a), 1));
+      s->setYaw(rng_.uniformReal(-kPi, kPi));
       return;
     }
     s->setXY(rng_.uniformReal(bounds_.low[0], bounds_.high[0]),
