@@ -103,7 +103,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
   Path shot;
   int reached = -1;
   bool timed_out = false;
-  // A tiled map labels no regions: half-way through the budget, test for a closed pocket.
+  // A tiled map labels no regions: a tenth into the budget, test for a closed pocket.
   const bool ask_pocket = map_.region(start.x, start.y) == mapping::TerrainMap::kRegionUnknown;
   std::string pocket;
   while (!open.empty()) {
@@ -117,7 +117,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
       timed_out = true;
       break;
     }
-    if (ask_pocket && expansions == fc.hybrid_max_expansions / 2) {
+    if (ask_pocket && expansions == fc.hybrid_max_expansions / kPocketTestDivisor) {
       pocket = closed_pocket_reason(map_, start, goal);
       if (!pocket.empty()) break;
     }

@@ -174,7 +174,7 @@ CurveSpace make_curve_space(const config::FrontendConfig& fc, const mapping::Gri
 /// Grows the configured tree until its first solution plus frontend.refine_iterations, the
 /// iteration budget (growing with the distance) or the CPU-time safety net. Fills the result's
 /// iterations and first-solution time; on failure also its status and message. `no_path_reason`,
-/// when set, is asked once, when half the budget (at most frontend.max_iterations) has gone
+/// when set, is asked once, when a tenth of the budget (kPocketTestDivisor) has gone
 /// without a solution: a non-empty answer ends the search as no_path.
 std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const char* name,
                                         const ob::SpaceInformationPtr& si,
@@ -210,7 +210,7 @@ std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const 
   long long iterations = 0, first_iteration = -1;
   double first_ms = 0.0;
   bool timed_out = false;
-  const long long ask_at = std::min<long long>(fc.max_iterations, max_iterations / 2);
+  const long long ask_at = std::max<long long>(1, max_iterations / kPocketTestDivisor);
   std::string reason;
   // CPU time: machine load cannot change a status. Like the iteration budget, the safety net
   // grows with the pair (per 20 m of start-goal distance, never less than time_limit_s).
@@ -323,14 +323,15 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   } else {
     const double distance = std::hypot(goal.x - start.x, goal.y - start.y);
     // A tiled map labels no regions (check_endpoints could not tell): a pair that has not met
-    // by half its budget is tested for an endpoint in a closed pocket.
+    // by a tenth of its budget is tested for an endpoint in a closed pocket.
     std::function<std::string()> no_path_reason;
     if (map_.region(start.x, start.y) == mapping::TerrainMap::kRegionUnknown)
       no_path_reason = [&] {
         const auto t_ask = std::chrono::steady_clock::now();
         std::string why = closed_pocket_reason(map_, start, goal);
-        log::debug(printf_text("%s: closed-pocket test at half the budget in %.1f ms: %s", name(),
-                               elapsed_ms(t_ask), why.empty() ? "none found" : why.c_str()));
+        log::debug(printf_text("%s: closed-pocket test (a tenth into the budget) in %.1f ms: %s",
+                               name(), elapsed_ms(t_ask),
+                               why.empty() ? "none found" : why.c_str()));
         return why;
       };
     states = grow_tree(fc, name(), si, pdef, seed, distance, t0, no_path_reason, result);

@@ -144,11 +144,11 @@ TEST_P(FrontEndTest, AGoalInAClosedPocketOfATiledMapIsNoPathBeforeTheWholeBudget
   const FrontEndResult r = fe->plan({-2.0, -2.0, 0.0}, {1.5, 1.5, 0.0}, 3);
   EXPECT_EQ(r.status, PlanStatus::kNoPath) << r.message;
   EXPECT_NE(r.message.find("the goal lies in a closed pocket"), std::string::npos) << r.message;
-  // Asked once, half-way: the search stops there instead of running out its budget.
+  // Asked once, a tenth into the budget: the search stops there instead of running it out.
   const long long budget = GetParam() == config::FrontEndKind::kHybridAStar
                                ? cfg.frontend.hybrid_max_expansions
                                : cfg.frontend.max_iterations;
-  EXPECT_EQ(r.iterations, budget / 2) << r.message;
+  EXPECT_EQ(r.iterations, budget / kPocketTestDivisor) << r.message;
   // The open side of the same map is no pocket: the search goes on and finds its path.
   const FrontEndResult open = fe->plan({-2.0, -2.0, 0.0}, {2.0, -2.0, 0.0}, 3);
   EXPECT_EQ(open.status, PlanStatus::kOk) << open.message;

@@ -95,6 +95,10 @@ FrontEndResult check_endpoints(const PoseChecker& checker, const Pose2& start, c
 /// The largest closed pocket that closed_pocket_reason looks for [m^2]: 200 000 cells at 5 cm.
 /// A flood over open ground stops there, after about a second of fitting on a cold tiled map.
 inline constexpr double kPocketAreaM2 = 500.0;
+/// The front ends ask closed_pocket_reason once, when this share of their iteration (expansion)
+/// budget has gone without a path: a pair that plans is rarely that slow, and one that cannot be
+/// joined stops there rather than at the end.
+inline constexpr long long kPocketTestDivisor = 10;
 
 /// Why no path joins start and goal when one of them lies in a closed pocket of at most
 /// kPocketAreaM2 of ground free at some heading (mapping::closed_pocket), or "" when neither
