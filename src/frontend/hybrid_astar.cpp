@@ -103,9 +103,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
   Path shot;
   int reached = -1;
   bool timed_out = false;
-  // A tiled map labels no regions: a tenth into the budget, test for a closed pocket.
-  const bool ask_pocket = map_.region(start.x, start.y) == mapping::TerrainMap::kRegionUnknown;
-  std::string pocket;
+  std::string pocket;  // a tenth into the budget: an endpoint in a closed pocket (tiled maps)
   while (!open.empty()) {
     const OpenEntry top = open.top();
     open.pop();
@@ -117,7 +115,7 @@ FrontEndResult HybridAStar::plan(const Pose2& start, const Pose2& goal, std::uin
       timed_out = true;
       break;
     }
-    if (ask_pocket && expansions == fc.hybrid_max_expansions / kPocketTestDivisor) {
+    if (expansions == fc.hybrid_max_expansions / kPocketTestDivisor) {
       pocket = closed_pocket_reason(map_, start, goal);
       if (!pocket.empty()) break;
     }

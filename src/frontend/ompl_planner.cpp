@@ -322,18 +322,17 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     result.first_solution_ms = elapsed_ms(t0);
   } else {
     const double distance = std::hypot(goal.x - start.x, goal.y - start.y);
-    // A tiled map labels no regions (check_endpoints could not tell): a pair that has not met
-    // by a tenth of its budget is tested for an endpoint in a closed pocket.
-    std::function<std::string()> no_path_reason;
-    if (map_.region(start.x, start.y) == mapping::TerrainMap::kRegionUnknown)
-      no_path_reason = [&] {
-        const auto t_ask = std::chrono::steady_clock::now();
-        std::string why = closed_pocket_reason(map_, start, goal);
+    // A pair that has not met by a tenth of its budget is tested for an endpoint in a closed
+    // pocket (on a tiled map, which labels no regions: check_endpoints could not tell).
+    const std::function<std::string()> no_path_reason = [&] {
+      const auto t_ask = std::chrono::steady_clock::now();
+      std::string why = closed_pocket_reason(map_, start, goal);
+      if (map_.tiles())
         log::debug(printf_text("%s: closed-pocket test (a tenth into the budget) in %.1f ms: %s",
                                name(), elapsed_ms(t_ask),
                                why.empty() ? "none found" : why.c_str()));
-        return why;
-      };
+      return why;
+    };
     states = grow_tree(fc, name(), si, pdef, seed, distance, t0, no_path_reason, result);
     if (states.empty()) {
       result.time_ms = elapsed_ms(t0);

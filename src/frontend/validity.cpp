@@ -109,6 +109,8 @@ FrontEndResult check_endpoints(const PoseChecker& checker, const Pose2& start, c
 
 std::string closed_pocket_reason(const mapping::TerrainMap& map, const Pose2& start,
                                  const Pose2& goal) {
+  // A map with region labels has answered in check_endpoints already.
+  if (map.region(start.x, start.y) != mapping::TerrainMap::kRegionUnknown) return "";
   const double cell_area = map.spec().xy_resolution * map.spec().xy_resolution;
   const auto max_cells = static_cast<std::int64_t>(kPocketAreaM2 / cell_area);
   const mapping::Pocket pocket =

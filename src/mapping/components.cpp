@@ -12,6 +12,22 @@
 
 namespace uneven::mapping {
 
+namespace {
+
+/// Calls visit(k) for the column index k = jx * ny + jy of each of the (up to) eight xy cells
+/// around (ix, iy) on the grid.
+template <class Visit>
+void for_each_neighbour(const GridSpec& g, int ix, int iy, Visit&& visit) {
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int jx = ix + dx, jy = iy + dy;
+      if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 || jx >= g.nx || jy >= g.ny) continue;
+      visit(static_cast<std::int64_t>(jx) * g.ny + jy);
+    }
+}
+
+}  // namespace
+
 std::vector<std::int64_t> largest_free_component(const TerrainMap& map) {
   const GridSpec& g = map.spec();
   const std::int64_t n = static_cast<std::int64_t>(g.nx) * g.ny;
@@ -29,16 +45,14 @@ std::vector<std::int64_t> largest_free_component(const TerrainMap& map) {
       const std::int64_t c = stack.back();
       stack.pop_back();
       current.push_back(c);
-      const int ix = static_cast<int>(c / g.ny), iy = static_cast<int>(c % g.ny);
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int jx = ix + dx, jy = iy + dy;
-          if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 || jx >= g.nx || jy >= g.ny) continue;
-          const std::int64_t k = static_cast<std::int64_t>(jx) * g.ny + jy;
-          if (label[k] >= 0 || !map.column_traversable(jx, jy)) continue;
-          label[k] = next;
-          stack.push_back(k);
-        }
+      for_each_neighbour(
+          g, static_cast<int>(c / g.ny), static_cast<int>(c % g.ny), [&](std::int64_t k) {
+            if (label[k] >= 0 ||
+                !map.column_traversable(static_cast<int>(k / g.ny), static_cast<int>(k % g.ny)))
+              return;
+            label[k] = next;
+            stack.push_back(k);
+          });
     }
     ++next;
     if (current.size() > best.size()) best = current;
@@ -64,17 +78,13 @@ class Flood {
     cell = stack_.back();
     stack_.pop_back();
     ++visited_;
-    const int ix = static_cast<int>(cell / g_.ny), iy = static_cast<int>(cell % g_.ny);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int jx = ix + dx, jy = iy + dy;
-        if ((dx == 0 && dy == 0) || jx < 0 || jy < 0 || jx >= g_.nx || jy >= g_.ny) continue;
-        const std::int64_t k = static_cast<std::int64_t>(jx) * g_.ny + jy;
-        const auto [it, new_cell] = known_.try_emplace(k, false);  // each cell tested once
-        if (!new_cell) continue;
-        it->second = some_yaw_free(k);
-        if (it->second) stack_.push_back(k);
-      }
+    for_each_neighbour(g_, static_cast<int>(cell / g_.ny), static_cast<int>(cell % g_.ny),
+                       [&](std::int64_t k) {
+                         const auto [it, new_cell] = known_.try_emplace(k, false);  // tested once
+                         if (!new_cell) return;
+                         it->second = some_yaw_free(k);
+                         if (it->second) stack_.push_back(k);
+                       });
     return true;
   }
   bool started() const { return visited_ > 0 || !stack_.empty(); }

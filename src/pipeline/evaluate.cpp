@@ -29,10 +29,11 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   // The front end names the endpoint without coordinates (it plans in the local frame): the
   // user reads the pose in the cloud's frame.
   const bool start_bad = r.status == PlanStatus::kInvalidStart;
+  const std::string endpoint = start_bad ? "start" : "goal";
   if ((start_bad || r.status == PlanStatus::kInvalidGoal) &&
-      r.message.rfind(start_bad ? "start " : "goal ", 0) == 0) {
+      r.message.rfind(endpoint + " ", 0) == 0) {
     const Pose2& p = start_bad ? pair.start : pair.goal;
-    r.message.insert(start_bad ? 5 : 4, printf_text(" (%.3f, %.3f, %.3f)", p.x, p.y, p.yaw));
+    r.message.insert(endpoint.size(), printf_text(" (%.3f, %.3f, %.3f)", p.x, p.y, p.yaw));
   }
   r.planned = true;
   r.front_end_ms = plan.front_end_ms;

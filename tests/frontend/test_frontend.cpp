@@ -140,6 +140,9 @@ TEST_P(FrontEndTest, AGoalInAClosedPocketOfATiledMapIsNoPathBeforeTheWholeBudget
   const mapping::TerrainMap tiled = obstacle_map(true, true);
   ASSERT_NE(tiled.tiles(), nullptr);
   EXPECT_EQ(tiled.region(1.5, 1.5), mapping::TerrainMap::kRegionUnknown);
+  // The same question on the whole grid is left to its region labels (check_endpoints).
+  EXPECT_NE(closed_pocket_reason(tiled, {-2.0, -2.0, 0.0}, {1.5, 1.5, 0.0}), "");
+  EXPECT_EQ(closed_pocket_reason(*ring_, {-2.0, -2.0, 0.0}, {1.5, 1.5, 0.0}), "");
   const auto fe = make_front_end(config::front_end_options(cfg), tiled);
   const FrontEndResult r = fe->plan({-2.0, -2.0, 0.0}, {1.5, 1.5, 0.0}, 3);
   EXPECT_EQ(r.status, PlanStatus::kNoPath) << r.message;

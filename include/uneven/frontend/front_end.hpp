@@ -102,7 +102,7 @@ inline constexpr long long kPocketTestDivisor = 10;
 
 /// Why no path joins start and goal when one of them lies in a closed pocket of at most
 /// kPocketAreaM2 of ground free at some heading (mapping::closed_pocket), or "" when neither
-/// does. For maps without region labels (tiled): check_endpoints knows the answer on the others.
+/// does, or on a map with region labels (check_endpoints has answered there, exactly).
 std::string closed_pocket_reason(const mapping::TerrainMap& map, const Pose2& start,
                                  const Pose2& goal);
 
