@@ -34,14 +34,18 @@ struct Context {
   bool early_at_outer_ends = false;
   bool early = false;
   std::vector<double> early_x;
-  // The safety net: CPU time of this thread, checked after every evaluation (NLopt's own
-  // maxtime is wall-clock, which machine load would turn into a different status).
+  // The safety net: CPU time of this thread, checked after every kBudgetStride-th evaluation
+  // (NLopt's own maxtime is wall-clock, which machine load would turn into a different status).
   const CpuBudget* budget = nullptr;
   bool out_of_time = false;
   // AUGLAG: the aggregates' sharpness and scale, their values and Jacobian at last_x.
   double aggregate_rho = 0.0, constraint_scale = 1.0;
   std::vector<double> last_x, values, jac;
 };
+
+// Reading a thread's CPU clock is a system call (no vDSO path), 3 % of the back end's time when
+// made after every evaluation; every 8th overshoots a budget by under half a millisecond.
+constexpr int kBudgetStride = 8;
 
 bool all_finite(const double* v, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i)
@@ -97,7 +101,7 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
       ctx.early = true;
       ctx.early_x.assign(x, x + n);
       ctx.opt->force_stop();
-    } else if (ctx.budget && ctx.budget->exhausted()) {
+    } else if (ctx.budget && ctx.evaluations % kBudgetStride == 0 && ctx.budget->exhausted()) {
       ctx.out_of_time = true;
       ctx.opt->force_stop();
     }
