@@ -248,6 +248,7 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
   const bool squared = be.roughness_cost == config::RoughnessCost::kSigmaSquared;
   const Eigen::MatrixXd& cxy = xy_.coeffs();
   const Eigen::MatrixXd& cyaw = yaw_.coeffs();
+  SampleCache cache;  // forward() sets every field: one for all samples, not one each
   for (int i = 0; i < m_; ++i) {
     for (int j = 0; j <= k_; ++j) {
       const int s = i * (k_ + 1) + j;
@@ -265,7 +266,6 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
       // Multiplier-weighted constraint gradient (PHR): w = rho c + multiplier, clipped for
       // inequalities.
       double w_h = 0.0, w_g[kIneqCount];
-      SampleCache cache;
       forward(in, out, cache);
       h_[static_cast<std::size_t>(s)] = out.h;
       for (int q = 0; q < kIneqCount; ++q)

@@ -239,27 +239,38 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
                         TerrainSample& s) const {
   Axis ax, ay, at;
   if (!locate(spec_, x, y, yaw, ax, ay, at)) return false;
-  // Corner values of the four channels.
-  double v[4] = {0, 0, 0, 0}, dvx[4] = {0, 0, 0, 0}, dvy[4] = {0, 0, 0, 0}, dvt[4] = {0, 0, 0, 0};
+  // Trilinear in factorised form, yaw first, then y, then x: per channel the value and its three
+  // partial derivatives from 7 lerps and 4 differences, instead of 8 weighted corner sums each.
+  // (Clamped axes have i0 == i1 and df == 0, so their differences vanish.)
+  double v[4], dvx[4], dvy[4], dvt[4];
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
-  const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
-  const double sx[2] = {-ax.df, ax.df}, sy[2] = {-ay.df, ay.df}, st[2] = {-at.df, at.df};
   auto blend = [&](auto&& corner) {
+    double e[2][2][4], et[2][2][4];  // along yaw: value, d/dyaw
     for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j)
-        for (int k = 0; k < 2; ++k) {
-          const CellValue& c = corner(i, j, k);
-          const double ch[4] = {c.z, c.sigma, c.a, c.b};
-          const double w = wx[i] * wy[j] * wt[k];
-          const double gx = sx[i] * wy[j] * wt[k], gy = wx[i] * sy[j] * wt[k],
-                       gt = wx[i] * wy[j] * st[k];
-          for (int q = 0; q < 4; ++q) {
-            v[q] += w * ch[q];
-            dvx[q] += gx * ch[q];
-            dvy[q] += gy * ch[q];
-            dvt[q] += gt * ch[q];
-          }
+      for (int j = 0; j < 2; ++j) {
+        const CellValue& c0 = corner(i, j, 0);
+        const CellValue& c1 = corner(i, j, 1);
+        const double lo[4] = {c0.z, c0.sigma, c0.a, c0.b};
+        const double hi[4] = {c1.z, c1.sigma, c1.a, c1.b};
+        for (int q = 0; q < 4; ++q) {
+          const double d = hi[q] - lo[q];
+          e[i][j][q] = lo[q] + at.f * d;
+          et[i][j][q] = at.df * d;
         }
+      }
+    for (int q = 0; q < 4; ++q) {
+      double f[2], fdy[2], fdt[2];  // along y, per x index
+      for (int i = 0; i < 2; ++i) {
+        const double d = e[i][1][q] - e[i][0][q];
+        f[i] = e[i][0][q] + ay.f * d;
+        fdy[i] = ay.df * d;
+        fdt[i] = et[i][0][q] + ay.f * (et[i][1][q] - et[i][0][q]);
+      }
+      v[q] = f[0] + ax.f * (f[1] - f[0]);
+      dvx[q] = ax.df * (f[1] - f[0]);
+      dvy[q] = fdy[0] + ax.f * (fdy[1] - fdy[0]);
+      dvt[q] = fdt[0] + ax.f * (fdt[1] - fdt[0]);
+    }
   };
   visit_corners(xs, ys, ts, blend);
   s.z = v[0];

@@ -99,6 +99,44 @@ TEST_F(QueryTest, CellCentresReturnStoredValues) {
     }
 }
 
+TEST_F(QueryTest, ASampleIsTheWeightedSumOfItsEightCorners) {
+  // The definition of trilinear interpolation, written out independently of the factorised form
+  // the query computes: sum over the corners of the product of the three axis weights.
+  const GridSpec& g = map_->spec();
+  ASSERT_TRUE(g.yaw_periodic);
+  const PoseMap& cells = map_->pose_map();
+  Rng rng(23);
+  for (int n = 0; n < 200; ++n) {
+    const double x = rng.uniform(-0.9, 0.9), y = rng.uniform(-0.9, 0.9);
+    const double yaw = rng.uniform(-kPi, kPi);
+    const double ux = (x - g.x_min) / g.xy_resolution - 0.5;
+    const double uy = (y - g.y_min) / g.xy_resolution - 0.5;
+    double ut = (yaw - g.yaw_min) / g.yaw_resolution - 0.5;
+    ut -= g.nyaw * std::floor(ut / g.nyaw);
+    const int ix = static_cast<int>(std::floor(ux)), iy = static_cast<int>(std::floor(uy));
+    const int it = static_cast<int>(std::floor(ut));
+    ASSERT_TRUE(ix >= 0 && iy >= 0 && ix + 1 < g.nx && iy + 1 < g.ny);
+    const double fx = ux - ix, fy = uy - iy, ft = ut - it;
+    double z = 0, sigma = 0, a = 0, b = 0;
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k) {
+          const double w = (i ? fx : 1 - fx) * (j ? fy : 1 - fy) * (k ? ft : 1 - ft);
+          const CellValue& c = cells.at(ix + i, iy + j, (it + k) % g.nyaw);
+          z += w * c.z;
+          sigma += w * c.sigma;
+          a += w * c.a;
+          b += w * c.b;
+        }
+    TerrainSample s;
+    ASSERT_TRUE(map_->sample(x, y, yaw, s));
+    EXPECT_NEAR(s.z, z, 1e-12);
+    EXPECT_NEAR(s.sigma, sigma, 1e-12);
+    EXPECT_NEAR(s.a, a, 1e-12);
+    EXPECT_NEAR(s.b, b, 1e-12);
+  }
+}
+
 TEST_F(QueryTest, FactorsMatchTheBodyFrame) {
   Rng rng(5);
   for (int i = 0; i < 50; ++i) {
