@@ -38,6 +38,9 @@ struct Context {
   // (NLopt's own maxtime is wall-clock, which machine load would turn into a different status).
   const CpuBudget* budget = nullptr;
   bool out_of_time = false;
+  // PHR: the factor NLopt's objective (value and gradient) is multiplied by; 1 until a line
+  // search fails (solve_phr, first_step_factor).
+  double objective_factor = 1.0;
   // AUGLAG: the aggregates' sharpness and scale, their values and Jacobian at last_x.
   double aggregate_rho = 0.0, constraint_scale = 1.0;
   std::vector<double> last_x, values, jac;
@@ -95,6 +98,8 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
       ctx.opt->force_stop();
       return HUGE_VAL;
     }
+    if (ctx.objective_factor != 1.0 && grad)
+      for (unsigned i = 0; i < n; ++i) grad[i] *= ctx.objective_factor;
     const bool test_here = ctx.early_tolerance > 0.0 &&
                            (!ctx.early_at_outer_ends || (!grad && ctx.value_only_evaluations > 1));
     if (test_here && residual(*ctx.problem, ctx.penalty) < ctx.early_tolerance) {
@@ -105,7 +110,7 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
       ctx.out_of_time = true;
       ctx.opt->force_stop();
     }
-    return f;
+    return f * ctx.objective_factor;
   } catch (const std::exception& e) {
     ctx.error = e.what();
     ctx.opt->force_stop();
@@ -196,6 +201,29 @@ struct DriverOutcome {
   std::string error;
 };
 
+/// The factor that makes L-BFGS's first trial step, x - factor grad, the minimiser of the
+/// quadratic through f along the steepest descent at x (curvature from one probe 1 um away).
+/// L-BFGS starts each solve with the identity as its inverse Hessian, and on short stretches
+/// between cusps the penalty's curvature reaches ~1e7 while the gradient is ~1e2: the first
+/// trial lands metres away and NLopt's line search gives up (FAILURE) before shrinking the step
+/// to the ~1e-5 that descends; every later outer iteration then fails the same way.
+double first_step_factor(TrajectoryProblem& problem, const Penalty& pen,
+                         const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  std::vector<double> g(n), probe(n);
+  const double f0 = problem.evaluate(x.data(), g.data(), &pen);
+  double gn2 = 0.0;
+  for (double v : g) gn2 += v * v;
+  const double gn = std::sqrt(gn2);
+  if (!(gn > 0.0) || !std::isfinite(gn)) return 1.0;
+  constexpr double kProbe = 1e-6;
+  for (std::size_t i = 0; i < n; ++i) probe[i] = x[i] - kProbe * g[i] / gn;
+  const double f1 = problem.evaluate(probe.data(), nullptr, &pen);
+  const double curvature = 2.0 * (f1 - f0 + kProbe * gn) / (kProbe * kProbe);
+  // Not convex along the descent (or lost in rounding): a first step of 1e-4, a hundred probes.
+  return std::isfinite(curvature) && curvature > 0.0 ? 1.0 / curvature : 1e-4 / gn;
+}
+
 /// Our PHR outer loop around NLopt's L-BFGS: rho <- min(growth rho, rho_max),
 /// lambda <- lambda + rho h, mu <- max(0, mu + rho g), one multiplier per sample and constraint.
 DriverOutcome solve_phr(TrajectoryProblem& problem, const config::BackendConfig& be, Context& ctx,
@@ -207,19 +235,42 @@ DriverOutcome solve_phr(TrajectoryProblem& problem, const config::BackendConfig&
   pen.lambda.assign(static_cast<std::size_t>(problem.samples()), 0.0);
   pen.mu.assign(static_cast<std::size_t>(problem.samples()) * kIneqCount, 0.0);
   ctx.penalty = &pen;
-  for (int outer = 0; outer < be.max_outer_iterations; ++outer) {
+  auto inner_solver = [&]() {
     nlopt::opt opt(nlopt::LD_LBFGS, n);
-    ctx.opt = &opt;
     opt.set_vector_storage(static_cast<unsigned>(be.lbfgs_memory));
     opt.set_min_objective(objective, &ctx);
     opt.set_maxeval(be.inner_max_evaluations);
     opt.set_ftol_rel(be.inner_ftol_rel);
+    return opt;
+  };
+  for (int outer = 0; outer < be.max_outer_iterations; ++outer) {
+    nlopt::opt opt = inner_solver();
+    ctx.opt = &opt;
     result.outer_iterations = outer + 1;
     // From the second outer iteration on (multipliers in place), the convergence test is
     // applied at every inner iterate: an inner solve that reaches it stops there instead of
     // running to its evaluation cap (same criterion; README "Back end" has the measurement).
     if (outer >= 1) ctx.early_tolerance = be.constraint_tolerance;
+    const std::vector<double> x_start = x;
     if (!run(opt, x, ctx, out.error, out.timed_out, result.solver_result)) break;
+    if (result.solver_result == "FAILURE" && !ctx.early && !out.timed_out) {
+      // The line search gave up: once more from the same point, its first step sized to the
+      // problem's curvature (kept for the remaining outer iterations: the stiffness stays).
+      x = x_start;
+      ctx.objective_factor = first_step_factor(problem, pen, x);
+      ctx.evaluations += 2;  // the probe's
+      ++result.line_search_retries;
+      nlopt::opt retry = inner_solver();
+      ctx.opt = &retry;
+      if (log::level() <= log::Level::kDebug) {
+        char line[112];
+        std::snprintf(line, sizeof line,
+                      "phr outer %d: line search failed; again with the objective scaled by %.3g",
+                      outer, ctx.objective_factor);
+        log::debug(line);
+      }
+      if (!run(retry, x, ctx, out.error, out.timed_out, result.solver_result)) break;
+    }
     if (ctx.early) x = ctx.early_x;
     problem.evaluate(x.data(), nullptr, &pen);
     out.residual = residual(problem, &pen);
@@ -398,7 +449,7 @@ BackendResult optimize_within(const InitialGuess& guess, const mapping::TerrainM
   int samples_per_piece = config.backend.samples_per_piece;
   std::vector<double> x;
   BackendResult r;
-  int evaluations = 0, outer = 0;
+  int evaluations = 0, outer = 0, retries = 0;
   double cost_initial = 0.0;
   std::vector<BackendResult::OuterIteration> trace;
   const CpuBudget budget(time_limit_s);
@@ -409,6 +460,7 @@ BackendResult optimize_within(const InitialGuess& guess, const mapping::TerrainM
     if (round == 0) cost_initial = r.cost_initial;
     evaluations += r.evaluations;
     outer += r.outer_iterations;
+    retries += r.line_search_retries;
     trace.insert(trace.end(), r.trace.begin(), r.trace.end());
     if (r.status != PlanStatus::kInfeasible) break;
     samples_per_piece = std::min(128, 2 * samples_per_piece);
@@ -416,6 +468,7 @@ BackendResult optimize_within(const InitialGuess& guess, const mapping::TerrainM
   r.evaluations = evaluations;
   r.cost_initial = cost_initial;
   r.outer_iterations = outer;
+  r.line_search_retries = retries;
   r.trace = std::move(trace);
   r.time_ms = elapsed_ms(t0);
   return r;
@@ -481,6 +534,7 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     const BackendResult r = optimize_within(segments[i], map, config, limit_s);
     joined.evaluations += r.evaluations;
     joined.outer_iterations += r.outer_iterations;
+    joined.line_search_retries += r.line_search_retries;
     joined.trace.insert(joined.trace.end(), r.trace.begin(), r.trace.end());
     joined.residual = std::max(joined.residual, r.residual);
     joined.cost_jerk += r.cost_jerk;

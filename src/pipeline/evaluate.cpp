@@ -42,6 +42,7 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   if (options.keep_outputs) out.path = plan.front.path;
   r.solver_result = plan.back.solver_result;
   if (options.keep_outputs) out.solver_trace = plan.back.trace;
+  out.line_search_retries = plan.back.line_search_retries;
   if (!plan.back.has_trajectory) return out;
 
   metrics::set_assessment(r, plan.back.assessment);

@@ -110,11 +110,17 @@ std::vector<std::string> describe_plan(const PairOutcome& outcome, const config:
     std::string trace;
     for (const auto& it : outcome.solver_trace)
       trace += printf_text("%s%.2g", trace.empty() ? "" : " ", it.residual);
-    lines.push_back(printf_text(
-        "solver       %s: %d outer iteration%s, %d evaluations, NLopt %s%s%s",
-        config.backend.driver == config::BackendDriver::kPhr ? "PHR" : "AUGLAG", r.outer_iterations,
-        r.outer_iterations == 1 ? "" : "s", r.solver_evaluations, r.solver_result.c_str(),
-        trace.empty() ? "" : "; residual per outer iteration ", trace.c_str()));
+    const std::string retries =
+        outcome.line_search_retries > 0
+            ? printf_text(" (%d inner solve%s re-run after a failed line search)",
+                          outcome.line_search_retries, outcome.line_search_retries == 1 ? "" : "s")
+            : "";
+    lines.push_back(
+        printf_text("solver       %s: %d outer iteration%s%s, %d evaluations, NLopt %s%s%s",
+                    config.backend.driver == config::BackendDriver::kPhr ? "PHR" : "AUGLAG",
+                    r.outer_iterations, r.outer_iterations == 1 ? "" : "s", retries.c_str(),
+                    r.solver_evaluations, r.solver_result.c_str(),
+                    trace.empty() ? "" : "; residual per outer iteration ", trace.c_str()));
     if (r.has_trajectory)
       lines.push_back(
           printf_text("cost         %.4g at the initial guess, %.4g returned (weighted jerk "

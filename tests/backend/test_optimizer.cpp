@@ -40,6 +40,26 @@ TEST(Optimizer, StraightFlatCaseHasASymmetricSpeedProfile) {
   EXPECT_LT((r.trajectory.xy.eval(T, 0) - Eigen::Vector2d(1.5, 0.0)).norm(), 1e-6);
 }
 
+TEST(Optimizer, StraightStretchesOfAFewCentimetresConverge) {
+  // Front ends leave such stretches between cusps. Their penalty's curvature is ~1e7 against a
+  // gradient of ~1e2, so L-BFGS's first trial step (its inverse Hessian starts as the identity)
+  // lands metres away and NLopt's line search gives up; without the retry sized to the curvature
+  // every outer iteration failed so, and these ended `infeasible` at the initial guess.
+  const config::Config cfg = test_config();
+  for (double alpha : {0.0, 0.35}) {
+    const mapping::TerrainMap map = test::plane_map(alpha, 1.0);
+    for (double length : {0.03, 0.05, 0.1}) {
+      const BackendResult r = optimize(
+          frontend::make_initial_guess(test::straight_path({0.0, 0.0}, {length, 0.0}), cfg.backend),
+          map, config::back_end_options(cfg));
+      EXPECT_EQ(r.status, PlanStatus::kOk)
+          << length << " m on slope " << alpha << ": " << r.message;
+      EXPECT_LE(r.assessment.max_rel_violation(), 0.02);
+      EXPECT_GE(r.line_search_retries, 1) << "the case no longer needs the retry: make it harder";
+    }
+  }
+}
+
 /// A straight path from a to b driven in reverse: the heading points from b to a.
 Path reverse_path(Eigen::Vector2d a, Eigen::Vector2d b) {
   Path p = test::straight_path(a, b);

@@ -40,6 +40,9 @@ struct BackendResult {
     double total_time_s;
   };
   std::vector<OuterIteration> trace;
+  /// PHR: inner solves run again after NLopt's line search gave up (FAILURE), with the first
+  /// step sized to the problem's curvature.
+  int line_search_retries = 0;
   int evaluations = 0;  ///< objective evaluations
   double time_ms = 0.0;
   double residual = 0.0;  ///< final normalised constraint residual at the samples

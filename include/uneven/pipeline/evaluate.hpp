@@ -32,6 +32,7 @@ struct PairOutcome {
   std::vector<backend::DenseSample> dense;  ///< its dense samples, with keep_outputs
   tracking::TrackingResult tracking;        ///< the tracking run (its log only with keep_outputs)
   std::vector<backend::BackendResult::OuterIteration> solver_trace;  ///< with keep_outputs
+  int line_search_retries = 0;  ///< backend::BackendResult::line_search_retries
 };
 
 /// Plans the pair (given in the cloud's frame, as the row records it; planned in the local frame)
