@@ -247,10 +247,10 @@ DriverOutcome solve_phr(TrajectoryProblem& problem, const config::BackendConfig&
     nlopt::opt opt = inner_solver();
     ctx.opt = &opt;
     result.outer_iterations = outer + 1;
-    // From the second outer iteration on (multipliers in place), the convergence test is
-    // applied at every inner iterate: an inner solve that reaches it stops there instead of
-    // running to its evaluation cap (same criterion; README "Back end" has the measurement).
-    if (outer >= 1) ctx.early_tolerance = be.constraint_tolerance;
+    // The convergence test is applied at every inner iterate, from the first outer iteration
+    // on: an inner solve that reaches it stops there instead of running to its evaluation cap
+    // (same criterion; results/README.md "Back end" has the measurements).
+    ctx.early_tolerance = be.constraint_tolerance;
     const std::vector<double> x_start = x;
     if (!run(opt, x, ctx, out.error, out.timed_out, result.solver_result)) break;
     if (result.solver_result == "FAILURE" && !ctx.early && !out.timed_out) {
