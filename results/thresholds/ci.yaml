@@ -16,8 +16,8 @@ variants:
     max_rel_violation_max: {max: 0.02}   # CONTRACT.md 8: ok means <= 0.02
     tracking_diverged: {max: 0}      # baseline 0
   flat:
-    success_rate: {max: 0.65}        # baseline 0.50: the ablation must keep showing what the terrain model buys
-    tracking_error_mean_m: {min: 0.002}  # baseline 0.0033 m, about 1.8x the full model's
+    success_rate: {max: 0.65}        # baseline 0.45 (0.50 before 1458809): the ablation must keep showing what the terrain model buys
+    tracking_error_mean_m: {min: 0.002}  # baseline 0.0021 m since 1458809 (0.0033 before), 1.2x the full model's [1.05, 1.38]; thin margin, see issue 16's note
   forward:
     success_rate: {min: 0.85}        # baseline 0.90 (18/20: two pairs need reversing); one pair of slack
     plan_success_rate: {min: 0.85}   # baseline 0.90
