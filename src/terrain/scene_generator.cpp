@@ -43,7 +43,7 @@ std::vector<std::string> scene_kind_names() {
 }
 
 SceneSurface::SceneSurface(const SceneOptions& o) : options_(o) {
-  Rng rng(o.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(o.kind));
+  Rng rng(scene_surface_seed(o.seed, static_cast<std::uint64_t>(o.kind)));
   const double half = 0.5 * o.size_m;
   switch (o.kind) {
     case SceneKind::kHills: {

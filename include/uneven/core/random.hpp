@@ -44,4 +44,11 @@ inline std::uint64_t pair_stream_seed(std::uint64_t seed, int pair_id) {
   return seed * 1000003ULL + static_cast<std::uint64_t>(pair_id);
 }
 
+/// The seed of a synthetic scene's surface of kind `kind` (uneven scene generate). These three
+/// mixes differ for history, not by design; unifying them would change every baseline, pair
+/// draw and generated scene, so each is written here once and nowhere else.
+inline std::uint64_t scene_surface_seed(std::uint64_t seed, std::uint64_t kind) {
+  return seed * 0x9E3779B97F4A7C15ULL + kind;
+}
+
 }  // namespace uneven
