@@ -21,12 +21,12 @@ namespace uneven::frontend::ompl_detail {
 
 namespace ob = ompl::base;
 
-Pose2 pose_of(const ob::State* st) {
+inline Pose2 pose_of(const ob::State* st) {
   const auto* s = st->as<ob::SE2StateSpace::StateType>();
   return {s->getX(), s->getY(), s->getYaw()};
 }
 
-void set_pose(ob::State* st, const Pose2& p) {
+inline void set_pose(ob::State* st, const Pose2& p) {
   auto* s = st->as<ob::SE2StateSpace::StateType>();
   s->setXY(p.x, p.y);
   s->setYaw(p.yaw);
