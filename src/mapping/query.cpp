@@ -215,6 +215,46 @@ bool locate(const GridSpec& g, double x, double y, double yaw, Axis& ax, Axis& a
   return true;
 }
 
+/// Trilinear interpolation of the channels (z, sigma, a, b) of the eight corners in factorised
+/// form, yaw first, then y, then x: 7 lerps per channel, and with Partials the three partial
+/// derivatives from 4 differences more (instead of 8 weighted corner sums each). Clamped axes
+/// have i0 == i1 and df == 0, so their differences vanish. sample() and interpolate() share it,
+/// so their values are the same to the bit.
+template <bool Partials, class Corner>
+void blend_corners(Corner&& corner, const Axis& ax, const Axis& ay, const Axis& at, double v[4],
+                   double dvx[4] = nullptr, double dvy[4] = nullptr, double dvt[4] = nullptr) {
+  double e[2][2][4], et[2][2][4];  // along yaw: value, d/dyaw
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) {
+      const CellValue& c0 = corner(i, j, 0);
+      const CellValue& c1 = corner(i, j, 1);
+      const double lo[4] = {c0.z, c0.sigma, c0.a, c0.b};
+      const double hi[4] = {c1.z, c1.sigma, c1.a, c1.b};
+      for (int q = 0; q < 4; ++q) {
+        const double d = hi[q] - lo[q];
+        e[i][j][q] = lo[q] + at.f * d;
+        if constexpr (Partials) et[i][j][q] = at.df * d;
+      }
+    }
+  for (int q = 0; q < 4; ++q) {
+    double f[2], fdy[2], fdt[2];  // along y, per x index
+    for (int i = 0; i < 2; ++i) {
+      const double d = e[i][1][q] - e[i][0][q];
+      f[i] = e[i][0][q] + ay.f * d;
+      if constexpr (Partials) {
+        fdy[i] = ay.df * d;
+        fdt[i] = et[i][0][q] + ay.f * (et[i][1][q] - et[i][0][q]);
+      }
+    }
+    v[q] = f[0] + ax.f * (f[1] - f[0]);
+    if constexpr (Partials) {
+      dvx[q] = ax.df * (f[1] - f[0]);
+      dvy[q] = fdy[0] + ax.f * (fdy[1] - fdy[0]);
+      dvt[q] = fdt[0] + ax.f * (fdt[1] - fdt[0]);
+    }
+  }
+}
+
 }  // namespace
 
 // One accumulation instantiated twice: for the whole grid (cells read in place) and for tiles
@@ -239,40 +279,10 @@ bool TerrainMap::sample(double x, double y, double yaw, double cos_yaw, double s
                         TerrainSample& s) const {
   Axis ax, ay, at;
   if (!locate(spec_, x, y, yaw, ax, ay, at)) return false;
-  // Trilinear in factorised form, yaw first, then y, then x: per channel the value and its three
-  // partial derivatives from 7 lerps and 4 differences, instead of 8 weighted corner sums each.
-  // (Clamped axes have i0 == i1 and df == 0, so their differences vanish.)
   double v[4], dvx[4], dvy[4], dvt[4];
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
-  auto blend = [&](auto&& corner) {
-    double e[2][2][4], et[2][2][4];  // along yaw: value, d/dyaw
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j) {
-        const CellValue& c0 = corner(i, j, 0);
-        const CellValue& c1 = corner(i, j, 1);
-        const double lo[4] = {c0.z, c0.sigma, c0.a, c0.b};
-        const double hi[4] = {c1.z, c1.sigma, c1.a, c1.b};
-        for (int q = 0; q < 4; ++q) {
-          const double d = hi[q] - lo[q];
-          e[i][j][q] = lo[q] + at.f * d;
-          et[i][j][q] = at.df * d;
-        }
-      }
-    for (int q = 0; q < 4; ++q) {
-      double f[2], fdy[2], fdt[2];  // along y, per x index
-      for (int i = 0; i < 2; ++i) {
-        const double d = e[i][1][q] - e[i][0][q];
-        f[i] = e[i][0][q] + ay.f * d;
-        fdy[i] = ay.df * d;
-        fdt[i] = et[i][0][q] + ay.f * (et[i][1][q] - et[i][0][q]);
-      }
-      v[q] = f[0] + ax.f * (f[1] - f[0]);
-      dvx[q] = ax.df * (f[1] - f[0]);
-      dvy[q] = fdy[0] + ax.f * (fdy[1] - fdy[0]);
-      dvt[q] = fdt[0] + ax.f * (fdt[1] - fdt[0]);
-    }
-  };
-  visit_corners(xs, ys, ts, blend);
+  visit_corners(xs, ys, ts,
+                [&](auto&& corner) { blend_corners<true>(corner, ax, ay, at, v, dvx, dvy, dvt); });
   s.z = v[0];
   s.sigma = v[1];
   s.a = v[2];
@@ -290,20 +300,11 @@ bool TerrainMap::interpolate(double x, double y, double yaw, double& sigma, doub
   Axis ax, ay, at;
   if (!locate(spec_, x, y, yaw, ax, ay, at)) return false;
   const int xs[2] = {ax.i0, ax.i1}, ys[2] = {ay.i0, ay.i1}, ts[2] = {at.i0, at.i1};
-  const double wx[2] = {1.0 - ax.f, ax.f}, wy[2] = {1.0 - ay.f, ay.f}, wt[2] = {1.0 - at.f, at.f};
-  sigma = a = b = 0.0;
-  auto blend = [&](auto&& corner) {
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j)
-        for (int k = 0; k < 2; ++k) {
-          const CellValue& c = corner(i, j, k);
-          const double w = wx[i] * wy[j] * wt[k];
-          sigma += w * c.sigma;
-          a += w * c.a;
-          b += w * c.b;
-        }
-  };
-  visit_corners(xs, ys, ts, blend);
+  double v[4];
+  visit_corners(xs, ys, ts, [&](auto&& corner) { blend_corners<false>(corner, ax, ay, at, v); });
+  sigma = v[1];
+  a = v[2];
+  b = v[3];
   return true;
 }
 

@@ -134,6 +134,12 @@ TEST_F(QueryTest, ASampleIsTheWeightedSumOfItsEightCorners) {
     EXPECT_NEAR(s.sigma, sigma, 1e-12);
     EXPECT_NEAR(s.a, a, 1e-12);
     EXPECT_NEAR(s.b, b, 1e-12);
+    // The front end's value-only query (behind can_stand) blends the same corners: gravity
+    // along the body from its a, b equals that from the sample's.
+    double along = 0.0;
+    map_->can_stand(x, y, yaw, &along);
+    const double t = s.a * std::cos(yaw) + s.b * std::sin(yaw);
+    EXPECT_NEAR(along, kGravity * std::abs(t) * s.c / std::sqrt(1.0 - t * t), 1e-12);
   }
 }
 
