@@ -190,12 +190,20 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
       if (const auto x = number(row, col))
         table[row[static_cast<std::size_t>(c.pair)]][row[static_cast<std::size_t>(c.variant)]] = *x;
   }
+  // In pair order: a batch writes rows as its pairs finish, which depends on --jobs and on the
+  // machine, and the bootstrap resamples by position (and sums round by order).
+  std::vector<const std::vector<std::string>*> in_pair_order;
+  for (const auto& row : runs.rows) in_pair_order.push_back(&row);
+  std::stable_sort(in_pair_order.begin(), in_pair_order.end(), [&c](const auto* a, const auto* b) {
+    return number(*a, c.pair).value_or(0.0) < number(*b, c.pair).value_or(0.0);
+  });
   for (const auto& v : variants) {
     std::map<std::string, int> counts;
     std::vector<double> plan_ok, plan_all, front_ok, back_ok, kappa_ok, err, viol, kappa_common,
         err_common, track, realtime, duration_ok, length_ok, duration_common, length_common;
     int pairs = 0, plan_success = 0;
-    for (const auto& row : runs.rows) {
+    for (const auto* row_in_order : in_pair_order) {
+      const std::vector<std::string>& row = *row_in_order;
       if (row[static_cast<std::size_t>(c.variant)] != v) continue;
       ++pairs;
       const std::string& st = row[static_cast<std::size_t>(c.status)];

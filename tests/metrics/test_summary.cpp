@@ -2,6 +2,7 @@
 // values computed by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -62,6 +63,21 @@ TEST(PairedStatistics, SymmetricNoiseGivesAnIntervalAroundNoDifferenceAndTheSame
   EXPECT_NEAR(cell(s, 1, "tracking_error_worse_share"), 0.5, 1e-9);
   const auto again = metrics::summarize(two_variants(60, noisy), {"base", "other"}, 1.0);
   EXPECT_EQ(s.rows, again.rows);  // seeded bootstrap
+}
+
+TEST(PairedStatistics, TheSummaryDoesNotDependOnTheOrderRowsWereWrittenIn) {
+  // A batch writes rows as pairs finish: another --jobs or machine load reorders them.
+  auto varied = [](int i, double e) { return e * (1.0 + 0.37 * std::sin(1.7 * i)); };
+  const metrics::CsvTable in_order = two_variants(40, varied);
+  metrics::CsvTable shuffled = in_order;
+  std::reverse(shuffled.rows.begin(), shuffled.rows.end());
+  std::rotate(shuffled.rows.begin(), shuffled.rows.begin() + 17, shuffled.rows.end());
+  const auto a = metrics::summarize(in_order, {"base", "other"}, 1.0);
+  const auto b = metrics::summarize(shuffled, {"base", "other"}, 1.0);
+  ASSERT_EQ(a.header, b.header);
+  for (std::size_t r = 0; r < a.rows.size(); ++r)
+    for (std::size_t k = 0; k < a.header.size(); ++k)
+      EXPECT_EQ(a.rows[r][k], b.rows[r][k]) << a.header[k] << " of " << a.rows[r][0];
 }
 
 TEST(PairedStatistics, OnlyPairsBothVariantsHaveCount) {
