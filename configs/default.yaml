@@ -53,7 +53,7 @@ frontend:                      # the initial path (DESIGN.md section 3)
   goal_bias: 0.1               # sampling planners: probability of sampling the goal [-]
   direct_curve: true           # OMPL planners: when the shortest curve from start to goal is valid, it is the path (no tree) [-]
   endpoint_bias: 0.1           # RRT*: probability of sampling a pose on the start's or goal's heading line (3 turning radii) [-]
-  rewire_factor: 0.3           # RRT*: scales the number of neighbours considered for rewiring [-]
+  rewire_factor: 0.1           # RRT*: scales the neighbours considered for rewiring (OMPL: k = 58 x this x ln n) [-]
   check_step_cells: 0.25       # motion validity step, in grid cells (0.25 x 0.05 m = 1.25 cm) [-]
   turning_radius_factor: 1.2   # front-end turning radius / the minimum L / tan(max steer): room for a smooth trajectory [-]
   simplify: true               # deterministic greedy shortcutting of the found path

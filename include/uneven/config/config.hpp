@@ -104,7 +104,7 @@ struct FrontendConfig {
       true;  ///< OMPL planners: the shortest curve start-goal, when valid, is the path
   double endpoint_bias =
       0.1;  ///< RRT*: probability of a sample on the start's or goal's heading line
-  double rewire_factor = 0.3;           ///< RRT*: scales the number of neighbours rewired
+  double rewire_factor = 0.1;           ///< RRT*: scales the number of neighbours rewired
   double check_step_cells = 0.25;       ///< motion check step, in mapping.xy_resolution cells
   double turning_radius_factor = 1.2;   ///< front-end turning radius / the vehicle's minimum: room
                                         ///< for a smooth trajectory to follow a Dubins path
