@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -43,12 +44,22 @@ struct CurvePoint {
 /// What validation and densification need from a state space of bounded-curvature curves.
 class CurveSampler {
  public:
+  /// Called with each pose in turn; returning false stops the walk.
+  using Visit = std::function<bool(const CurvePoint&)>;
   virtual ~CurveSampler() = default;
   /// Poses along the curve from a to b at most `step` apart along it: after a, ending exactly at b,
   /// with every cusp (a change of driving direction) as a sample of its own, so that straight
-  /// interpolation between neighbours never crosses one. Returns the curve's length [m].
-  virtual double sample(const Pose2& a, const Pose2& b, double step,
-                        std::vector<CurvePoint>& out) const = 0;
+  /// interpolation between neighbours never crosses one. Handed to `visit` one by one, so that a
+  /// motion check computes no pose beyond its first invalid one. Returns the curve's length [m].
+  virtual double walk(const Pose2& a, const Pose2& b, double step, const Visit& visit) const = 0;
+  /// All of walk's poses.
+  double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const {
+    out.clear();
+    return walk(a, b, step, [&out](const CurvePoint& p) {
+      out.push_back(p);
+      return true;
+    });
+  }
 };
 
 /// RRT* asks for the same curve distance several times in one iteration (nearest to the sample,
@@ -111,14 +122,13 @@ class DubinsSpace : public ob::SE2StateSpace, public CurveSampler {
     StateSpace::sanityChecks(std::numeric_limits<double>::epsilon(),
                              std::numeric_limits<float>::epsilon(), flags);
   }
-  double sample(const Pose2& a, const Pose2& b, double step,
-                std::vector<CurvePoint>& out) const override {
-    out.clear();
+  double walk(const Pose2& a, const Pose2& b, double step, const Visit& visit) const override {
     const DubinsPath path(a, b, radius_);
     const double len = path.length();
     const int n = std::max(1, static_cast<int>(std::ceil(len / step)));
-    for (int i = 1; i < n; ++i) out.push_back({path.at(len * i / n), len * i / n});
-    out.push_back({b, len});
+    for (int i = 1; i < n; ++i)
+      if (!visit({path.at(len * i / n), len * i / n})) return len;
+    visit({b, len});
     return len;
   }
 
@@ -142,9 +152,7 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
     for (double len : path.length_) (len < 0.0 ? reverse : forward) += std::abs(len);
     return rho_ * (forward + penalty * reverse);
   }
-  double sample(const Pose2& a, const Pose2& b, double step,
-                std::vector<CurvePoint>& out) const override {
-    out.clear();
+  double walk(const Pose2& a, const Pose2& b, double step, const Visit& visit) const override {
     // Three small allocations per call: keeping them as members measured no gain (100 mountain
     // pairs).
     ob::State* from = allocState();
@@ -154,26 +162,35 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
     set_pose(to, b);
     const ReedsSheppPath path = reedsShepp(from, to);
     const double total = path.length();  // in turning radii
+    int last = -1;                       // the last segment of non-zero length
+    for (int k = 0; k < 5; ++k)
+      if (path.length_[k] != 0.0) last = k;
     double done = 0.0;
-    for (int k = 0; k < 5 && total > 0.0; ++k) {
+    bool more = true, visited = false;
+    for (int k = 0; k < 5 && total > 0.0 && more; ++k) {
       const double seg = std::abs(path.length_[k]);
       if (seg <= 0.0) continue;
-      const int n = std::max(1, static_cast<int>(std::ceil(seg * rho_ / step)));
-      for (int i = 1; i <= n; ++i) {
-        const double s = done + seg * i / n;
-        interpolate(from, path, std::min(1.0, s / total), tmp);
-        out.push_back({pose_of(tmp), s * rho_});
-      }
       // A cusp where the next non-empty segment drives the other way.
+      bool cusp = false;
       for (int j = k + 1; j < 5; ++j)
         if (path.length_[j] != 0.0) {
-          out.back().cusp = (path.length_[j] > 0.0) != (path.length_[k] > 0.0);
+          cusp = (path.length_[j] > 0.0) != (path.length_[k] > 0.0);
           break;
         }
+      const int n = std::max(1, static_cast<int>(std::ceil(seg * rho_ / step)));
+      for (int i = 1; i <= n && more; ++i) {
+        const double s = done + seg * i / n;
+        CurvePoint p{b, s * rho_, i == n && cusp};  // the curve's last pose: b exactly
+        if (k != last || i != n) {
+          interpolate(from, path, std::min(1.0, s / total), tmp);
+          p.pose = pose_of(tmp);
+        }
+        more = visit(p);
+        visited = true;
+      }
       done += seg;
     }
-    if (out.empty()) out.push_back({b, 0.0});
-    out.back().pose = b;  // exactly
+    if (!visited) visit({b, 0.0});
     freeState(from);
     freeState(to);
     freeState(tmp);
@@ -229,21 +246,20 @@ class CurveValidator : public ob::MotionValidator {
  private:
   bool check(const ob::State* s1, const ob::State* s2,
              std::pair<ob::State*, double>& last_valid) const {
-    const double len = curves_.sample(pose_of(s1), pose_of(s2), step_, points_);
     Pose2 prev = pose_of(s1);
     double prev_s = 0.0;
     bool ok = true;
-    for (const CurvePoint& p : points_) {
+    const double len = curves_.walk(prev, pose_of(s2), step_, [&](const CurvePoint& p) {
       // A cusp is a stop: the robot must be able to stand there (checked at every pose anyway
       // under frontend.require_standstill).
-      if (!checker_.segment_valid(prev, p.pose, pad_.xy, pad_.yaw) ||
-          (p.cusp && !checker_.standstill() && !checker_.can_stop(p.pose))) {
-        ok = false;
-        break;
+      ok = checker_.segment_valid(prev, p.pose, pad_.xy, pad_.yaw) &&
+           !(p.cusp && !checker_.standstill() && !checker_.can_stop(p.pose));
+      if (ok) {
+        prev = p.pose;
+        prev_s = p.s;
       }
-      prev = p.pose;
-      prev_s = p.s;
-    }
+      return ok;
+    });
     if (!ok && last_valid.first) {
       set_pose(last_valid.first, prev);
       last_valid.second = len > 0.0 ? prev_s / len : 0.0;
@@ -255,7 +271,6 @@ class CurveValidator : public ob::MotionValidator {
   const PoseChecker& checker_;
   double step_;
   SegmentPad pad_;
-  mutable std::vector<CurvePoint> points_;  // one planner, one thread: a reused buffer
 };
 
 }  // namespace uneven::frontend::ompl_detail
