@@ -22,7 +22,7 @@ uneven_test(test_terrain terrain/test_cloud_io.cpp terrain/test_scene.cpp)
 uneven_test(test_mapping mapping/test_plane_fit.cpp mapping/test_query.cpp mapping/test_cache.cpp
             mapping/test_conformance.cpp mapping/test_tiles.cpp)
 uneven_test(test_frontend frontend/test_frontend.cpp frontend/test_xy_grid_nn.cpp
-            frontend/test_sampler.cpp)
+            frontend/test_sampler.cpp frontend/test_ompl_curves.cpp)
 target_include_directories(test_frontend PRIVATE ${CMAKE_SOURCE_DIR}/src/frontend)
 target_include_directories(test_frontend SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(test_frontend PRIVATE ${OMPL_LIBRARY})

@@ -50,7 +50,8 @@ class CurveSampler {
   /// Poses along the curve from a to b at most `step` apart along it: after a, ending exactly at b,
   /// with every cusp (a change of driving direction) as a sample of its own, so that straight
   /// interpolation between neighbours never crosses one. Handed to `visit` one by one, so that a
-  /// motion check computes no pose beyond its first invalid one. Returns the curve's length [m].
+  /// motion check computes no pose beyond its first invalid one (`a` and `b` must not be what
+  /// `visit` changes). Returns the curve's length [m].
   virtual double walk(const Pose2& a, const Pose2& b, double step, const Visit& visit) const = 0;
   /// All of walk's poses.
   double sample(const Pose2& a, const Pose2& b, double step, std::vector<CurvePoint>& out) const {
@@ -162,7 +163,8 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
     set_pose(to, b);
     const ReedsSheppPath path = reedsShepp(from, to);
     const double total = path.length();  // in turning radii
-    int last = -1;                       // the last segment of non-zero length
+    AlongPath along(path, a.yaw);
+    int last = -1;  // the last segment of non-zero length
     for (int k = 0; k < 5; ++k)
       if (path.length_[k] != 0.0) last = k;
     double done = 0.0;
@@ -182,7 +184,9 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
         const double s = done + seg * i / n;
         CurvePoint p{b, s * rho_, i == n && cusp};  // the curve's last pose: b exactly
         if (k != last || i != n) {
-          interpolate(from, path, std::min(1.0, s / total), tmp);
+          const AlongPath::Unit u = along.at(std::min(1.0, s / total) * total);
+          set_pose(tmp, {u.x * rho_ + a.x, u.y * rho_ + a.y, u.phi});
+          getSubspace(1)->enforceBounds(tmp->as<StateType>()->as<ob::SO2StateSpace::StateType>(1));
           p.pose = pose_of(tmp);
         }
         more = visit(p);
@@ -198,6 +202,64 @@ class ReedsSheppSpace : public ob::ReedsSheppStateSpace, public CurveSampler {
   }
 
  private:
+  /// OMPL's interpolate(from, path, t, state) step for step (the same arithmetic, so the same
+  /// poses), in units of the turning radius relative to the start, without its allocation per
+  /// pose and with the pose after each whole segment computed once: a motion check asks for
+  /// hundreds of poses along one path, and OMPL starts each from the first segment.
+  class AlongPath {
+   public:
+    struct Unit {
+      double x, y, phi;
+    };
+    AlongPath(const ReedsSheppPath& path, double yaw) : path_(path) {
+      prefix_[0] = {0.0, 0.0, yaw};
+    }
+    /// The pose `seg` turning radii along the path.
+    Unit at(double seg) {
+      Unit u = prefix_[0];
+      bool whole = true;  // every segment so far driven to its end
+      for (int i = 0; i < 5 && seg > 0; ++i) {
+        const double len = path_.length_[i];
+        double v;
+        if (len < 0) {
+          v = std::max(-seg, len);
+          seg += v;
+        } else {
+          v = std::min(seg, len);
+          seg -= v;
+        }
+        whole = whole && v == len;
+        if (whole && i + 1 < known_) {
+          u = prefix_[i + 1];
+          continue;
+        }
+        u = advance(u, path_.type_[i], v);
+        if (whole && i + 1 == known_) prefix_[known_++] = u;
+      }
+      return u;
+    }
+
+   private:
+    static Unit advance(const Unit& u, ReedsSheppPathSegmentType type, double v) {
+      const double phi = u.phi;
+      switch (type) {
+        case RS_LEFT:
+          return {u.x + std::sin(phi + v) - std::sin(phi), u.y - std::cos(phi + v) + std::cos(phi),
+                  phi + v};
+        case RS_RIGHT:
+          return {u.x - std::sin(phi - v) + std::sin(phi), u.y + std::cos(phi - v) - std::cos(phi),
+                  phi - v};
+        case RS_STRAIGHT:
+          return {u.x + v * std::cos(phi), u.y + v * std::sin(phi), phi};
+        default:
+          return u;
+      }
+    }
+    const ReedsSheppPath& path_;
+    std::array<Unit, 6> prefix_{};  // prefix_[i]: after segments 0 .. i-1, each whole
+    int known_ = 1;
+  };
+
   DistanceMemo memo_;
 };
 
@@ -246,10 +308,11 @@ class CurveValidator : public ob::MotionValidator {
  private:
   bool check(const ob::State* s1, const ob::State* s2,
              std::pair<ob::State*, double>& last_valid) const {
-    Pose2 prev = pose_of(s1);
+    const Pose2 start = pose_of(s1);  // not prev, which the visitor moves along
+    Pose2 prev = start;
     double prev_s = 0.0;
     bool ok = true;
-    const double len = curves_.walk(prev, pose_of(s2), step_, [&](const CurvePoint& p) {
+    const double len = curves_.walk(start, pose_of(s2), step_, [&](const CurvePoint& p) {
       // A cusp is a stop: the robot must be able to stand there (checked at every pose anyway
       // under frontend.require_standstill).
       ok = checker_.segment_valid(prev, p.pose, pad_.xy, pad_.yaw) &&
