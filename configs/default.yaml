@@ -50,9 +50,9 @@ frontend:                      # the initial path (DESIGN.md section 3)
   refine_iterations: 0         # sampling planners: further iterations after the first solution (README: they do not pay off) [-]
   time_limit_s: 10.0           # safety net per query in CPU time (the iteration budgets decide), per 20 m of start-goal distance beyond 20 m; a timeout [s]
   range_m: 5.0                 # sampling planners: longest tree edge [m]; long edges reach the exact goal pose
-  goal_bias: 0.1               # sampling planners: probability of sampling the goal [-]
+  goal_bias: 0.2               # sampling planners: probability of sampling the goal [-]
   direct_curve: true           # OMPL planners: when the shortest curve from start to goal is valid, it is the path (no tree) [-]
-  endpoint_bias: 0.1           # RRT*: probability of sampling a pose on the start's or goal's heading line (3 turning radii) [-]
+  endpoint_bias: 0.2           # RRT*: probability of sampling a pose on the start's or goal's heading line (3 turning radii) [-]
   rewire_factor: 0.1           # RRT*: scales the neighbours considered for rewiring (OMPL: k = 58 x this x ln n) [-]
   check_step_cells: 0.25       # motion validity step, in grid cells (0.25 x 0.05 m = 1.25 cm) [-]
   turning_radius_factor: 1.2   # front-end turning radius / the minimum L / tan(max steer): room for a smooth trajectory [-]

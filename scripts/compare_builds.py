@@ -5,8 +5,9 @@ see the same machine. Prints, per scene and side, the success over pairs with st
 endpoints (summed over the seeds), the medians over the runs of the plan-time mean / median / p95
 and of the front- and back-end means over ok pairs, the front end's time as a share of the back
 end's in the same run (when the back end is the same code on both sides, that share cancels the
-machine's drift), mean evaluations, kappa and duration, and how many rows differ in a non-timing
-field between the two sides.
+machine's drift), the front-end mean over every seed's ok pairs (first run only: its tail
+depends on the seed), mean evaluations, kappa and duration, and how many rows differ in a
+non-timing field between the two sides.
 
 Usage: compare_builds.py BIN_A BIN_B [--runs 3] [--pairs 200] [--scenes mountain,desert]
                          [--seeds 1] [--set-a K=V ...] [--set-b K=V ...] [--set K=V ...]
@@ -94,8 +95,9 @@ def main():
     print(f"{args.pairs} pairs, seeds {args.seeds} (statuses), timings: medians over {args.runs} "
           f"interleaved runs of seed {seeds[0]}, ok pairs\n")
     print("| scene | side | ok / standable | plan ms mean / median / p95 | front / back ms | "
-          "front / back | evaluations | kappa | duration s | rows differing from A |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "front / back | front ms, all seeds | evaluations | kappa | duration s | "
+          "rows differing from A |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for scene in scenes:
         for side in sides:
             rows = [row for seed in seeds for row in first[(side, scene, seed)]]
@@ -104,9 +106,11 @@ def main():
             t = {k: statistics.median(run_t[k] for run_t in times[(side, scene)])
                  for k in times[(side, scene)][0]}
             q = quality(rows)
+            all_seeds = timings(rows)  # the first run's rows of every seed (not interleaved)
             diff = sum(differing(first[("A", scene, s)], first[(side, scene, s)]) for s in seeds)
             print(f"| {scene} | {side} | {ok} / {standable} | {t['mean']:.2f} / {t['median']:.2f} / "
                   f"{t['p95']:.1f} | {t['front']:.2f} / {t['back']:.2f} | {t['ratio']:.3f} | "
+                  f"{all_seeds['front']:.2f} | "
                   f"{q['evaluations']:.0f} | {q['kappa']:.4f} | {q['duration']:.3f} | {diff} |")
     return 0
 

@@ -21,7 +21,7 @@ variants:
   forward:
     success_rate: {min: 0.85}        # baseline 0.90 (18/20: two pairs need reversing); one pair of slack
     plan_success_rate: {min: 0.85}   # baseline 0.90
-    kappa_mean: {max: 0.55}          # baseline 0.518 1/m; +6 %
+    kappa_mean: {max: 0.54}          # baseline 0.510 1/m; +6 %
     tracking_error_mean_m: {max: 0.005}  # baseline 0.0012 m
     max_rel_violation_max: {max: 0.02}   # CONTRACT.md 8: ok means <= 0.02
     tracking_diverged: {max: 0}      # baseline 0

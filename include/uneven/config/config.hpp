@@ -99,11 +99,11 @@ struct FrontendConfig {
   int refine_iterations = 0;   ///< sampling planners: iterations after the first solution
   double time_limit_s = 10.0;  ///< safety net per query, CPU time, per 20 m of pair distance [s]
   double range_m = 5.0;        ///< sampling planners: longest tree edge [m]
-  double goal_bias = 0.1;      ///< sampling planners: probability of sampling the goal
+  double goal_bias = 0.2;      ///< sampling planners: probability of sampling the goal
   bool direct_curve =
       true;  ///< OMPL planners: the shortest curve start-goal, when valid, is the path
   double endpoint_bias =
-      0.1;  ///< RRT*: probability of a sample on the start's or goal's heading line
+      0.2;  ///< RRT*: probability of a sample on the start's or goal's heading line
   double rewire_factor = 0.1;           ///< RRT*: scales the number of neighbours rewired
   double check_step_cells = 0.25;       ///< motion check step, in mapping.xy_resolution cells
   double turning_radius_factor = 1.2;   ///< front-end turning radius / the vehicle's minimum: room
