@@ -257,6 +257,11 @@ TEST(ReedsShepp, AReversePenaltyMakesTheCarPreferDrivingForward) {
   const mapping::TerrainMap map = obstacle_map(false);
   config::Config cfg = planner_config(config::FrontEndKind::kRrtStar);
   cfg.frontend.state_space = config::StateSpaceKind::kReedsShepp;
+  // The sampling the numbers below were measured with: with the endpoint lines at 0.2 (the
+  // default since 2026-12-19) the plain planner itself reverses less (23.6 of ~58 m), while the
+  // weighted one stays at 14.0 m; the comparison is about the penalty, not the sampler.
+  cfg.frontend.endpoint_bias = 0.1;
+  cfg.frontend.goal_bias = 0.1;
   const auto plain_fe = make_front_end(config::front_end_options(cfg), map);
   cfg.frontend.reverse_penalty = 4.0;
   const auto weighted_fe = make_front_end(config::front_end_options(cfg), map);
