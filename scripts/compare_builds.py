@@ -37,8 +37,14 @@ def run(binary, scene, pairs, seed, sets, out):
 
 
 def p95(values):
+    """The linear-interpolated quantile of CONTRACT.md section 7 (core/stats.hpp quantile_of)."""
     values = sorted(values)
-    return values[int(0.95 * (len(values) - 1))] if values else float("nan")
+    if not values:
+        return float("nan")
+    pos = 0.95 * (len(values) - 1)
+    i = int(pos)
+    f = pos - i
+    return values[i] * (1 - f) + values[i + 1] * f if i + 1 < len(values) else values[i]
 
 
 def timings(rows):
