@@ -34,11 +34,10 @@ std::vector<PathSegment> split_at_cusps(const Path& path) {
     out.back().poses.push_back(cur);
     prev = cur;
   }
-  // A stretch shorter than 5 cm is not worth a stop: the optimiser cannot shape it (three
-  // quintic pieces of millimetres; desert pair 12 stalled on a 1.4 cm nudge before its reverse),
-  // so it joins the stretch before, and stretches of the same direction that then meet are
-  // joined. The back end's own constraints keep the merged stretch traversable.
-  constexpr double kMinStretchM = 0.05;
+  // A stretch shorter than kMinStretchM is not worth a stop: the optimiser cannot shape it
+  // (desert pair 12 stalled on a 1.4 cm nudge before its reverse), so it joins the stretch
+  // before, and stretches of the same direction that then meet are joined. The back end's own
+  // constraints keep the merged stretch traversable.
   std::vector<PathSegment> merged;
   for (PathSegment& seg : out) {
     const bool tiny = path_length(seg.poses) < kMinStretchM;

@@ -286,16 +286,23 @@ class ReverseWeightedLength : public ob::PathLengthOptimizationObjective {
 
 /// Checks a motion along its curve: samples at most `step` apart (cusps included), and every cell
 /// the curve can touch between consecutive samples (PoseChecker::segment_valid), end state
-/// included.
+/// included. No stretch between stops may be shorter than kMinStretchM: the back end cannot
+/// shape such a nudge, and joined to its neighbour it leaves a stretch that cannot be driven (a
+/// reverse stretch ending 2 cm behind the goal's pose: mountain pair 53 grew it into a 77 s
+/// detour). A curve knows its stretches between two cusps, and its first or last stretch where
+/// it starts at the query's start or ends at its goal.
 class CurveValidator : public ob::MotionValidator {
  public:
   CurveValidator(const ob::SpaceInformationPtr& si, const CurveSampler& curves,
-                 const PoseChecker& checker, double radius, double step)
+                 const PoseChecker& checker, double radius, double step, const Pose2& start,
+                 const Pose2& goal)
       : ob::MotionValidator(si),
         curves_(curves),
         checker_(checker),
         step_(step),
-        pad_(segment_pad(step, 1.0 / radius)) {}
+        pad_(segment_pad(step, 1.0 / radius)),
+        start_(start),
+        goal_(goal) {}
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     std::pair<ob::State*, double> unused{nullptr, 0.0};
     return check(s1, s2, unused);
@@ -309,20 +316,34 @@ class CurveValidator : public ob::MotionValidator {
   bool check(const ob::State* s1, const ob::State* s2,
              std::pair<ob::State*, double>& last_valid) const {
     const Pose2 start = pose_of(s1);  // not prev, which the visitor moves along
+    const Pose2 end = pose_of(s2);
     Pose2 prev = start;
     double prev_s = 0.0;
+    // Arc length of the last cusp so far, or of the query's start (a stop too); -1 for neither.
+    double stop_s = same(start, start_) ? 0.0 : -1.0;
     bool ok = true;
-    const double len = curves_.walk(start, pose_of(s2), step_, [&](const CurvePoint& p) {
+    const double len = curves_.walk(start, end, step_, [&](const CurvePoint& p) {
       // A cusp is a stop: the robot must be able to stand there (checked at every pose anyway
       // under frontend.require_standstill).
       ok = checker_.segment_valid(prev, p.pose, pad_.xy, pad_.yaw) &&
-           !(p.cusp && !checker_.standstill() && !checker_.can_stop(p.pose));
+           !(p.cusp && !checker_.standstill() && !checker_.can_stop(p.pose)) &&
+           !(p.cusp && is_nudge(stop_s, p.s));
       if (ok) {
         prev = p.pose;
         prev_s = p.s;
+        if (p.cusp) stop_s = p.s;
       }
       return ok;
     });
+    if (ok && stop_s > 0.0 && same(end, goal_) && is_nudge(stop_s, len)) {
+      ok = false;  // valid up to its last cusp
+      prev_s = stop_s;
+      if (last_valid.first)
+        curves_.walk(start, end, step_, [&](const CurvePoint& p) {
+          prev = p.pose;
+          return p.s < stop_s;
+        });
+    }
     if (!ok && last_valid.first) {
       set_pose(last_valid.first, prev);
       last_valid.second = len > 0.0 ? prev_s / len : 0.0;
@@ -330,10 +351,22 @@ class CurveValidator : public ob::MotionValidator {
     ok ? ++valid_ : ++invalid_;
     return ok;
   }
+  static bool same(const Pose2& a, const Pose2& b) {
+    return a.x == b.x && a.y == b.y && a.yaw == b.yaw;
+  }
+  /// A stretch from a stop at `from` (negative: none) to `to` too short to drive but not
+  /// shorter than one check step: a shorter one is below what the check resolves (RS curves
+  /// turn on the spot with millimetre wiggles; refused, they left desert seed 2 pair 63 without
+  /// a path), and joined to its neighbour it moves the stretch's end by less than that.
+  bool is_nudge(double from, double to) const {
+    const double stretch = to - from;
+    return from >= 0.0 && stretch >= step_ && stretch < kMinStretchM;
+  }
   const CurveSampler& curves_;
   const PoseChecker& checker_;
   double step_;
   SegmentPad pad_;
+  Pose2 start_, goal_;  ///< the query's; curves from or to them end stretches there
 };
 
 }  // namespace uneven::frontend::ompl_detail

@@ -290,17 +290,17 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     const auto* s = st->as<ob::SE2StateSpace::StateType>();
     return checker.valid(s->getX(), s->getY(), s->getYaw());
   });
-  // Motions are checked every step_m_ along the curve (a fraction of a grid cell).
-  si->setMotionValidator(
-      std::make_shared<CurveValidator>(si, *cs.curves, checker_, radius_m_, step_m_));
-  si->setStateValidityCheckingResolution(step_m_ / space->getMaximumExtent());
-  si->setup();
-
   ob::ScopedState<ob::SE2StateSpace> s(space), gl(space);
   s->setXY(start.x, start.y);
   s->setYaw(wrap_angle(start.yaw));
   gl->setXY(goal.x, goal.y);
   gl->setYaw(wrap_angle(goal.yaw));
+  // Motions are checked every step_m_ along the curve (a fraction of a grid cell).
+  si->setMotionValidator(std::make_shared<CurveValidator>(
+      si, *cs.curves, checker_, radius_m_, step_m_, pose_of(s.get()), pose_of(gl.get())));
+  si->setStateValidityCheckingResolution(step_m_ / space->getMaximumExtent());
+  si->setup();
+
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   // A tiny threshold: a solution ends exactly at the goal state (sampled by goal biasing).
   pdef->setStartAndGoalStates(s, gl, 1e-9);

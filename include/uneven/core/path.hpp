@@ -20,12 +20,18 @@ struct PathSegment {
   int direction = 1;
 };
 
+/// The shortest stretch between stops worth driving [m]: shorter ones are nudges that three
+/// quintic pieces of millimetres cannot shape (split_at_cusps joins them to a neighbour; the
+/// front end does not make them where it can tell).
+constexpr double kMinStretchM = 0.05;
+
 /// Splits a path at its cusps, where the motion changes sign relative to the heading; the cusp
 /// pose ends one segment and starts the next. A step's direction is the sign of its chord along
 /// the mean heading of its ends (exact on arcs and lines), so the cusp poses must be in the path
 /// (the front ends put them there). Yaw is unwrapped along the whole path, so the segments'
 /// yaws join continuously. Zero-length steps take the direction of the step before. A stretch
-/// shorter than 5 cm joins its neighbour (a nudge the back end cannot shape, not a manoeuvre).
+/// shorter than kMinStretchM joins its neighbour (a nudge the back end cannot shape, not a
+/// manoeuvre).
 std::vector<PathSegment> split_at_cusps(const Path& path);
 
 /// Arc length of the path's reversing stretches (split_at_cusps) [m].
