@@ -5,6 +5,7 @@
 
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/goals/GoalState.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
@@ -90,6 +91,11 @@ class Seeded : public Base {
         kNnCellM);
     nn->setDistanceFunction(
         [this](const M* a, const M* b) { return this->distanceFunction(a, b); });
+    // Goal samples (copies of the goal state) extend from a vertex not yet tried for the goal.
+    if (const auto* goal = this->pdef_->getGoal()->template as<ob::GoalState>()) {
+      const ob::State* g = goal->getState();
+      nn->set_once_queries([this, g](M* const& m) { return this->si_->equalStates(m->state, g); });
+    }
     this->nn_ = nn;
   }
 };

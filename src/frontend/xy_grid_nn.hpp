@@ -32,6 +32,7 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     heads_.clear();
     nodes_.clear();
     all_.clear();
+    used_.clear();
     nx_ = ny_ = 0;
     have_ = false;
   }
@@ -66,9 +67,16 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     }
     return false;
   }
+  /// Queries for which `is_once(q)` holds (RRT*'s goal samples) get the nearest element not
+  /// returned to such a query before: extending from a vertex toward the goal checks the same
+  /// curve each time, and a vertex whose curve is blocked would otherwise shadow the goal from
+  /// every vertex behind it until a nearer one appears (mountain pair 53: 4 853 iterations).
+  void set_once_queries(std::function<bool(const T&)> is_once) { is_once_ = std::move(is_once); }
   T nearest(const T& q) const override {
     std::vector<T> v;
-    nearestK(q, 1, v);
+    const bool once = is_once_ && is_once_(q);
+    search(q, 1, std::numeric_limits<double>::infinity(), v, once);
+    if (v.empty() && once) search(q, 1, std::numeric_limits<double>::infinity(), v);
     if (v.empty()) throw ompl::Exception("XyGridNN: no elements");
     return v.front();
   }
@@ -134,7 +142,10 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
     nx_ = x1 - x0;
     ny_ = y1 - y0;
   }
-  void search(const T& q, std::size_t k, double radius, std::vector<T>& out) const {
+  /// The k nearest within `radius`; with `once`, among the elements not returned with `once`
+  /// before, and marks the ones returned.
+  void search(const T& q, std::size_t k, double radius, std::vector<T>& out,
+              bool once = false) const {
     out.clear();
     if (all_.empty() || k == 0) return;
     const auto [qx, qy] = cell_of(q);
@@ -148,6 +159,7 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
       for (std::int32_t i = heads_[slot(cx, cy)]; i >= 0;
            i = nodes_[static_cast<std::size_t>(i)].next) {
         const Node& item = nodes_[static_cast<std::size_t>(i)];
+        if (once && item.seq < used_.size() && used_[item.seq]) continue;
         // The straight line is a lower bound: skip the curve (tens of trigonometric calls for
         // Reeds-Shepp) when even it cannot enter the result (equal may still win a tie on seq).
         const auto [ix, iy] = xy_(item.value);
@@ -188,7 +200,13 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
       hits.push_back(best.top());
       best.pop();
     }
-    for (auto it = hits.rbegin(); it != hits.rend(); ++it) out.push_back(it->value);
+    for (auto it = hits.rbegin(); it != hits.rend(); ++it) {
+      out.push_back(it->value);
+      if (once) {
+        if (used_.size() <= it->seq) used_.resize(nodes_.size(), false);
+        used_[it->seq] = true;
+      }
+    }
   }
 
   static constexpr int kGrowCells = 16;
@@ -201,6 +219,8 @@ class XyGridNN : public ompl::NearestNeighbors<T> {
   int ox_ = 0, oy_ = 0, nx_ = 0, ny_ = 0;  // the array's first cell and size
   std::vector<Node> nodes_;
   std::vector<T> all_;
+  std::function<bool(const T&)> is_once_;
+  mutable std::vector<bool> used_;  // by seq: returned to a `once` query
   bool have_ = false;
   int lo_x_ = 0, hi_x_ = 0, lo_y_ = 0, hi_y_ = 0;
 };

@@ -78,5 +78,35 @@ TEST(XyGridNN, NearestKAndRadiusQueriesEqualOmplsLinearSearch) {
   EXPECT_EQ(all.size(), linear.size());
 }
 
+TEST(XyGridNN, OnceQueriesGetEachElementOnceNearestFirst) {
+  Rng rng(5);
+  std::vector<std::unique_ptr<Pt>> store;
+  XyGridNN<const Pt*> grid([](const Pt* const& p) { return std::make_pair(p->x, p->y); }, 0.5);
+  ompl::NearestNeighborsLinear<const Pt*> linear;
+  grid.setDistanceFunction(curve_like);
+  linear.setDistanceFunction(curve_like);
+  for (int i = 0; i < 200; ++i) {
+    store.push_back(
+        std::make_unique<Pt>(Pt{rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-M_PI, M_PI)}));
+    grid.add(store.back().get());
+    linear.add(store.back().get());
+  }
+  const Pt goal{1.0, 0.5, 0.3}, other{-1.0, -0.5, 2.0};
+  grid.set_once_queries([&goal](const Pt* const& q) { return q == &goal; });
+  std::vector<const Pt*> ranked;
+  linear.nearestK(&goal, store.size(), ranked);
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    ASSERT_EQ(grid.nearest(&goal), ranked[i]) << "once-query " << i;
+    // Other queries are plain nearest-neighbour queries in between.
+    ASSERT_EQ(grid.nearest(&other), linear.nearest(&other));
+  }
+  // All used: the nearest again.
+  EXPECT_EQ(grid.nearest(&goal), ranked.front());
+  // Elements added later are new to the once-queries.
+  store.push_back(std::make_unique<Pt>(Pt{1.0, 0.5, 0.3}));
+  grid.add(store.back().get());
+  EXPECT_EQ(grid.nearest(&goal), store.back().get());
+}
+
 }  // namespace
 }  // namespace uneven::frontend::ompl_detail
