@@ -6,8 +6,9 @@ endpoints (summed over the seeds), the medians over the runs of the plan-time me
 and of the front- and back-end means over ok pairs, the front end's time as a share of the back
 end's in the same run (when the back end is the same code on both sides, that share cancels the
 machine's drift), the front-end mean over every seed's ok pairs (first run only: its tail
-depends on the seed), mean evaluations, kappa and duration, and how many rows differ in a
-non-timing field between the two sides.
+depends on the seed), mean evaluations, kappa and duration, the no_path rows over all seeds
+with the median time they took (first run), and how many rows differ in a non-timing field
+between the two sides.
 
 Usage: compare_builds.py BIN_A BIN_B [--runs 3] [--pairs 200] [--scenes mountain,desert]
                          [--seeds 1] [--set-a K=V ...] [--set-b K=V ...] [--set K=V ...]
@@ -63,6 +64,12 @@ def quality(rows):
                          ("duration", "duration_s"))}
 
 
+def no_path(rows):
+    """'count (median front-end ms)' of the no_path rows, '0' without any."""
+    ms = [float(r["front_end_ms"]) for r in rows if r["status"] == "no_path"]
+    return f"{len(ms)} ({statistics.median(ms):.0f} ms)" if ms else "0"
+
+
 def differing(a, b):
     by_id = {r["pair_id"]: r for r in b}
     return sum(1 for r in a if any(r[k] != by_id[r["pair_id"]][k] for k in r if k not in TIMING))
@@ -102,8 +109,8 @@ def main():
           f"interleaved runs of seed {seeds[0]}, ok pairs\n")
     print("| scene | side | ok / standable | plan ms mean / median / p95 | front / back ms | "
           "front / back | front ms, all seeds | evaluations | kappa | duration s | "
-          "rows differing from A |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "no_path (median) | rows differing from A |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for scene in scenes:
         for side in sides:
             rows = [row for seed in seeds for row in first[(side, scene, seed)]]
@@ -117,7 +124,8 @@ def main():
             print(f"| {scene} | {side} | {ok} / {standable} | {t['mean']:.2f} / {t['median']:.2f} / "
                   f"{t['p95']:.1f} | {t['front']:.2f} / {t['back']:.2f} | {t['ratio']:.3f} | "
                   f"{all_seeds['front']:.2f} | "
-                  f"{q['evaluations']:.0f} | {q['kappa']:.4f} | {q['duration']:.3f} | {diff} |")
+                  f"{q['evaluations']:.0f} | {q['kappa']:.4f} | {q['duration']:.3f} | "
+                  f"{no_path(rows)} | {diff} |")
     return 0
 
 
