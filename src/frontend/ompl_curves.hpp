@@ -319,8 +319,10 @@ class CurveValidator : public ob::MotionValidator {
     const Pose2 end = pose_of(s2);
     Pose2 prev = start;
     double prev_s = 0.0;
-    // Arc length of the last cusp so far, or of the query's start (a stop too); -1 for neither.
+    // Arc length and pose of the last cusp so far, or of the query's start (a stop too); -1 for
+    // neither.
     double stop_s = same(start, start_) ? 0.0 : -1.0;
+    Pose2 stop = start;
     bool ok = true;
     const double len = curves_.walk(start, end, step_, [&](const CurvePoint& p) {
       // A cusp is a stop: the robot must be able to stand there (checked at every pose anyway
@@ -331,18 +333,17 @@ class CurveValidator : public ob::MotionValidator {
       if (ok) {
         prev = p.pose;
         prev_s = p.s;
-        if (p.cusp) stop_s = p.s;
+        if (p.cusp) {
+          stop_s = p.s;
+          stop = p.pose;
+        }
       }
       return ok;
     });
     if (ok && stop_s > 0.0 && same(end, goal_) && is_nudge(stop_s, len)) {
       ok = false;  // valid up to its last cusp
+      prev = stop;
       prev_s = stop_s;
-      if (last_valid.first)
-        curves_.walk(start, end, step_, [&](const CurvePoint& p) {
-          prev = p.pose;
-          return p.s < stop_s;
-        });
     }
     if (!ok && last_valid.first) {
       set_pose(last_valid.first, prev);

@@ -92,7 +92,7 @@ class Seeded : public Base {
     nn->setDistanceFunction(
         [this](const M* a, const M* b) { return this->distanceFunction(a, b); });
     // Goal samples (copies of the goal state) extend from a vertex not yet tried for the goal.
-    if (const auto* goal = this->pdef_->getGoal()->template as<ob::GoalState>()) {
+    if (const auto* goal = dynamic_cast<const ob::GoalState*>(this->pdef_->getGoal().get())) {
       const ob::State* g = goal->getState();
       nn->set_once_queries([this, g](M* const& m) { return this->si_->equalStates(m->state, g); });
     }
