@@ -121,7 +121,8 @@ add_library(uneven_mapping
   src/mapping/cache.cpp
   src/mapping/query.cpp
   src/mapping/components.cpp
-  src/mapping/tiles.cpp)
+  src/mapping/tiles.cpp
+  src/mapping/surface.cpp)
 target_link_libraries(uneven_mapping PUBLIC uneven_core uneven_config uneven_terrain
                       PRIVATE uneven_warnings TBB::tbb)
 target_include_directories(uneven_mapping PRIVATE ${XXHASH_INCLUDE_DIR})
@@ -132,7 +133,8 @@ add_library(uneven_frontend
   src/frontend/ompl_planner.cpp
   src/frontend/hybrid_astar.cpp
   src/frontend/initial_guess.cpp
-  src/frontend/factory.cpp)
+  src/frontend/factory.cpp
+  src/frontend/surface_astar.cpp)
 target_link_libraries(uneven_frontend PUBLIC uneven_mapping uneven_core uneven_config
                       PRIVATE uneven_warnings ${OMPL_LIBRARY})
 target_include_directories(uneven_frontend SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
@@ -142,7 +144,8 @@ add_library(uneven_backend
   src/backend/minco.cpp
   src/backend/problem.cpp
   src/backend/assess.cpp
-  src/backend/optimizer.cpp)
+  src/backend/optimizer.cpp
+  src/backend/penalty_minco.cpp)
 target_link_libraries(uneven_backend PUBLIC uneven_mapping uneven_core uneven_config
                       PRIVATE uneven_warnings NLopt::nlopt)
 
@@ -161,11 +164,16 @@ add_library(uneven_metrics src/metrics/record.cpp src/metrics/summary.cpp)
 target_link_libraries(uneven_metrics PUBLIC uneven_backend uneven_tracking uneven_mapping uneven_core
                       PRIVATE uneven_warnings)
 
+# Methods: the planning methods of the benchmark, each a composition of stages.
+add_library(uneven_methods src/methods/method.cpp src/methods/proposed.cpp src/methods/wang.cpp)
+target_link_libraries(uneven_methods PUBLIC uneven_frontend uneven_backend uneven_mapping
+                      uneven_core uneven_config PRIVATE uneven_warnings)
+
 # Pipeline: the world of a scenario, and one pair through every stage.
-add_library(uneven_pipeline src/pipeline/world.cpp src/pipeline/plan_pair.cpp
+add_library(uneven_pipeline src/pipeline/world.cpp
             src/pipeline/evaluate.cpp src/pipeline/outputs.cpp src/pipeline/tools.cpp)
-target_link_libraries(uneven_pipeline PUBLIC uneven_metrics uneven_frontend uneven_backend
-                      uneven_tracking PRIVATE uneven_warnings)
+target_link_libraries(uneven_pipeline PUBLIC uneven_metrics uneven_methods uneven_frontend
+                      uneven_backend uneven_tracking PRIVATE uneven_warnings)
 
 # Bench: batches (tasks, threads, resume, shards, results folder), merge and the check gate.
 add_library(uneven_bench src/bench/runner.cpp src/bench/merge.cpp src/bench/report.cpp

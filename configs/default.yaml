@@ -129,3 +129,31 @@ tracking:                      # simulated robot and MPC controller (DESIGN.md 5
 bench:
   jobs: 0                      # worker threads for mapping and batches; 0 = the CPUs this process may use (affinity, SLURM_CPUS_PER_TASK) [-]
   pair_timeout_s: 60           # safety net per pair in CPU time: planning and tracking [s]
+
+# The planning method of every pair (CONTRACT.md section 13): proposed (this project's planner:
+# the front end, initial guess and back end above) | wang (Wang et al. 2023, methods.wang below).
+# Every method's output goes through the same dense check, curvature definition and tracking.
+method: proposed
+
+methods:
+  wang:                        # Wang et al. (3D2M-planner), one surface per xy cell; their code's defaults
+    grid_m: 0.1                # surface cell edge (their travelmap_resolution) [m]
+    voxel_m: 0.2               # their occupancy voxel: the largest step between neighbouring cells, and the travel cost's offset [m]
+    cost_scale: 40             # travel cost = scale x (|2nd difference along x| + |along y| - 2 voxel_m) [-]
+    cost_floor: 100            # travel costs below this are 0 [-]
+    cost_cap: 400              # travel costs above this are clamped [-]
+    field_radius_m: 2.5        # penalty field: each cost decays linearly to 0 over this radius [m]
+    heuristic_factor: 1.001    # A*: weight of the diagonal-distance heuristic [-]
+    astar_field_bias: 10000    # A*: f += this x penalty field (added to f only, not g) [-]
+    astar_height_bias: 0       # A*: f += this x height [1/m]; theirs 100000 prefers the lower of stacked surfaces and, on one surface per cell, floods low ground first (results/README.md)
+    astar_max_expansions: 1000000   # A*: node expansions before no_path
+    piece_length_m: 1          # traj_parlength: path length per MINCO piece [m]
+    lift_m: 0.4                # waypoints lifted this far above the surface (2 voxels) [m]
+    samples_per_piece: 8       # penalty samples per piece, trapezoid weights
+    clearance_m: 1.5           # obstacle penalty (clearance - distance)^3 below this distance [m]
+    rho_time: 1000             # weight of the total duration [1/s]
+    rho_obstacle: 20000        # obstacle weight; the terrain term has 0.3 x this
+    rho_velocity: 1000         # weight of (|v|^2 - limits.v_max_mps^2)^3 where positive
+    rho_acceleration: 1000     # weight of (|a|^2 - limits.a_lon_mps2^2)^3 where positive
+    max_evaluations: 1000      # L-BFGS evaluations (their iteration cap)
+    ftol_rel: 1.0e-6           # L-BFGS stops at this relative change of the cost [-]

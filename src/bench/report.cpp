@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <set>
 
 #include "folder_text.hpp"
 #include "uneven/config/loader.hpp"
@@ -18,6 +19,12 @@ namespace fs = std::filesystem;
 using metrics::CsvTable;
 using metrics::read_csv;
 namespace {
+
+std::vector<std::string> variant_names(const CsvTable& summary) {
+  std::vector<std::string> names;
+  for (const auto& row : summary.rows) names.push_back(row[0]);
+  return names;
+}
 
 /// The figures plot_run.py left in DIR/figures, as Markdown links.
 std::string figure_links(const std::string& dir) {
@@ -63,6 +70,49 @@ std::string paired_section(const CsvTable& summary) {
   return s;
 }
 
+/// The paper's Table II beside ours, when the run compares planning methods: per variant the
+/// means over produced outputs with their intervals (metrics::method_table).
+std::string table2_section(const CsvTable& runs, const std::vector<std::string>& names) {
+  const CsvTable t = metrics::method_table(runs, names);
+  std::set<std::string> methods;
+  for (const auto& row : t.rows) methods.insert(row[1]);
+  if (methods.size() < 2) return "";
+  auto cell = [&t](const std::vector<std::string>& row, const std::string& col) {
+    return row[static_cast<std::size_t>(t.column(col))];
+  };
+  auto with_interval = [&](const std::vector<std::string>& row, const std::string& col) {
+    const std::string m = cell(row, col);
+    return m.empty()
+               ? std::string("—")
+               : m + " [" + cell(row, col + "_ci_lo") + ", " + cell(row, col + "_ci_hi") + "]";
+  };
+  std::string s =
+      "\n## Table II: the methods side by side\n\n"
+      "Means over the pairs where a method produced its output (within the limits or not; "
+      "CONTRACT.md section 13), with 95 % bootstrap intervals; success = ok / pairs; "
+      "within limits = share of produced outputs within 2 % of every limit on the dense "
+      "check; t_p in ms, kappa_m in 1/m (the same definition for every method), Tra_err in m "
+      "(the same plant and controller).\n\n"
+      "| variant | method | produced / pairs | success | within limits | t_p [ms] | kappa_m "
+      "[1/m] | Tra_err [m] (tracked) | length [m] | duration [s] |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& row : t.rows)
+    s += "| " + row[0] + " | " + row[1] + " | " + cell(row, "produced") + " / " +
+         cell(row, "pairs") + " | " + cell(row, "success_rate") + " | " +
+         cell(row, "within_limits_share") + " | " + with_interval(row, "t_p_ms") + " | " +
+         with_interval(row, "kappa_m") + " | " + with_interval(row, "tra_err_m") + " (" +
+         cell(row, "tracked") + ") | " + cell(row, "length_m_mean") + " | " +
+         cell(row, "duration_s_mean") + " |\n";
+  s += "\nThe paper's Table II (means over four simulated scenes, > 1 000 pairs each; their "
+       "machine, their implementations of the competitors, parameters \"finely tuned\"):\n\n"
+       "| method | t_p [s] | kappa_m [1/m] | Tra_err [m] |\n|---|---|---|---|\n"
+       "| proposed (Xu et al.) | 0.301 | 0.710 | 0.086 |\n"
+       "| Krüsi et al. | 4.696 | 1.530 | — (no timing) |\n"
+       "| Jian et al. (PUTN) | 0.450 | 0.910 | 0.101 |\n"
+       "| Wang et al. | 0.960 | 0.717 | 0.117 |\n";
+  return s;
+}
+
 void write_report(const std::string& dir, const CsvTable& summary, const Provenance& p) {
   std::string s = "# Benchmark report: " + p.title + "\n\n";
   s += "Written by `" + p.writer + "` on " + utc_now() + " (commit " + git_commit() +
@@ -86,6 +136,7 @@ void write_report(const std::string& dir, const CsvTable& summary, const Provena
            summary, {"variant", "kappa_mean", "tracking_error_mean_m", "tracking_error_p95_m",
                      "max_rel_violation_max", "common_pairs", "kappa_mean_common",
                      "tracking_error_mean_common_m"}) +
+       table2_section(read_csv(dir + "/runs.csv"), variant_names(summary)) +
        paired_section(summary) +
        "\nFiles: `runs.csv` (one row per pair and variant), `summary.csv`, `pairs.csv`, "
        "`config.yaml`, "

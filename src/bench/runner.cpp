@@ -28,8 +28,8 @@
 #include "uneven/core/progress.hpp"
 #include "uneven/core/text.hpp"
 #include "uneven/core/version.hpp"
-#include "uneven/frontend/front_end.hpp"
 #include "uneven/mapping/components.hpp"
+#include "uneven/methods/method.hpp"
 #include "uneven/metrics/record.hpp"
 #include "uneven/metrics/summary.hpp"
 #include "uneven/pipeline/evaluate.hpp"
@@ -190,21 +190,22 @@ void run_plot_script(const std::string& dir) {
                    " are complete, the figures are not");
 }
 
-/// One row: the pair through the pipeline with the variant's configuration (the thread's front
-/// end made on first use). An exception becomes an `error` row, so the batch carries on.
+/// One row: the pair through the pipeline with the variant's configuration (the thread's method
+/// made on first use). An exception becomes an `error` row, so the batch carries on.
 pipeline::PairOutcome evaluate_task(const config::Variant& v, const pipeline::World& world,
-                                    std::unique_ptr<frontend::FrontEnd>& front_end,
-                                    const PosePair& pair, bool keep_outputs) {
+                                    std::unique_ptr<methods::Method>& method, const PosePair& pair,
+                                    bool keep_outputs) {
   try {
-    if (!front_end) front_end = world.make_front_end(v.config);
+    if (!method) method = world.make_method(v.config);
     pipeline::PairOptions po;
     po.variant = v.name;
     po.deadline_s = v.config.bench.pair_timeout_s;
     po.keep_outputs = keep_outputs;
-    return pipeline::evaluate_pair(world, v.config, *front_end, pair, po);
+    return pipeline::evaluate_pair(world, v.config, *method, pair, po);
   } catch (const std::exception& e) {
     pipeline::PairOutcome outcome;
     outcome.record.variant = v.name;
+    outcome.record.method = methods::method_name(v.config.method);
     outcome.record.pair = pair;
     outcome.record.status = PlanStatus::kError;
     outcome.record.message = std::string("unexpected error: ") + e.what();
@@ -367,7 +368,7 @@ int run_bench(const BenchOptions& o) {
   std::atomic<int> not_ok{0};
   Progress progress("bench", static_cast<std::int64_t>(tasks.size()));
   auto worker = [&]() {
-    std::map<std::size_t, std::unique_ptr<frontend::FrontEnd>> front_ends;
+    std::map<std::size_t, std::unique_ptr<methods::Method>> methods_of_variant;
     for (;;) {
       if (stop_requested()) return;
       const std::size_t i = next.fetch_add(1);
@@ -375,11 +376,11 @@ int run_bench(const BenchOptions& o) {
       const Task& t = tasks[i];
       const config::Variant& v = sc.variants[t.variant];
       const MapBundle& m = *variant_maps[t.variant];
-      auto& fe = front_ends[t.variant];
+      auto& method = methods_of_variant[t.variant];
       const pipeline::PairOutcome outcome =
-          evaluate_task(v, *m.world, fe, *t.pair, save_trajectories);
+          evaluate_task(v, *m.world, method, *t.pair, save_trajectories);
       const PairRecord& rec = outcome.record;
-      if (save_trajectories && outcome.trajectory) {
+      if (save_trajectories && !outcome.dense.empty()) {
         try {
           save_outputs(dir, t.variant, outcome, m.world->frame());
         } catch (const std::exception& e) {

@@ -129,7 +129,7 @@ int run_plan(const CommonOptions& common, const PlanOptions& o) {
   po.deadline_s = sc.config.bench.pair_timeout_s;
   po.keep_outputs = true;
   const pipeline::PairOutcome outcome =
-      pipeline::evaluate_pair(world, sc.config, *world.make_front_end(sc.config), pair, po);
+      pipeline::evaluate_pair(world, sc.config, *world.make_method(sc.config), pair, po);
   const std::string dir =
       o.out.empty() ? "results/runs/" + sc.name + "-plan-" + utc_now("%Y%m%d-%H%M%S") : o.out;
   pipeline::write_plan_folder(dir, sc.config, world, outcome);

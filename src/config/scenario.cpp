@@ -306,11 +306,11 @@ Scenario load_scenario(const std::string& path, const std::string& explicit_conf
       sc.pairs = read_pairs(kv.second, path, dir);
     } else if (k == "variants" || k == "grid") {
       // read after the configuration is resolved
-    } else if (!detail::is_section(k)) {
+    } else if (!detail::is_section(k) && k != "method") {
       throw InputError(where(path, kv.first) + ": unknown key '" + k +
-                       "' (expected name, terrain, config, pairs, variants, grid, or a section: "
-                       "vehicle, limits, "
-                       "mapping, frontend, backend, tracking, bench)");
+                       "' (expected name, terrain, config, pairs, variants, grid, method, or a "
+                       "section: methods, vehicle, limits, mapping, frontend, backend, tracking, "
+                       "bench)");
     }
   }
   if (sc.terrain.empty()) throw InputError(path + ": missing key 'terrain' (the cloud file)");
@@ -319,7 +319,8 @@ Scenario load_scenario(const std::string& path, const std::string& explicit_conf
   if (!sc.base_config.empty()) apply_file(sc.config, sc.base_config);
   for (const auto& kv : root) {
     const std::string k = kv.first.Scalar();
-    if (detail::is_section(k)) detail::apply_section(sc.config, k, kv.second, path);
+    if (detail::is_section(k) || k == "method")
+      detail::apply_top_level(sc.config, k, kv.second, path);
   }
   for (const auto& s : sets) apply_set(sc.config, s);
   validate(sc.config);

@@ -20,6 +20,11 @@ void reject_duplicate_keys(const YAML::Node& map, const std::string& file, const
 /// True when `name` is a section of the configuration schema ("vehicle", "mapping", ...).
 bool is_section(const std::string& name);
 
+/// Applies a top-level key of a file: a value (`method`) or a section. False when `key` is
+/// neither.
+bool apply_top_level(Config& config, const std::string& key, const YAML::Node& node,
+                     const std::string& file);
+
 /// Applies one section mapping node (e.g. the value of `mapping:`) over the config.
 void apply_section(Config& config, const std::string& section, const YAML::Node& node,
                    const std::string& file);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -288,6 +289,43 @@ Param make_enum(std::string key, Access access, std::vector<std::pair<std::strin
 
 const std::vector<Param>& schema() {
   static const std::vector<Param> kParams = {
+      make_enum<MethodKind>("method", UNEVEN_FIELD(method),
+                            {{"proposed", MethodKind::kProposed}, {"wang", MethodKind::kWang}}),
+      make_double("methods.wang.grid_m", UNEVEN_FIELD(methods.wang.grid_m), positive()),
+      make_double("methods.wang.voxel_m", UNEVEN_FIELD(methods.wang.voxel_m), positive()),
+      make_double("methods.wang.cost_scale", UNEVEN_FIELD(methods.wang.cost_scale),
+                  at_least(0.0, "a value >= 0")),
+      make_double("methods.wang.cost_floor", UNEVEN_FIELD(methods.wang.cost_floor),
+                  at_least(0.0, "a value >= 0")),
+      make_double("methods.wang.cost_cap", UNEVEN_FIELD(methods.wang.cost_cap), positive()),
+      make_double("methods.wang.field_radius_m", UNEVEN_FIELD(methods.wang.field_radius_m),
+                  positive()),
+      make_double("methods.wang.heuristic_factor", UNEVEN_FIELD(methods.wang.heuristic_factor),
+                  within(0.0, 10.0, "a factor in [0, 10]")),
+      make_double("methods.wang.astar_field_bias", UNEVEN_FIELD(methods.wang.astar_field_bias),
+                  at_least(0.0, "a value >= 0")),
+      make_double("methods.wang.astar_height_bias", UNEVEN_FIELD(methods.wang.astar_height_bias),
+                  at_least(0.0, "a value >= 0")),
+      make_int("methods.wang.astar_max_expansions", UNEVEN_FIELD(methods.wang.astar_max_expansions),
+               count_at_least(1)),
+      make_double("methods.wang.piece_length_m", UNEVEN_FIELD(methods.wang.piece_length_m),
+                  positive()),
+      make_double("methods.wang.lift_m", UNEVEN_FIELD(methods.wang.lift_m),
+                  at_least(0.0, "a value >= 0")),
+      make_int("methods.wang.samples_per_piece", UNEVEN_FIELD(methods.wang.samples_per_piece),
+               count_within(1, 128)),
+      make_double("methods.wang.clearance_m", UNEVEN_FIELD(methods.wang.clearance_m), positive()),
+      make_double("methods.wang.rho_time", UNEVEN_FIELD(methods.wang.rho_time),
+                  at_least(0.0, "a weight >= 0")),
+      make_double("methods.wang.rho_obstacle", UNEVEN_FIELD(methods.wang.rho_obstacle),
+                  at_least(0.0, "a weight >= 0")),
+      make_double("methods.wang.rho_velocity", UNEVEN_FIELD(methods.wang.rho_velocity),
+                  at_least(0.0, "a weight >= 0")),
+      make_double("methods.wang.rho_acceleration", UNEVEN_FIELD(methods.wang.rho_acceleration),
+                  at_least(0.0, "a weight >= 0")),
+      make_int("methods.wang.max_evaluations", UNEVEN_FIELD(methods.wang.max_evaluations),
+               count_at_least(1)),
+      make_double("methods.wang.ftol_rel", UNEVEN_FIELD(methods.wang.ftol_rel), positive()),
       make_double("vehicle.wheelbase_m", UNEVEN_FIELD(vehicle.wheelbase_m), positive()),
       make_double("vehicle.max_steer_rad", UNEVEN_FIELD(vehicle.max_steer_rad),
                   ValueRange{0.0, kPi / 2, true, true, "a value in (0, pi/2)"}),
@@ -492,24 +530,50 @@ const Param* find_param(const std::string& key) {
   return nullptr;
 }
 
-std::string section_of(const std::string& key) { return key.substr(0, key.find('.')); }
+/// The names one level below `prefix` ("methods" -> "wang"; "mapping" -> "bounds, ..."), in
+/// schema order, each once.
+std::vector<std::string> children_of(const std::string& prefix) {
+  std::vector<std::string> names;
+  for (const auto& p : schema()) {
+    if (p.key.size() <= prefix.size() + 1 || p.key.compare(0, prefix.size() + 1, prefix + ".") != 0)
+      continue;
+    const std::string rest = p.key.substr(prefix.size() + 1);
+    const std::string name = rest.substr(0, rest.find('.'));
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  return names;
+}
 
 std::string known_keys_of(const std::string& section) {
   std::string s;
-  for (const auto& p : schema())
-    if (section_of(p.key) == section)
-      s += (s.empty() ? "" : ", ") + p.key.substr(section.size() + 1);
+  for (const auto& name : children_of(section)) s += (s.empty() ? "" : ", ") + name;
   return s;
+}
+
+/// A top-level key that is a value, not a section (`method`).
+bool is_top_level_value(const std::string& key) {
+  const Param* p = nullptr;
+  for (const auto& q : schema())
+    if (q.key == key) p = &q;
+  return p != nullptr && key.find('.') == std::string::npos;
 }
 
 }  // namespace
 
 namespace detail {
 
-bool is_section(const std::string& name) {
-  for (const auto& p : schema())
-    if (section_of(p.key) == name) return true;
-  return false;
+bool is_section(const std::string& name) { return !children_of(name).empty(); }
+
+bool apply_top_level(Config& config, const std::string& key, const YAML::Node& node,
+                     const std::string& file) {
+  if (is_top_level_value(key)) {
+    find_param(key)->set(config, node, file);
+    config.sources[key] = where(file, node);
+    return true;
+  }
+  if (!is_section(key)) return false;
+  apply_section(config, key, node, file);
+  return true;
 }
 
 void apply_section(Config& config, const std::string& section, const YAML::Node& node,
@@ -520,6 +584,10 @@ void apply_section(Config& config, const std::string& section, const YAML::Node&
   for (const auto& kv : node) {
     const std::string key = section + "." + kv.first.Scalar();
     const Param* p = find_param(key);
+    if (!p && is_section(key)) {  // a nested section (methods.wang)
+      apply_section(config, key, kv.second, file);
+      continue;
+    }
     if (!p)
       throw InputError(where(file, kv.first) + ": unknown key '" + key + "' (known keys in " +
                        section + ": " + known_keys_of(section) + ")");
@@ -537,11 +605,10 @@ void apply_file(Config& config, const std::string& path) {
   detail::reject_duplicate_keys(root, path, "");
   for (const auto& kv : root) {
     const std::string section = kv.first.Scalar();
-    if (!detail::is_section(section))
-      throw InputError(
-          where(path, kv.first) + ": unknown section '" + section +
-          "' (expected vehicle, limits, mapping, frontend, backend, tracking or bench)");
-    detail::apply_section(config, section, kv.second, path);
+    if (!detail::apply_top_level(config, section, kv.second, path))
+      throw InputError(where(path, kv.first) + ": unknown section '" + section +
+                       "' (expected method, methods, vehicle, limits, mapping, frontend, "
+                       "backend, tracking or bench)");
   }
 }
 
@@ -554,9 +621,15 @@ void apply_set(Config& config, const std::string& assignment) {
   const std::string value = assignment.substr(eq + 1);
   const Param* p = find_param(key);
   if (!p) {
-    std::string hint;
-    if (detail::is_section(section_of(key)))
-      hint = " (known keys in " + section_of(key) + ": " + known_keys_of(section_of(key)) + ")";
+    // The deepest known section the key lies in names the keys it has.
+    std::string hint, prefix = key;
+    while (prefix.find('.') != std::string::npos) {
+      prefix = prefix.substr(0, prefix.rfind('.'));
+      if (detail::is_section(prefix)) {
+        hint = " (known keys in " + prefix + ": " + known_keys_of(prefix) + ")";
+        break;
+      }
+    }
     throw InputError("--set " + key + ": unknown key" + hint);
   }
   YAML::Node node;
@@ -571,14 +644,17 @@ void apply_set(Config& config, const std::string& assignment) {
 
 std::string to_yaml(const Config& config) {
   std::ostringstream out;
-  std::string section;
+  std::vector<std::string> open;  // the sections of the previous key, outermost first
   for (const auto& p : schema()) {
-    const std::string s = section_of(p.key);
-    if (s != section) {
-      out << s << ":\n";
-      section = s;
-    }
-    out << "  " << p.key.substr(s.size() + 1) << ": " << p.get(config) << "\n";
+    std::vector<std::string> parts = split(p.key, '.');
+    const std::string leaf = parts.back();
+    parts.pop_back();
+    std::size_t same = 0;
+    while (same < open.size() && same < parts.size() && open[same] == parts[same]) ++same;
+    for (std::size_t i = same; i < parts.size(); ++i)
+      out << std::string(2 * i, ' ') << parts[i] << ":\n";
+    open = parts;
+    out << std::string(2 * parts.size(), ' ') << leaf << ": " << p.get(config) << "\n";
   }
   return out.str();
 }

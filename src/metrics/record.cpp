@@ -88,6 +88,7 @@ std::string tracking_csv(const tracking::TrackingResult& tr, const TerrainFrame&
 
 const std::vector<std::string>& record_columns() {
   static const std::vector<std::string> kColumns = {"variant",
+                                                    "method",
                                                     "pair_id",
                                                     "sx",
                                                     "sy",
@@ -155,7 +156,7 @@ std::string num(double v, const char* fmt = "%.6g") {
 
 std::string to_csv_row(const PairRecord& r) {
   const auto& p = r.pair;
-  std::string s = csv_text(r.variant) + "," + std::to_string(p.id);
+  std::string s = csv_text(r.variant) + "," + csv_text(r.method) + "," + std::to_string(p.id);
   for (double v : {p.start.x, p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw})
     s += "," + num(v, "%.6f");
   s += std::string(",") + status_name(r.status);

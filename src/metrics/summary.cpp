@@ -303,6 +303,69 @@ CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variant
   return out;
 }
 
+CsvTable method_table(const CsvTable& runs, const std::vector<std::string>& variants) {
+  const int variant = runs.column("variant"), method = runs.column("method"),
+            pair = runs.column("pair_id"), status = runs.column("status"),
+            plan = runs.column("plan_ms"), kappa = runs.column("kappa_mean"),
+            err = runs.column("tracking_error_mean_m"), viol = runs.column("max_rel_violation"),
+            length = runs.column("length_m"), duration = runs.column("duration_s");
+  CsvTable out;
+  out.header = {"variant",   "method",          "pairs",
+                "produced",  "success_rate",    "within_limits_share",
+                "t_p_ms",    "t_p_ms_ci_lo",    "t_p_ms_ci_hi",
+                "kappa_m",   "kappa_m_ci_lo",   "kappa_m_ci_hi",
+                "tra_err_m", "tra_err_m_ci_lo", "tra_err_m_ci_hi",
+                "tracked",   "length_m_mean",   "duration_s_mean"};
+  if (variant < 0 || pair < 0 || status < 0) return out;
+  // In pair order, as summarize(): the intervals do not depend on the order rows were written.
+  std::vector<const std::vector<std::string>*> rows;
+  for (const auto& row : runs.rows) rows.push_back(&row);
+  std::stable_sort(rows.begin(), rows.end(), [pair](const auto* a, const auto* b) {
+    return number(*a, pair).value_or(0.0) < number(*b, pair).value_or(0.0);
+  });
+  for (const auto& v : variants) {
+    std::string name;
+    int pairs = 0, ok = 0, within = 0;
+    std::vector<double> tp, km, te, len, dur;
+    for (const auto* rp : rows) {
+      const auto& row = *rp;
+      if (row[static_cast<std::size_t>(variant)] != v) continue;
+      ++pairs;
+      if (method >= 0) name = row[static_cast<std::size_t>(method)];
+      ok += row[static_cast<std::size_t>(status)] == "ok";
+      const auto k = number(row, kappa);
+      if (!k) continue;  // no output
+      km.push_back(*k);
+      if (const auto x = number(row, plan)) tp.push_back(*x);
+      if (const auto x = number(row, err)) te.push_back(*x);
+      if (const auto x = number(row, length)) len.push_back(*x);
+      if (const auto x = number(row, duration)) dur.push_back(*x);
+      const auto vi = number(row, viol);
+      within += vi && *vi <= backend::kDenseTolerance;
+    }
+    std::vector<std::string> r = {
+        v,
+        name,
+        std::to_string(pairs),
+        std::to_string(km.size()),
+        fmt(pairs ? static_cast<double>(ok) / pairs : 0.0, "%.4f"),
+        km.empty() ? std::string() : fmt(static_cast<double>(within) / km.size(), "%.4f")};
+    for (const std::vector<double>* x : {&tp, &km, &te}) {
+      if (x->empty()) {
+        r.insert(r.end(), 3, std::string());
+        continue;
+      }
+      const auto [lo, hi] = mean_interval(*x);
+      for (double y : {mean_of(*x), lo, hi}) r.push_back(fmt(y, "%.4g"));
+    }
+    r.push_back(std::to_string(te.size()));
+    r.push_back(len.empty() ? std::string() : fmt(mean_of(len), "%.4g"));
+    r.push_back(dur.empty() ? std::string() : fmt(mean_of(dur), "%.4g"));
+    out.rows.push_back(std::move(r));
+  }
+  return out;
+}
+
 void write_csv(const std::string& path, const CsvTable& table) {
   std::string text;
   auto line = [&text](const std::vector<std::string>& cells) {

@@ -9,21 +9,50 @@
 #include "uneven/core/kinematics.hpp"
 #include "uneven/core/random.hpp"
 #include "uneven/core/text.hpp"
-#include "uneven/pipeline/plan_pair.hpp"
 #include "uneven/tracking/reference.hpp"
 
 namespace uneven::pipeline {
 
+std::uint64_t pair_seed(const config::Config& config, int pair_id) {
+  return pair_stream_seed(config.frontend.seed, pair_id);
+}
+
+namespace {
+
+/// Kinematics every `dt` seconds from samples every backend::kDenseStep_s, linearly
+/// interpolated (a method without polynomials, tracked at another control period).
+std::vector<KinematicSample> resample_linear(const std::vector<KinematicSample>& k, double dt) {
+  std::vector<KinematicSample> out;
+  if (k.empty()) return out;
+  const double end = k.back().t;
+  std::size_t j = 0;
+  for (long long i = 0;; ++i) {
+    const double t = std::min(end, k.front().t + static_cast<double>(i) * dt);
+    while (j + 1 < k.size() && k[j + 1].t < t) ++j;
+    const KinematicSample& a = k[j];
+    const KinematicSample& b = k[std::min(j + 1, k.size() - 1)];
+    const double w = b.t > a.t ? std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
+    auto mix = [w](double u, double v) { return u + w * (v - u); };
+    out.push_back({t, mix(a.x, b.x), mix(a.y, b.y), mix(a.yaw, b.yaw), mix(a.vx, b.vx),
+                   mix(a.vy, b.vy), mix(a.ax, b.ax), mix(a.ay, b.ay), mix(a.yaw_rate, b.yaw_rate)});
+    if (t >= end) break;
+  }
+  return out;
+}
+
+}  // namespace
+
 PairOutcome evaluate_pair(const World& world, const config::Config& config,
-                          const frontend::FrontEnd& front_end, const PosePair& pair,
+                          const methods::Method& method, const PosePair& pair,
                           const PairOptions& options) {
   PairOutcome out;
   const CpuBudget pair_budget(options.deadline_s);  // the pair's safety net, in CPU time
   metrics::PairRecord& r = out.record;
   r.variant = options.variant;
+  r.method = method.name();
   r.pair = pair;
-  const PairPlan plan = plan_pair(front_end, world.map(), config::back_end_options(config),
-                                  world.frame().to_local(pair), pair_seed(config, pair.id));
+  methods::MethodResult plan =
+      method.plan(world.frame().to_local(pair), pair_seed(config, pair.id));
   r.status = plan.status;
   r.message = plan.message;
   // The front end names the endpoint without coordinates (it plans in the local frame): the
@@ -39,28 +68,29 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   r.front_end_ms = plan.front_end_ms;
   r.back_end_ms = plan.back_end_ms;
   r.plan_ms = plan.plan_ms;
-  if (options.keep_outputs) out.path = plan.front.path;
-  r.solver_result = plan.back.solver_result;
-  if (options.keep_outputs) out.solver_trace = plan.back.trace;
-  out.line_search_retries = plan.back.line_search_retries;
-  if (!plan.back.has_trajectory) return out;
+  if (options.keep_outputs) out.path = plan.path;
+  r.solver_result = plan.solver_result;
+  if (options.keep_outputs) out.solver_trace = plan.solver_trace;
+  out.line_search_retries = plan.line_search_retries;
+  if (!plan.has_trajectory) return out;
 
-  metrics::set_assessment(r, plan.back.assessment);
-  r.outer_iterations = plan.back.outer_iterations;
-  r.solver_evaluations = plan.back.evaluations;
-  r.cost_initial = plan.back.cost_initial;
-  r.cost_final = plan.back.cost_final;
+  metrics::set_assessment(r, plan.assessment);
+  r.outer_iterations = plan.outer_iterations;
+  r.solver_evaluations = plan.evaluations;
+  r.cost_initial = plan.cost_initial;
+  r.cost_final = plan.cost_final;
   if (options.keep_outputs) {
-    out.trajectory = plan.back.trajectory;
-    out.dense = plan.back.dense;
+    out.trajectory = plan.trajectory;
+    out.dense = plan.dense;
   }
 
   const auto t0 = std::chrono::steady_clock::now();
   // The reference from the dense check's samples when the simulator runs at their spacing.
   std::vector<KinematicSample> resampled;
   if (config.tracking.sim_dt_s != backend::kDenseStep_s)
-    resampled = sample_kinematics(plan.back.trajectory, config.tracking.sim_dt_s);
-  const tracking::Reference ref(resampled.empty() ? plan.back.kinematics : resampled,
+    resampled = plan.trajectory ? sample_kinematics(*plan.trajectory, config.tracking.sim_dt_s)
+                                : resample_linear(plan.kinematics, config.tracking.sim_dt_s);
+  const tracking::Reference ref(resampled.empty() ? plan.kinematics : resampled,
                                 config.vehicle.wheelbase_m, config.vehicle.max_steer_rad);
   const double left_s = std::max(0.0, pair_budget.left_s());
   out.tracking = tracking::track(ref, world.ground(), config::tracking_options(config),

@@ -82,7 +82,7 @@ void write_plan_folder(const std::string& dir, const config::Config& config, con
   const TerrainFrame& frame = world.frame();
   if (!outcome.path.empty())
     write_text_file(dir + "/path.csv", metrics::path_csv(outcome.path, frame));
-  if (outcome.trajectory)
+  if (!outcome.dense.empty())
     write_text_file(dir + "/trajectory.csv", metrics::trajectory_csv(outcome.dense, frame));
   if (outcome.record.tracked)
     write_text_file(dir + "/tracking.csv", metrics::tracking_csv(outcome.tracking, frame));
@@ -103,6 +103,7 @@ std::vector<std::string> describe_plan(const PairOutcome& outcome, const config:
   const auto& p = r.pair;
   lines.push_back(printf_text("pair         %d: (%.3f, %.3f, %.3f) -> (%.3f, %.3f, %.3f)", p.id,
                               p.start.x, p.start.y, p.start.yaw, p.goal.x, p.goal.y, p.goal.yaw));
+  lines.push_back(printf_text("method       %s", r.method.c_str()));
   lines.push_back(printf_text("status       %s: %s", status_name(r.status), r.message.c_str()));
   lines.push_back(printf_text("time         front end %.1f ms, back end %.1f ms, total %.1f ms",
                               r.front_end_ms, r.back_end_ms, r.plan_ms));
@@ -117,15 +118,18 @@ std::vector<std::string> describe_plan(const PairOutcome& outcome, const config:
             : "";
     lines.push_back(
         printf_text("solver       %s: %d outer iteration%s%s, %d evaluations, NLopt %s%s%s",
-                    config.backend.driver == config::BackendDriver::kPhr ? "PHR" : "AUGLAG",
+                    config.method != config::MethodKind::kProposed         ? "penalty L-BFGS"
+                    : config.backend.driver == config::BackendDriver::kPhr ? "PHR"
+                                                                           : "AUGLAG",
                     r.outer_iterations, r.outer_iterations == 1 ? "" : "s", retries.c_str(),
                     r.solver_evaluations, r.solver_result.c_str(),
                     trace.empty() ? "" : "; residual per outer iteration ", trace.c_str()));
     if (r.has_trajectory)
-      lines.push_back(
-          printf_text("cost         %.4g at the initial guess, %.4g returned (weighted jerk "
-                      "+ roughness + time)",
-                      r.cost_initial, r.cost_final));
+      lines.push_back(printf_text("cost         %.4g at the initial guess, %.4g returned (%s)",
+                                  r.cost_initial, r.cost_final,
+                                  config.method == config::MethodKind::kProposed
+                                      ? "weighted jerk + roughness + time"
+                                      : "jerk + time + penalties"));
   }
   if (!outcome.path.empty()) {
     const auto stretches = split_at_cusps(outcome.path);

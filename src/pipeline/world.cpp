@@ -172,6 +172,10 @@ std::unique_ptr<frontend::FrontEnd> World::make_front_end(const config::Config& 
   return frontend::make_front_end(config::front_end_options(config), *map_);
 }
 
+std::unique_ptr<methods::Method> World::make_method(const config::Config& config) const {
+  return methods::make_method(config, *map_);
+}
+
 std::string World::outside_map(double x, double y) const {
   return "(" + format_double(x) + ", " + format_double(y) + ") is outside the map " +
          area_text(frame().bounds) + " (the cloud spans " + report_.cropped_extent.text() + ")";

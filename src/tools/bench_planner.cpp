@@ -15,7 +15,7 @@
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/core/stats.hpp"
-#include "uneven/pipeline/plan_pair.hpp"
+#include "uneven/pipeline/evaluate.hpp"
 #include "uneven/pipeline/world.hpp"
 
 using namespace uneven;
@@ -31,9 +31,8 @@ int main(int argc, char** argv) {
   try {
     const bench_tools::Setup setup = bench_tools::load_setup(so);
     const config::Scenario& sc = setup.scenario;
-    const mapping::TerrainMap& map = setup.world->map();
     const std::vector<PosePair>& pairs = setup.local_pairs;
-    const auto fe = setup.world->make_front_end(sc.config);
+    const auto method = setup.world->make_method(sc.config);
     std::ofstream out;
     if (!csv.empty()) {
       out.open(csv);
@@ -43,32 +42,30 @@ int main(int argc, char** argv) {
     std::map<std::string, int> counts;
     std::vector<double> plan, front, back, kappa, duration, viol;
     int path_found = 0;
-    const config::BackEndOptions back_end = config::back_end_options(sc.config);
     for (const auto& p : pairs) {
-      const pipeline::PairPlan r =
-          pipeline::plan_pair(*fe, map, back_end, p, pipeline::pair_seed(sc.config, p.id));
+      const methods::MethodResult r = method->plan(p, pipeline::pair_seed(sc.config, p.id));
       ++counts[status_name(r.status)];
-      if (r.front.status == PlanStatus::kOk) ++path_found;
+      if (!r.path.empty()) ++path_found;
       if (r.status == PlanStatus::kOk) {
         plan.push_back(r.plan_ms);
         front.push_back(r.front_end_ms);
         back.push_back(r.back_end_ms);
-        kappa.push_back(r.back.assessment.kappa_mean);
-        duration.push_back(r.back.total_time_s);
+        kappa.push_back(r.assessment.kappa_mean);
+        duration.push_back(r.assessment.duration_s);
       }
-      if (r.back.has_trajectory) viol.push_back(r.back.assessment.max_rel_violation());
+      if (r.has_trajectory) viol.push_back(r.assessment.max_rel_violation());
       if (out) {
         std::string msg = r.message;
         std::replace(msg.begin(), msg.end(), ',', ';');
         out << p.id << "," << status_name(r.status) << "," << r.front_end_ms << "," << r.back_end_ms
-            << "," << r.plan_ms << "," << r.back.assessment.kappa_mean << "," << r.back.total_time_s
-            << "," << r.back.assessment.max_rel_violation() << "," << r.back.evaluations << ","
-            << r.back.outer_iterations << "," << msg << "\n";
+            << "," << r.plan_ms << "," << r.assessment.kappa_mean << "," << r.assessment.duration_s
+            << "," << r.assessment.max_rel_violation() << "," << r.evaluations << ","
+            << r.outer_iterations << "," << msg << "\n";
       }
     }
     const double n = static_cast<double>(pairs.size());
-    std::printf("%s: %zu pairs, path found %d; statuses:", sc.name.c_str(), pairs.size(),
-                path_found);
+    std::printf("%s (%s): %zu pairs, path found %d; statuses:", sc.name.c_str(), method->name(),
+                pairs.size(), path_found);
     for (const auto& [k, v] : counts) std::printf(" %s %d", k.c_str(), v);
     std::printf("\n  success %.1f%% of pairs, %.1f%% of pairs with a path\n",
                 100.0 * counts["ok"] / n, path_found ? 100.0 * counts["ok"] / path_found : 0.0);

@@ -13,7 +13,8 @@ TEST_F(BenchCli, WritesTheResultsFolderWithOneRowPerPairAndVariant) {
   const auto lines = split(runs, '\n');
   EXPECT_EQ(
       lines[0].rfind(
-          "variant,pair_id,sx,sy,syaw,gx,gy,gyaw,status,front_end_ms,back_end_ms,plan_ms,", 0),
+          "variant,method,pair_id,sx,sy,syaw,gx,gy,gyaw,status,front_end_ms,back_end_ms,plan_ms,",
+          0),
       0u);
   for (const char* col :
        {",length_m,", ",duration_s,", ",kappa_mean,", ",kappa_max,", ",max_vx,", ",max_ax,",

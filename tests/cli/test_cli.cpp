@@ -127,7 +127,8 @@ TEST(Cli, PlanWritesTrajectoryAndMetrics) {
   EXPECT_EQ(traj.rfind("t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n", 0), 0u);
   EXPECT_GT(std::count(traj.begin(), traj.end(), '\n'), 100);
   const std::string metrics = test::read_text(t.file("out/metrics.csv"));
-  EXPECT_NE(metrics.find("\ndefault,0,-1.500000,-1.000000,0.200000,1.500000,0.500000,0.300000,ok,"),
+  EXPECT_NE(metrics.find(
+                "\ndefault,proposed,0,-1.500000,-1.000000,0.200000,1.500000,0.500000,0.300000,ok,"),
             std::string::npos)
       << metrics;
   // Explicit poses.

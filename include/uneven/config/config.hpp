@@ -209,7 +209,47 @@ struct BenchConfig {
   double pair_timeout_s = 60.0;  ///< safety net per pair (planning + tracking), CPU time [s]
 };
 
+/// The planning methods of the benchmark (CONTRACT.md section 13): `proposed` is this project's
+/// planner (front end, initial guess, PHR back end); the others are the paper's competitors.
+enum class MethodKind { kProposed, kWang };
+
+/// Wang et al. (arXiv 2302.03323; ZJU-FAST-Lab/3D2M-planner), reduced to one surface per xy
+/// cell (COMPETITORS.md section 2). Defaults are their code's; the robot's limits come from
+/// `limits.*`.
+struct WangConfig {
+  double grid_m = 0.1;          ///< surface (travel-cost) cell edge, their travelmap_resolution [m]
+  double voxel_m = 0.2;         ///< their occupancy voxel: the step a surface move may climb and
+                                ///< the offset in the travel cost [m]
+  double cost_scale = 40.0;     ///< travel cost = scale x (second differences - 2 voxel_m) [-]
+  double cost_floor = 100.0;    ///< travel costs below this are 0 [-]
+  double cost_cap = 400.0;      ///< and above this are clamped [-]
+  double field_radius_m = 2.5;  ///< penalty field: linear decay of a cost over this radius [m]
+  double heuristic_factor = 1.001;    ///< A*: weight of the diagonal-distance heuristic [-]
+  double astar_field_bias = 10000.0;  ///< A*: f += this x field (f only, not g) [-]
+  /// A*: f += this x height [1/m]. Theirs is 100 000 (a preference for the lower of stacked
+  /// surfaces); on one surface per cell it floods the low ground first: on mountain, 12 of 50
+  /// pairs ended no_path after 1e6 expansions, the rest with paths up to 4 x longer.
+  double astar_height_bias = 0.0;
+  int astar_max_expansions = 1000000;  ///< A*: expansions before "no path"
+  double piece_length_m = 1.0;         ///< traj_parlength: path length per MINCO piece [m]
+  double lift_m = 0.4;               ///< waypoints lifted this far above the surface (2 voxels) [m]
+  int samples_per_piece = 8;         ///< penalty samples K per piece (trapezoid weights)
+  double clearance_m = 1.5;          ///< obstacle penalty where the distance is below this [m]
+  double rho_time = 1000.0;          ///< weight of the total duration [1/s]
+  double rho_obstacle = 20000.0;     ///< obstacle weight (the terrain term has 0.3 x this)
+  double rho_velocity = 1000.0;      ///< (|v|^2 - v_max^2)^3 weight
+  double rho_acceleration = 1000.0;  ///< (|a|^2 - a_max^2)^3 weight
+  int max_evaluations = 1000;        ///< L-BFGS evaluations (their iteration cap)
+  double ftol_rel = 1e-6;            ///< L-BFGS stops at this relative change of the cost [-]
+};
+
+struct MethodsConfig {
+  WangConfig wang;
+};
+
 struct Config {
+  MethodKind method = MethodKind::kProposed;  ///< the planning method of every pair
+  MethodsConfig methods;
   VehicleConfig vehicle;
   LimitsConfig limits;
   MappingConfig mapping;

@@ -20,6 +20,7 @@ namespace uneven::metrics {
 
 struct PairRecord {
   std::string variant;
+  std::string method;  ///< the planning method (config key `method`)
   PosePair pair;
   PlanStatus status = PlanStatus::kError;
   std::string message;

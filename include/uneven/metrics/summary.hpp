@@ -25,6 +25,17 @@ namespace uneven::metrics {
 CsvTable summarize(const CsvTable& runs, const std::vector<std::string>& variants, double settle_s,
                    const std::vector<std::string>& baselines = {});
 
+/// The paper's Table II per variant (CONTRACT.md section 13): means over the rows where the
+/// method produced its output (a trajectory, or a path with its curvature for untimed methods),
+/// whether or not it keeps every limit, each with a seeded 95 % bootstrap interval: t_p
+/// (plan_ms), kappa_m (kappa_mean), Tra_err (tracking_error_mean_m, over the tracked rows),
+/// with success (ok / pairs), the share of produced outputs within 2 % of every limit
+/// (max_rel_violation <= 0.02), and the mean length and duration. Columns: variant, method,
+/// pairs, produced, success_rate, within_limits_share, t_p_ms, t_p_ms_ci_lo, t_p_ms_ci_hi,
+/// kappa_m, kappa_m_ci_lo, kappa_m_ci_hi, tra_err_m, tra_err_m_ci_lo, tra_err_m_ci_hi, tracked,
+/// length_m_mean, duration_s_mean.
+CsvTable method_table(const CsvTable& runs, const std::vector<std::string>& variants);
+
 /// tracking_error, plan_ms, kappa: the metrics summarize() compares pair by pair.
 const std::vector<std::string>& paired_metric_names();
 

@@ -1,6 +1,7 @@
 #pragma once
 /// One pair through the whole pipeline: front end, initial guess, back end, dense assessment
 /// and tracking. `uneven plan`, `uneven bench` and the benchmark programs all call this.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,7 +11,7 @@
 #include "uneven/core/path.hpp"
 #include "uneven/core/trajectory.hpp"
 #include "uneven/core/types.hpp"
-#include "uneven/frontend/front_end.hpp"
+#include "uneven/methods/method.hpp"
 #include "uneven/metrics/record.hpp"
 #include "uneven/pipeline/world.hpp"
 #include "uneven/tracking/track.hpp"
@@ -36,13 +37,16 @@ struct PairOutcome {
 };
 
 /// Plans the pair (given in the cloud's frame, as the row records it; planned in the local frame)
-/// on `world` with `front_end` (made for world.map() and `config`), assesses the
-/// trajectory densely and tracks every returned trajectory (also those that did not converge,
-/// so variants compare on the same pairs); `ok` that diverges in tracking becomes
+/// on `world` with `method` (made for world.map() and `config`), whose output is densely
+/// assessed, and tracks every returned trajectory (also those that did not converge or exceed
+/// a limit, so variants compare on the same pairs); `ok` that diverges in tracking becomes
 /// tracking_diverged. Never throws for planning outcomes.
 PairOutcome evaluate_pair(const World& world, const config::Config& config,
-                          const frontend::FrontEnd& front_end, const PosePair& pair,
+                          const methods::Method& method, const PosePair& pair,
                           const PairOptions& options);
+
+/// The per-pair seed of a run: mixes the configured seed and the pair id.
+std::uint64_t pair_seed(const config::Config& config, int pair_id);
 
 /// What tracking an external trajectory produced (`uneven track`).
 struct TrajectoryOutcome {

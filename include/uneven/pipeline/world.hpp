@@ -15,6 +15,7 @@
 #include "uneven/frontend/front_end.hpp"
 #include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/query.hpp"
+#include "uneven/methods/method.hpp"
 #include "uneven/tracking/simulator.hpp"
 
 namespace uneven::pipeline {
@@ -43,6 +44,8 @@ class World {
 
   /// A front end on this world's map for `config` (a front end is used by one thread at a time).
   std::unique_ptr<frontend::FrontEnd> make_front_end(const config::Config& config) const;
+  /// The method of config.method on this world's map (used by one thread at a time).
+  std::unique_ptr<methods::Method> make_method(const config::Config& config) const;
 
   /// "(x, y) is outside the map [x0, x1] x [y0, y1] (the cloud spans ...)", cloud frame: the
   /// message of every off-map pose error.

@@ -1,15 +1,10 @@
-#include "uneven/pipeline/plan_pair.hpp"
+#include "uneven/methods/proposed.hpp"
 
 #include <chrono>
 
-#include "uneven/core/random.hpp"
 #include "uneven/frontend/initial_guess.hpp"
 
-namespace uneven::pipeline {
-
-std::uint64_t pair_seed(const config::Config& config, int pair_id) {
-  return pair_stream_seed(config.frontend.seed, pair_id);
-}
+namespace uneven::methods {
 
 PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
                    const config::BackEndOptions& config, const PosePair& pair, std::uint64_t seed) {
@@ -43,4 +38,4 @@ PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
   return r;
 }
 
-}  // namespace uneven::pipeline
+}  // namespace uneven::methods

@@ -1,12 +1,13 @@
 #pragma once
-/// One start-goal query through the whole planner: front end, initial guess, back end.
+/// The method `proposed`: this project's planner, one start-goal query through the front end,
+/// the initial guesses and the back end (DESIGN.md sections 3 and 4).
 #include <cstdint>
 
 #include "uneven/backend/optimizer.hpp"
 #include "uneven/config/config.hpp"
 #include "uneven/frontend/front_end.hpp"
 
-namespace uneven::pipeline {
+namespace uneven::methods {
 
 struct PairPlan {
   PlanStatus status = PlanStatus::kError;  ///< the first stage that failed, else the back end's
@@ -23,7 +24,4 @@ PairPlan plan_pair(const frontend::FrontEnd& fe, const mapping::TerrainMap& map,
                    const config::BackEndOptions& back_end, const PosePair& pair,
                    std::uint64_t seed);
 
-/// The per-pair seed of a run: mixes the configured seed and the pair id.
-std::uint64_t pair_seed(const config::Config& config, int pair_id);
-
-}  // namespace uneven::pipeline
+}  // namespace uneven::methods

@@ -1,0 +1,88 @@
+#include "uneven/methods/method.hpp"
+
+#include "uneven/core/error.hpp"
+#include "uneven/frontend/front_end.hpp"
+#include "uneven/methods/proposed.hpp"
+#include "uneven/methods/wang.hpp"
+
+namespace uneven::methods {
+
+const char* method_name(config::MethodKind kind) {
+  switch (kind) {
+    case config::MethodKind::kProposed:
+      return "proposed";
+    case config::MethodKind::kWang:
+      return "wang";
+  }
+  return "?";
+}
+
+void assess_output(MethodResult& r, const mapping::TerrainMap& map,
+                   const config::BackEndOptions& options) {
+  r.has_trajectory = true;
+  r.assessment = backend::assess(r.kinematics, map, options, &r.dense);
+  const double violation = r.assessment.max_rel_violation();
+  if (violation > backend::kDenseTolerance) {
+    r.status = PlanStatus::kInfeasible;
+    r.message = "limits exceeded on the dense check: " + r.assessment.violated();
+  } else {
+    r.status = PlanStatus::kOk;
+  }
+}
+
+namespace {
+
+/// This project's planner: the configured front end, the initial guesses and the back end.
+class ProposedMethod final : public Method {
+ public:
+  ProposedMethod(const config::Config& config, const mapping::TerrainMap& map)
+      : map_(map),
+        front_end_(frontend::make_front_end(config::front_end_options(config), map)),
+        back_end_(config::back_end_options(config)) {}
+
+  MethodResult plan(const PosePair& pair, std::uint64_t seed) const override {
+    PairPlan plan = plan_pair(*front_end_, map_, back_end_, pair, seed);
+    MethodResult r;
+    r.status = plan.status;
+    r.message = std::move(plan.message);
+    r.path = std::move(plan.front.path);
+    r.front_end_ms = plan.front_end_ms;
+    r.back_end_ms = plan.back_end_ms;
+    r.plan_ms = plan.plan_ms;
+    backend::BackendResult& b = plan.back;
+    r.solver_result = b.solver_result;
+    r.solver_trace = std::move(b.trace);
+    r.line_search_retries = b.line_search_retries;
+    if (!b.has_trajectory) return r;
+    r.has_trajectory = true;
+    r.trajectory = std::move(b.trajectory);
+    r.kinematics = std::move(b.kinematics);
+    r.assessment = b.assessment;
+    r.dense = std::move(b.dense);
+    r.outer_iterations = b.outer_iterations;
+    r.evaluations = b.evaluations;
+    r.cost_initial = b.cost_initial;
+    r.cost_final = b.cost_final;
+    return r;
+  }
+  const char* name() const override { return "proposed"; }
+
+ private:
+  const mapping::TerrainMap& map_;
+  std::unique_ptr<frontend::FrontEnd> front_end_;
+  config::BackEndOptions back_end_;
+};
+
+}  // namespace
+
+std::unique_ptr<Method> make_method(const config::Config& config, const mapping::TerrainMap& map) {
+  switch (config.method) {
+    case config::MethodKind::kProposed:
+      return std::make_unique<ProposedMethod>(config, map);
+    case config::MethodKind::kWang:
+      return make_wang(config, map);
+  }
+  throw InputError(std::string("method: no such method"));
+}
+
+}  // namespace uneven::methods
