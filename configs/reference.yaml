@@ -30,7 +30,7 @@ mapping:
 frontend:
   # Our front end, not theirs (their hybrid A* is frontend.planner: hybrid_astar): Reeds-Shepp
   # curves by default, as in configs/default.yaml; their forward-only robot is
-  # frontend.state_space: dubins (scenes/table2-*.yaml compare the two front ends that way).
+  # frontend.state_space: dubins (scenes/planners-*.yaml compare the two front ends that way).
   state_space: reeds_shepp
 
 backend:

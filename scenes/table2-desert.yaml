@@ -1,14 +1,18 @@
-# A Table-II-style comparison on the authors' desert terrain (issue 7): front ends x solver drivers x
-# terrain models on the same 50 random pairs, reference profile. uneven bench writes one summary
-# row per variant; tracking included.
+# The paper's Table II on the authors' desert terrain (issue 31): the planning methods on the
+# same 200 random pairs, the same robot limits, dense check and tracking (reference profile, as
+# every comparison with the authors). report.md has the Table II section with the paper's numbers.
+# The competitors' parameters are their code's defaults except where results/README.md,
+# "Tuning the competitors", records a sweep on other pairs (seed 99) and the value chosen.
 name: table2-desert
 terrain: ${UNEVEN_SHARED_DIR:-../../shared}/scenes/desert.pcd
 config: ../configs/reference.yaml
-# Both front ends forward-only, like the authors' robot (hybrid A* has forward primitives).
-frontend: {state_space: dubins}
 pairs:
-  random: {count: 50, seed: 7, min_distance_m: 3.0}
-grid:
-  frontend.planner: [rrtstar, hybrid_astar]
-  backend.driver: [phr, auglag]
-  backend.terrain_model: [full, flat]
+  random: {count: 200, seed: 1, min_distance_m: 3.0}
+variants:
+  - {name: proposed, set: {method: proposed}}
+  # Tuned on scenes/tuning-wang-mountain.yaml (seed 99): their rho_velocity 1 000 was set for
+  # v_max = 4 m/s; for this robot's 0.5 m/s the cubic penalty of |v|^2 - v_max^2 is 512 x weaker
+  # per cm/s over the limit. Lowest tracking error and worst violation of 18 variants.
+  - name: wang
+    set: {method: wang, methods.wang.rho_velocity: 10000000, methods.wang.piece_length_m: 1.5,
+          methods.wang.rho_time: 100}

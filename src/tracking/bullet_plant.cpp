@@ -368,7 +368,10 @@ class BulletPlant final : public Plant {
     btMatrix3x3 basis(xb.x(), yb.x(), up.x(), xb.y(), yb.y(), up.y(), xb.z(), yb.z(), up.z());
     btTransform t(basis, axle_ground + xb * (0.5 * geo_.wheelbase) + up * geo_.com_height);
     chassis_->setCenterOfMassTransform(t);
-    const double v_body = v_planar / std::max(1e-6, std::hypot(xb.x(), xb.y()));
+    // At most the robot's speed limit, as the kinematic plant's reset (a reference that starts
+    // faster is one the robot cannot follow: it must show as tracking error).
+    const double v_body = std::clamp(v_planar / std::max(1e-6, std::hypot(xb.x(), xb.y())),
+                                     -limits_.v_max_mps, limits_.v_max_mps);
     const double yaw_rate = v_body * std::tan(steer) / geo_.wheelbase;
     chassis_->setLinearVelocity(xb * v_body + yb * (yaw_rate * 0.5 * geo_.wheelbase));
     chassis_->setAngularVelocity(up * yaw_rate);

@@ -136,6 +136,29 @@ TEST(Cli, PlanWritesTrajectoryAndMetrics) {
   EXPECT_EQ(r.status, 0) << r.out << r.err;
 }
 
+TEST(Cli, EveryMethodWritesTheSameFilesAndRows) {
+  TempDir t;
+  const std::string sc = small_scenario(t);
+  ASSERT_FALSE(sc.empty());
+  const std::vector<std::string> files = {"config.yaml", "path.csv", "trajectory.csv",
+                                          "tracking.csv", "metrics.csv"};
+  for (const std::string method : {"proposed", "wang"}) {
+    const std::string out = t.file("out-" + method);
+    const auto r = run_uneven("plan " + sc + " --pair 0 --set method=" + method + " --out " + out);
+    // A competitor's output beyond a limit is a planning outcome (exit 1), never an error.
+    ASSERT_TRUE(r.status == 0 || r.status == 1) << method << "\n" << r.out << r.err;
+    EXPECT_NE(r.out.find("method       " + method), std::string::npos) << r.out;
+    for (const auto& f : files)
+      EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << method << ": " << f << "\n" << r.out;
+    const std::string traj = test::read_text(out + "/trajectory.csv");
+    EXPECT_EQ(traj.rfind("t,x,y,z,yaw,vx,ax,ay,kappa,cos_xi,sigma\n", 0), 0u) << method;
+    EXPECT_GT(std::count(traj.begin(), traj.end(), '\n'), 100) << method;
+    const std::string metrics = test::read_text(out + "/metrics.csv");
+    EXPECT_NE(metrics.find("\ndefault," + method + ",0,"), std::string::npos) << metrics;
+    EXPECT_NE(test::read_text(out + "/config.yaml").find("method: " + method), std::string::npos);
+  }
+}
+
 TEST(Cli, PlanInputErrorsAndOutcomes) {
   TempDir t;
   const std::string sc = small_scenario(t);
