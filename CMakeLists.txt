@@ -134,7 +134,8 @@ add_library(uneven_frontend
   src/frontend/hybrid_astar.cpp
   src/frontend/initial_guess.cpp
   src/frontend/factory.cpp
-  src/frontend/surface_astar.cpp)
+  src/frontend/surface_astar.cpp
+  src/frontend/krusi_search.cpp)
 target_link_libraries(uneven_frontend PUBLIC uneven_mapping uneven_core uneven_config
                       PRIVATE uneven_warnings ${OMPL_LIBRARY})
 target_include_directories(uneven_frontend SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
@@ -145,7 +146,8 @@ add_library(uneven_backend
   src/backend/problem.cpp
   src/backend/assess.cpp
   src/backend/optimizer.cpp
-  src/backend/penalty_minco.cpp)
+  src/backend/penalty_minco.cpp
+  src/backend/offset_graph.cpp)
 target_link_libraries(uneven_backend PUBLIC uneven_mapping uneven_core uneven_config
                       PRIVATE uneven_warnings NLopt::nlopt)
 
@@ -165,7 +167,8 @@ target_link_libraries(uneven_metrics PUBLIC uneven_backend uneven_tracking uneve
                       PRIVATE uneven_warnings)
 
 # Methods: the planning methods of the benchmark, each a composition of stages.
-add_library(uneven_methods src/methods/method.cpp src/methods/proposed.cpp src/methods/wang.cpp)
+add_library(uneven_methods src/methods/method.cpp src/methods/proposed.cpp src/methods/wang.cpp
+            src/methods/krusi.cpp)
 target_link_libraries(uneven_methods PUBLIC uneven_frontend uneven_backend uneven_mapping
                       uneven_core uneven_config PRIVATE uneven_warnings)
 

@@ -131,7 +131,8 @@ bench:
   pair_timeout_s: 60           # safety net per pair in CPU time: planning and tracking [s]
 
 # The planning method of every pair (CONTRACT.md section 13): proposed (this project's planner:
-# the front end, initial guess and back end above) | wang (Wang et al. 2023, methods.wang below).
+# the front end, initial guess and back end above) | wang (Wang et al. 2023, methods.wang below)
+# | krusi (Krüsi et al. 2017, methods.krusi below).
 # Every method's output goes through the same dense check, curvature definition and tracking.
 method: proposed
 
@@ -157,3 +158,16 @@ methods:
     rho_acceleration: 1000     # weight of (|a|^2 - limits.a_lon_mps2^2)^3 where positive
     max_evaluations: 1000      # L-BFGS evaluations (their iteration cap)
     ftol_rel: 1.0e-6           # L-BFGS stops at this relative change of the cost [-]
+  krusi:                       # Krüsi et al. (no public code): RRTConnect, RRT* around its path, offset graph; forward Dubins curves
+    connect_iterations: 5000   # RRTConnect iterations before no_path
+    max_iterations: 5000       # RRT* iterations at most
+    tube_m: 1                  # RRT* samples within this distance of the first path [m]
+    density_window: 100        # iterations of the moving average of new tree vertices
+    density_threshold: 0.05    # RRT* stops when fewer new vertices per iteration than this (new states that cannot improve the path are rejected)
+    offset_spacing_m: 0.5      # offset graph: vertex spacing along the path [m] (a one-step offset d bends kappa ~ 2 d / spacing^2)
+    offsets_per_side: 3        # offset graph: candidates left and right of each vertex
+    offset_initial_m: 0.15     # offset graph: candidate spacing at the first iteration, halved per iteration [m]
+    offset_iterations: 5       # offset graph: iterations
+    weight_curvature: 1        # offset graph: weight of sum kappa^2 ds [m]
+    weight_roughness: 1        # offset graph: weight of sum sigma ds [-]
+    speed_profile: none        # none (untimed, like the original: no tracking) | curvature_limited (this tool's addition, tracked)

@@ -16,3 +16,7 @@ variants:
   - name: wang
     set: {method: wang, methods.wang.rho_velocity: 10000000, methods.wang.piece_length_m: 1.5,
           methods.wang.rho_time: 100}
+  # Untimed, like the original: t_p and kappa_m only, no tracking.
+  - {name: krusi, set: {method: krusi}}
+  # This tool's addition: the same paths timed by a curvature-limited speed profile, tracked.
+  - {name: krusi-timed, set: {method: krusi, methods.krusi.speed_profile: curvature_limited}}

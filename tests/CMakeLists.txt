@@ -38,5 +38,6 @@ uneven_test(test_cli cli/test_cli.cpp cli/test_bench_cli.cpp cli/test_bad_input.
 uneven_test(test_bench_faults cli/test_bench_faults.cpp cli/test_batches.cpp)
 add_dependencies(test_bench_faults uneven)
 add_dependencies(test_cli uneven)
-uneven_test(test_methods methods/test_wang.cpp)
+target_link_libraries(test_cli PRIVATE uneven_metrics)
+uneven_test(test_methods methods/test_wang.cpp methods/test_krusi.cpp)
 target_link_libraries(test_methods PRIVATE uneven_methods)

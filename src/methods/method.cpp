@@ -1,7 +1,10 @@
 #include "uneven/methods/method.hpp"
 
+#include <cmath>
+
 #include "uneven/core/error.hpp"
 #include "uneven/frontend/front_end.hpp"
+#include "uneven/methods/krusi.hpp"
 #include "uneven/methods/proposed.hpp"
 #include "uneven/methods/wang.hpp"
 
@@ -13,6 +16,8 @@ const char* method_name(config::MethodKind kind) {
       return "proposed";
     case config::MethodKind::kWang:
       return "wang";
+    case config::MethodKind::kKrusi:
+      return "krusi";
   }
   return "?";
 }
@@ -28,6 +33,28 @@ void assess_output(MethodResult& r, const mapping::TerrainMap& map,
   } else {
     r.status = PlanStatus::kOk;
   }
+}
+
+std::vector<KinematicSample> kinematics_along_velocity(const PiecewiseQuintic& xyz, double dt,
+                                                       double start_yaw) {
+  std::vector<KinematicSample> out;
+  const double total = xyz.total_duration();
+  double yaw = start_yaw;
+  for (long long i = 0;; ++i) {
+    const double t = std::min(total, static_cast<double>(i) * dt);
+    const Eigen::VectorXd p = xyz.eval(t, 0), v = xyz.eval(t, 1), a = xyz.eval(t, 2);
+    const double speed2 = v(0) * v(0) + v(1) * v(1);
+    double rate = 0.0;
+    if (speed2 > 1e-6) {
+      // Unwrapped: the nearest angle to the previous heading.
+      const double heading = std::atan2(v(1), v(0));
+      yaw += wrap_angle(heading - yaw);
+      rate = (v(0) * a(1) - v(1) * a(0)) / speed2;
+    }
+    out.push_back({t, p(0), p(1), yaw, v(0), v(1), a(0), a(1), rate});
+    if (t >= total) break;
+  }
+  return out;
 }
 
 namespace {
@@ -81,6 +108,8 @@ std::unique_ptr<Method> make_method(const config::Config& config, const mapping:
       return std::make_unique<ProposedMethod>(config, map);
     case config::MethodKind::kWang:
       return make_wang(config, map);
+    case config::MethodKind::kKrusi:
+      return make_krusi(config, map);
   }
   throw InputError(std::string("method: no such method"));
 }

@@ -9,28 +9,6 @@
 
 namespace uneven::methods {
 
-std::vector<KinematicSample> kinematics_along_velocity(const PiecewiseQuintic& xyz, double dt,
-                                                       double start_yaw) {
-  std::vector<KinematicSample> out;
-  const double total = xyz.total_duration();
-  double yaw = start_yaw;
-  for (long long i = 0;; ++i) {
-    const double t = std::min(total, static_cast<double>(i) * dt);
-    const Eigen::VectorXd p = xyz.eval(t, 0), v = xyz.eval(t, 1), a = xyz.eval(t, 2);
-    const double speed2 = v(0) * v(0) + v(1) * v(1);
-    double rate = 0.0;
-    if (speed2 > 1e-6) {
-      // Unwrapped: the nearest angle to the previous heading.
-      const double heading = std::atan2(v(1), v(0));
-      yaw += wrap_angle(heading - yaw);
-      rate = (v(0) * a(1) - v(1) * a(0)) / speed2;
-    }
-    out.push_back({t, p(0), p(1), yaw, v(0), v(1), a(0), a(1), rate});
-    if (t >= total) break;
-  }
-  return out;
-}
-
 namespace {
 
 mapping::SurfaceOptions surface_options(const config::Config& c) {

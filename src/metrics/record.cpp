@@ -1,9 +1,11 @@
 #include "uneven/metrics/record.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <iterator>
 
 #include "uneven/backend/assess.hpp"
 #include "uneven/core/error.hpp"
@@ -163,10 +165,17 @@ std::string to_csv_row(const PairRecord& r) {
   for (double v : {r.front_end_ms, r.back_end_ms, r.plan_ms})
     s += "," + (r.planned ? num(v, "%.3f") : std::string());
   s += "," + (r.tracked ? num(r.track_ms, "%.3f") : std::string());
-  for (double v :
-       {r.length_m, r.duration_s, r.kappa_mean, r.kappa_max, r.max_vx, r.max_ax, r.max_ay,
-        r.min_cos_xi, r.max_sigma, r.max_rel_violation, r.nonholonomic_max_mps})
-    s += "," + (r.has_trajectory ? num(v) : std::string());
+  // An untimed output fills the columns a path has (length, curvature and its violation).
+  const bool path_only = !r.has_trajectory && r.has_path_curvature;
+  const double* path_columns[] = {&r.length_m, &r.kappa_mean, &r.kappa_max, &r.max_rel_violation};
+  for (const double* v :
+       {&r.length_m, &r.duration_s, &r.kappa_mean, &r.kappa_max, &r.max_vx, &r.max_ax, &r.max_ay,
+        &r.min_cos_xi, &r.max_sigma, &r.max_rel_violation, &r.nonholonomic_max_mps}) {
+    const bool applies = r.has_trajectory ||
+                         (path_only && std::find(std::begin(path_columns), std::end(path_columns),
+                                                 v) != std::end(path_columns));
+    s += "," + (applies ? num(*v) : std::string());
+  }
   for (double v : {r.tracking_error_mean_m, r.tracking_error_max_m, r.tracking_error_rmse_m,
                    r.cross_track_mean_m, r.final_position_error_m, r.final_yaw_error_rad})
     s += "," + (r.tracked ? num(v) : std::string());

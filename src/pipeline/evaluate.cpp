@@ -72,6 +72,15 @@ PairOutcome evaluate_pair(const World& world, const config::Config& config,
   r.solver_result = plan.solver_result;
   if (options.keep_outputs) out.solver_trace = plan.solver_trace;
   out.line_search_retries = plan.line_search_retries;
+  if (plan.untimed) {  // a path without timing: its curvature, nothing to track
+    r.has_path_curvature = true;
+    r.length_m = plan.untimed->length_m;
+    r.kappa_mean = plan.untimed->kappa_mean;
+    r.kappa_max = plan.untimed->kappa_max;
+    r.max_rel_violation = plan.untimed->violation;
+    r.cost_initial = plan.cost_initial;
+    r.cost_final = plan.cost_final;
+  }
   if (!plan.has_trajectory) return out;
 
   metrics::set_assessment(r, plan.assessment);

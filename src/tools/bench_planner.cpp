@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
         plan.push_back(r.plan_ms);
         front.push_back(r.front_end_ms);
         back.push_back(r.back_end_ms);
-        kappa.push_back(r.assessment.kappa_mean);
+        kappa.push_back(r.untimed ? r.untimed->kappa_mean : r.assessment.kappa_mean);
         duration.push_back(r.assessment.duration_s);
       }
       if (r.has_trajectory) viol.push_back(r.assessment.max_rel_violation());

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "test_support.hpp"
+#include "uneven/metrics/record.hpp"
 
 namespace uneven {
 namespace {
@@ -142,9 +143,13 @@ TEST(Cli, EveryMethodWritesTheSameFilesAndRows) {
   ASSERT_FALSE(sc.empty());
   const std::vector<std::string> files = {"config.yaml", "path.csv", "trajectory.csv",
                                           "tracking.csv", "metrics.csv"};
-  for (const std::string method : {"proposed", "wang"}) {
+  for (const std::string method : {"proposed", "wang", "krusi"}) {
     const std::string out = t.file("out-" + method);
-    const auto r = run_uneven("plan " + sc + " --pair 0 --set method=" + method + " --out " + out);
+    // Krüsi's method timed by this tool's speed profile; untimed below.
+    const std::string extra =
+        method == "krusi" ? " --set methods.krusi.speed_profile=curvature_limited" : "";
+    const auto r =
+        run_uneven("plan " + sc + " --pair 0 --set method=" + method + extra + " --out " + out);
     // A competitor's output beyond a limit is a planning outcome (exit 1), never an error.
     ASSERT_TRUE(r.status == 0 || r.status == 1) << method << "\n" << r.out << r.err;
     EXPECT_NE(r.out.find("method       " + method), std::string::npos) << r.out;
@@ -157,6 +162,20 @@ TEST(Cli, EveryMethodWritesTheSameFilesAndRows) {
     EXPECT_NE(metrics.find("\ndefault," + method + ",0,"), std::string::npos) << metrics;
     EXPECT_NE(test::read_text(out + "/config.yaml").find("method: " + method), std::string::npos);
   }
+  // Untimed (Krüsi's own): the path and its curvature, nothing to track.
+  const auto r = run_uneven("plan " + sc + " --pair 0 --set method=krusi --out " + t.file("k"));
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_TRUE(std::filesystem::exists(t.file("k/path.csv")));
+  EXPECT_FALSE(std::filesystem::exists(t.file("k/trajectory.csv")));
+  EXPECT_FALSE(std::filesystem::exists(t.file("k/tracking.csv")));
+  const auto rows = metrics::read_csv(t.file("k/metrics.csv"));
+  ASSERT_EQ(rows.rows.size(), 1u);
+  const auto& row = rows.rows[0];
+  EXPECT_EQ(row[static_cast<std::size_t>(rows.column("method"))], "krusi");
+  EXPECT_FALSE(row[static_cast<std::size_t>(rows.column("kappa_mean"))].empty());
+  EXPECT_FALSE(row[static_cast<std::size_t>(rows.column("length_m"))].empty());
+  EXPECT_TRUE(row[static_cast<std::size_t>(rows.column("duration_s"))].empty());
+  EXPECT_TRUE(row[static_cast<std::size_t>(rows.column("tracking_error_mean_m"))].empty());
 }
 
 TEST(Cli, PlanInputErrorsAndOutcomes) {

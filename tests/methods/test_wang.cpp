@@ -11,7 +11,7 @@
 #include "uneven/backend/penalty_minco.hpp"
 #include "uneven/frontend/surface_astar.hpp"
 #include "uneven/mapping/surface.hpp"
-#include "uneven/methods/wang.hpp"
+#include "uneven/methods/method.hpp"
 
 namespace uneven {
 namespace {

@@ -211,7 +211,7 @@ struct BenchConfig {
 
 /// The planning methods of the benchmark (CONTRACT.md section 13): `proposed` is this project's
 /// planner (front end, initial guess, PHR back end); the others are the paper's competitors.
-enum class MethodKind { kProposed, kWang };
+enum class MethodKind { kProposed, kWang, kKrusi };
 
 /// Wang et al. (arXiv 2302.03323; ZJU-FAST-Lab/3D2M-planner), reduced to one surface per xy
 /// cell (COMPETITORS.md section 2). Defaults are their code's; the robot's limits come from
@@ -243,8 +243,30 @@ struct WangConfig {
   double ftol_rel = 1e-6;            ///< L-BFGS stops at this relative change of the cost [-]
 };
 
+enum class SpeedProfile { kNone, kCurvatureLimited };
+
+/// Krüsi et al. (J. Field Robotics 2017; no public code; COMPETITORS.md section 3): a
+/// bidirectional RRT, RRT* around its path with the density stopping rule on forward
+/// curvature-limited (Dubins) curves, and the offset-graph local optimisation. Untimed, like the
+/// original, unless speed_profile adds this tool's curvature-limited profile.
+struct KrusiConfig {
+  int connect_iterations = 5000;    ///< RRTConnect iterations before no_path
+  int max_iterations = 5000;        ///< RRT* iterations at most
+  double tube_m = 1.0;              ///< RRT* samples within this distance of the first path [m]
+  int density_window = 100;         ///< iterations of the moving average of new vertices
+  double density_threshold = 0.05;  ///< RRT* stops below this many new vertices per iteration
+  double offset_spacing_m = 0.5;    ///< offset graph: vertex spacing [m]
+  int offsets_per_side = 3;         ///< offset graph: candidates left and right of a vertex
+  double offset_initial_m = 0.15;   ///< offset graph: candidate spacing, halved per iteration [m]
+  int offset_iterations = 5;        ///< offset graph: iterations
+  double weight_curvature = 1.0;    ///< offset graph: weight of sum kappa^2 ds [m]
+  double weight_roughness = 1.0;    ///< offset graph: weight of sum sigma ds [-]
+  SpeedProfile speed_profile = SpeedProfile::kNone;  ///< this tool's addition, to track it
+};
+
 struct MethodsConfig {
   WangConfig wang;
+  KrusiConfig krusi;
 };
 
 struct Config {

@@ -28,7 +28,13 @@ struct MethodResult {
   /// backend::kDenseTolerance of a limit on the dense check).
   PlanStatus status = PlanStatus::kError;
   std::string message;
-  Path path;                             ///< the method's geometric path (when found)
+  Path path;  ///< the method's geometric path (when found)
+  /// An untimed output (a path without timing): its curvature, the one limit a path shows.
+  struct PathCurvature {
+    double length_m = 0.0, kappa_mean = 0.0, kappa_max = 0.0;  ///< kappa by arc length [1/m]
+    double violation = 0.0;  ///< kappa_max / the vehicle's limit - 1, floored at 0
+  };
+  std::optional<PathCurvature> untimed;
   bool has_trajectory = false;           ///< a timed trajectory: kinematics, assessment, dense
   std::optional<Trajectory> trajectory;  ///< SE(2) polynomials, where the method has them
   /// Every backend::kDenseStep_s and at the end: what is checked and tracked.
@@ -66,5 +72,11 @@ std::unique_ptr<Method> make_method(const config::Config& config, const mapping:
 /// backend::kDenseTolerance (CONTRACT.md section 13: a competitor's output is tracked either way).
 void assess_output(MethodResult& r, const mapping::TerrainMap& map,
                    const config::BackEndOptions& options);
+
+/// Planar kinematics of a trajectory of 2 or more channels (x, y, ...) every `dt` seconds and at
+/// the end, heading along the horizontal velocity (held, starting from `start_yaw`, where the
+/// speed is below 1 mm/s), unwrapped: for methods whose trajectories have no yaw of their own.
+std::vector<KinematicSample> kinematics_along_velocity(const PiecewiseQuintic& xy, double dt,
+                                                       double start_yaw);
 
 }  // namespace uneven::methods

@@ -14,10 +14,4 @@ namespace uneven::methods {
 
 std::unique_ptr<Method> make_wang(const config::Config& config, const mapping::TerrainMap& map);
 
-/// Planar kinematics of a 3-channel (x, y, z) trajectory every `dt` seconds and at the end,
-/// heading along the horizontal velocity (held, starting from `start_yaw`, where the speed is
-/// below 1 mm/s), unwrapped.
-std::vector<KinematicSample> kinematics_along_velocity(const PiecewiseQuintic& xyz, double dt,
-                                                       double start_yaw);
-
 }  // namespace uneven::methods

@@ -27,6 +27,9 @@ struct PairRecord {
   double front_end_ms = 0.0, back_end_ms = 0.0, plan_ms = 0.0, track_ms = 0.0;
   bool planned = false;  ///< reached the planner (timings apply)
   bool has_trajectory = false;
+  /// An untimed output: only length_m, kappa_mean, kappa_max and max_rel_violation (the path's
+  /// curvature against the vehicle's) apply.
+  bool has_path_curvature = false;
   double length_m = 0, duration_s = 0, kappa_mean = 0, kappa_max = 0, max_vx = 0, max_ax = 0,
          max_ay = 0, min_cos_xi = 1, max_sigma = 0, max_rel_violation = 0, nonholonomic_max_mps = 0;
   int outer_iterations = 0,
