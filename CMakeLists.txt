@@ -122,7 +122,8 @@ add_library(uneven_mapping
   src/mapping/query.cpp
   src/mapping/components.cpp
   src/mapping/tiles.cpp
-  src/mapping/surface.cpp)
+  src/mapping/surface.cpp
+  src/mapping/voxel_surface.cpp)
 target_link_libraries(uneven_mapping PUBLIC uneven_core uneven_config uneven_terrain
                       PRIVATE uneven_warnings TBB::tbb)
 target_include_directories(uneven_mapping PRIVATE ${XXHASH_INCLUDE_DIR})
@@ -135,7 +136,8 @@ add_library(uneven_frontend
   src/frontend/initial_guess.cpp
   src/frontend/factory.cpp
   src/frontend/surface_astar.cpp
-  src/frontend/krusi_search.cpp)
+  src/frontend/krusi_search.cpp
+  src/frontend/pf_rrt_star.cpp)
 target_link_libraries(uneven_frontend PUBLIC uneven_mapping uneven_core uneven_config
                       PRIVATE uneven_warnings ${OMPL_LIBRARY})
 target_include_directories(uneven_frontend SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
@@ -147,7 +149,9 @@ add_library(uneven_backend
   src/backend/assess.cpp
   src/backend/optimizer.cpp
   src/backend/penalty_minco.cpp
-  src/backend/offset_graph.cpp)
+  src/backend/offset_graph.cpp
+  src/backend/gpr.cpp
+  src/backend/nmpc_rollout.cpp)
 target_link_libraries(uneven_backend PUBLIC uneven_mapping uneven_core uneven_config
                       PRIVATE uneven_warnings NLopt::nlopt)
 
@@ -168,7 +172,7 @@ target_link_libraries(uneven_metrics PUBLIC uneven_backend uneven_tracking uneve
 
 # Methods: the planning methods of the benchmark, each a composition of stages.
 add_library(uneven_methods src/methods/method.cpp src/methods/proposed.cpp src/methods/wang.cpp
-            src/methods/krusi.cpp)
+            src/methods/krusi.cpp src/methods/putn.cpp)
 target_link_libraries(uneven_methods PUBLIC uneven_frontend uneven_backend uneven_mapping
                       uneven_core uneven_config PRIVATE uneven_warnings)
 

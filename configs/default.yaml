@@ -132,7 +132,7 @@ bench:
 
 # The planning method of every pair (CONTRACT.md section 13): proposed (this project's planner:
 # the front end, initial guess and back end above) | wang (Wang et al. 2023, methods.wang below)
-# | krusi (Krüsi et al. 2017, methods.krusi below).
+# | krusi (Krüsi et al. 2017, methods.krusi below) | putn (Jian et al. 2022, methods.putn below).
 # Every method's output goes through the same dense check, curvature definition and tracking.
 method: proposed
 
@@ -171,3 +171,27 @@ methods:
     weight_curvature: 1        # offset graph: weight of sum kappa^2 ds [m]
     weight_roughness: 1        # offset graph: weight of sum sigma ds [-]
     speed_profile: none        # none (untimed, like the original: no tracking) | curvature_limited (this tool's addition, tracked)
+  putn:                        # PUTN (Jian et al.): PF-RRT* on the voxel surface, GPR of tau, NMPC rolled along the path; their node's and MPC.py's defaults
+    voxel_m: 0.1               # voxel grid resolution [m]
+    step_size_m: 0.2           # PF-RRT*: longest step [m]
+    h_surf_car_m: 0.4          # nodes lifted this far along their normal [m]
+    neighbor_radius_m: 1       # PF-RRT*: rewiring radius, 3D [m]
+    goal_bias: 0.15            # PF-RRT*: probability of sampling the goal
+    goal_threshold_m: 1        # PF-RRT*: a node this close to the goal may connect to it [m]
+    iterations_per_call: 700   # PF-RRT*: iterations of one call (theirs: 5000 or 100 ms, whichever first; 100 ms is ~700 here)
+    max_calls: 10              # PF-RRT*: calls before no_path (their max_initial_time 1000 ms)
+    radius_fit_plane_m: 1      # plane fit: half-width of the (2k+1)^2 x 7 voxel box [m]
+    w_fit_plane: 0.4           # tau = min(1, w_fit_plane (w_flatness f + w_slope slope_deg + w_sparsity pi))
+    w_flatness: 4000
+    w_slope: 0.4               # per degree
+    w_sparsity: 0.4
+    ratio_min: 0.25            # sparsity: linear between these shares of empty columns
+    ratio_max: 0.4
+    conv_thre: 0.1152          # sparsity: only when 1 / trace(covariance of the empty cells) exceeds this
+    gpr_max_points: 400        # GPR of tau: trained on this many tree nodes nearest the path
+    mpc_horizon: 10            # NMPC steps
+    mpc_step_s: 0.2            # NMPC step [s]
+    mpc_q: [1.2, 1.2, 0]       # NMPC state weights (x, y, yaw)
+    mpc_r: [0.2, 0.15]         # NMPC control weights (speed, steering)
+    mpc_max_evaluations: 80    # NMPC solver evaluations per step (their IPOPT's 80 iterations)
+    mpc_replan_s: 0.01         # NMPC re-planned this often, the first control applied in between (their replan_period) [s]

@@ -6,6 +6,7 @@
 #include "uneven/frontend/front_end.hpp"
 #include "uneven/methods/krusi.hpp"
 #include "uneven/methods/proposed.hpp"
+#include "uneven/methods/putn.hpp"
 #include "uneven/methods/wang.hpp"
 
 namespace uneven::methods {
@@ -18,6 +19,8 @@ const char* method_name(config::MethodKind kind) {
       return "wang";
     case config::MethodKind::kKrusi:
       return "krusi";
+    case config::MethodKind::kPutn:
+      return "putn";
   }
   return "?";
 }
@@ -102,7 +105,8 @@ class ProposedMethod final : public Method {
 
 }  // namespace
 
-std::unique_ptr<Method> make_method(const config::Config& config, const mapping::TerrainMap& map) {
+std::unique_ptr<Method> make_method(const config::Config& config, const mapping::TerrainMap& map,
+                                    const mapping::PointIndex* cloud) {
   switch (config.method) {
     case config::MethodKind::kProposed:
       return std::make_unique<ProposedMethod>(config, map);
@@ -110,6 +114,8 @@ std::unique_ptr<Method> make_method(const config::Config& config, const mapping:
       return make_wang(config, map);
     case config::MethodKind::kKrusi:
       return make_krusi(config, map);
+    case config::MethodKind::kPutn:
+      return make_putn(config, map, cloud);
   }
   throw InputError(std::string("method: no such method"));
 }

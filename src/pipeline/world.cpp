@@ -173,7 +173,7 @@ std::unique_ptr<frontend::FrontEnd> World::make_front_end(const config::Config& 
 }
 
 std::unique_ptr<methods::Method> World::make_method(const config::Config& config) const {
-  return methods::make_method(config, *map_);
+  return methods::make_method(config, *map_, &ground_->index());
 }
 
 std::string World::outside_map(double x, double y) const {

@@ -143,7 +143,7 @@ TEST(Cli, EveryMethodWritesTheSameFilesAndRows) {
   ASSERT_FALSE(sc.empty());
   const std::vector<std::string> files = {"config.yaml", "path.csv", "trajectory.csv",
                                           "tracking.csv", "metrics.csv"};
-  for (const std::string method : {"proposed", "wang", "krusi"}) {
+  for (const std::string method : {"proposed", "wang", "krusi", "putn"}) {
     const std::string out = t.file("out-" + method);
     // Krüsi's method timed by this tool's speed profile; untimed below.
     const std::string extra =

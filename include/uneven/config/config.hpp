@@ -211,7 +211,7 @@ struct BenchConfig {
 
 /// The planning methods of the benchmark (CONTRACT.md section 13): `proposed` is this project's
 /// planner (front end, initial guess, PHR back end); the others are the paper's competitors.
-enum class MethodKind { kProposed, kWang, kKrusi };
+enum class MethodKind { kProposed, kWang, kKrusi, kPutn };
 
 /// Wang et al. (arXiv 2302.03323; ZJU-FAST-Lab/3D2M-planner), reduced to one surface per xy
 /// cell (COMPETITORS.md section 2). Defaults are their code's; the robot's limits come from
@@ -264,9 +264,36 @@ struct KrusiConfig {
   SpeedProfile speed_profile = SpeedProfile::kNone;  ///< this tool's addition, to track it
 };
 
+/// PUTN, Jian et al. (IROS 2022; jianzhuozhuTHU/putn; COMPETITORS.md section 1): PF-RRT* on the
+/// cloud's voxel surface with the plane-fit traversability, the GPR of it along the path, and
+/// the NMPC rolled forward along the path. Defaults are their planner node's and MPC.py's.
+struct PutnConfig {
+  double voxel_m = 0.1;            ///< voxel grid resolution [m]
+  double step_size_m = 0.2;        ///< PF-RRT*: longest step [m]
+  double h_surf_car_m = 0.4;       ///< nodes lifted this far along the normal [m]
+  double neighbor_radius_m = 1.0;  ///< PF-RRT*: rewiring radius (3D) [m]
+  double goal_bias = 0.15;         ///< PF-RRT*: probability of sampling the goal
+  double goal_threshold_m = 1.0;   ///< PF-RRT*: a node this close may connect to the goal [m]
+  /// PF-RRT*: iterations of one call. Theirs: 5 000 or 100 ms, whichever comes first; here a count
+  /// decides (CONTRACT.md section 9), and 100 ms is about 700 (mountain, 30 pairs: median 80 ms).
+  int iterations_per_call = 700;
+  int max_calls = 10;               ///< PF-RRT*: calls before no_path (their max_initial_time 1 s)
+  double radius_fit_plane_m = 1.0;  ///< plane fit box half-width [m]
+  double w_fit_plane = 0.4, w_flatness = 4000.0, w_slope = 0.4, w_sparsity = 0.4;
+  double ratio_min = 0.25, ratio_max = 0.4, conv_thre = 0.1152;
+  int gpr_max_points = 400;  ///< GPR: tree nodes nearest the path it is trained on
+  int mpc_horizon = 10;      ///< NMPC steps
+  double mpc_step_s = 0.2;   ///< NMPC step [s]
+  std::array<double, 3> mpc_q{1.2, 1.2, 0.0};  ///< NMPC state weights (x, y, yaw)
+  std::array<double, 2> mpc_r{0.2, 0.15};      ///< NMPC control weights (v, steering)
+  int mpc_max_evaluations = 80;  ///< NMPC solver evaluations per step (their IPOPT 80)
+  double mpc_replan_s = 0.01;    ///< NMPC re-planned this often (their replan_period) [s]
+};
+
 struct MethodsConfig {
   WangConfig wang;
   KrusiConfig krusi;
+  PutnConfig putn;
 };
 
 struct Config {

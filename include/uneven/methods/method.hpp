@@ -18,6 +18,7 @@
 #include "uneven/core/status.hpp"
 #include "uneven/core/trajectory.hpp"
 #include "uneven/core/types.hpp"
+#include "uneven/mapping/point_index.hpp"
 #include "uneven/mapping/query.hpp"
 
 namespace uneven::methods {
@@ -64,8 +65,10 @@ class Method {
 /// The name of a method as the configuration and runs.csv spell it.
 const char* method_name(config::MethodKind kind);
 
-/// The method named by config.method, planning on `map` (kept by reference).
-std::unique_ptr<Method> make_method(const config::Config& config, const mapping::TerrainMap& map);
+/// The method named by config.method, planning on `map` and, for the methods that read the
+/// terrain cloud itself (putn), the preprocessed cloud `cloud` (both kept by reference).
+std::unique_ptr<Method> make_method(const config::Config& config, const mapping::TerrainMap& map,
+                                    const mapping::PointIndex* cloud = nullptr);
 
 /// For a method whose output is time-stamped kinematics: the dense check (full terrain model, as
 /// for every method) into r.assessment and r.dense, and the status kOk or kInfeasible by
