@@ -8,7 +8,7 @@ pairs:
     - {start: [-2.225000, -0.425000, 1.905290], goal: [-0.275000, 3.825000, -1.445513]}
 variants:
   - {name: proposed, set: {method: proposed}}
-  - {name: putn, set: {method: putn}}
+  - {name: putn, set: {method: putn, methods.putn.w_slope: 0.1}}
   - name: wang
     set: {method: wang, methods.wang.rho_velocity: 10000000, methods.wang.piece_length_m: 1.5,
           methods.wang.rho_time: 100}

@@ -10,8 +10,9 @@ pairs:
   random: {count: 200, seed: 1, min_distance_m: 3.0}
 variants:
   - {name: proposed, set: {method: proposed}}
-  # Their node's and MPC.py's defaults (results/README.md, "The paper's Table II").
-  - {name: putn, set: {method: putn}}
+  # Their node's and MPC.py's defaults but w_slope 0.1 per degree (their simulation configs'),
+  # the best of 6 on scenes/tuning-putn-mountain.yaml (seed 99): 21 / 50 ok against 11 / 50.
+  - {name: putn, set: {method: putn, methods.putn.w_slope: 0.1}}
   # Tuned on scenes/tuning-wang-mountain.yaml (seed 99): their rho_velocity 1 000 was set for
   # v_max = 4 m/s; for this robot's 0.5 m/s the cubic penalty of |v|^2 - v_max^2 is 512 x weaker
   # per cm/s over the limit. Lowest tracking error and worst violation of 18 variants.

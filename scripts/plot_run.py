@@ -58,7 +58,7 @@ def terrain_background(ax, grid):
 
 def plot_trajectories(run, variants, pairs, lim, out, most):
     grid = uf.read_map_ply(os.path.join(run, "map.ply"))
-    shown = variants[:3]
+    shown = variants[:4]  # the paper compares four methods
     fig, axes = plt.subplots(1, len(shown), figsize=(6.2 * len(shown), 5.6), squeeze=False)
     lc = None
     for k, (name, _) in enumerate(shown):
@@ -122,7 +122,7 @@ def plot_profiles(run, variants, pair, lim, out):
     rows = [("vx", "v_x [m/s]", lim["vx"], False), ("ax", "a_x [m/s²]", lim["ax"], True),
             ("ay", "a_y [m/s²]", lim["ay"], True), ("kappa", "κ [1/m]", lim["kappa"], True),
             ("cos_xi", "cos ξ [-]", lim["cos_xi"], False)]
-    data = [(name, uf.read_columns(traj_file(run, k, pair))) for k, (name, _) in enumerate(variants[:3])
+    data = [(name, uf.read_columns(traj_file(run, k, pair))) for k, (name, _) in enumerate(variants[:4])
             if os.path.exists(traj_file(run, k, pair))]
     if not data:
         return []
@@ -149,9 +149,9 @@ def plot_profiles(run, variants, pair, lim, out):
 
 def plot_tracking(run, variants, pair, out):
     fig, (axp, axe) = plt.subplots(1, 2, figsize=(12, 4.8), gridspec_kw={"width_ratios": [1, 1.3]})
-    colors = ["tab:blue", "tab:orange", "tab:green"]
+    colors = ["tab:blue", "tab:orange", "tab:green", "tab:red"]
     any_ = False
-    for k, (name, _) in enumerate(variants[:3]):
+    for k, (name, _) in enumerate(variants[:4]):
         tp, tt = traj_file(run, k, pair), traj_file(run, k, pair, "tracking")
         if not (os.path.exists(tp) and os.path.exists(tt)):
             continue

@@ -41,11 +41,16 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   const double f = nmpc_cost(u, p->state, p->ref, p->cp, p->cr, *p->o);
   ++p->evaluations;
   if (grad) {
+    // Central differences: the solutions of successive re-plans must agree (one-sided ones let
+    // the speed command chatter between them).
     for (unsigned i = 0; i < n; ++i) {
-      const double h = 1e-6;
-      u[i] += h;
-      grad[i] = (nmpc_cost(u, p->state, p->ref, p->cp, p->cr, *p->o) - f) / h;
-      u[i] -= h;
+      const double h = 1e-6, keep = u[i];
+      u[i] = keep + h;
+      const double up = nmpc_cost(u, p->state, p->ref, p->cp, p->cr, *p->o);
+      u[i] = keep - h;
+      const double down = nmpc_cost(u, p->state, p->ref, p->cp, p->cr, *p->o);
+      u[i] = keep;
+      grad[i] = (up - down) / (2.0 * h);
     }
   }
   return f;
@@ -68,7 +73,7 @@ NmpcResult nmpc_rollout(const std::vector<Eigen::Vector2d>& path, const Pose2& s
   opt.set_lower_bounds(lo);
   opt.set_upper_bounds(hi);
   opt.set_maxeval(o.max_evaluations);
-  opt.set_ftol_rel(1e-8);
+  opt.set_ftol_rel(1e-12);
   Problem prob;
   prob.o = &o;
   opt.set_min_objective(objective, &prob);
@@ -105,7 +110,7 @@ NmpcResult nmpc_rollout(const std::vector<Eigen::Vector2d>& path, const Pose2& s
   };
   sample();
   const Eigen::Vector2d goal = path.back();
-  double previous = 1e300;
+  double previous = 1e300, still_s = 0.0;
   for (r.steps = 0; r.steps < max_steps; ++r.steps) {
     const double to_goal = (Eigen::Vector2d(x, y) - goal).norm();
     if (to_goal < o.goal_tolerance_m) {
@@ -124,6 +129,9 @@ NmpcResult nmpc_rollout(const std::vector<Eigen::Vector2d>& path, const Pose2& s
     }
     if (nearest + 1 >= path.size() && to_goal >= previous) break;  // past the goal: it would circle
     previous = to_goal;
+    // Stopped for 2 s: it will not move again (the optimum is to stand still).
+    still_s = std::abs(v) < 0.01 ? still_s + o.replan_s : 0.0;
+    if (still_s >= 2.0) break;
     prob.ref.clear();
     for (int k = 0; k < o.horizon; ++k)
       prob.ref.push_back(path[std::min(path.size() - 1, nearest + static_cast<std::size_t>(k))]);

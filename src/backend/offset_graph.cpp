@@ -132,20 +132,21 @@ OffsetGraphResult optimize_offsets(const Path& path, const OffsetGraphOptions& o
         best[1][0][b] = edge_cost(layer[0][0], layer[1][b], o, roughness) + bend;
     }
     for (std::size_t i = 2; i < n; ++i) {
-      const auto& L0 = layer[i - 2];
-      const auto& L1 = layer[i - 1];
-      const auto& L2 = layer[i];
-      best[i].assign(L1.size(), std::vector<double>(L2.size(), kInf));
-      from[i].assign(L1.size(), std::vector<int>(L2.size(), -1));
-      for (std::size_t b = 0; b < L1.size(); ++b)
-        for (std::size_t c = 0; c < L2.size(); ++c) {
-          if (!edge_valid(L1[b], L2[c], o.check_step_m, valid)) continue;
-          const double e = edge_cost(L1[b], L2[c], o, roughness);
-          for (std::size_t a = 0; a < L0.size(); ++a) {
+      const auto& before_layer = layer[i - 2];
+      const auto& middle_layer = layer[i - 1];
+      const auto& next_layer = layer[i];
+      best[i].assign(middle_layer.size(), std::vector<double>(next_layer.size(), kInf));
+      from[i].assign(middle_layer.size(), std::vector<int>(next_layer.size(), -1));
+      for (std::size_t b = 0; b < middle_layer.size(); ++b)
+        for (std::size_t c = 0; c < next_layer.size(); ++c) {
+          if (!edge_valid(middle_layer[b], next_layer[c], o.check_step_m, valid)) continue;
+          const double e = edge_cost(middle_layer[b], next_layer[c], o, roughness);
+          for (std::size_t a = 0; a < before_layer.size(); ++a) {
             const double prior = best[i - 1][a][b];
             if (!std::isfinite(prior)) continue;
             double kappa = 0.0;
-            const double bend = bend_cost(L0[a], L1[b], L2[c], o, &kappa);
+            const double bend =
+                bend_cost(before_layer[a], middle_layer[b], next_layer[c], o, &kappa);
             if (kappa > o.kappa_max) continue;
             const double total = prior + e + bend;
             if (total < best[i][b][c]) {

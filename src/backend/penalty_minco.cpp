@@ -3,24 +3,16 @@
 #include <cmath>
 #include <nlopt.hpp>
 
+#include "problem.hpp"
 #include "uneven/backend/minco.hpp"
 #include "uneven/core/clock.hpp"
 
 namespace uneven::backend {
 
-double exp_c2(double tau) {
-  return tau > 0.0 ? (0.5 * tau + 1.0) * tau + 1.0 : 1.0 / ((0.5 * tau - 1.0) * tau + 1.0);
-}
-
-double exp_c2_derivative(double tau) {
-  if (tau > 0.0) return tau + 1.0;
-  const double d = (0.5 * tau - 1.0) * tau + 1.0;
-  return (1.0 - tau) / (d * d);
-}
-
-double log_c2(double t) {
-  return t > 1.0 ? std::sqrt(2.0 * t - 1.0) - 1.0 : 1.0 - std::sqrt(2.0 / t - 1.0);
-}
+// The same map as the proposed back end's duration variable (problem.hpp).
+double exp_c2(double tau) { return time_from_tau(tau); }
+double exp_c2_derivative(double tau) { return dtime_dtau(tau); }
+double log_c2(double t) { return tau_from_time(t); }
 
 class PenaltyMinco::Impl {
  public:

@@ -215,6 +215,9 @@ static void read_variants(const YAML::Node& root, const std::string& path, Scena
                            "' (expected name, set, baseline)");
       }
       if (name.empty()) throw InputError(where(path, v) + ": variants: entry without a name");
+      if (name.find_first_of(",\n\r\"") != std::string::npos)
+        throw InputError(where(path, v) + ": variants: name '" + name +
+                         "' holds a comma, quote or line break (runs.csv's fields cannot)");
       for (const auto& [n, s] : listed)
         if (n == name)
           throw InputError(where(path, v) + ": variants: duplicate name '" + name + "'");
@@ -252,7 +255,12 @@ static void read_variants(const YAML::Node& root, const std::string& path, Scena
         for (const auto& value : kv.second) {
           Sets s = sets;
           s.emplace_back(key, flow_text(value));
-          next.emplace_back(name + (name.empty() ? "" : " ") + label + "=" + flow_text(value), s);
+          // A list value's commas would not survive runs.csv's unquoted fields: "[0.2 0.15]".
+          std::string shown = flow_text(value);
+          for (std::size_t c = shown.find(", "); c != std::string::npos; c = shown.find(", "))
+            shown.replace(c, 2, " ");
+          std::replace(shown.begin(), shown.end(), ',', ' ');
+          next.emplace_back(name + (name.empty() ? "" : " ") + label + "=" + shown, s);
         }
       grid = std::move(next);
     }

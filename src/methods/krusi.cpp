@@ -132,16 +132,10 @@ class KrusiMethod final : public Method {
   const char* name() const override { return "krusi"; }
 
   MethodResult plan(const PosePair& pair, std::uint64_t seed) const override {
-    using Clock = std::chrono::steady_clock;
-    auto ms = [](Clock::time_point a, Clock::time_point b) {
-      return std::chrono::duration<double, std::milli>(b - a).count();
-    };
     MethodResult r;
-    const auto t0 = Clock::now();
+    const Stopwatch clock;
     frontend::FrontEndResult search = search_->plan(pair.start, pair.goal, seed);
-    const auto t1 = Clock::now();
-    r.front_end_ms = ms(t0, t1);
-    r.plan_ms = r.front_end_ms;
+    r.front_end_ms = r.plan_ms = clock.ms();
     if (search.status != PlanStatus::kOk) {
       r.status = search.status;
       r.message = search.message;
@@ -175,9 +169,8 @@ class KrusiMethod final : public Method {
     pc.kappa_mean = pc.length_m > 0.0 ? weighted / pc.length_m : 0.0;
     pc.violation = std::max(0.0, pc.kappa_max / kappa_limit_ - 1.0);
     if (config_.speed_profile == config::SpeedProfile::kNone) {
-      const auto t2 = Clock::now();
-      r.back_end_ms = ms(t1, t2);
-      r.plan_ms = ms(t0, t2);
+      r.plan_ms = clock.ms();
+      r.back_end_ms = r.plan_ms - r.front_end_ms;
       r.untimed = pc;
       r.status =
           pc.violation > backend::kDenseTolerance ? PlanStatus::kInfeasible : PlanStatus::kOk;
@@ -194,9 +187,8 @@ class KrusiMethod final : public Method {
         curvature_limited_speeds(v, lim.c_min * lim.v_max_mps, lim.a_lat_mps2, 0.1 * lim.a_lon_mps2,
                                  back_end_.backend.boundary_speed_mps);
     r.kinematics = time_along(v, speed, backend::kDenseStep_s);
-    const auto t2 = Clock::now();
-    r.back_end_ms = ms(t1, t2);
-    r.plan_ms = ms(t0, t2);
+    r.plan_ms = clock.ms();
+    r.back_end_ms = r.plan_ms - r.front_end_ms;
     assess_output(r, map_, back_end_);
     return r;
   }

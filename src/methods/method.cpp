@@ -1,5 +1,6 @@
 #include "uneven/methods/method.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "uneven/core/error.hpp"
@@ -58,6 +59,21 @@ std::vector<KinematicSample> kinematics_along_velocity(const PiecewiseQuintic& x
     if (t >= total) break;
   }
   return out;
+}
+
+Path path_through(const std::vector<Eigen::Vector3d>& points, const PosePair& pair) {
+  Path path;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(points.size() - 1, i + 1);
+    const double yaw =
+        a == b ? pair.start.yaw
+               : std::atan2(points[b].y() - points[a].y(), points[b].x() - points[a].x());
+    path.push_back({points[i].x(), points[i].y(), yaw});
+  }
+  if (path.empty()) return path;
+  path.front() = pair.start;
+  path.back() = pair.goal;
+  return path;
 }
 
 namespace {

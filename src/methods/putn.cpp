@@ -98,17 +98,11 @@ class PutnMethod final : public Method {
   const char* name() const override { return "putn"; }
 
   MethodResult plan(const PosePair& pair, std::uint64_t seed) const override {
-    using Clock = std::chrono::steady_clock;
-    auto ms = [](Clock::time_point a, Clock::time_point b) {
-      return std::chrono::duration<double, std::milli>(b - a).count();
-    };
     MethodResult r;
-    const auto t0 = Clock::now();
+    const Stopwatch clock;
     const frontend::PfRrtStarResult search = frontend::pf_rrt_star(
         grid_, {pair.start.x, pair.start.y}, {pair.goal.x, pair.goal.y}, search_, seed);
-    const auto t1 = Clock::now();
-    r.front_end_ms = ms(t0, t1);
-    r.plan_ms = r.front_end_ms;
+    r.front_end_ms = r.plan_ms = clock.ms();
     if (search.status != PlanStatus::kOk) {
       r.status = search.status;
       r.message = search.message;
@@ -119,16 +113,10 @@ class PutnMethod final : public Method {
     line.back().head<2>() << pair.goal.x, pair.goal.y;
     // Their path is published every 0.1 m = v_max T: the NMPC's reference (the next N points)
     // moves at v_max.
-    const double spacing = mpc_.v_max * mpc_.step_s;
-    const std::vector<Eigen::Vector2d> path = resample_xy(line, spacing);
-    for (std::size_t i = 0; i < path.size(); ++i) {
-      const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(path.size() - 1, i + 1);
-      const double yaw = a == b ? pair.start.yaw
-                                : std::atan2(path[b].y() - path[a].y(), path[b].x() - path[a].x());
-      r.path.push_back({path[i].x(), path[i].y(), yaw});
-    }
-    r.path.front().yaw = pair.start.yaw;
-    r.path.back().yaw = pair.goal.yaw;
+    const std::vector<Eigen::Vector2d> path = resample_xy(line, mpc_.v_max * mpc_.step_s);
+    std::vector<Eigen::Vector3d> flat;
+    for (const auto& p : path) flat.emplace_back(p.x(), p.y(), 0.0);
+    r.path = path_through(flat, pair);
 
     // The GPR of tau along the path, trained on the tree nodes nearest to it.
     std::vector<std::pair<double, std::size_t>> by_distance;
@@ -175,9 +163,8 @@ class PutnMethod final : public Method {
     r.evaluations = roll.evaluations;
     r.outer_iterations = roll.steps;
     r.kinematics = roll.kinematics;
-    const auto t2 = Clock::now();
-    r.back_end_ms = ms(t1, t2);
-    r.plan_ms = ms(t0, t2);
+    r.plan_ms = clock.ms();
+    r.back_end_ms = r.plan_ms - r.front_end_ms;
     assess_output(r, map_, back_end_);
     if (!roll.reached) {
       r.status = PlanStatus::kNotConverged;

@@ -71,17 +71,11 @@ class WangMethod final : public Method {
   }
 
   MethodResult plan(const PosePair& pair, std::uint64_t /*seed: deterministic*/) const override {
-    using Clock = std::chrono::steady_clock;
-    auto ms = [](Clock::time_point a, Clock::time_point b) {
-      return std::chrono::duration<double, std::milli>(b - a).count();
-    };
     MethodResult r;
-    const auto t0 = Clock::now();
+    const Stopwatch clock;
     const frontend::SurfaceAStarResult search = frontend::surface_astar(
         surface_, pair.start.x, pair.start.y, pair.goal.x, pair.goal.y, astar_);
-    const auto t1 = Clock::now();
-    r.front_end_ms = ms(t0, t1);
-    r.plan_ms = r.front_end_ms;
+    r.front_end_ms = r.plan_ms = clock.ms();
     if (search.status != PlanStatus::kOk) {
       r.status = search.status;
       r.message = search.message;
@@ -91,14 +85,7 @@ class WangMethod final : public Method {
     std::vector<Eigen::Vector3d> line = search.points;
     line.front().head<2>() << pair.start.x, pair.start.y;
     line.back().head<2>() << pair.goal.x, pair.goal.y;
-    for (const Eigen::Vector3d& p : line) r.path.push_back({p.x(), p.y(), 0.0});
-    for (std::size_t i = 0; i < r.path.size(); ++i) {  // the path's headings along its chords
-      const std::size_t a = i == 0 ? 0 : i - 1, b = i + 1 < r.path.size() ? i + 1 : i;
-      r.path[i].yaw = a == b ? pair.start.yaw
-                             : std::atan2(line[b].y() - line[a].y(), line[b].x() - line[a].x());
-    }
-    r.path.front().yaw = pair.start.yaw;
-    r.path.back().yaw = pair.goal.yaw;
+    r.path = path_through(line, pair);
 
     std::vector<Eigen::Vector3d> points = waypoints_along(line, config_.piece_length_m);
     for (Eigen::Vector3d& p : points) {  // lifted above the surface, as theirs
@@ -122,18 +109,16 @@ class WangMethod final : public Method {
     r.outer_iterations = 1;
     r.cost_initial = opt.cost_initial;
     r.cost_final = opt.cost_final;
+    r.plan_ms = clock.ms();
+    r.back_end_ms = r.plan_ms - r.front_end_ms;
     if (!opt.ok) {
-      const auto t2 = Clock::now();
-      r.back_end_ms = ms(t1, t2);
-      r.plan_ms = ms(t0, t2);
       r.status = PlanStatus::kError;
       r.message = opt.message;
       return r;
     }
     r.kinematics = kinematics_along_velocity(opt.trajectory, backend::kDenseStep_s, pair.start.yaw);
-    const auto t2 = Clock::now();
-    r.back_end_ms = ms(t1, t2);
-    r.plan_ms = ms(t0, t2);
+    r.plan_ms = clock.ms();
+    r.back_end_ms = r.plan_ms - r.front_end_ms;
     assess_output(r, map_, back_end_);  // the pipeline's dense check, not part of t_p
     return r;
   }

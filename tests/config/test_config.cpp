@@ -224,6 +224,48 @@ TEST(Scenario, PairsFromCsvAndRandom) {
   EXPECT_EQ(r.pairs.seed, 3u);
 }
 
+TEST(Scenario, VariantNamesSurviveRunsCsv) {
+  TempDir t;
+  // A grid over a list-valued key: its name drops the list's commas (runs.csv's unquoted
+  // fields would turn them into ';' and the summary would find no row of the variant).
+  write_text(t.file("g.yaml"),
+             "terrain: t.pcd\nmethod: putn\npairs:\n  random: {count: 2, seed: 1, min_distance_m: "
+             "1}\ngrid:\n  methods.putn.mpc_r: [[0.2, 0.15], [0.02, 0.15]]\n");
+  const Scenario g = load_scenario(t.file("g.yaml"), "", {});
+  ASSERT_EQ(g.variants.size(), 2u);
+  EXPECT_EQ(g.variants[0].name, "mpc_r=[0.2 0.15]");
+  EXPECT_EQ(g.config.method, MethodKind::kPutn);
+  EXPECT_DOUBLE_EQ(g.variants[1].config.methods.putn.mpc_r[0], 0.02);
+  // A listed name with a comma is refused.
+  write_text(t.file("c.yaml"),
+             "terrain: t.pcd\npairs:\n  random: {count: 2, seed: 1, min_distance_m: 1}\n"
+             "variants:\n  - {name: 'a,b', set: {method: wang}}\n");
+  expect_input_error([&] { load_scenario(t.file("c.yaml"), "", {}); },
+                     {t.file("c.yaml") + ":5:", "'a,b' holds a comma"});
+}
+
+TEST(Config, MethodKeysNestAndRoundTrip) {
+  Config c;
+  apply_set(c, "method=krusi");
+  apply_set(c, "methods.wang.rho_time=10");
+  apply_set(c, "methods.putn.mpc_q=[1, 2, 3]");
+  // The resolved YAML nests methods.<name>.<key> and reads back to the same configuration.
+  const std::string yaml = to_yaml(c);
+  EXPECT_NE(yaml.find("method: krusi\nmethods:\n  wang:\n"), std::string::npos) << yaml;
+  TempDir t;
+  write_text(t.file("c.yaml"), yaml);
+  Config back;
+  apply_file(back, t.file("c.yaml"));
+  EXPECT_EQ(to_yaml(back), yaml);
+  EXPECT_EQ(back.method, MethodKind::kKrusi);
+  EXPECT_DOUBLE_EQ(back.methods.wang.rho_time, 10.0);
+  EXPECT_DOUBLE_EQ(back.methods.putn.mpc_q[2], 3.0);
+  // A key of one method under another names that method's keys.
+  expect_input_error(
+      [&] { apply_set(c, "methods.krusi.rho_time=1"); },
+      {"methods.krusi.rho_time: unknown key", "known keys in methods.krusi:", "tube_m"});
+}
+
 TEST(Scenario, StrictErrors) {
   TempDir t;
   write_text(t.file("a.yaml"), "terrain: t.pcd\nplanner: fast\n");

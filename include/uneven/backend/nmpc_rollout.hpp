@@ -6,15 +6,15 @@
 ///   x' = v cos(theta) cos(pitch), y' = v sin(theta) cos(roll), theta' = v tan(delta) / L,
 /// cost sum_k 0.1 e_k^T Q e_k + u_k^T R u_k + 2 e_N^T Q e_N with Q = diag(q_x, q_y, q_yaw) and
 /// R = diag(r_v, r_delta), |v| <= v_max, |delta| <= delta_max, solved by NLopt (L-BFGS with
-/// bounds, forward-difference gradient, warm-started from the previous solution shifted).
+/// bounds, central-difference gradient, warm-started from the previous solution).
 /// Re-planned every `replan_s` (their 0.01 s), the reference being path[nearest + i], i < N, with
 /// `nearest` the path point nearest the robot; the first control is applied until the next
 /// re-plan through the robot's drive (the motor's acceleration within a_lon, gravity along the
 /// slope added: v' = clamp((v_cmd - v) / dt, +-a_lon) - g sin(pitch); steering within its rate),
-/// integrated every `dt`. It ends when the goal is within goal_tolerance_m, or when the robot,
-/// its reference at the path's end, stops getting closer (their node never stops; a car circles),
-/// then the robot stops. Their model's controls are (v, omega) of a skid-steer robot; for a car,
-/// (v, delta).
+/// integrated every `dt`. It ends when the goal is within goal_tolerance_m, when the robot, its
+/// reference at the path's end, stops getting closer (their node never stops; a car circles), or
+/// when it has stood still (below 1 cm/s) for 2 s; then the robot stops. Their model's controls are
+/// (v, omega) of a skid-steer robot; for a car, (v, delta).
 #include <Eigen/Core>
 #include <functional>
 #include <vector>

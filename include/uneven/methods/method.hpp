@@ -4,6 +4,7 @@
 /// parts. Each method is a short composition of stages that live in their own modules (a terrain
 /// score beside the mapping, a search in the front end, an optimiser in the back end); the
 /// pipeline checks, measures and tracks every method's output the same way.
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -75,6 +76,24 @@ std::unique_ptr<Method> make_method(const config::Config& config, const mapping:
 /// backend::kDenseTolerance (CONTRACT.md section 13: a competitor's output is tracked either way).
 void assess_output(MethodResult& r, const mapping::TerrainMap& map,
                    const config::BackEndOptions& options);
+
+/// A path through `points` (their x, y), headings along the chords, the pair's own headings at
+/// its ends, from exactly the start to exactly the goal (the first and last points are moved
+/// there): what methods that search positions only report as their path.
+Path path_through(const std::vector<Eigen::Vector3d>& points, const PosePair& pair);
+
+/// Milliseconds of the steady clock since construction, for a method's time split.
+class Stopwatch {
+ public:
+  Stopwatch() : t0_(std::chrono::steady_clock::now()) {}
+  double ms() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0_)
+        .count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_;
+};
 
 /// Planar kinematics of a trajectory of 2 or more channels (x, y, ...) every `dt` seconds and at
 /// the end, heading along the horizontal velocity (held, starting from `start_yaw`, where the
