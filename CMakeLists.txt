@@ -106,8 +106,10 @@ target_link_libraries(uneven_config PUBLIC uneven_core PRIVATE uneven_warnings y
 
 add_library(uneven_terrain
   src/terrain/cloud_io.cpp
+  src/terrain/cloud_layout.cpp
   src/terrain/preprocess.cpp
-  src/terrain/scene_generator.cpp)
+  src/terrain/scene_generator.cpp
+  src/terrain/surfaces.cpp)
 target_link_libraries(uneven_terrain PUBLIC uneven_core uneven_config
                       PRIVATE uneven_warnings pcl_common pcl_io pcl_filters)
 target_include_directories(uneven_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
@@ -212,7 +214,7 @@ endif()
 
 # libFuzzer harnesses (tests/fuzz/, seed corpora committed beside them; .ci/run runs each 30 s).
 if(UNEVEN_FUZZ)
-  foreach(target config pairs_csv trajectory_csv cache)
+  foreach(target config pairs_csv trajectory_csv cache cloud)
     add_executable(fuzz_${target} tests/fuzz/fuzz_${target}.cpp)
     target_link_libraries(fuzz_${target} PRIVATE uneven_tracking uneven_mapping uneven_config uneven_core
                           uneven_warnings)

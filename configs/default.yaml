@@ -9,6 +9,7 @@ vehicle:
   max_steer_rad: 0.5           # steering angle limit |delta| [rad]; min turning radius L/tan = 0.476 m
   max_steer_rate_radps: 1.5    # steering rate limit [rad/s] (simulator)
   steer_lag_s: 0.05            # first-order steering lag time constant [s] (simulator)
+  height_m: 0.3                # height above the ground [m]: surfaces farther apart than this plus 2 x mapping.ellipsoid z over the same ground are several (a warning)
 
 limits:                        # one source of truth: traversability, planner and simulator
   v_max_mps: 0.5               # body-frame speed limit [m/s]
@@ -29,6 +30,7 @@ mapping:
   sigma_scale: 3               # sigma = scale * l0 / (l0 + l1 + l2); 3 maps it onto [0, 1] [-]
   min_points: 3                # fewer points in the ellipsoid = unknown ground [-]
   unknown_policy: occupied     # free | occupied: traversability of unknown ground
+  surface: nearest             # nearest | lowest | highest: where the cloud has several surfaces over the same ground, the one a plane fit starts on (nearest = the point nearest in xy, as the authors)
   crop_box: auto               # keep points inside [x0, x1, y0, y1, z0, z1] in the cloud's frame [m]; auto = the bounds plus a plane fit's reach, any z (no crop with auto bounds)
   voxel_leaf_m: 0.01           # voxel-grid leaf (centroids); 0 disables the filter [m]
   cache_dir: ""                # folder of the mapping caches; "" = ${XDG_CACHE_HOME:-~/.cache}/uneven

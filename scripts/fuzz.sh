@@ -8,7 +8,7 @@ seconds=${1:-30}
 build="$root/build-fuzz"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DUNEVEN_FUZZ=ON -DUNEVEN_BUILD_TESTS=OFF \
   -DUNEVEN_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-targets="config pairs_csv trajectory_csv cache"
+targets="config pairs_csv trajectory_csv cache cloud"
 cmake --build "$build" -j "${UNEVEN_BUILD_JOBS:-2}" --target $(for t in $targets; do printf 'fuzz_%s ' "$t"; done)
 cd "$build"
 for t in $targets; do

@@ -403,6 +403,7 @@ const std::vector<Param>& schema() {
                   positive()),
       make_double("vehicle.steer_lag_s", UNEVEN_FIELD(vehicle.steer_lag_s),
                   at_least(0.0, "a value >= 0")),
+      make_double("vehicle.height_m", UNEVEN_FIELD(vehicle.height_m), positive()),
       make_double("limits.v_max_mps", UNEVEN_FIELD(limits.v_max_mps), positive()),
       make_double("limits.a_lon_mps2", UNEVEN_FIELD(limits.a_lon_mps2), positive()),
       make_double("limits.a_lat_mps2", UNEVEN_FIELD(limits.a_lat_mps2), positive()),
@@ -430,6 +431,10 @@ const std::vector<Param>& schema() {
       make_enum<UnknownPolicy>(
           "mapping.unknown_policy", UNEVEN_FIELD(mapping.unknown_policy),
           {{"free", UnknownPolicy::kFree}, {"occupied", UnknownPolicy::kOccupied}}),
+      make_enum<SurfaceChoice>("mapping.surface", UNEVEN_FIELD(mapping.surface),
+                               {{"nearest", SurfaceChoice::kNearest},
+                                {"lowest", SurfaceChoice::kLowest},
+                                {"highest", SurfaceChoice::kHighest}}),
       make_auto_array<6>("mapping.crop_box", UNEVEN_FIELD(mapping.crop_box), std::nullopt),
       make_double("mapping.voxel_leaf_m", UNEVEN_FIELD(mapping.voxel_leaf_m),
                   at_least(0.0, "a value >= 0 (0 disables)")),

@@ -89,6 +89,9 @@ CacheIdentity make_identity(const std::vector<Point3>& points, const config::Map
   add("mapping.sigma_scale", format_double(m.sigma_scale));
   add("mapping.min_points", std::to_string(m.min_points));
   add("mapping.voxel_leaf_m", format_double(m.voxel_leaf_m));
+  // Only when chosen, so that the caches of today's maps keep their identity.
+  if (m.surface != config::SurfaceChoice::kNearest)
+    add("mapping.surface", m.surface == config::SurfaceChoice::kLowest ? "lowest" : "highest");
   return id;
 }
 

@@ -77,8 +77,25 @@ void body_frame(const Eigen::Vector3d& zb, const Eigen::Vector3d& xyaw, Eigen::V
 
 }  // namespace
 
+double PlaneFitter::start_height(double px, double py, const FitWorkspace& ws) const {
+  if (m_.surface == config::SurfaceChoice::kNearest)
+    return index_.points()[index_.nearest_xy(px, py)].z;
+  // The lowest or highest point within the smaller xy semi-axis (inside the column: the query
+  // point lies within forward_offset of its centre); the nearest where none is that close.
+  const double r = std::min(m_.ellipsoid[0], m_.ellipsoid[1]);
+  const double qx = px - ws.cx, qy = py - ws.cy;
+  const bool lowest = m_.surface == config::SurfaceChoice::kLowest;
+  double best = lowest ? INFINITY : -INFINITY;
+  for (std::size_t j = 0; j < ws.dx.size(); ++j) {
+    const double dx = ws.dx[j] - qx, dy = ws.dy[j] - qy;
+    if (dx * dx + dy * dy > r * r) continue;
+    best = lowest ? std::min(best, static_cast<double>(ws.dz[j]))
+                  : std::max(best, static_cast<double>(ws.dz[j]));
+  }
+  return std::isfinite(best) ? best : index_.points()[index_.nearest_xy(px, py)].z;
+}
+
 PlaneFit PlaneFitter::fit(double x, double y, double yaw, FitWorkspace& ws) const {
-  const auto& pts = index_.points();
   const std::size_t n_cand = ws.dx.size();
   const float inv_ex = static_cast<float>(1.0 / m_.ellipsoid[0]);
   const float inv_ey = static_cast<float>(1.0 / m_.ellipsoid[1]);
@@ -95,7 +112,7 @@ PlaneFit PlaneFitter::fit(double x, double y, double yaw, FitWorkspace& ws) cons
     // authors do: on a slope it is shorter than forward_offset.
     const double px = x + xb.x() * m_.forward_offset_m;
     const double py = y + xb.y() * m_.forward_offset_m;
-    if (it == 0) z = pts[index_.nearest_xy(px, py)].z;
+    if (it == 0) z = start_height(px, py, ws);
     const double pz = z;
 
     // Ellipsoid membership in body coordinates, strict < 1, over the column's candidates.

@@ -63,6 +63,14 @@ World::World(const std::string& terrain_path, const config::Config& config,
   const Extent3& e = report_.frame.crop_auto ? report_.cloud_extent : report_.cropped_extent;
   const double cloud_area = std::max(1e-12, e.size(0) * e.size(1));
   coverage_.map_share_of_cloud = (g.x_max() - g.x_min) * (g.y_max() - g.y_min) / cloud_area;
+
+  // Two surfaces closer than the robot plus the ellipsoid's height are one to a plane fit.
+  height_m_ = config.vehicle.height_m;
+  const auto& e3 = config.mapping.ellipsoid;
+  layers_ = terrain::find_surface_layers(
+      points, {g.x_min, g.x_max(), g.y_min, g.y_max()},
+      std::max(config.mapping.xy_resolution, 2.0 * std::min(e3[0], e3[1])),
+      config.vehicle.height_m + 2.0 * e3[2]);
 }
 
 std::vector<std::string> World::describe() const {
@@ -158,6 +166,31 @@ std::vector<std::string> World::warnings() const {
                 ? "; with mapping.unknown_policy occupied they are obstacles scattered over "
                   "open ground, where long paths fail or spend the front end's whole budget"
                 : ""));
+  // Above 1 % of the cells: a bridge, a ramp over a floor, an overhang or stacked floors, not
+  // the odd stray point above the ground.
+  const terrain::SurfaceLayers& sl = layers_;
+  if (sl.share() > 0.01) {
+    const char* rule =
+        mapping_.surface == config::SurfaceChoice::kNearest
+            ? "the surface of the cloud point nearest in xy to each pose (mapping.surface: "
+              "nearest, as the authors), which can change from pose to pose where surfaces "
+              "overlap; mapping.surface: lowest or highest keeps to one"
+        : mapping_.surface == config::SurfaceChoice::kLowest
+            ? "the lowest surface under each pose (mapping.surface: lowest)"
+            : "the highest surface under each pose (mapping.surface: highest)";
+    const auto& o = f.origin;
+    w.push_back(
+        where +
+        printf_text("%.1f%% of the %g m xy cells with points (%zu of %zu) hold two or more "
+                    "surfaces more than %g m apart (vehicle.height_m %g + the ellipsoid's z "
+                    "extent %g m): the lowest at z [%.2f, %.2f] m, the highest at z [%.2f, "
+                    "%.2f] m, over x [%.2f, %.2f], y [%.2f, %.2f] (cloud frame). The mapping "
+                    "fits one surface per pose: %s",
+                    100 * sl.share(), sl.cell_m, sl.cells_layered, sl.cells_with_points, sl.gap_m,
+                    height_m_, sl.gap_m - height_m_, sl.lowest_z[0] + o[2], sl.lowest_z[1] + o[2],
+                    sl.highest_z[0] + o[2], sl.highest_z[1] + o[2], sl.box[0] + o[0],
+                    sl.box[1] + o[0], sl.box[2] + o[1], sl.box[3] + o[1], rule));
+  }
   if (!f.bounds_auto && coverage_.map_share_of_cloud < 0.5)
     w.push_back(where +
                 printf_text("the map covers %.0f%% of the cloud's xy extent (map ",

@@ -14,7 +14,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include "cloud_layout.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/terrain/cloud.hpp"
@@ -87,189 +89,37 @@ double read_field(const pcl::PCLPointCloud2& c, const pcl::PCLPointField& f, std
   }
 }
 
-/// Reads the text header of a PCD or PLY file (up to `end_key`), at most 64 KiB.
-/// Returns false when no such line is found; `data_offset` is the byte after that line.
-bool read_header_lines(const std::string& path, const std::string& end_key,
-                       std::vector<std::string>& lines, std::uintmax_t& data_offset) {
-  std::ifstream in(path, std::ios::binary);
-  std::string line;
-  std::uintmax_t offset = 0;
-  while (offset < 65536 && std::getline(in, line)) {
-    offset += line.size() + 1;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    lines.push_back(line);
-    if (line.rfind(end_key, 0) == 0) {
-      data_offset = offset;
-      return true;
-    }
-  }
-  return false;
-}
-
-std::vector<std::string> words(const std::string& line) {
-  std::vector<std::string> out;
-  std::string w;
-  for (char c : line) {
-    if (c == ' ' || c == '\t') {
-      if (!w.empty()) out.push_back(w);
-      w.clear();
-    } else {
-      w.push_back(c);
-    }
-  }
-  if (!w.empty()) out.push_back(w);
-  return out;
-}
-
-bool to_count(const std::string& s, unsigned long long& v) {
-  if (s.empty() || s.size() > 12) return false;
-  for (char c : s)
-    if (c < '0' || c > '9') return false;
-  v = std::stoull(s);
-  return true;
-}
-
-/// PCL's PCD reader trusts its header and can crash on a malformed one, so the header is checked
-/// here first: fields, sizes, types and counts agree, and a binary body is long enough.
-/// Returns the DATA kind ("ascii", "binary", "binary_compressed").
-std::string check_pcd_header(const std::string& path) {
-  std::vector<std::string> lines;
-  std::uintmax_t data_offset = 0;
-  auto bad = [&](const std::string& why) {
-    return InputError(path + ": not a valid PCD file (" + why + ")");
-  };
-  if (!read_header_lines(path, "DATA", lines, data_offset))
-    throw bad("no 'DATA ascii|binary|binary_compressed' line in the header");
-  std::vector<std::string> fields, sizes, types, counts;
-  unsigned long long width = 0, height = 1, points = 0;
-  bool have_points = false, have_width = false;
-  std::string data;
-  for (const auto& line : lines) {
-    const auto w = words(line);
-    if (w.empty() || w[0][0] == '#') continue;
-    const std::vector<std::string> rest(w.begin() + 1, w.end());
-    if (w[0] == "FIELDS")
-      fields = rest;
-    else if (w[0] == "SIZE")
-      sizes = rest;
-    else if (w[0] == "TYPE")
-      types = rest;
-    else if (w[0] == "COUNT")
-      counts = rest;
-    else if (w[0] == "WIDTH") {
-      if (rest.size() != 1 || !to_count(rest[0], width)) throw bad("bad WIDTH");
-      have_width = true;
-    } else if (w[0] == "HEIGHT") {
-      if (rest.size() != 1 || !to_count(rest[0], height)) throw bad("bad HEIGHT");
-    } else if (w[0] == "POINTS") {
-      if (rest.size() != 1 || !to_count(rest[0], points)) throw bad("bad POINTS");
-      have_points = true;
-    } else if (w[0] == "DATA") {
-      if (rest.size() != 1) throw bad("bad DATA line");
-      data = rest[0];
-    } else if (w[0] == "VERSION" || w[0] == "VIEWPOINT")
-      continue;
-    else
-      throw bad("unknown header line '" + line.substr(0, 40) + "'");
-  }
-  if (fields.empty()) throw bad("no FIELDS line");
-  if (sizes.size() != fields.size() || types.size() != fields.size())
-    throw bad("FIELDS, SIZE and TYPE have different lengths");
-  if (!counts.empty() && counts.size() != fields.size()) throw bad("COUNT has the wrong length");
-  if (!have_width) throw bad("no WIDTH line");
-  if (have_points && points != width * height) throw bad("POINTS differs from WIDTH x HEIGHT");
-  if (width * height > 1000000000ULL) throw bad("more than 1e9 points declared");
-  unsigned long long step = 0;
-  for (size_t i = 0; i < fields.size(); ++i) {
-    unsigned long long size = 0, count = 1;
-    if (!to_count(sizes[i], size) || (size != 1 && size != 2 && size != 4 && size != 8))
-      throw bad("SIZE of field '" + fields[i] + "' must be 1, 2, 4 or 8");
-    if (types[i] != "F" && types[i] != "I" && types[i] != "U")
-      throw bad("TYPE of field '" + fields[i] + "' must be F, I or U");
-    if (types[i] == "F" && size != 4 && size != 8)
-      throw bad("float field '" + fields[i] + "' must have SIZE 4 or 8");
-    if (!counts.empty() && (!to_count(counts[i], count) || count == 0 || count > 4096))
-      throw bad("bad COUNT of field '" + fields[i] + "'");
-    step += size * count;
-  }
-  if (data != "ascii" && data != "binary" && data != "binary_compressed")
-    throw bad("DATA must be ascii, binary or binary_compressed, not '" + data + "'");
-  std::error_code ec;
-  const std::uintmax_t file_size = fs::file_size(path, ec);
-  const std::uintmax_t body = file_size > data_offset ? file_size - data_offset : 0;
-  const unsigned long long n = width * height;
-  if (data == "binary" && body < n * step)
-    throw InputError(path + ": truncated PCD file: the binary body has " + std::to_string(body) +
-                     " bytes, the header declares " + std::to_string(n) + " points of " +
-                     std::to_string(step) + " bytes");
-  if (data == "binary_compressed") {
+/// A PCD whose header leaves WIDTH x HEIGHT at 0 (PCL refuses it): PCL parses the header mended
+/// to WIDTH POINTS, HEIGHT 1 and then the body at its real offset; the header's check has made
+/// sure the body holds exactly POINTS records. Warns once naming what was assumed.
+int read_unorganised_pcd(const std::string& path, const layout::PcdHeader& h,
+                         pcl::PCLPointCloud2& blob) {
+  pcl::PCDReader reader;
+  std::istringstream mended(layout::mended_pcd_header(h));
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0, data_type = 0;
+  unsigned int data_idx = 0;
+  if (reader.readHeader(mended, blob, origin, orientation, version, data_type, data_idx) < 0)
+    return -1;
+  int rc = -1;
+  if (data_type == 0) {
     std::ifstream in(path, std::ios::binary);
-    in.seekg(static_cast<std::streamoff>(data_offset));
-    std::uint32_t sizes2[2] = {0, 0};
-    in.read(reinterpret_cast<char*>(sizes2), 8);
-    if (!in || body < 8ULL + sizes2[0] || sizes2[1] != n * step)
-      throw InputError(path + ": truncated or corrupt binary_compressed PCD body");
-  }
-  return data;
-}
-
-/// The PLY header must be well formed before PCL's parser sees it; returns the format text.
-std::string check_ply_header(const std::string& path) {
-  std::vector<std::string> lines;
-  std::uintmax_t data_offset = 0;
-  auto bad = [&](const std::string& why) {
-    return InputError(path + ": not a valid PLY file (" + why + ")");
-  };
-  {
+    in.seekg(static_cast<std::streamoff>(h.data_offset));
+    rc = reader.readBodyASCII(in, blob, version);
+  } else {
     std::ifstream in(path, std::ios::binary);
-    std::string first;
-    std::getline(in, first);
-    if (!first.empty() && first.back() == '\r') first.pop_back();
-    if (first != "ply") throw bad("expected 'ply' on the first line and a 'format' line");
+    std::vector<unsigned char> bytes(static_cast<std::size_t>(std::filesystem::file_size(path)));
+    in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!in) return -1;
+    rc = reader.readBodyBinary(bytes.data(), blob, version, data_type == 2,
+                               static_cast<unsigned int>(h.data_offset));
   }
-  if (!read_header_lines(path, "end_header", lines, data_offset)) throw bad("no 'end_header' line");
-  std::string format;
-  bool in_vertex = false, vertex_first = false, vertex_fixed = true, seen_element = false;
-  unsigned long long vertices = 0, vertex_size = 0;
-  for (const auto& line : lines) {
-    const auto w = words(line);
-    if (w.empty()) continue;
-    if (w[0] == "format" && w.size() >= 2) format = w[1];
-    if (w[0] == "element") {
-      if (w.size() != 3) throw bad("bad element line '" + line.substr(0, 40) + "'");
-      in_vertex = w[1] == "vertex";
-      if (in_vertex) {
-        if (!to_count(w[2], vertices)) throw bad("bad vertex count");
-        vertex_first = !seen_element;
-      }
-      seen_element = true;
-    } else if (w[0] == "property" && in_vertex) {
-      if (w.size() >= 2 && w[1] == "list") {
-        vertex_fixed = false;
-        continue;
-      }
-      static const std::pair<const char*, int> kSizes[] = {
-          {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
-          {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
-          {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
-      int size = 0;
-      for (const auto& [name, s] : kSizes)
-        if (w.size() == 3 && w[1] == name) size = s;
-      if (size == 0) throw bad("bad property line '" + line.substr(0, 40) + "'");
-      vertex_size += static_cast<unsigned long long>(size);
-    }
-  }
-  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
-    throw bad("format must be ascii, binary_little_endian or binary_big_endian");
-  if (vertices > 1000000000ULL) throw bad("more than 1e9 vertices declared");
-  std::error_code ec;
-  const std::uintmax_t file_size = fs::file_size(path, ec);
-  const std::uintmax_t body = file_size > data_offset ? file_size - data_offset : 0;
-  if (format != "ascii" && vertex_first && vertex_fixed && body < vertices * vertex_size)
-    throw InputError(path + ": truncated PLY file: the binary body has " + std::to_string(body) +
-                     " bytes, the header declares " + std::to_string(vertices) + " vertices of " +
-                     std::to_string(vertex_size) + " bytes");
-  return format == "ascii" ? "ply (ascii)" : "ply (" + format + ")";
+  if (rc >= 0)
+    log::warn(path + ": the PCD header says " + h.said + "; read as an unorganised cloud of " +
+              std::to_string(h.points) + " points (WIDTH " + std::to_string(h.points) +
+              ", HEIGHT 1), the records its data holds");
+  return rc;
 }
 
 /// Writes x y z vertices as `float` or `double` properties (T), 9 or 17 significant digits in
@@ -436,11 +286,12 @@ WorldCloud load_cloud(const std::string& path, LoadReport* report) {
     return keep_finite(std::move(text), path, rep, report);
   }
   if (ext == ".pcd") {
-    rep.format = "pcd (" + check_pcd_header(path) + ")";
-    pcl::PCDReader reader;
+    const layout::PcdHeader header = layout::check_pcd_header(path);
+    rep.format = "pcd (" + header.data + ")";
     int rc = -1;
     try {
-      rc = reader.read(path, blob);
+      rc = header.unorganised_assumed ? read_unorganised_pcd(path, header, blob)
+                                      : pcl::PCDReader().read(path, blob);
     } catch (const std::exception& e) {
       throw InputError(path + ": malformed PCD content: " + e.what());
     }
@@ -448,7 +299,14 @@ WorldCloud load_cloud(const std::string& path, LoadReport* report) {
       throw InputError(path + ": malformed or truncated PCD data (" + rep.format +
                        "; the body does not hold the points the header declares)");
   } else if (ext == ".ply") {
-    rep.format = check_ply_header(path);
+    const layout::PlyHeader header = layout::check_ply_header(path);
+    rep.format = header.format_text();
+    if (header.count_from_data) {
+      WorldCloud counted = layout::read_counted_ply(path, header, rep);
+      log::warn(path + ": the PLY header declares element vertex 0; read the " +
+                std::to_string(counted.points.size()) + " vertices its data holds");
+      return keep_finite(std::move(counted), path, rep, report);
+    }
     pcl::PLYReader reader;
     int rc = -1;
     try {

@@ -310,3 +310,44 @@ TEST(MapExtent, ACloudWhoseThinFitsScatterObstaclesWarnsAndADenseOneDoesNot) {
 
 }  // namespace
 }  // namespace uneven
+
+namespace uneven {
+namespace {
+
+TEST(MapExtent, TwoStoreysWarnAndSayWhichSurfaceIsMapped) {
+  TempDir t;
+  // A 4 m floor at z = 0 and a deck at z = 1.2 over x, y in [0, 2] (a quarter of the cells),
+  // 400 points/m^2 each.
+  std::string text;
+  for (int i = 0; i < 80; ++i)
+    for (int j = 0; j < 80; ++j) {
+      const double x = -2.0 + 0.05 * i, y = -2.0 + 0.05 * j;
+      text += std::to_string(x) + " " + std::to_string(y) + " 0\n";
+      if (x >= 0.0 && y >= 0.0) text += std::to_string(x) + " " + std::to_string(y) + " 1.2\n";
+    }
+  test::write_text(t.file("storeys.xyz"), text);
+  const std::string map = "map --terrain " + t.file("storeys.xyz") + " --set mapping.yaw_cells=8 ";
+  auto r = run_uneven(map + "--cache " + t.file("a.map"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("25.0% of the 0.2 m xy cells with points (100 of 400) hold two or more "
+                       "surfaces more than 0.5 m apart"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("the lowest at z [0.00, 0.00] m, the highest at z [1.20, 1.20] m, over "
+                       "x [0.00, 1.95], y [0.00, 1.95]"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("mapping.surface: lowest or highest"), std::string::npos) << r.err;
+  r = run_uneven(map + "--cache " + t.file("b.map") + " --set mapping.surface=lowest");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("the lowest surface under each pose (mapping.surface: lowest)"),
+            std::string::npos)
+      << r.err;
+  // A robot taller than the gap between the storeys sees one surface.
+  r = run_uneven(map + "--cache " + t.file("c.map") + " --set vehicle.height_m=1.1");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("surfaces more than"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace uneven

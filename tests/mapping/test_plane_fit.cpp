@@ -105,5 +105,32 @@ TEST(Builder, ThreadCountDoesNotChangeTheValues) {
   EXPECT_EQ(0, std::memcmp(a.pose_map().flags().data(), b.pose_map().flags().data(), ca.size()));
 }
 
+TEST(PlaneFit, SurfaceChoiceOnAFloorUnderARamp) {
+  // A floor at z = 0 and, over x in [0, 2], a flat deck at z = 1.5 (a bridge): under the deck
+  // `lowest` fits the floor and `highest` the deck, flat either way; off the deck all three
+  // agree on the floor.
+  std::vector<Point3> pts;
+  for (double x = -1.0; x <= 3.0; x += 0.02)
+    for (double y = -1.0; y <= 1.0; y += 0.02) {
+      pts.push_back({static_cast<float>(x), static_cast<float>(y), 0.0f});
+      if (x >= 0.0 && x <= 2.0) pts.push_back({static_cast<float>(x), static_cast<float>(y), 1.5f});
+    }
+  const PointIndex index(pts, 0.1);
+  config::MappingConfig m;
+  m.surface = config::SurfaceChoice::kLowest;
+  const PlaneFit low = PlaneFitter(index, m).fit_pose(1.0, 0.0, 0.3);
+  m.surface = config::SurfaceChoice::kHighest;
+  const PlaneFit high = PlaneFitter(index, m).fit_pose(1.0, 0.0, 0.3);
+  EXPECT_NEAR(low.z, 0.0, 1e-6);
+  EXPECT_NEAR(high.z, 1.5, 1e-6);
+  EXPECT_NEAR(low.c, 1.0, 1e-9);
+  EXPECT_NEAR(high.c, 1.0, 1e-9);
+  for (const auto choice : {config::SurfaceChoice::kNearest, config::SurfaceChoice::kLowest,
+                            config::SurfaceChoice::kHighest}) {
+    m.surface = choice;
+    EXPECT_NEAR(PlaneFitter(index, m).fit_pose(-0.6, 0.0, 0.0).z, 0.0, 1e-6);
+  }
+}
+
 }  // namespace
 }  // namespace uneven::mapping

@@ -21,6 +21,9 @@ struct VehicleConfig {
   double max_steer_rad = 0.5;         ///< |delta| limit [rad]
   double max_steer_rate_radps = 1.5;  ///< |d delta / dt| limit [rad/s]
   double steer_lag_s = 0.05;          ///< first-order steering lag time constant [s]
+  /// Height above the ground [m]: surfaces closer than this plus the ellipsoid's z extent over the
+  /// same ground count as one (the several-surfaces warning).
+  double height_m = 0.3;
 };
 
 /// Limits shared by traversability, front end, back end and simulator (one source of truth).
@@ -34,6 +37,10 @@ struct LimitsConfig {
 
 enum class YawLayout { kPeriodic, kReference };
 enum class UnknownPolicy { kFree, kOccupied };
+/// Where a cloud holds several surfaces over the same ground, the one a plane fit starts on: the
+/// point nearest in xy (DESIGN.md 2.1, whichever surface it lies on), or the lowest or highest
+/// point within the ellipsoid's smaller xy semi-axis.
+enum class SurfaceChoice { kNearest, kLowest, kHighest };
 
 /// Terrain pose mapping construction (DESIGN.md section 2.1) and cloud preprocessing.
 struct MappingConfig {
@@ -52,6 +59,7 @@ struct MappingConfig {
   double sigma_scale = 3.0;                        ///< sigma = scale * l0 / (l0 + l1 + l2)
   int min_points = 3;                              ///< fewer points in the ellipsoid = unknown
   UnknownPolicy unknown_policy = UnknownPolicy::kOccupied;  ///< traversability of unknown cells
+  SurfaceChoice surface = SurfaceChoice::kNearest;          ///< stacked surfaces: the one fitted
   /// Points outside are dropped before mapping, cloud frame: [x_min, x_max, y_min, y_max, z_min,
   /// z_max] [m]; empty = auto: explicit bounds widened by a plane fit's reach, unbounded in z
   /// (no crop when the bounds are auto too).

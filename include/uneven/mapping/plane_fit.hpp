@@ -43,6 +43,9 @@ class PlaneFitter {
   double column_radius() const { return column_radius_; }
 
  private:
+  /// The first iteration's height: the nearest point's, or per mapping.surface.
+  double start_height(double px, double py, const FitWorkspace& ws) const;
+
   const PointIndex& index_;
   config::MappingConfig m_;
   double column_radius_;

@@ -16,6 +16,7 @@
 #include "uneven/mapping/cache.hpp"
 #include "uneven/mapping/query.hpp"
 #include "uneven/methods/method.hpp"
+#include "uneven/terrain/surfaces.hpp"
 #include "uneven/tracking/simulator.hpp"
 
 namespace uneven::pipeline {
@@ -59,6 +60,8 @@ class World {
     double map_share_of_cloud = 0.0;  ///< map area / the cropped cloud's xy extent [-]
   };
   const Coverage& coverage() const { return coverage_; }
+  /// Where the cloud holds several surfaces over the same ground (local frame).
+  const terrain::SurfaceLayers& surface_layers() const { return layers_; }
   /// The summary `uneven map` prints and `uneven bench` logs: the cloud's extent and density,
   /// the map's extent and cells, coverage, the cache.
   std::vector<std::string> describe() const;
@@ -73,6 +76,8 @@ class World {
   mapping::ObtainReport report_;
   config::MappingConfig mapping_;
   Coverage coverage_;
+  terrain::SurfaceLayers layers_;
+  double height_m_ = 0.0;
   mapping::TerrainMap::Fractions fractions_;
 };
 
