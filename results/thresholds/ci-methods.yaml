@@ -30,6 +30,7 @@ variants:
     kappa_mean: {max: 0.36}          # baseline 0.342 1/m, of the untimed path
     max_rel_violation_max: {max: 0.02}   # baseline 0: the path's curvature within the limit
   krusi-timed:
-    no_path: {max: 3}                # baseline 2, the same paths as krusi
-    tracking_error_mean_m: {max: 0.0055} # baseline 0.0049 m
+    success_rate: {min: 0.80}        # baseline 0.85 (17 ok, 1 infeasible, 2 no_path: the same paths as krusi)
+    kappa_mean: {max: 0.33}          # baseline 0.315 1/m, of the timed B-spline (ok rows)
+    tracking_error_mean_m: {max: 0.0005} # baseline 0.00043 m
     tracking_diverged: {max: 0}      # baseline 0

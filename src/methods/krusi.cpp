@@ -10,81 +10,86 @@
 
 namespace uneven::methods {
 
-std::vector<double> curvature_limited_speeds(const Path& v, double v_max, double a_lat,
-                                             double accel, double v_end) {
+std::vector<CurvePoint> bspline_curve(const Path& v, int per_edge) {
+  std::vector<CurvePoint> out;
   const std::size_t n = v.size();
-  std::vector<double> speed(n, v_max);
-  for (std::size_t i = 1; i + 1 < n; ++i) {
-    const double k = backend::menger_curvature(v[i - 1], v[i], v[i + 1]);
-    if (k > 1e-9) speed[i] = std::min(v_max, std::sqrt(a_lat / k));
+  if (n < 2) {
+    if (n == 1) out.push_back({v[0].x, v[0].y, std::cos(v[0].yaw), std::sin(v[0].yaw), 0.0, 0.0});
+    return out;
   }
-  speed.front() = speed.back() = std::min(v_end, v_max);
-  auto dist = [&v](std::size_t i) { return std::hypot(v[i].x - v[i - 1].x, v[i].y - v[i - 1].y); };
-  for (std::size_t i = 1; i < n; ++i)
-    speed[i] = std::min(speed[i], std::sqrt(speed[i - 1] * speed[i - 1] + 2 * accel * dist(i)));
-  for (std::size_t i = n - 1; i-- > 0;)
-    speed[i] = std::min(speed[i], std::sqrt(speed[i + 1] * speed[i + 1] + 2 * accel * dist(i + 1)));
-  return speed;
-}
-
-namespace {
-
-/// A point of the Hermite curve through the vertices: position, unit tangent, curvature, and
-/// the profile's speed there.
-struct CurveSample {
-  double x, y, tx, ty, kappa, s, v;
-};
-
-/// The cubic Hermite curve through the vertices (tangents of the chord's length along each
-/// vertex heading), sampled finely, with arc length and the vertex speeds interpolated in it.
-std::vector<CurveSample> hermite_curve(const Path& v, const std::vector<double>& speed) {
-  constexpr int kPerEdge = 100;
-  std::vector<CurveSample> out;
+  // Control points with a phantom at each end (2 P0 - P1): the curve starts at P0 along P1 - P0
+  // with zero curvature, and ends likewise.
+  auto control = [&v, n](std::ptrdiff_t i, bool y) {
+    auto at = [&](std::size_t k) { return y ? v[k].y : v[k].x; };
+    if (i < 0) return 2 * at(0) - at(1);
+    if (i >= static_cast<std::ptrdiff_t>(n)) return 2 * at(n - 1) - at(n - 2);
+    return at(static_cast<std::size_t>(i));
+  };
   double s = 0.0;
-  for (std::size_t i = 0; i + 1 < v.size(); ++i) {
-    const double len = std::hypot(v[i + 1].x - v[i].x, v[i + 1].y - v[i].y);
-    const double m0x = len * std::cos(v[i].yaw), m0y = len * std::sin(v[i].yaw);
-    const double m1x = len * std::cos(v[i + 1].yaw), m1y = len * std::sin(v[i + 1].yaw);
-    for (int k = (i == 0 ? 0 : 1); k <= kPerEdge; ++k) {
-      const double u = static_cast<double>(k) / kPerEdge, u2 = u * u, u3 = u2 * u;
-      const double h00 = 2 * u3 - 3 * u2 + 1, h10 = u3 - 2 * u2 + u, h01 = -2 * u3 + 3 * u2,
-                   h11 = u3 - u2;
-      const double d00 = 6 * u2 - 6 * u, d10 = 3 * u2 - 4 * u + 1, d01 = -6 * u2 + 6 * u,
-                   d11 = 3 * u2 - 2 * u;
-      const double e00 = 12 * u - 6, e10 = 6 * u - 4, e01 = -12 * u + 6, e11 = 6 * u - 2;
-      const double x = h00 * v[i].x + h10 * m0x + h01 * v[i + 1].x + h11 * m1x;
-      const double y = h00 * v[i].y + h10 * m0y + h01 * v[i + 1].y + h11 * m1y;
-      const double dx = d00 * v[i].x + d10 * m0x + d01 * v[i + 1].x + d11 * m1x;
-      const double dy = d00 * v[i].y + d10 * m0y + d01 * v[i + 1].y + d11 * m1y;
-      const double ddx = e00 * v[i].x + e10 * m0x + e01 * v[i + 1].x + e11 * m1x;
-      const double ddy = e00 * v[i].y + e10 * m0y + e01 * v[i + 1].y + e11 * m1y;
-      const double n = std::max(1e-12, std::hypot(dx, dy));
-      if (!out.empty()) s += std::hypot(x - out.back().x, y - out.back().y);
-      out.push_back({x, y, dx / n, dy / n, (dx * ddy - dy * ddx) / (n * n * n), s,
-                     speed[i] + u * (speed[i + 1] - speed[i])});
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const auto k = static_cast<std::ptrdiff_t>(i);
+    for (int j = (i == 0 ? 0 : 1); j <= per_edge; ++j) {
+      const double u = static_cast<double>(j) / per_edge, u2 = u * u, u3 = u2 * u, w = 1 - u;
+      const double b[4] = {w * w * w / 6, (3 * u3 - 6 * u2 + 4) / 6,
+                           (-3 * u3 + 3 * u2 + 3 * u + 1) / 6, u3 / 6};
+      const double d[4] = {-0.5 * w * w, 1.5 * u2 - 2 * u, -1.5 * u2 + u + 0.5, 0.5 * u2};
+      const double e[4] = {w, 3 * u - 2, -3 * u + 1, u};
+      double p[2] = {0, 0}, dp[2] = {0, 0}, ddp[2] = {0, 0};
+      for (int c = 0; c < 4; ++c)
+        for (int axis = 0; axis < 2; ++axis) {
+          const double q = control(k - 1 + c, axis == 1);
+          p[axis] += b[c] * q;
+          dp[axis] += d[c] * q;
+          ddp[axis] += e[c] * q;
+        }
+      const double norm = std::max(1e-12, std::hypot(dp[0], dp[1]));
+      if (!out.empty()) s += std::hypot(p[0] - out.back().x, p[1] - out.back().y);
+      out.push_back({p[0], p[1], dp[0] / norm, dp[1] / norm,
+                     (dp[0] * ddp[1] - dp[1] * ddp[0]) / (norm * norm * norm), s});
     }
   }
   return out;
 }
 
-/// Kinematics every `dt` along the Hermite curve at the profile's speed: heading along the
-/// tangent, yaw rate v kappa, acceleration along the tangent plus v^2 kappa across it.
-std::vector<KinematicSample> time_along(const Path& v, const std::vector<double>& speed,
-                                        double dt) {
-  const std::vector<CurveSample> c = hermite_curve(v, speed);
+std::vector<double> curvature_limited_speeds(const std::vector<CurvePoint>& c, double v_max,
+                                             double a_lat, double accel, double v_end) {
+  const std::size_t n = c.size();
+  std::vector<double> speed(n, v_max);
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(c[i].kappa) > 1e-9)
+      speed[i] = std::min(v_max, std::sqrt(a_lat / std::abs(c[i].kappa)));
+  if (n == 0) return speed;
+  speed.front() = std::min(speed.front(), v_end);
+  speed.back() = std::min(speed.back(), v_end);
+  for (std::size_t i = 1; i < n; ++i)
+    speed[i] = std::min(speed[i],
+                        std::sqrt(speed[i - 1] * speed[i - 1] + 2 * accel * (c[i].s - c[i - 1].s)));
+  for (std::size_t i = n - 1; i-- > 0;)
+    speed[i] = std::min(speed[i],
+                        std::sqrt(speed[i + 1] * speed[i + 1] + 2 * accel * (c[i + 1].s - c[i].s)));
+  return speed;
+}
+
+namespace {
+
+/// Kinematics every `dt` along the curve at the profile's speed: heading along the tangent, yaw
+/// rate v kappa, acceleration along the tangent plus v^2 kappa across it.
+std::vector<KinematicSample> time_along(const std::vector<CurvePoint>& c,
+                                        const std::vector<double>& speed, double dt) {
   std::vector<KinematicSample> out;
-  double s = 0.0, t = 0.0, yaw = v.front().yaw;
+  double s = 0.0, t = 0.0, yaw = std::atan2(c.front().ty, c.front().tx);
   std::size_t j = 0;
   for (;;) {
     while (j + 2 < c.size() && c[j + 1].s < s) ++j;
-    const CurveSample& a = c[j];
-    const CurveSample& b = c[j + 1];
+    const CurvePoint& a = c[j];
+    const CurvePoint& b = c[j + 1];
     const double w = b.s > a.s ? std::clamp((s - a.s) / (b.s - a.s), 0.0, 1.0) : 0.0;
     auto mix = [w](double p, double q) { return p + w * (q - p); };
-    const double sp = std::max(1e-3, mix(a.v, b.v)), kappa = mix(a.kappa, b.kappa);
+    const double va = speed[j], vb = speed[j + 1];
+    const double sp = std::max(1e-3, mix(va, vb)), kappa = mix(a.kappa, b.kappa);
     const double tx = mix(a.tx, b.tx), ty = mix(a.ty, b.ty), tn = std::hypot(tx, ty);
     // dv/dt = dv/ds v along the curve, from the speeds of the two samples.
-    const double along = b.s > a.s ? (b.v - a.v) / (b.s - a.s) * sp : 0.0;
+    const double along = b.s > a.s ? (vb - va) / (b.s - a.s) * sp : 0.0;
     yaw += wrap_angle(std::atan2(ty, tx) - yaw);
     const double ux = tx / tn, uy = ty / tn;
     out.push_back({t, mix(a.x, b.x), mix(a.y, b.y), yaw, sp * ux, sp * uy,
@@ -178,15 +183,17 @@ class KrusiMethod final : public Method {
         r.message = "the path's curvature exceeds the vehicle's limit";
       return r;
     }
-    // This tool's addition: a smooth curve through the vertices (cubic Hermite, tangents along
-    // the vertex headings), timed by a curvature-limited speed profile along its arc length.
-    // Planned in the plane at most c_min v_max, so that the body-frame speed (the planar one over
-    // the cosine of the pitch) stays within v_max on any slope the map lets the robot on.
+    // This tool's addition: the cubic B-spline of the vertices (a curve through them would have
+    // to inflect between the alternating offsets the graph makes, at 2-3 x their discrete
+    // curvature), timed by a curvature-limited speed profile along its arc length. Planned in
+    // the plane at most c_min v_max, so that the body-frame speed (the planar one over the
+    // cosine of the pitch) stays within v_max on any slope the map lets the robot on.
     const config::LimitsConfig& lim = back_end_.limits;
+    const std::vector<CurvePoint> curve = bspline_curve(v, 100);
     const std::vector<double> speed =
-        curvature_limited_speeds(v, lim.c_min * lim.v_max_mps, lim.a_lat_mps2, 0.1 * lim.a_lon_mps2,
-                                 back_end_.backend.boundary_speed_mps);
-    r.kinematics = time_along(v, speed, backend::kDenseStep_s);
+        curvature_limited_speeds(curve, lim.c_min * lim.v_max_mps, lim.a_lat_mps2,
+                                 0.1 * lim.a_lon_mps2, back_end_.backend.boundary_speed_mps);
+    r.kinematics = time_along(curve, speed, backend::kDenseStep_s);
     r.plan_ms = clock.ms();
     r.back_end_ms = r.plan_ms - r.front_end_ms;
     assess_output(r, map_, back_end_);

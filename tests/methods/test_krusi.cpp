@@ -97,21 +97,65 @@ TEST(OffsetGraph, KeepsAwayFromInvalidGroundAndWithinTheCurvatureLimit) {
             std::max(o.kappa_max, 1e-9) + 1e-9 + std::max(0.0, max_curvature(path) - o.kappa_max));
 }
 
-TEST(SpeedProfile, CurvatureAndAccelerationBoundTheSpeed) {
+TEST(TimedCurve, TheBSplineStartsAndEndsOnThePathWithTheCurvatureOfItsFormula) {
+  // A regular polygon: legs L, turning theta at every vertex. Worked by hand from the spline's
+  // basis: at a vertex the curve point is (P- + 4 P + P+) / 6, B' = (P+ - P-) / 2 and
+  // B'' = P- - 2 P + P+, so kappa = L^2 sin(theta) / (L cos(theta / 2))^3.
+  const double len = 0.5, theta = 0.6;
+  Path poly{{0.0, 0.0, 0.0}};
+  double h = 0.0;
+  for (int i = 0; i < 8; ++i) {
+    poly.push_back({poly.back().x + len * std::cos(h), poly.back().y + len * std::sin(h), 0.0});
+    h += theta;
+  }
+  const int per_edge = 50;
+  const auto c = methods::bspline_curve(poly, per_edge);
+  ASSERT_EQ(c.size(), 8u * per_edge + 1);
+  EXPECT_NEAR(c.front().x, 0.0, 1e-12);
+  EXPECT_NEAR(c.front().y, 0.0, 1e-12);
+  EXPECT_NEAR(c.front().tx, 1.0, 1e-12);
+  EXPECT_NEAR(c.front().kappa, 0.0, 1e-12);
+  EXPECT_NEAR(c.back().x, poly.back().x, 1e-12);
+  EXPECT_NEAR(c.back().y, poly.back().y, 1e-12);
+  EXPECT_NEAR(c.back().kappa, 0.0, 1e-12);
+  const double expected = std::sin(theta) / (len * std::pow(std::cos(theta / 2), 3));
+  for (int vertex = 2; vertex <= 6; ++vertex)
+    EXPECT_NEAR(c[static_cast<std::size_t>(vertex * per_edge)].kappa, expected, 1e-9) << vertex;
+  // Arc length grows, tangents are unit.
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    EXPECT_GT(c[i].s, c[i - 1].s);
+    EXPECT_NEAR(std::hypot(c[i].tx, c[i].ty), 1.0, 1e-12);
+  }
+}
+
+TEST(TimedCurve, CurvatureAndAccelerationBoundTheSpeed) {
   Path line;
   for (int i = 0; i <= 40; ++i) line.push_back({0.25 * i, 0.0, 0.0});
-  const auto v = methods::curvature_limited_speeds(line, 0.5, 10.0, 1.0, 0.05);
+  const auto c = methods::bspline_curve(line, 10);
+  const auto v = methods::curvature_limited_speeds(c, 0.5, 10.0, 1.0, 0.05);
+  ASSERT_EQ(v.size(), c.size());
   EXPECT_DOUBLE_EQ(v.front(), 0.05);
   EXPECT_DOUBLE_EQ(v.back(), 0.05);
-  EXPECT_DOUBLE_EQ(v[20], 0.5);
+  EXPECT_DOUBLE_EQ(v[v.size() / 2], 0.5);
   for (std::size_t i = 1; i < v.size(); ++i)
-    EXPECT_LE(std::abs(v[i] * v[i] - v[i - 1] * v[i - 1]), 2.0 * 1.0 * 0.25 + 1e-12);
-  // On a circle of radius 0.02 m the lateral limit gives sqrt(10 * 0.02) = 0.447 m/s.
-  Path circle;
-  for (int i = 0; i <= 200; ++i)
-    circle.push_back({0.02 * std::cos(0.05 * i), 0.02 * std::sin(0.05 * i), 0.0});
-  const auto w = methods::curvature_limited_speeds(circle, 0.5, 10.0, 100.0, 0.05);
-  EXPECT_NEAR(w[100], std::sqrt(10.0 * 0.02), 1e-6);
+    EXPECT_LE(std::abs(v[i] * v[i] - v[i - 1] * v[i - 1]),
+              2.0 * 1.0 * (c[i].s - c[i - 1].s) + 1e-12);
+  // On a polygon of curvature 5 1/m (by the formula above) the lateral limit gives
+  // sqrt(10 / 5) = 1.41 > v_max: v_max; at 10 m/s^2 and curvature 50, sqrt(0.2) = 0.447.
+  Path poly{{0.0, 0.0, 0.0}};
+  double h = 0.0;
+  const double len = 0.02, theta = 0.8;
+  for (int i = 0; i < 40; ++i) {
+    poly.push_back({poly.back().x + len * std::cos(h), poly.back().y + len * std::sin(h), 0.0});
+    h += theta;
+  }
+  const auto pc = methods::bspline_curve(poly, 10);
+  const auto w = methods::curvature_limited_speeds(pc, 0.5, 10.0, 100.0, 0.05);
+  for (std::size_t i = 0; i < w.size(); ++i)
+    EXPECT_LE(w[i], std::sqrt(10.0 / std::max(1e-9, std::abs(pc[i].kappa))) + 1e-12);
+  const std::size_t mid = 20 * 10;
+  EXPECT_NEAR(w[mid], std::sqrt(10.0 / pc[mid].kappa), 1e-9);
+  EXPECT_LT(w[mid], 0.5);
 }
 
 }  // namespace
