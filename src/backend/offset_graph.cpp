@@ -18,25 +18,14 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Vertices every `spacing` (the last spacing shortened to end at the goal), headings along the
-/// chords (the vertex's mean of its two chords).
+/// Vertices every `spacing` (the last spacing shortened to end at the goal), headings set later.
 Path resample(const Path& path, double spacing) {
-  std::vector<double> s(path.size(), 0.0);
-  for (std::size_t i = 1; i < path.size(); ++i)
-    s[i] = s[i - 1] + std::hypot(path[i].x - path[i - 1].x, path[i].y - path[i - 1].y);
-  const double total = s.back();
-  const int n = std::max(1, static_cast<int>(std::ceil(total / spacing - 1e-9)));
-  Path out{path.front()};
-  std::size_t seg = 1;
-  for (int k = 1; k < n; ++k) {
-    const double target = total * k / n;
-    while (seg + 1 < path.size() && s[seg] < target) ++seg;
-    const double len = s[seg] - s[seg - 1], w = len > 0 ? (target - s[seg - 1]) / len : 0.0;
-    out.push_back({path[seg - 1].x + w * (path[seg].x - path[seg - 1].x),
-                   path[seg - 1].y + w * (path[seg].y - path[seg - 1].y), 0.0});
-  }
-  out.push_back(path.back());
-  return out;
+  return resample_evenly(
+      path, spacing,
+      [](const Pose2& a, const Pose2& b) { return std::hypot(b.x - a.x, b.y - a.y); },
+      [](const Pose2& a, const Pose2& b, double w) {
+        return Pose2{a.x + w * (b.x - a.x), a.y + w * (b.y - a.y), 0.0};
+      });
 }
 
 void set_headings(Path& v) {

@@ -29,21 +29,12 @@ mapping::SurfaceOptions surface_options(const config::Config& c) {
 /// N = the length over piece_length rounded up).
 std::vector<Eigen::Vector3d> waypoints_along(const std::vector<Eigen::Vector3d>& line,
                                              double piece_length) {
-  std::vector<double> s(line.size(), 0.0);
-  for (std::size_t i = 1; i < line.size(); ++i) s[i] = s[i - 1] + (line[i] - line[i - 1]).norm();
-  const double total = s.back();
-  const int pieces = std::max(1, static_cast<int>(std::ceil(total / piece_length - 1e-9)));
-  std::vector<Eigen::Vector3d> out{line.front()};
-  std::size_t seg = 1;
-  for (int k = 1; k < pieces; ++k) {
-    const double target = total * k / pieces;
-    while (seg + 1 < line.size() && s[seg] < target) ++seg;
-    const double len = s[seg] - s[seg - 1];
-    const double w = len > 0.0 ? (target - s[seg - 1]) / len : 0.0;
-    out.push_back(line[seg - 1] + w * (line[seg] - line[seg - 1]));
-  }
-  out.push_back(line.back());
-  return out;
+  return resample_evenly(
+      line, piece_length,
+      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (b - a).norm(); },
+      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double w) {
+        return Eigen::Vector3d(a + w * (b - a));
+      });
 }
 
 class WangMethod final : public Method {

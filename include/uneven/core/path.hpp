@@ -1,6 +1,8 @@
 #pragma once
 /// Value types between the front end and the back end.
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "uneven/core/types.hpp"
@@ -13,6 +15,28 @@ using Path = std::vector<Pose2>;
 
 /// Arc length of a path [m].
 double path_length(const Path& path);
+
+/// Points at equal arc length along a polyline: the first and the last kept, ceil(length /
+/// spacing) pieces (at least one), each inner point interpolated on its segment. `dist(a, b)` and
+/// `lerp(a, b, w)` work on the point type (planar poses, 3-d points).
+template <typename Point, typename Dist, typename Lerp>
+std::vector<Point> resample_evenly(const std::vector<Point>& line, double spacing, Dist dist,
+                                   Lerp lerp) {
+  std::vector<double> s(line.size(), 0.0);
+  for (std::size_t i = 1; i < line.size(); ++i) s[i] = s[i - 1] + dist(line[i - 1], line[i]);
+  const double total = s.back();
+  const int pieces = std::max(1, static_cast<int>(std::ceil(total / spacing - 1e-9)));
+  std::vector<Point> out{line.front()};
+  std::size_t seg = 1;
+  for (int k = 1; k < pieces; ++k) {
+    const double target = total * k / pieces;
+    while (seg + 1 < line.size() && s[seg] < target) ++seg;
+    const double len = s[seg] - s[seg - 1];
+    out.push_back(lerp(line[seg - 1], line[seg], len > 0.0 ? (target - s[seg - 1]) / len : 0.0));
+  }
+  out.push_back(line.back());
+  return out;
+}
 
 /// A stretch of a path driven in one direction: +1 forward (moving along the heading), -1 reverse.
 struct PathSegment {
