@@ -107,6 +107,7 @@ target_link_libraries(uneven_config PUBLIC uneven_core PRIVATE uneven_warnings y
 add_library(uneven_terrain
   src/terrain/cloud_io.cpp
   src/terrain/cloud_layout.cpp
+  src/terrain/las_io.cpp
   src/terrain/preprocess.cpp
   src/terrain/scene_generator.cpp
   src/terrain/surfaces.cpp)

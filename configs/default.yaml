@@ -33,6 +33,7 @@ mapping:
   surface: nearest             # nearest | lowest | highest: where the cloud has several surfaces over the same ground, the one a plane fit starts on (nearest = the point nearest in xy, as the authors)
   crop_box: auto               # keep points inside [x0, x1, y0, y1, z0, z1] in the cloud's frame [m]; auto = the bounds plus a plane fit's reach, any z (no crop with auto bounds)
   voxel_leaf_m: 0.01           # voxel-grid leaf (centroids); 0 disables the filter [m]
+  las_classes: all             # LAS clouds: the point classes kept, e.g. [2] = ground only (ASPRS codes 0-255); all = every point
   cache_dir: ""                # folder of the mapping caches; "" = ${XDG_CACHE_HOME:-~/.cache}/uneven
   cache_max_mb: 0              # cap on that folder [MB]: least recently used caches go first; 0 = no cap
   memory_mb: 512               # pose map memory [MB]: a grid that fits is built whole (one cache file); a larger one is computed cell by cell on demand, in tiles kept within it (least recently used leave)

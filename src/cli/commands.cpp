@@ -47,7 +47,7 @@ Pose2 parse_pose(const std::string& text, const std::string& flag) {
 int run_map(const CommonOptions& common, const MapOptions& o) {
   if (o.terrain.empty())
     throw InputError(
-        "uneven map: --terrain FILE is required (a .pcd/.ply cloud or a scenario .yaml)");
+        "uneven map: --terrain FILE is required (a .pcd/.ply/.las cloud or a scenario .yaml)");
   if (o.rebuild && o.no_rebuild)
     throw InputError("uneven map: --rebuild and --no-rebuild exclude each other");
   if (!o.query.empty() && o.out.empty())
@@ -86,7 +86,8 @@ int run_map(const CommonOptions& common, const MapOptions& o) {
 }
 
 int run_scene_generate(const CommonOptions&, const SceneOptions& o) {
-  if (o.out.empty()) throw InputError("uneven scene generate: --out FILE.pcd|FILE.ply is required");
+  if (o.out.empty())
+    throw InputError("uneven scene generate: --out FILE.pcd|FILE.ply|FILE.las is required");
   pipeline::GeneratedScene g;
   g.kind = o.kind;
   g.seed = o.seed;

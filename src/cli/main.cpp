@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   uneven::cli::MapOptions map_opt;
   auto* map = app.add_subcommand("map", "Build or load the terrain pose mapping (cached)");
   add_common(map, common, verbosity);
-  map->add_option("--terrain", map_opt.terrain, "Terrain cloud (.pcd/.ply) or scenario (.yaml)")
+  map->add_option("--terrain", map_opt.terrain,
+                  "Terrain cloud (.pcd/.ply/.las/.xyz) or scenario (.yaml)")
       ->required();
   map->add_option("--cache", map_opt.cache,
                   "Cache file (default: ${XDG_CACHE_HOME:-~/.cache}/uneven/<identity>.map)");
@@ -87,7 +88,10 @@ int main(int argc, char** argv) {
       ->add_option("--rotate", scene_opt.rotate_rad,
                    "Rotate the scene about its centre before --origin [rad]")
       ->capture_default_str();
-  generate->add_option("--out", scene_opt.out, "Output file: .pcd or .ply")->required();
+  generate
+      ->add_option("--out", scene_opt.out,
+                   "Output file: .pcd, .ply or .las (LAS 1.4, 1 mm, class 2)")
+      ->required();
   generate->add_flag("--ascii", scene_opt.ascii, "Write ASCII instead of binary");
 
   uneven::cli::PlanOptions plan_opt;

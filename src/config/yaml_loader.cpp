@@ -259,6 +259,39 @@ Param make_auto_array(std::string key, Access access, std::optional<ValueRange> 
   return p;
 }
 
+/// `all` (stored as an empty list) or a list of distinct integer codes in [0, 255].
+template <typename Access>
+Param make_code_list(std::string key, Access access) {
+  Param p{key, nullptr, nullptr, std::nullopt, nullptr};
+  p.set = [key, access](Config& c, const YAML::Node& n, const std::string& file) {
+    std::vector<int>& out = access(c);
+    out.clear();
+    if (n.IsScalar() && n.Scalar() == "all") return;
+    if (!n.IsSequence() || n.size() == 0)
+      throw InputError(where(file, n) + ": " + key +
+                       ": expected all or a non-empty list of integers in [0, 255]");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string at = key + "[" + std::to_string(i) + "]";
+      const long long v = as_int(n[i], file, at);
+      if (v < 0 || v > 255)
+        throw InputError(where(file, n[i]) + ": " + at + ": expected an integer in [0, 255], got " +
+                         std::to_string(v));
+      if (std::find(out.begin(), out.end(), static_cast<int>(v)) != out.end())
+        throw InputError(where(file, n[i]) + ": " + at + ": " + std::to_string(v) +
+                         " is listed twice");
+      out.push_back(static_cast<int>(v));
+    }
+  };
+  p.get = [access](const Config& c) {
+    const std::vector<int>& v = access(const_cast<Config&>(c));
+    if (v.empty()) return std::string("all");
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+    return s + "]";
+  };
+  return p;
+}
+
 template <typename E, typename Access>
 Param make_enum(std::string key, Access access, std::vector<std::pair<std::string, E>> names) {
   Param p{key, nullptr, nullptr, std::nullopt, nullptr};
@@ -438,6 +471,7 @@ const std::vector<Param>& schema() {
       make_auto_array<6>("mapping.crop_box", UNEVEN_FIELD(mapping.crop_box), std::nullopt),
       make_double("mapping.voxel_leaf_m", UNEVEN_FIELD(mapping.voxel_leaf_m),
                   at_least(0.0, "a value >= 0 (0 disables)")),
+      make_code_list("mapping.las_classes", UNEVEN_FIELD(mapping.las_classes)),
       make_string("mapping.cache_dir", UNEVEN_FIELD(mapping.cache_dir)),
       make_double("mapping.cache_max_mb", UNEVEN_FIELD(mapping.cache_max_mb),
                   at_least(0.0, "a size >= 0 [MB] (0 = no cap)")),

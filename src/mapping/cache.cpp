@@ -411,7 +411,9 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Mappin
   terrain::PreparedCloud prepared;
   terrain::PreprocessReport pre;
   {
-    const terrain::WorldCloud raw = terrain::load_cloud(terrain_path, &load);
+    terrain::LoadOptions lo;
+    lo.las_classes = mapping.las_classes;
+    const terrain::WorldCloud raw = terrain::load_cloud(terrain_path, &load, lo);
     prepared = terrain::preprocess(raw, mapping, terrain_path, &pre);
   }  // the double-precision copy is released before the build
   const terrain::Cloud& cloud = prepared.cloud;

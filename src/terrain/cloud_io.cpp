@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "cloud_layout.hpp"
+#include "las_io.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/terrain/cloud.hpp"
@@ -268,7 +269,7 @@ WorldCloud keep_finite(WorldCloud cloud, const std::string& path, LoadReport& re
 
 }  // namespace
 
-WorldCloud load_cloud(const std::string& path, LoadReport* report) {
+WorldCloud load_cloud(const std::string& path, LoadReport* report, const LoadOptions& options) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path + ": terrain file not found");
   if (!fs::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
@@ -281,6 +282,15 @@ WorldCloud load_cloud(const std::string& path, LoadReport* report) {
   const std::string ext = lower_extension(path);
   pcl::PCLPointCloud2 blob;
   LoadReport rep;
+  if (ext == ".las") {
+    WorldCloud points = las::read(path, options.las_classes, rep);
+    return keep_finite(std::move(points), path, rep, report);
+  }
+  if (ext == ".laz")
+    throw InputError(path +
+                     ": LAZ (compressed LAS) is not read; decompress it first, e.g. "
+                     "`laszip -i " +
+                     path + " -o FILE.las` or `pdal translate " + path + " FILE.las`");
   if (ext == ".xyz" || ext == ".txt" || ext == ".csv") {
     WorldCloud text = load_text_cloud(path, rep);
     return keep_finite(std::move(text), path, rep, report);
@@ -317,8 +327,7 @@ WorldCloud load_cloud(const std::string& path, LoadReport* report) {
     if (rc < 0) throw InputError(path + ": malformed or truncated PLY data (" + rep.format + ")");
   } else {
     throw InputError(path + ": unknown terrain format '" + ext +
-                     "' (expected .pcd, .ply or a text point list .xyz/.txt/.csv; LAS/LAZ: "
-                     "convert first, e.g. with PDAL or CloudCompare)");
+                     "' (expected .pcd, .ply, .las or a text point list .xyz/.txt/.csv)");
   }
 
   const pcl::PCLPointField* fx = nullptr;
@@ -364,8 +373,14 @@ void save_cloud(const Cloud& cloud, const std::string& path, bool ascii) {
     // Written directly: PCL's PLY writer prints ASCII floats with 6 digits (points would not
     // re-load equal) and adds a camera block its own reader warns about.
     rc = write_ply<float>(cloud.points, path, ascii) ? 0 : -1;
+  } else if (ext == ".las") {
+    WorldCloud world;
+    world.points.reserve(cloud.points.size());
+    for (const Point3& p : cloud.points) world.points.push_back({p.x, p.y, p.z});
+    las::write(world, path, las::WriteOptions{});
+    rc = 0;
   } else {
-    throw InputError(path + ": unknown output format '" + ext + "' (expected .pcd or .ply)");
+    throw InputError(path + ": unknown output format '" + ext + "' (expected .pcd, .ply or .las)");
   }
   if (rc < 0) throw RunError(path + ": could not write the cloud");
 }
@@ -403,8 +418,11 @@ void save_cloud(const WorldCloud& cloud, const std::string& path, bool ascii) {
              : w.writeBinary(path, blob);
   } else if (ext == ".ply") {
     rc = write_ply<double>(cloud.points, path, ascii) ? 0 : -1;
+  } else if (ext == ".las") {
+    las::write(cloud, path, las::WriteOptions{});
+    rc = 0;
   } else {
-    throw InputError(path + ": unknown output format '" + ext + "' (expected .pcd or .ply)");
+    throw InputError(path + ": unknown output format '" + ext + "' (expected .pcd, .ply or .las)");
   }
   if (rc < 0) throw RunError(path + ": could not write the cloud");
 }

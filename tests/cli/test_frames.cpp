@@ -351,3 +351,65 @@ TEST(MapExtent, TwoStoreysWarnAndSayWhichSurfaceIsMapped) {
 
 }  // namespace
 }  // namespace uneven
+
+namespace uneven {
+namespace {
+
+TEST(Las, TheMapOfALasCopyIsTheMapOfItsCloudWithinTheQuantum) {
+  // The same generated hills in UTM coordinates as PCD (doubles) and LAS (1 mm): 200 poses
+  // queried on both maps. Rounding moves each coordinate by at most 0.5 mm, which moves a fit's
+  // height by about as much, except where it moves a point across the ellipsoid's boundary (then
+  // about 1.5 mm: measured 1.45 mm in z, 0.0036 in the normal, 0.0006 in sigma, 1 traversability
+  // flag of 200 at its threshold).
+  TempDir t;
+  const std::string gen = "scene generate --kind hills --seed 4 --size 6 --density 400 --origin " +
+                          std::string(kShift) + " --out ";
+  ASSERT_EQ(run_uneven(gen + t.file("a.pcd")).status, 0);
+  const auto g = run_uneven(gen + t.file("a.las"));
+  ASSERT_EQ(g.status, 0) << g.err;
+  std::string q = "x,y,yaw\n";
+  char buf[96];
+  for (int i = 0; i < 200; ++i) {
+    std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f\n", kShiftX - 2.4 + 0.024 * i,
+                  kShiftY + 2.4 * std::sin(0.37 * i), -3.0 + 0.03 * i);
+    q += buf;
+  }
+  test::write_text(t.file("q.csv"), q);
+  std::vector<Row> values[2];
+  for (int k = 0; k < 2; ++k) {
+    const std::string cloud = t.file(k == 0 ? "a.pcd" : "a.las");
+    const auto r = run_uneven("map --terrain " + cloud + " --cache " + cloud + ".map" +
+                              " --set mapping.yaw_cells=8 --set 'mapping.bounds=[512342.6, "
+                              "512348.6, 4123453.4, 4123459.4]' --set 'mapping.origin=[512345, "
+                              "4123456, 80]' --query " +
+                              t.file("q.csv") + " --out " + cloud + ".csv");
+    ASSERT_EQ(r.status, 0) << r.err;
+    if (k == 1) {
+      EXPECT_NE(r.out.find("las 1.4 (point format 6), 14400 points"), std::string::npos) << r.out;
+    }
+    values[k] = read_rows(cloud + ".csv");
+  }
+  ASSERT_EQ(values[0].size(), 200u);
+  ASSERT_EQ(values[1].size(), 200u);
+  int flags_differ = 0;
+  double dz_sum = 0.0;
+  std::vector<double> dz;
+  for (std::size_t i = 0; i < 200; ++i) {
+    const Row& a = values[0][i];
+    const Row& b = values[1][i];
+    dz.push_back(std::abs(num(a, "z") - num(b, "z")));
+    dz_sum += dz.back();
+    for (const char* key : {"zb_x", "zb_y", "zb_z"}) EXPECT_NEAR(num(a, key), num(b, key), 0.01);
+    EXPECT_NEAR(num(a, "sigma"), num(b, "sigma"), 0.002) << i;
+    flags_differ += a.at("traversable") != b.at("traversable");
+  }
+  std::sort(dz.begin(), dz.end());
+  std::printf("LAS vs PCD map: |dz| mean %.5f, median %.5f, max %.5f m; flags differ %d / 200\n",
+              dz_sum / 200, dz[100], dz.back(), flags_differ);
+  EXPECT_LE(dz[100], 0.0005);  // the typical pose: within the rounding of its points
+  EXPECT_LE(dz.back(), 0.005);
+  EXPECT_LE(flags_differ, 4);
+}
+
+}  // namespace
+}  // namespace uneven

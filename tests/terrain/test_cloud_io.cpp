@@ -92,7 +92,9 @@ TEST(CloudIo, RejectsMissingEmptyGarbageAndUnknown) {
   write_text(t.file("garbage.ply"), "hello\nworld\n");
   expect_load_error(t.file("garbage.ply"), "not a valid PLY");
   write_text(t.file("cloud.las"), "0 0 0\n");
-  expect_load_error(t.file("cloud.las"), "unknown terrain format");
+  expect_load_error(t.file("cloud.las"), "not a valid LAS file");
+  write_text(t.file("cloud.e57"), "0 0 0\n");
+  expect_load_error(t.file("cloud.e57"), "unknown terrain format");
   std::filesystem::create_directory(t.file("dir.pcd"));
   expect_load_error(t.file("dir.pcd"), "not a regular file");
 }

@@ -65,6 +65,9 @@ struct MappingConfig {
   /// (no crop when the bounds are auto too).
   std::optional<std::array<double, 6>> crop_box;
   double voxel_leaf_m = 0.01;  ///< voxel-grid leaf (centroids); 0 disables the filter [m]
+  /// LAS clouds: the point classes kept (ASPRS: 2 ground, 3-5 vegetation, 6 building, ...);
+  /// empty = all. The cache's identity follows the points kept.
+  std::vector<int> las_classes;
   /// Folder of the mapping caches; empty = ${XDG_CACHE_HOME:-$HOME/.cache}/uneven. Not part of
   /// a cache's identity.
   std::string cache_dir;

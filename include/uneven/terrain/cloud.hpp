@@ -35,15 +35,23 @@ struct LoadReport {
   Extent3 extent;      ///< of the finite points kept, cloud frame
 };
 
-/// Loads a .pcd (ascii, binary, binary_compressed), .ply (ascii, binary) or text point list
-/// (.xyz, .txt, .csv: x y z [more columns] per line, space-, tab- or comma-separated, optional
-/// header line, '#' comments) with x, y, z fields (other fields ignored, PLY faces ignored),
-/// coordinates as doubles whatever their stored type. Non-finite points are dropped with a
-/// warning. Throws InputError naming the file for: missing or unreadable file, unknown
-/// extension, malformed or truncated content, no x/y/z fields, zero points, no finite point.
-WorldCloud load_cloud(const std::string& path, LoadReport* report = nullptr);
+/// What to keep of a file's points.
+struct LoadOptions {
+  std::vector<int> las_classes;  ///< LAS: the classes kept (e.g. 2 = ground); empty = all
+};
 
-/// Writes a local cloud as .pcd or .ply (chosen by extension), binary unless `ascii`, in single
+/// Loads a .pcd (ascii, binary, binary_compressed), .ply (ascii, binary), .las (1.2-1.4, point
+/// formats 0-10, uncompressed) or text point list (.xyz, .txt, .csv: x y z [more columns] per
+/// line, space-, tab- or comma-separated, optional header line, '#' comments) with x, y, z
+/// fields (other fields ignored, PLY faces ignored), coordinates as doubles whatever their
+/// stored type. Non-finite points are dropped with a warning. Throws InputError naming the file
+/// for: missing or unreadable file, unknown extension, LAZ (with the command that decompresses
+/// it), malformed or truncated content, no x/y/z fields, zero points, no finite point.
+WorldCloud load_cloud(const std::string& path, LoadReport* report = nullptr,
+                      const LoadOptions& options = {});
+
+/// Writes a local cloud as .pcd, .ply or .las (chosen by extension; LAS 1.4, point format 6,
+/// 1 mm quantum, class 2), binary unless `ascii`, in single
 /// precision. ASCII output keeps 9 significant digits so floats re-load exactly. Throws
 /// InputError naming the path when it cannot be created, RunError on a failed write.
 void save_cloud(const Cloud& cloud, const std::string& path, bool ascii);
