@@ -48,6 +48,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io filters)
 # OMPL 1.5's CMake package has no imported target and hard-codes Boost paths: use the library
 # and headers directly (../shared/STACK.md).
 find_package(ompl REQUIRED)
+find_package(GDAL 3.6 REQUIRED)
 find_library(OMPL_LIBRARY ompl REQUIRED)
 # Bullet's double-precision build (../shared/STACK.md: mixing it with the float headers breaks the
 # ABI silently); only the tracking module's bullet plant uses it.
@@ -108,11 +109,12 @@ add_library(uneven_terrain
   src/terrain/cloud_io.cpp
   src/terrain/cloud_layout.cpp
   src/terrain/las_io.cpp
+  src/terrain/raster_io.cpp
   src/terrain/preprocess.cpp
   src/terrain/scene_generator.cpp
   src/terrain/surfaces.cpp)
 target_link_libraries(uneven_terrain PUBLIC uneven_core uneven_config
-                      PRIVATE uneven_warnings pcl_common pcl_io pcl_filters)
+                      PRIVATE uneven_warnings pcl_common pcl_io pcl_filters GDAL::GDAL)
 target_include_directories(uneven_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(uneven_terrain PRIVATE ${PCL_DEFINITIONS})
 

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake git pkg-config
   libpcl-dev libeigen3-dev libnlopt-cxx-dev libompl-dev libyaml-cpp-dev
   libcli11-dev libspdlog-dev libfmt-dev libtbb-dev libxxhash-dev libnanoflann-dev
-  libgtest-dev libgmock-dev libbullet-dev
+  libgtest-dev libgmock-dev libbullet-dev libgdal-dev
   python3 python3-matplotlib ompl-demos parallel
   clang libclang-rt-14-dev clang-format clang-tidy
 )

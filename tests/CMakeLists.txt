@@ -19,7 +19,7 @@ endfunction()
 uneven_test(test_core core/test_text.cpp)
 uneven_test(test_config config/test_config.cpp)
 uneven_test(test_terrain terrain/test_cloud_io.cpp terrain/test_cloud_layout.cpp terrain/test_scene.cpp
-            terrain/test_surfaces.cpp terrain/test_las.cpp)
+            terrain/test_surfaces.cpp terrain/test_las.cpp terrain/test_raster.cpp)
 uneven_test(test_mapping mapping/test_plane_fit.cpp mapping/test_query.cpp mapping/test_cache.cpp
             mapping/test_conformance.cpp mapping/test_tiles.cpp)
 uneven_test(test_frontend frontend/test_frontend.cpp frontend/test_xy_grid_nn.cpp

@@ -87,7 +87,8 @@ int run_map(const CommonOptions& common, const MapOptions& o) {
 
 int run_scene_generate(const CommonOptions&, const SceneOptions& o) {
   if (o.out.empty())
-    throw InputError("uneven scene generate: --out FILE.pcd|FILE.ply|FILE.las is required");
+    throw InputError(
+        "uneven scene generate: --out FILE.pcd|FILE.ply|FILE.las|FILE.tif is required");
   pipeline::GeneratedScene g;
   g.kind = o.kind;
   g.seed = o.seed;
@@ -99,6 +100,7 @@ int run_scene_generate(const CommonOptions&, const SceneOptions& o) {
   g.rotate_rad = o.rotate_rad;
   g.path = o.out;
   g.ascii = o.ascii;
+  g.epsg = o.epsg;
   const std::size_t points = pipeline::write_generated_scene(g);
   std::printf("scene        %s, seed %llu, %.2f x %.2f m, %zu points -> %s\n", o.kind.c_str(),
               o.seed, o.size_m, o.size_m, points, o.out.c_str());

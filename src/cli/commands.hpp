@@ -28,6 +28,7 @@ struct SceneOptions {
   double size_m = 10.5, density = 400.0, tilt_rad = 0.0;
   std::string origin;       ///< "X,Y,Z": shift into a georeferenced frame (doubles written)
   double rotate_rad = 0.0;  ///< rotation about the scene centre before the shift
+  int epsg = 0;             ///< GeoTIFF output: its CRS (0 = none)
   std::string out;
   bool ascii = false;
 };

@@ -89,8 +89,13 @@ int main(int argc, char** argv) {
                    "Rotate the scene about its centre before --origin [rad]")
       ->capture_default_str();
   generate
+      ->add_option("--epsg", scene_opt.epsg,
+                   "GeoTIFF output: the CRS as an EPSG code, e.g. 32632 (UTM 32N); 0 = none")
+      ->capture_default_str();
+  generate
       ->add_option("--out", scene_opt.out,
-                   "Output file: .pcd, .ply or .las (LAS 1.4, 1 mm, class 2)")
+                   "Output file: .pcd, .ply, .las (LAS 1.4, 1 mm, class 2) or .tif (GeoTIFF "
+                   "elevation model, pixels of 1/sqrt(density) m)")
       ->required();
   generate->add_flag("--ascii", scene_opt.ascii, "Write ASCII instead of binary");
 

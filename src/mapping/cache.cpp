@@ -425,6 +425,7 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Mappin
   rep.points_cropped = pre.after_crop;
   rep.cloud_seconds = seconds_since(t0);
   rep.terrain_format = load.format;
+  rep.terrain_crs = load.crs;
   rep.points_in_file = load.points_in_file;
   rep.dropped_nonfinite = load.dropped_nonfinite;
   rep.points_used = cloud.points.size();

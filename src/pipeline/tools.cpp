@@ -1,5 +1,6 @@
 #include "uneven/pipeline/tools.hpp"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -85,6 +86,11 @@ std::size_t write_generated_scene(const GeneratedScene& g) {
   so.density = g.density;
   so.tilt_rad = g.tilt_rad;
   if (!std::isfinite(g.rotate_rad)) throw InputError("--rotate: expected a finite angle [rad]");
+  std::string ext = g.path.size() >= 4 ? g.path.substr(g.path.find_last_of('.') + 1) : "";
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext == "tif" || ext == "tiff")
+    return terrain::write_scene_geotiff(so, g.origin, g.rotate_rad, g.epsg, g.path);
+  if (g.epsg != 0) throw InputError("--epsg: only a GeoTIFF output (.tif) carries a CRS");
   const terrain::Cloud cloud = terrain::generate_scene(so);
   if (g.origin == std::array<double, 3>{} && g.rotate_rad == 0.0) {
     terrain::save_cloud(cloud, g.path, g.ascii);

@@ -84,6 +84,7 @@ std::vector<std::string> World::describe() const {
                   "after the voxel grid)",
                   terrain_path_.c_str(), rep.terrain_format.c_str(), rep.points_in_file,
                   rep.points_cropped, rep.points_used));
+  if (!rep.terrain_crs.empty()) lines.push_back("crs          " + rep.terrain_crs);
   lines.push_back("cloud        " + rep.cloud_extent.text() + ", " +
                   printf_text("%.0f points/m^2 where it has points (about %.0f per plane fit)",
                               coverage_.density_per_m2, coverage_.points_per_fit));

@@ -18,6 +18,7 @@
 
 #include "cloud_layout.hpp"
 #include "las_io.hpp"
+#include "raster_io.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/log.hpp"
 #include "uneven/terrain/cloud.hpp"
@@ -286,6 +287,10 @@ WorldCloud load_cloud(const std::string& path, LoadReport* report, const LoadOpt
     WorldCloud points = las::read(path, options.las_classes, rep);
     return keep_finite(std::move(points), path, rep, report);
   }
+  if (raster::is_raster_extension(ext)) {
+    WorldCloud points = raster::read(path, rep);
+    return keep_finite(std::move(points), path, rep, report);
+  }
   if (ext == ".laz")
     throw InputError(path +
                      ": LAZ (compressed LAS) is not read; decompress it first, e.g. "
@@ -327,7 +332,8 @@ WorldCloud load_cloud(const std::string& path, LoadReport* report, const LoadOpt
     if (rc < 0) throw InputError(path + ": malformed or truncated PLY data (" + rep.format + ")");
   } else {
     throw InputError(path + ": unknown terrain format '" + ext +
-                     "' (expected .pcd, .ply, .las or a text point list .xyz/.txt/.csv)");
+                     "' (expected .pcd, .ply, .las, a raster .tif/.tiff (or .vrt, .asc, .img, "
+                     ".dem, .hgt, .bil, .flt) or a text point list .xyz/.txt/.csv)");
   }
 
   const pcl::PCLPointField* fx = nullptr;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 
+#include "raster_io.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/progress.hpp"
 #include "uneven/core/random.hpp"
@@ -206,6 +207,32 @@ Cloud generate_scene(const SceneOptions& o) {
   }
   if (bar) bar->finish();
   return cloud;
+}
+
+std::size_t write_scene_geotiff(const SceneOptions& options, const std::array<double, 3>& origin,
+                                double rotate_rad, int epsg, const std::string& path) {
+  if (!(options.size_m > 0.0) || !(options.density > 0.0))
+    throw InputError("scene generate: expected a positive --size and --density");
+  const double pixel = 1.0 / std::sqrt(options.density);
+  const int n = std::max(1, static_cast<int>(std::lround(options.size_m / pixel)));
+  if (static_cast<double>(n) * n > 1e9)
+    throw InputError("scene generate: " + std::to_string(n) + " x " + std::to_string(n) +
+                     " pixels; expected at most 1e9 (a lower --density or --size)");
+  const SceneSurface surface(options);
+  const double half = 0.5 * n * pixel, c = std::cos(rotate_rad), s = std::sin(rotate_rad);
+  raster::Grid g;
+  g.width = g.height = n;
+  g.epsg = epsg;
+  // Pixel corner (col, row) at scene (-half + col p, half - row p), rotated, then shifted.
+  g.geotransform = {origin[0] - (c + s) * half, c * pixel, s * pixel,
+                    origin[1] + (c - s) * half, s * pixel, -c * pixel};
+  g.heights.resize(static_cast<std::size_t>(n) * n);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      g.heights[static_cast<std::size_t>(j) * n + i] = static_cast<float>(
+          origin[2] + surface.height(-half + (i + 0.5) * pixel, half - (j + 0.5) * pixel));
+  raster::write_geotiff(g, path);
+  return g.heights.size();
 }
 
 }  // namespace uneven::terrain

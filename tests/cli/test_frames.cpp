@@ -413,3 +413,59 @@ TEST(Las, TheMapOfALasCopyIsTheMapOfItsCloudWithinTheQuantum) {
 
 }  // namespace
 }  // namespace uneven
+
+namespace uneven {
+namespace {
+
+TEST(Raster, NorthUpAndRotatedGeoTiffsGiveTheMapsOfTheirClouds) {
+  // A tilted plane in UTM 32N, north-up and turned by 0.7 rad about its centre (the geotransform
+  // then has rotation terms), each written as a GeoTIFF (a pixel lattice) and as a cloud
+  // (jittered points, doubles): the same ground sampled two ways. A plane fit's normal is exact
+  // whatever the sampling, so the normals agree to float storage (heights are float32 in the
+  // GeoTIFF: 8 um at 87 m); its height is the mean of the points in the ellipsoid (DESIGN.md 2),
+  // the plane at their centroid, which the two samplings place up to about 2 cm apart: on this
+  // slope of 0.15, 3 mm.
+  TempDir t;
+  std::string q = "x,y,yaw\n";
+  char buf[96];
+  for (int i = 0; i < 50; ++i) {
+    std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f\n", kShiftX - 2.0 + 0.08 * i,
+                  kShiftY + 2.0 * std::cos(0.5 * i), -3.0 + 0.12 * i);
+    q += buf;
+  }
+  test::write_text(t.file("q.csv"), q);
+  for (const char* rotate : {"0", "0.7"}) {
+    const std::string gen =
+        "scene generate --kind plane --tilt 0.15 --size 8 --density 400 "
+        "--origin " +
+        std::string(kShift) + " --rotate " + rotate;
+    ASSERT_EQ(run_uneven(gen + " --epsg 32632 --out " + t.file("d.tif")).status, 0);
+    ASSERT_EQ(run_uneven(gen + " --out " + t.file("c.pcd")).status, 0);
+    std::vector<Row> values[2];
+    for (int k = 0; k < 2; ++k) {
+      const std::string file = t.file(k == 0 ? "d.tif" : "c.pcd");
+      const auto r = run_uneven("map --terrain " + file + " --cache " + file + rotate + ".map" +
+                                " --set mapping.yaw_cells=8 --set 'mapping.bounds=[512342.6, " +
+                                "512348.6, 4123453.4, 4123459.4]' --query " + t.file("q.csv") +
+                                " --out " + file + ".csv");
+      ASSERT_EQ(r.status, 0) << r.err;
+      if (k == 0) {
+        EXPECT_NE(r.out.find("crs          WGS 84 / UTM zone 32N (EPSG:32632), metre"),
+                  std::string::npos)
+            << r.out;
+      }
+      values[k] = read_rows(file + ".csv");
+    }
+    ASSERT_EQ(values[0].size(), 50u);
+    ASSERT_EQ(values[1].size(), 50u);
+    for (std::size_t i = 0; i < 50; ++i) {
+      EXPECT_NEAR(num(values[0][i], "z"), num(values[1][i], "z"), 0.003) << rotate << " " << i;
+      for (const char* key : {"zb_x", "zb_y", "zb_z"})
+        EXPECT_NEAR(num(values[0][i], key), num(values[1][i], key), 1e-4) << rotate << " " << i;
+      EXPECT_EQ(values[0][i].at("traversable"), values[1][i].at("traversable")) << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace uneven

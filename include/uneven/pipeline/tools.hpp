@@ -41,8 +41,9 @@ struct GeneratedScene {
   double size_m = 10.5, density = 400.0, tilt_rad = 0.0;
   std::array<double, 3> origin{};  ///< shift into the georeferenced frame [m]
   double rotate_rad = 0.0;         ///< rotation about the scene's centre, before the shift
-  std::string path;                ///< .pcd or .ply
+  std::string path;                ///< .pcd, .ply, .las or .tif/.tiff (a GeoTIFF of the surface)
   bool ascii = false;
+  int epsg = 0;  ///< GeoTIFF: its CRS (0 = none)
 };
 /// Generates and writes the scene (doubles when shifted or rotated); returns its point count.
 /// Throws InputError for an unknown kind or a bad size, density or angle.

@@ -32,6 +32,7 @@ struct LoadReport {
   std::size_t points_in_file = 0;
   std::size_t dropped_nonfinite = 0;
   std::string format;  ///< "pcd (binary)", "ply (ascii)", "text (x y z)", ...
+  std::string crs;     ///< rasters: the coordinate reference system and its unit; else empty
   Extent3 extent;      ///< of the finite points kept, cloud frame
 };
 

@@ -1,5 +1,6 @@
 #pragma once
 /// Deterministic synthetic terrains for tests, examples and benchmarks (`uneven scene generate`).
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -55,5 +56,11 @@ class SceneSurface {
 /// takes longer than a second). Throws InputError on a non-positive size or density, or more
 /// than 1e8 points.
 Cloud generate_scene(const SceneOptions& options);
+
+/// The scene's surface as a GeoTIFF elevation model: pixels of 1 / sqrt(density) m over the
+/// square, heights at their centres, rotated by `rotate_rad` about the centre and shifted by
+/// `origin` (the geotransform carries both), in the CRS `epsg` (0: none). Returns the pixel count.
+std::size_t write_scene_geotiff(const SceneOptions& options, const std::array<double, 3>& origin,
+                                double rotate_rad, int epsg, const std::string& path);
 
 }  // namespace uneven::terrain

@@ -1,0 +1,116 @@
+// Raster elevation models through GDAL (issue 34): a pixel is a point at its georeferenced centre,
+// north-up or rotated; nodata is dropped; geographic CRSs are refused with the reprojection.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "../../src/terrain/raster_io.hpp"
+#include "test_support.hpp"
+#include "uneven/core/error.hpp"
+#include "uneven/terrain/cloud.hpp"
+
+namespace uneven::terrain {
+namespace {
+
+using test::TempDir;
+
+double plane(double x, double y) { return 87.0 + 0.1 * (x - 512000.0) - 0.05 * (y - 4123000.0); }
+
+/// A 40 x 30 grid of 0.05 m pixels whose corner (0, 0) is at (512000, 4123002), turned by
+/// `angle` about that corner; heights of the plane at the pixel centres; pixel (3, 4) nodata.
+raster::Grid plane_grid(double angle) {
+  raster::Grid g;
+  g.width = 40;
+  g.height = 30;
+  g.epsg = 32632;
+  const double p = 0.05, c = std::cos(angle), s = std::sin(angle);
+  g.geotransform = {512000.0, c * p, s * p, 4123002.0, s * p, -c * p};
+  for (int j = 0; j < g.height; ++j)
+    for (int i = 0; i < g.width; ++i) {
+      const double x =
+          g.geotransform[0] + (i + 0.5) * g.geotransform[1] + (j + 0.5) * g.geotransform[2];
+      const double y =
+          g.geotransform[3] + (i + 0.5) * g.geotransform[4] + (j + 0.5) * g.geotransform[5];
+      g.heights.push_back(i == 3 && j == 4 ? NAN : static_cast<float>(plane(x, y)));
+    }
+  return g;
+}
+
+TEST(Raster, PixelsArePointsAtTheirGeoreferencedCentres) {
+  TempDir t;
+  for (const double angle : {0.0, 0.7}) {
+    const std::string path = t.file("p" + std::to_string(angle) + ".tif");
+    raster::write_geotiff(plane_grid(angle), path);
+    LoadReport rep;
+    const WorldCloud c = load_cloud(path, &rep);
+    ASSERT_EQ(c.points.size(), 40u * 30u - 1u) << path;  // the nodata pixel dropped
+    EXPECT_EQ(rep.points_in_file, c.points.size());
+    EXPECT_EQ(rep.format, "raster GTiff 40 x 30 pixels of 0.05 m");
+    EXPECT_EQ(rep.crs, "WGS 84 / UTM zone 32N (EPSG:32632), metre");
+    // Row-major from the corner: the first point is pixel (0, 0)'s centre, the last (39, 29)'s.
+    const double p = 0.05, co = std::cos(angle), si = std::sin(angle);
+    EXPECT_NEAR(c.points.front().x, 512000.0 + 0.5 * co * p + 0.5 * si * p, 1e-9);
+    EXPECT_NEAR(c.points.front().y, 4123002.0 + 0.5 * si * p - 0.5 * co * p, 1e-9);
+    EXPECT_NEAR(c.points.back().x, 512000.0 + 39.5 * co * p + 29.5 * si * p, 1e-9);
+    EXPECT_NEAR(c.points.back().y, 4123002.0 + 39.5 * si * p - 29.5 * co * p, 1e-9);
+    // Heights as stored (float32 at 87 m: 8 micrometres).
+    for (const WorldPoint& q : c.points) ASSERT_NEAR(q.z, plane(q.x, q.y), 1e-5) << path;
+  }
+}
+
+TEST(Raster, AllNodataAndGeographicRastersAreRefused) {
+  TempDir t;
+  raster::Grid g = plane_grid(0.0);
+  for (float& h : g.heights) h = NAN;
+  raster::write_geotiff(g, t.file("none.tif"));
+  try {
+    load_cloud(t.file("none.tif"));
+    ADD_FAILURE() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("every one of the raster's 1200 pixels is nodata"),
+              std::string::npos)
+        << e.what();
+  }
+  g = plane_grid(0.0);
+  g.epsg = 4326;
+  g.geotransform = {9.1, 1e-6, 0.0, 45.4, 0.0, -1e-6};
+  raster::write_geotiff(g, t.file("geo.tif"));
+  try {
+    load_cloud(t.file("geo.tif"));
+    ADD_FAILURE() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("degrees, not metres"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gdalwarp -t_srs EPSG:32632"), std::string::npos)
+        << e.what();
+  }
+  test::write_text(t.file("junk.tif"), "not a raster\n");
+  try {
+    load_cloud(t.file("junk.tif"));
+    ADD_FAILURE() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("GDAL cannot read it as a raster"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Raster, AnAsciiGridWithoutCrsIsReadAsMetres) {
+  TempDir t;
+  test::write_text(t.file("g.asc"),
+                   "ncols 3\nnrows 2\nxllcorner 500000\nyllcorner 4000000\ncellsize 2\n"
+                   "NODATA_value -9999\n1 2 3\n4 -9999 6\n");
+  LoadReport rep;
+  const WorldCloud c = load_cloud(t.file("g.asc"), &rep);
+  ASSERT_EQ(c.points.size(), 5u);
+  EXPECT_EQ(rep.crs, "none (coordinates taken as metres)");
+  // Row 0 is the top row: y = 4000000 + 2 x 2 - 1.
+  EXPECT_DOUBLE_EQ(c.points[0].x, 500001.0);
+  EXPECT_DOUBLE_EQ(c.points[0].y, 4000003.0);
+  EXPECT_DOUBLE_EQ(c.points[0].z, 1.0);
+  EXPECT_DOUBLE_EQ(c.points[3].x, 500001.0);
+  EXPECT_DOUBLE_EQ(c.points[3].y, 4000001.0);
+  EXPECT_DOUBLE_EQ(c.points[4].z, 6.0);
+}
+
+}  // namespace
+}  // namespace uneven::terrain
