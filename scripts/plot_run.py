@@ -75,8 +75,11 @@ def plot_trajectories(run, variants, pairs, lim, out, most):
             pts = np.column_stack([t["x"][keep], t["y"][keep]])
             vx = t["vx"][keep]
             segs = np.stack([pts[:-1], pts[1:]], axis=1)
-            lc = LineCollection(segs, cmap="viridis", norm=plt.Normalize(0, lim["vx"]), linewidths=1.8)
-            lc.set_array(0.5 * (vx[:-1] + vx[1:]))
+            # Colour = speed |v_x|; reverse stretches (v_x < 0) dashed.
+            mid = 0.5 * (vx[:-1] + vx[1:])
+            lc = LineCollection(segs, cmap="viridis", norm=plt.Normalize(0, lim["vx"]), linewidths=1.8,
+                                linestyles=[(0, (2, 1.5)) if v < 0 else "solid" for v in mid])
+            lc.set_array(np.abs(mid))
             ax.add_collection(lc)
             ax.plot(t["x"][0], t["y"][0], "o", ms=5, mfc="white", mec="black", mew=0.8)
             ax.plot(t["x"][-1], t["y"][-1], "*", ms=9, mfc="red", mec="black", mew=0.6)
@@ -84,7 +87,8 @@ def plot_trajectories(run, variants, pairs, lim, out, most):
         ax.set_title(f"{name}: {n} trajectories", fontsize=10)
     fig.colorbar(im, ax=axes[0].tolist(), label="terrain height z [m]", shrink=0.8, pad=0.02)
     if lc is not None:
-        fig.colorbar(lc, ax=axes[0].tolist(), label="speed v_x [m/s]", shrink=0.8, pad=0.06)
+        fig.colorbar(lc, ax=axes[0].tolist(), label="speed |v_x| [m/s] (reverse dashed)", shrink=0.8,
+                     pad=0.06)
     axes[0][0].plot([], [], "o", mfc="white", mec="black", label="start")
     axes[0][0].plot([], [], "*", mfc="red", mec="black", label="goal")
     handles, _ = axes[0][0].get_legend_handles_labels()

@@ -14,6 +14,23 @@ using test::TempDir;
 
 const char* const kSmallMap = "--set 'mapping.bounds=[-1, 1, -1, 1]' --set mapping.yaw_cells=8";
 
+TEST(Readme, ItsFirstFigureIsLinkedAndIsAPicture) {
+  // The first look (issue 34): an image link near the top of the README whose file is committed
+  // and is a PNG; the README stays within 350 lines.
+  const std::string readme = test::read_text(test::source_dir() + "/README.md");
+  const std::string link = "](results/figures/first-look/trajectories.png)";
+  const std::size_t at = readme.find(link);
+  ASSERT_NE(at, std::string::npos) << "the README does not link its first figure";
+  EXPECT_LT(std::count(readme.begin(), readme.begin() + static_cast<std::ptrdiff_t>(at), '\n'), 20)
+      << "the figure is not at the top";
+  EXPECT_EQ(readme.rfind("![", at), readme.rfind('[', at) - 1);  // an image, not a plain link
+  const std::string png =
+      test::read_text(test::source_dir() + "/results/figures/first-look/trajectories.png");
+  ASSERT_GT(png.size(), 10000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_LE(std::count(readme.begin(), readme.end(), '\n'), 350);
+}
+
 TEST(Cli, VersionAndHelp) {
   auto r = run_uneven("--version");
   EXPECT_EQ(r.status, 0);
