@@ -101,6 +101,7 @@ target_include_directories(uneven_core PRIVATE ${XXHASH_INCLUDE_DIR})
 add_library(uneven_config
   src/config/config.cpp
   src/config/yaml_loader.cpp
+  src/config/schema.cpp
   src/config/scenario.cpp
   src/config/pairs_csv.cpp)
 target_link_libraries(uneven_config PUBLIC uneven_core PRIVATE uneven_warnings yaml-cpp)
