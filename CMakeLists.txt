@@ -129,6 +129,7 @@ add_library(uneven_mapping
   src/mapping/components.cpp
   src/mapping/tiles.cpp
   src/mapping/tile_files.cpp
+  src/mapping/obtain.cpp
   src/mapping/surface.cpp
   src/mapping/voxel_surface.cpp)
 target_link_libraries(uneven_mapping PUBLIC uneven_core uneven_config uneven_terrain
