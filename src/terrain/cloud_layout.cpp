@@ -276,9 +276,37 @@ PlyHeader check_ply_header(const std::string& path) {
       if (name == t.name) return t.size;
     return 1;
   };
+  auto printable = [](std::string text) {
+    for (char& c : text)
+      if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+    return text;
+  };
+  auto known_type = [](const std::string& name) {
+    for (const auto& t : kPlyTypes)
+      if (name == t.name) return true;
+    return false;
+  };
   for (const auto& line : lines) {
     const auto w = words(line);
     if (w.empty()) continue;
+    // Only the lines PLY defines, each well formed: anything else reaches PCL's parser, which
+    // asserts on some (found by fuzzing: a mangled element line left a face's list property in
+    // the vertex element, and PCL aborted).
+    const std::string& key = w[0];
+    if (key == "comment" || key == "obj_info") continue;
+    if (key != "ply" && key != "format" && key != "element" && key != "property" &&
+        key != "end_header")
+      throw bad("unknown header line '" + printable(line.substr(0, 40)) + "'");
+    if (key == "property") {
+      const bool list = w.size() >= 2 && w[1] == "list";
+      if (!seen_element) throw bad("a property line before any element line");
+      if (list ? (w.size() != 5 || !known_type(w[2]) || !known_type(w[3]))
+               : w.size() != 3 || !known_type(w[1]))
+        throw bad("bad property line '" + printable(line.substr(0, 40)) + "'");
+      if (list && in_vertex)
+        throw bad("the vertex element has a list property ('" + printable(line.substr(0, 40)) +
+                  "'), which PCL's reader cannot take");
+    }
     if (w[0] == "format" && w.size() >= 2) h.format = w[1];
     if (w[0] == "element") {
       if (w.size() != 3) throw bad("bad element line '" + line.substr(0, 40) + "'");

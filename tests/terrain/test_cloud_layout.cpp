@@ -176,6 +176,19 @@ TEST(CloudLayout, PlyCountMismatchesStayErrors) {
   // Fewer: truncated, as before.
   write_text(t.file("short.ply"), ply_header("binary_little_endian", 3) + ply_records(2, false));
   EXPECT_NE(expect_error(t.file("short.ply")).find("truncated"), std::string::npos);
+  // Header lines PCL's parser would abort on (found by fuzzing): a list in the vertex element,
+  // a line PLY does not define.
+  write_text(t.file("vlist.ply"),
+             "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+             "property float z\nproperty list uchar int idx\nend_header\n0 0 0 1 5\n");
+  EXPECT_NE(expect_error(t.file("vlist.ply")).find("the vertex element has a list property"),
+            std::string::npos);
+  write_text(t.file("mangled.ply"),
+             "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+             "property float z\nelem\xd6"
+             "ent face 1\nend_header\n0 0 0\n");
+  EXPECT_NE(expect_error(t.file("mangled.ply")).find("unknown header line 'elem?ent face 1'"),
+            std::string::npos);
   // An ASCII line that does not hold the declared properties.
   write_text(t.file("bad.ply"), ply_header("ascii", 0) + "1 2 3 0\n4 5\n");
   EXPECT_NE(expect_error(t.file("bad.ply")).find("vertex 2"), std::string::npos);
