@@ -113,7 +113,8 @@ add_library(uneven_terrain
   src/terrain/raster_io.cpp
   src/terrain/preprocess.cpp
   src/terrain/scene_generator.cpp
-  src/terrain/surfaces.cpp)
+  src/terrain/surfaces.cpp
+  src/terrain/lattice.cpp)
 target_link_libraries(uneven_terrain PUBLIC uneven_core uneven_config
                       PRIVATE uneven_warnings pcl_common pcl_io pcl_filters GDAL::GDAL)
 target_include_directories(uneven_terrain SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -46,6 +46,7 @@ ObtainedMap obtain_terrain(const std::string& terrain_path, const config::Mappin
   rep.cloud_seconds = seconds_since(t0);
   rep.terrain_format = load.format;
   rep.terrain_crs = load.crs;
+  rep.terrain_pixel_m = load.pixel_m;
   rep.points_in_file = load.points_in_file;
   rep.dropped_nonfinite = load.dropped_nonfinite;
   rep.points_used = cloud.points.size();

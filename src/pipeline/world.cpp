@@ -7,6 +7,7 @@
 #include "uneven/core/error.hpp"
 #include "uneven/core/text.hpp"
 #include "uneven/mapping/components.hpp"
+#include "uneven/terrain/lattice.hpp"
 
 namespace uneven::pipeline {
 
@@ -132,26 +133,57 @@ std::vector<std::string> World::warnings() const {
   std::vector<std::string> w;
   const TerrainFrame& f = frame();
   const std::string where = terrain_path_ + ": ";
-  if (coverage_.ground_share < 0.5)
-    w.push_back(where +
-                printf_text("only %.0f%% of the map's xy cells have ground under a plane "
-                            "fit (map ",
-                            100 * coverage_.ground_share) +
-                area_text(f.bounds) + ", cloud " + report_.cropped_extent.text() +
-                "); the rest is unknown ground (mapping.unknown_policy). " +
-                (f.bounds_auto ? "The cloud covers its extent sparsely or in patches"
-                               : "Set mapping.bounds to the scanned area, or auto"));
-  // Points fall in an ellipsoid about as a Poisson count: the share of fits with fewer than
-  // min_points is what turns into unknown cells scattered over scanned ground (obstacles under
-  // the occupied policy). Warn above one fit in 200.
   const int min_points = std::max(1, mapping_.min_points);
   const double lambda = coverage_.points_per_fit;
+  // A raster's heights sit on its pixel lattice, one per pixel, unless the voxel grid merges
+  // them: the count in a fit is then the lattice's, with a hard minimum, not a Poisson draw.
+  // Past 64 pixels per fit every fit holds plenty (and counting them would cost).
+  const double pixel = report_.terrain_pixel_m;
+  const auto& e3 = mapping_.ellipsoid;
+  const bool lattice = pixel > 0.0 && mapping_.voxel_leaf_m * std::sqrt(2.0) < pixel &&
+                       kPi * e3[0] * e3[1] < 64.0 * pixel * pixel;
+  const terrain::LatticeCounts on_lattice =
+      lattice ? terrain::lattice_counts(pixel, e3[0], e3[1], min_points) : terrain::LatticeCounts{};
+  const bool coarse_raster = lattice && on_lattice.short_share > 0.005;
+  if (coverage_.ground_share < 0.5)
+    w.push_back(
+        where +
+        printf_text("only %.0f%% of the map's xy cells have ground under a plane "
+                    "fit (map ",
+                    100 * coverage_.ground_share) +
+        area_text(f.bounds) + ", " + (pixel > 0.0 ? "raster " : "cloud ") +
+        report_.cropped_extent.text() + "); the rest is unknown ground (mapping.unknown_policy). " +
+        (!f.bounds_auto  ? "Set mapping.bounds to the scanned area, or auto"
+         : coarse_raster ? "The raster's pixels are too coarse for the plane-fit ellipsoid (below)"
+         : pixel > 0.0   ? "The raster is nodata over much of its extent"
+                         : "The cloud covers its extent sparsely or in patches"));
+  if (coarse_raster) {
+    const double s = terrain::lattice_scale_for(pixel, e3[0], e3[1], min_points);
+    // Rounded up to the millimetre: a larger ellipse holds at least as many heights.
+    const double a = std::ceil(s * e3[0] * 1000.0) / 1000.0;
+    const double b = std::ceil(s * e3[1] * 1000.0) / 1000.0;
+    w.push_back(
+        where +
+        printf_text(
+            "the raster has one height per %g m pixel: a plane-fit ellipsoid of "
+            "mapping.ellipsoid %g x %g m holds %d to %d of them, %.2f on average (on level "
+            "ground), so %.0f%% of the fits hold fewer than mapping.min_points = %d and make "
+            "unknown cells (%.0f%% of the map's xy cells have ground). Set mapping.ellipsoid "
+            "to at least [%g, %g, %g] (semi-axes of %.2f x %.2f pixels) for %d heights in every "
+            "fit, or use a finer elevation model; mapping.voxel_leaf_m cannot add heights",
+            pixel, e3[0], e3[1], on_lattice.fewest, on_lattice.most, on_lattice.mean,
+            100 * on_lattice.short_share, mapping_.min_points, 100 * coverage_.ground_share, a, b,
+            e3[2], a / pixel, b / pixel, min_points));
+  }
+  // Points of a scan fall in an ellipsoid about as a Poisson count: the share of fits with fewer
+  // than min_points is what turns into unknown cells scattered over scanned ground (obstacles
+  // under the occupied policy). Warn above one fit in 200.
   double term = std::exp(-lambda), short_share = 0.0;
   for (int j = 0; j < min_points; ++j) {
     short_share += term;
     term *= lambda / (j + 1);
   }
-  if (short_share > 0.005)
+  if (!lattice && short_share > 0.005)
     w.push_back(
         where +
         printf_text(

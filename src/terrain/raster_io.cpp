@@ -136,6 +136,7 @@ WorldCloud read(const std::string& path, LoadReport& rep) {
                " " + std::to_string(w) + " x " + std::to_string(h) + " pixels of " + fmt(pixel) +
                " m";
   rep.crs = crs;
+  rep.pixel_m = pixel;
   return cloud;
 }
 

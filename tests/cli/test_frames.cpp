@@ -467,5 +467,60 @@ TEST(Raster, NorthUpAndRotatedGeoTiffsGiveTheMapsOfTheirClouds) {
   }
 }
 
+TEST(Raster, ACoarseElevationModelWarnsWithTheEllipsoidThatHoldsEnoughHeights) {
+  // A 0.5 m DEM (density 4 per m^2) under the authors' 0.2 x 0.1 m ellipse: at most one height
+  // per fit. The warning speaks of pixels, not of a sparse scan, and names an ellipsoid; with it
+  // the same raster maps without the warning and with ground in every cell.
+  TempDir t;
+  const std::string tif = t.file("coarse.tif");
+  ASSERT_EQ(run_uneven("scene generate --kind hills --seed 3 --size 12 --density 4 --epsg 32632 "
+                       "--out " +
+                       tif)
+                .status,
+            0);
+  const auto coarse = run_uneven("map --terrain " + tif + " --cache " + t.file("a.map") +
+                                 " --set mapping.yaw_cells=8");
+  ASSERT_EQ(coarse.status, 0) << coarse.err;
+  EXPECT_NE(coarse.err.find("the raster has one height per 0.5 m pixel"), std::string::npos)
+      << coarse.err;
+  EXPECT_NE(coarse.err.find("The raster's pixels are too coarse"), std::string::npos) << coarse.err;
+  EXPECT_EQ(coarse.err.find("The cloud covers"), std::string::npos) << coarse.err;
+  EXPECT_EQ(coarse.err.find("lower mapping.voxel_leaf_m"), std::string::npos) << coarse.err;
+  const auto at = coarse.err.find("Set mapping.ellipsoid to at least [");
+  ASSERT_NE(at, std::string::npos) << coarse.err;
+  double a = 0, b = 0, c = 0;
+  ASSERT_EQ(std::sscanf(coarse.err.c_str() + at,
+                        "Set mapping.ellipsoid to at least [%lf, %lf, %lf]", &a, &b, &c),
+            3);
+  EXPECT_NEAR(a, 2.0 * b, 0.002);  // the user's shape, scaled
+  EXPECT_EQ(c, 0.1);
+  const auto map_with = [&](double k, const std::string& cache) {
+    char set[96];
+    std::snprintf(set, sizeof set, " --set 'mapping.ellipsoid=[%g, %g, %g]'", k * a, k * b, c);
+    return run_uneven("map --terrain " + tif + " --cache " + t.file(cache) +
+                      " --set mapping.yaw_cells=8" + set);
+  };
+  const auto fitted = map_with(1.0, "b.map");
+  ASSERT_EQ(fitted.status, 0) << fitted.err;
+  EXPECT_EQ(fitted.err.find("height per"), std::string::npos) << fitted.err;
+  EXPECT_EQ(fitted.err.find("have ground under a plane fit"), std::string::npos) << fitted.err;
+  // Not more than needed: 10 % smaller still leaves fits short.
+  const auto smaller = map_with(0.9, "d.map");
+  ASSERT_EQ(smaller.status, 0) << smaller.err;
+  EXPECT_NE(smaller.err.find("the raster has one height per 0.5 m pixel"), std::string::npos)
+      << smaller.err;
+  // The same hills at 5 cm: 25 heights per fit, nothing to say.
+  const std::string fine = t.file("fine.tif");
+  ASSERT_EQ(run_uneven("scene generate --kind hills --seed 3 --size 4 --density 400 --epsg 32632 "
+                       "--out " +
+                       fine)
+                .status,
+            0);
+  const auto dense = run_uneven("map --terrain " + fine + " --cache " + t.file("c.map") +
+                                " --set mapping.yaw_cells=8");
+  ASSERT_EQ(dense.status, 0) << dense.err;
+  EXPECT_EQ(dense.err.find("[warning]"), std::string::npos) << dense.err;
+}
+
 }  // namespace
 }  // namespace uneven

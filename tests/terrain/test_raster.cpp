@@ -9,6 +9,7 @@
 #include "test_support.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/terrain/cloud.hpp"
+#include "uneven/terrain/lattice.hpp"
 
 namespace uneven::terrain {
 namespace {
@@ -110,6 +111,35 @@ TEST(Raster, AnAsciiGridWithoutCrsIsReadAsMetres) {
   EXPECT_DOUBLE_EQ(c.points[3].x, 500001.0);
   EXPECT_DOUBLE_EQ(c.points[3].y, 4000001.0);
   EXPECT_DOUBLE_EQ(c.points[4].z, 6.0);
+}
+
+TEST(Lattice, CountsOfCirclesOnAUnitLatticeAreTheGeometrysOwn) {
+  // Every point of the plane lies within sqrt(1/2) = 0.707 pixels of a lattice point: a circle
+  // a little wider always holds one, a little narrower misses all four corners of a cell when it
+  // sits at the cell's centre. Over all positions the mean count is the area in pixels.
+  const LatticeCounts wide = lattice_counts(1.0, 0.72, 0.72, 1);
+  EXPECT_EQ(wide.fewest, 1);
+  EXPECT_EQ(wide.short_share, 0.0);
+  EXPECT_NEAR(wide.mean, M_PI * 0.72 * 0.72, 0.03);
+  const LatticeCounts narrow = lattice_counts(1.0, 0.69, 0.69, 1);
+  EXPECT_EQ(narrow.fewest, 0);
+  EXPECT_GT(narrow.short_share, 0.0);
+  // A circle of radius one pixel centred on a lattice point: its four neighbours lie on the
+  // boundary, not inside (the plane fit's test is strict).
+  EXPECT_EQ(lattice_counts(1.0, 1.0, 1.0, 2).fewest, 1);
+  // Scale-free: 0.5 m pixels and a 0.36 m circle are the 0.72-pixel circle.
+  EXPECT_EQ(lattice_counts(0.5, 0.36, 0.36, 1).fewest, 1);
+}
+
+TEST(Lattice, TheScaleForThreePointsIsTheSmallestThatHoldsThem) {
+  // The authors' 0.2 x 0.1 m ellipse on a 0.5 m DEM holds at most one height; the factor found
+  // holds three everywhere, and one 2 % smaller does not.
+  EXPECT_LE(lattice_counts(0.5, 0.2, 0.1, 3).fewest, 1);
+  const double s = lattice_scale_for(0.5, 0.2, 0.1, 3);
+  EXPECT_GT(s, 3.0);
+  EXPECT_GE(lattice_counts(0.5, s * 0.2, s * 0.1, 3).fewest, 3);
+  EXPECT_LT(lattice_counts(0.5, 0.98 * s * 0.2, 0.98 * s * 0.1, 3).fewest, 3);
+  EXPECT_EQ(lattice_scale_for(0.05, 0.2, 0.1, 3), 1.0);  // 5 cm pixels: 25 per fit
 }
 
 }  // namespace

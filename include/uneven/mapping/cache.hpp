@@ -90,7 +90,8 @@ struct ObtainReport {
   std::string cache_path;
   std::string identity;  ///< hex identity hash
   std::string terrain_format;
-  std::string terrain_crs;  ///< rasters: the CRS and its unit, as terrain::LoadReport::crs
+  std::string terrain_crs;       ///< rasters: the CRS and its unit, as terrain::LoadReport::crs
+  double terrain_pixel_m = 0.0;  ///< rasters: the pixel edge [m]; clouds 0
   std::size_t points_in_file = 0, points_used = 0, dropped_nonfinite = 0;
   std::size_t points_cropped = 0;  ///< inside the crop box, before the voxel grid
   TerrainFrame frame;              ///< origin, map area and crop box in force

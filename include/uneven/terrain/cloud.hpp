@@ -31,9 +31,10 @@ struct WorldCloud {
 struct LoadReport {
   std::size_t points_in_file = 0;
   std::size_t dropped_nonfinite = 0;
-  std::string format;  ///< "pcd (binary)", "ply (ascii)", "text (x y z)", ...
-  std::string crs;     ///< rasters: the coordinate reference system and its unit; else empty
-  Extent3 extent;      ///< of the finite points kept, cloud frame
+  std::string format;    ///< "pcd (binary)", "ply (ascii)", "text (x y z)", ...
+  std::string crs;       ///< rasters: the coordinate reference system and its unit; else empty
+  double pixel_m = 0.0;  ///< rasters: the pixel edge (square root of its area) [m]; else 0
+  Extent3 extent;        ///< of the finite points kept, cloud frame
 };
 
 /// What to keep of a file's points.
