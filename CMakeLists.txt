@@ -170,6 +170,8 @@ add_library(uneven_tracking
   src/tracking/plant.cpp
   src/tracking/bullet_plant.cpp
   src/tracking/mpc.cpp
+  src/tracking/mpc_qp.cpp
+  src/tracking/dense_qp.cpp
   src/tracking/track.cpp)
 target_link_libraries(uneven_tracking PUBLIC uneven_mapping uneven_core uneven_config
                       PRIVATE uneven_warnings NLopt::nlopt PkgConfig::BULLET)

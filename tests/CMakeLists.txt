@@ -30,7 +30,7 @@ target_link_libraries(test_frontend PRIVATE ${OMPL_LIBRARY})
 uneven_test(test_backend backend/test_minco.cpp backend/test_problem.cpp backend/test_optimizer.cpp)
 target_include_directories(test_backend PRIVATE ${CMAKE_SOURCE_DIR}/src/backend)
 uneven_test(test_tracking tracking/test_tracking.cpp tracking/test_plant.cpp
-            tracking/test_limits.cpp)
+            tracking/test_limits.cpp tracking/test_mpc_qp.cpp)
 uneven_test(test_metrics metrics/test_summary.cpp)
 target_link_libraries(test_metrics PRIVATE uneven_metrics)
 target_include_directories(test_tracking PRIVATE ${CMAKE_SOURCE_DIR}/src)

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "uneven/core/types.hpp"
+#include "uneven/tracking/dense_qp.hpp"
+#include "uneven/tracking/mpc_qp.hpp"
 
 namespace uneven::tracking {
 
@@ -15,11 +17,10 @@ namespace uneven::tracking {
 /// |D dU + d| <= delta_max, where dU stacks the N input deviations (v, steer).
 struct MpcController::Qp {
   int n = 0, horizon = 0;
-  Eigen::MatrixXd gamma;                        // 3N x 2N: state errors from input deviations
-  Eigen::VectorXd free;                         // 3N: state errors with zero deviation
+  std::vector<PredictionStep> steps;            // the error dynamics along the reference
   Eigen::MatrixXd h;                            // 2N x 2N
   Eigen::VectorXd g, du, lo, hi, d, delta_max;  // d: input changes of the feed-forward
-  Eigen::VectorXd q_diag, rd_diag, r_diag;
+  MpcWeights weights;
   Eigen::LLT<Eigen::MatrixXd> llt, kkt_llt;
   // ADMM (the OSQP iteration) on l <= A z <= u with A = [I; D]: box rows, then change rows.
   Eigen::MatrixXd kkt;
@@ -39,6 +40,7 @@ struct MpcController::Qp {
   }
   /// Returns iterations used; `du` holds the solution, clipped to the box rows.
   int admm(int max_iterations) {
+    // rho 1 measured best of 0.1 .. 30 (125 iterations per QP on desert; 0.3: 198, 3: 178).
     constexpr double kRho = 1.0, kSigma = 1e-6, kAlpha = 1.6, kEps = 1e-5;
     for (int i = 0; i < n; ++i) {
       lo_all[i] = lo[i];
@@ -86,6 +88,24 @@ struct MpcController::Qp {
     du = xt.cwiseMax(lo).cwiseMin(hi);
     warm = true;
     return it;
+  }
+  // The same QP for the dual active-set method: box rows, then change rows.
+  std::vector<SparseRow> rows;
+  DenseQp dual_active_set;
+  void fill_rows() {
+    rows.resize(static_cast<std::size_t>(2 * n));
+    for (int i = 0; i < n; ++i) {
+      SparseRow& box = rows[static_cast<std::size_t>(i)];
+      box.i0 = i;
+      box.lower = lo[i];
+      box.upper = hi[i];
+      SparseRow& change = rows[static_cast<std::size_t>(n + i)];
+      change.i0 = i;
+      change.i1 = i >= 2 ? i - 2 : -1;
+      change.c1 = -1.0;
+      change.lower = -delta_max[i] - d[i];
+      change.upper = delta_max[i] - d[i];
+    }
   }
   std::vector<double> x, lb, ub, tol;
   std::unique_ptr<nlopt::opt> slsqp;
@@ -135,8 +155,7 @@ MpcController::MpcController(const config::TrackingOptions& config)
   const int N = cfg_.mpc_horizon;
   q.horizon = N;
   q.n = 2 * N;
-  q.gamma.setZero(3 * N, 2 * N);
-  q.free.setZero(3 * N);
+  q.steps.resize(static_cast<std::size_t>(N));
   q.h.setZero(2 * N, 2 * N);
   q.g.setZero(2 * N);
   q.du.setZero(2 * N);
@@ -144,18 +163,13 @@ MpcController::MpcController(const config::TrackingOptions& config)
   q.hi.setZero(2 * N);
   q.d.setZero(2 * N);
   q.delta_max.setZero(2 * N);
-  q.q_diag.setZero(3 * N);
-  q.r_diag.setZero(2 * N);
-  q.rd_diag.setZero(2 * N);
   for (int k = 0; k < N; ++k) {
-    for (int j = 0; j < 3; ++j) q.q_diag[3 * k + j] = cfg_.mpc_q[static_cast<std::size_t>(j)];
-    for (int j = 0; j < 2; ++j) {
-      q.r_diag[2 * k + j] = cfg_.mpc_r[static_cast<std::size_t>(j)];
-      q.rd_diag[2 * k + j] = cfg_.mpc_rd[static_cast<std::size_t>(j)];
-    }
     q.delta_max[2 * k] = cfg_.mpc_dv_max_mps;
     q.delta_max[2 * k + 1] = cfg_.mpc_dsteer_max_rad;
   }
+  q.weights.q << cfg_.mpc_q[0], cfg_.mpc_q[1], cfg_.mpc_q[2];
+  q.weights.r << cfg_.mpc_r[0], cfg_.mpc_r[1];
+  q.weights.rd << cfg_.mpc_rd[0], cfg_.mpc_rd[1];
   q.lo_all.setZero(4 * N);
   q.hi_all.setZero(4 * N);
   q.y.setZero(4 * N);
@@ -192,25 +206,21 @@ MpcCommand MpcController::solve(double x, double y, double yaw, double t, const 
 
   // Error dynamics linearised along the reference: e_{k+1} = A_k e_k + B_k du_k + c_k, where
   // c_k is the reference's own one-step discretisation residual.
-  Eigen::Vector3d e(x - q.refs[0].x, y - q.refs[0].y, wrap_angle(yaw - q.refs[0].yaw));
-  q.gamma.setZero();
+  const Eigen::Vector3d e0(x - q.refs[0].x, y - q.refs[0].y, wrap_angle(yaw - q.refs[0].yaw));
+  Eigen::Vector3d e = e0;
   for (int k = 0; k < N; ++k) {
     const ReferenceState& r = q.refs[static_cast<std::size_t>(k)];
     const ReferenceState& r1 = q.refs[static_cast<std::size_t>(k) + 1];
     const double c = std::cos(r.yaw), s = std::sin(r.yaw), tn = std::tan(r.steer);
-    Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
-    A(0, 2) = -r.v * s * dt;
-    A(1, 2) = r.v * c * dt;
-    Eigen::Matrix<double, 3, 2> B;
-    B << c * dt, 0.0, s * dt, 0.0, tn / L * dt,
+    PredictionStep& step = q.steps[static_cast<std::size_t>(k)];
+    step.a02 = -r.v * s * dt;
+    step.a12 = r.v * c * dt;
+    step.b << c * dt, 0.0, s * dt, 0.0, tn / L * dt,
         r.v / (L * std::cos(r.steer) * std::cos(r.steer)) * dt;
-    const Eigen::Vector3d residual(r.x + r.v * c * dt - r1.x, r.y + r.v * s * dt - r1.y,
-                                   r.yaw + r.v * tn / L * dt - r1.yaw);
-    // Row block k + 1 from row block k.
-    if (k > 0) q.gamma.block(3 * k, 0, 3, 2 * k) = A * q.gamma.block(3 * (k - 1), 0, 3, 2 * k);
-    q.gamma.block(3 * k, 2 * k, 3, 2) = B;
-    e = A * e + residual;
-    q.free.segment<3>(3 * k) = e;
+    step.c << r.x + r.v * c * dt - r1.x, r.y + r.v * s * dt - r1.y,
+        r.yaw + r.v * tn / L * dt - r1.yaw;
+    e = step.a() * e + step.c;
+    step.free = e;
   }
   // Input changes of the feed-forward itself and the bounds on the deviations.
   for (int k = 0; k < N; ++k) {
@@ -224,29 +234,33 @@ MpcCommand MpcController::solve(double x, double y, double yaw, double t, const 
     q.lo[2 * k + 1] = -max_steer_ - r.steer;
     q.hi[2 * k + 1] = max_steer_ - r.steer;
   }
-  // H = G' Q G + R + D' Rd D, g = G' Q free + D' Rd d (D: first differences per channel).
-  q.h.noalias() = q.gamma.transpose() * q.q_diag.asDiagonal() * q.gamma;
-  q.g.noalias() = q.gamma.transpose() * q.q_diag.cwiseProduct(q.free);
-  for (int i = 0; i < q.n; ++i) {
-    q.h(i, i) += q.r_diag[i] + q.rd_diag[i];
-    q.g[i] += q.rd_diag[i] * q.d[i];
-    if (i + 2 < q.n) {
-      q.h(i, i) += q.rd_diag[i + 2];
-      q.h(i, i + 2) -= q.rd_diag[i + 2];
-      q.h(i + 2, i) -= q.rd_diag[i + 2];
-      q.g[i] -= q.rd_diag[i + 2] * q.d[i + 2];
-    }
+  // Most periods: the unconstrained minimiser satisfies every bound. Otherwise the condensed
+  // QP for the constrained solver.
+  riccati_minimiser(q.steps, e0, q.weights, q.d, q.du);
+  const bool constrained = !q.feasible(q.du);
+  if (constrained) {
+    condense_qp(q.steps, q.weights, q.d, q.h, q.g);
+    q.llt.compute(q.h);
+    q.du = q.llt.solve(-q.g);
   }
-  q.llt.compute(q.h);
-  q.du = q.llt.solve(-q.g);
   ++stats_.solves;
-  if (!q.feasible(q.du) && cfg_.mpc_solver == config::MpcSolver::kAdmm) {
+  if (constrained && cfg_.mpc_solver == config::MpcSolver::kActiveSet) {
+    ++stats_.constrained;
+    q.fill_rows();
+    const DenseQpResult res =
+        q.dual_active_set.solve(q.llt, q.g, q.rows, q.du, cfg_.mpc_max_iterations);
+    stats_.iterations += res.iterations;
+    if (!res.solved) {
+      ++stats_.failures;  // the last iterate, clipped; the robot's limits clamp the rest
+      q.du = q.du.cwiseMax(q.lo).cwiseMin(q.hi);
+    }
+  } else if (constrained && cfg_.mpc_solver == config::MpcSolver::kAdmm) {
     ++stats_.constrained;
     if (q.warm) q.du = q.xt;
     const int used = q.admm(cfg_.mpc_max_iterations);
     stats_.iterations += used;
     if (used >= cfg_.mpc_max_iterations) ++stats_.failures;
-  } else if (!q.feasible(q.du)) {
+  } else if (constrained) {
     ++stats_.constrained;
     for (int i = 0; i < q.n; ++i) {
       q.lb[static_cast<std::size_t>(i)] = q.lo[i];

@@ -48,15 +48,17 @@ double Reference::distance_to_path(double x, double y, double t, double window_s
   const auto hi = std::upper_bound(t_.begin(), t_.end(), t + window_s) - t_.begin();
   std::size_t a = static_cast<std::size_t>(std::max<std::ptrdiff_t>(0, lo - 1));
   const std::size_t b = std::min(t_.size() - 1, static_cast<std::size_t>(hi));
-  double best = std::hypot(x - x_[a], y - y_[a]);
+  // Squared distances, one root at the end: this runs over a window of segments every tick.
+  const auto squared = [](double dx, double dy) { return dx * dx + dy * dy; };
+  double best = squared(x - x_[a], y - y_[a]);
   for (; a < b; ++a) {
     const double ex = x_[a + 1] - x_[a], ey = y_[a + 1] - y_[a];
     const double len2 = ex * ex + ey * ey;
     const double s =
         len2 > 0.0 ? std::clamp(((x - x_[a]) * ex + (y - y_[a]) * ey) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, std::hypot(x - x_[a] - s * ex, y - y_[a] - s * ey));
+    best = std::min(best, squared(x - x_[a] - s * ex, y - y_[a] - s * ey));
   }
-  return best;
+  return std::sqrt(best);
 }
 
 std::vector<TimedPose> parse_trajectory_csv(const std::string& text, const std::string& source) {

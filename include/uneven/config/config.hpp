@@ -165,7 +165,7 @@ struct BackendConfig {
   double time_limit_s = 2.0;  ///< safety net per query, CPU time, per 20 m of path (at least) [s]
 };
 
-enum class MpcSolver { kAdmm, kSlsqp };
+enum class MpcSolver { kActiveSet, kAdmm, kSlsqp };
 enum class PlantKind { kKinematic, kBullet };
 enum class TrackingProtocol { kOurs, kAuthors };
 
@@ -178,13 +178,13 @@ struct TrackingConfig {
   int mpc_horizon = 30;                            ///< MPC prediction steps [-]
   std::array<double, 3> mpc_q{100.0, 100.0, 2.0};  ///< state error weights (x, y, yaw)
   std::array<double, 2> mpc_r{0.01, 0.01};  ///< input weights (speed, steering), from feed-forward
-  std::array<double, 2> mpc_rd{0.01, 100.0};  ///< input change weights (speed, steering)
-  double mpc_v_max_mps = 0.8;                 ///< |v| bound of the controller's commands [m/s]
-  double mpc_dv_max_mps = 0.2;                ///< |change of v| per MPC step [m/s]
-  double mpc_dsteer_max_rad = 0.03;           ///< |change of steering| per MPC step [rad]
-  MpcSolver mpc_solver =
-      MpcSolver::kAdmm;           ///< constrained QPs: admm (OSQP iteration) | slsqp (NLopt)
-  int mpc_max_iterations = 400;   ///< admm: iterations per control period [-]
+  std::array<double, 2> mpc_rd{0.01, 100.0};     ///< input change weights (speed, steering)
+  double mpc_v_max_mps = 0.8;                    ///< |v| bound of the controller's commands [m/s]
+  double mpc_dv_max_mps = 0.2;                   ///< |change of v| per MPC step [m/s]
+  double mpc_dsteer_max_rad = 0.03;              ///< |change of steering| per MPC step [rad]
+  MpcSolver mpc_solver = MpcSolver::kActiveSet;  ///< constrained QPs: active_set (exact, dual
+                                                 ///< active set) | admm (OSQP iteration) | slsqp
+  int mpc_max_iterations = 400;   ///< active_set, admm: iterations per control period [-]
   int mpc_max_evaluations = 100;  ///< slsqp: evaluations per control period [-]
   double speed_gain_per_s =
       10.0;                       ///< robot's speed loop: acceleration per m/s of speed error [1/s]

@@ -3,12 +3,15 @@
 /// authors' controller): state (x, y, yaw), inputs (v, steer), prediction along the reference,
 /// condensed into a quadratic programme in the input deviations from the feed-forward.
 ///
-/// The QP is solved in closed form (Cholesky, Eigen) when its minimiser satisfies every bound.
-/// Otherwise (tracking.mpc_solver): `admm`, the OSQP iteration (alternating direction method of
-/// multipliers, as the authors' OSQP; OSQP itself is not packaged in Debian 12) on the bounds of
-/// |v|, |steer| and of their change per step, warm-started from the previous period; or `slsqp`,
-/// NLopt's SLSQP with the box bounds and the change bounds as linear inequalities (measured about
-/// 20x slower per constrained QP, README "Tracking").
+/// The QP's unconstrained minimiser comes from a Riccati recursion (mpc_qp.hpp), and is the
+/// answer when it satisfies every bound (about 92 % of the periods on desert). Otherwise
+/// (tracking.mpc_solver) on the condensed QP with the bounds of |v|, |steer| and of their change
+/// per step: `active_set` (default), the exact dual active-set method (dense_qp.hpp; 13
+/// iterations per constrained QP on desert); `admm`, the OSQP iteration (alternating direction
+/// method of multipliers, as the authors' OSQP; OSQP itself is not packaged in Debian 12),
+/// warm-started from the previous period, to 1e-5 (125 iterations); or `slsqp`, NLopt's SLSQP
+/// with the change bounds as linear inequalities (about 20x slower than admm, README
+/// "Tracking").
 #include <Eigen/Core>
 #include <memory>
 
