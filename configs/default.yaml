@@ -93,6 +93,7 @@ backend:                       # trajectory optimisation (DESIGN.md section 4)
   inner_ftol_rel: 1.0e-6       # PHR: L-BFGS stops when the objective changes by less than this, relatively [-]
   auglag_max_evaluations: 2000 # AUGLAG: total evaluations (PHR's budget: 20 x 100) [-]
   dense_refinements: 2         # re-solve with twice the samples when a limit is exceeded between them [-]
+  stall_refinements: 1         # re-solve a segment that ends not converged with twice the x-y and yaw pieces, from its result [-]
   time_limit_s: 2.0            # safety net per query in CPU time, per 20 m of path beyond 20 m; exceeding it is a timeout [s]
 
 tracking:                      # simulated robot and MPC controller (DESIGN.md 5, CONTRACT.md 10)

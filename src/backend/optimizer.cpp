@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <nlopt.hpp>
+#include <optional>
 
 #include "problem.hpp"
 #include "uneven/core/clock.hpp"
@@ -197,6 +198,7 @@ namespace {
 /// What a driver leaves for the final checks.
 struct DriverOutcome {
   bool converged = false, timed_out = false;
+  bool stalled = false;  ///< PHR stopped early: the residual stopped falling at the penalty cap
   double residual = 0.0;
   std::string error;
 };
@@ -243,6 +245,8 @@ DriverOutcome solve_phr(TrajectoryProblem& problem, const config::BackendConfig&
     opt.set_ftol_rel(be.inner_ftol_rel);
     return opt;
   };
+  int at_cap = 0;                   // outer iterations ended with the penalty at its cap
+  std::vector<double> best_at_cap;  // the best residual up to each of them
   for (int outer = 0; outer < be.max_outer_iterations; ++outer) {
     nlopt::opt opt = inner_solver();
     ctx.opt = &opt;
@@ -284,6 +288,20 @@ DriverOutcome solve_phr(TrajectoryProblem& problem, const config::BackendConfig&
     if (out.residual < be.constraint_tolerance) {
       out.converged = true;
       break;
+    }
+    // A stall: the penalty at its cap and the residual not 2 % below its best of kStallOuter
+    // outer iterations ago. More outer iterations do not help there (the rest of the cap was
+    // spent on flat residuals); the caller re-solves with more pieces.
+    constexpr int kStallOuter = 4;
+    if (pen.rho >= be.phr_rho_max) {
+      ++at_cap;
+      best_at_cap.push_back(
+          std::min(out.residual, best_at_cap.empty() ? out.residual : best_at_cap.back()));
+      if (at_cap > kStallOuter &&
+          best_at_cap.back() > 0.98 * best_at_cap[best_at_cap.size() - 1 - kStallOuter]) {
+        out.stalled = true;
+        break;
+      }
     }
     if (out.timed_out || ctx.budget->exhausted()) {
       out.timed_out = true;
@@ -423,8 +441,9 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
                   result.assessment.violated().c_str(), res);
   } else if (!out.converged) {
     result.status = PlanStatus::kNotConverged;
-    std::snprintf(buf, sizeof buf, "residual %.3g above tolerance %.3g after %d outer iterations",
-                  res, be.constraint_tolerance, result.outer_iterations);
+    std::snprintf(buf, sizeof buf, "residual %.3g above tolerance %.3g after %d outer iterations%s",
+                  res, be.constraint_tolerance, result.outer_iterations,
+                  out.stalled ? " (stalled at the penalty cap)" : "");
   } else {
     result.status = PlanStatus::kOk;
     std::snprintf(buf, sizeof buf, "converged (residual %.3g, worst dense violation %.3g)", res,
@@ -433,55 +452,6 @@ BackendResult solve(const InitialGuess& guess, const mapping::TerrainMap& map,
   result.message = buf;
   return result;
 }
-
-/// optimize() within `time_limit_s` of CPU time.
-BackendResult optimize_within(const InitialGuess& guess, const mapping::TerrainMap& map,
-                              const config::BackEndOptions& config, double time_limit_s) {
-  const auto t0 = std::chrono::steady_clock::now();
-  if (guess.xy_pieces() < 1 || guess.yaw_pieces() < 1 || !(guess.total_time_s > 0.0)) {
-    BackendResult r;
-    r.message = "initial guess has no pieces or no duration";
-    return r;
-  }
-  // A limit can be exceeded between the constraint samples (the terrain varies at the grid's
-  // scale). Then the solve continues from its result with twice the samples: the decision
-  // vector does not depend on the sample count.
-  int samples_per_piece = config.backend.samples_per_piece;
-  std::vector<double> x;
-  BackendResult r;
-  int evaluations = 0, outer = 0, retries = 0;
-  double cost_initial = 0.0;
-  std::vector<BackendResult::OuterIteration> trace;
-  const CpuBudget budget(time_limit_s);
-  for (int round = 0; round <= config.backend.dense_refinements; ++round) {
-    const double left = budget.left_s();
-    if (round > 0 && left <= 0.0) break;
-    r = solve(guess, map, config, x, samples_per_piece, std::max(1e-3, left), time_limit_s);
-    if (round == 0) cost_initial = r.cost_initial;
-    evaluations += r.evaluations;
-    outer += r.outer_iterations;
-    retries += r.line_search_retries;
-    trace.insert(trace.end(), r.trace.begin(), r.trace.end());
-    if (r.status != PlanStatus::kInfeasible) break;
-    samples_per_piece = std::min(128, 2 * samples_per_piece);
-  }
-  r.evaluations = evaluations;
-  r.cost_initial = cost_initial;
-  r.outer_iterations = outer;
-  r.line_search_retries = retries;
-  r.trace = std::move(trace);
-  r.time_ms = elapsed_ms(t0);
-  return r;
-}
-
-}  // namespace
-
-BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
-                       const config::BackEndOptions& config) {
-  return optimize_within(guess, map, config, config.backend.time_limit_s);
-}
-
-namespace {
 
 /// Worse outcomes first: the joined trajectory carries its worst segment's status.
 int severity(PlanStatus s) {
@@ -499,7 +469,108 @@ int severity(PlanStatus s) {
   }
 }
 
+/// The guess for a re-solve with twice the pieces: the not-converged result sampled at the new
+/// piece boundaries (uniform in time, as the problem's pieces), or without a trajectory the
+/// guess's own waypoints with midpoints between them.
+InitialGuess refined_guess(const InitialGuess& guess, const BackendResult& r) {
+  InitialGuess g = guess;
+  const int m = 2 * guess.xy_pieces(), omega = 2 * guess.yaw_pieces();
+  g.xy.assign(static_cast<std::size_t>(m) + 1, Eigen::Vector2d::Zero());
+  g.yaw.assign(static_cast<std::size_t>(omega) + 1, 0.0);
+  if (r.has_trajectory && r.total_time_s > 0.0) {
+    const double T = r.trajectory.duration();
+    g.total_time_s = T;
+    for (int i = 0; i <= m; ++i)
+      g.xy[static_cast<std::size_t>(i)] = r.trajectory.xy.eval(T * i / m, 0).head<2>();
+    for (int i = 0; i <= omega; ++i)
+      g.yaw[static_cast<std::size_t>(i)] = r.trajectory.yaw.eval(T * i / omega, 0)[0];
+  } else {
+    for (int i = 0; i <= m; ++i)
+      g.xy[static_cast<std::size_t>(i)] = 0.5 * (guess.xy[static_cast<std::size_t>(i / 2)] +
+                                                 guess.xy[static_cast<std::size_t>((i + 1) / 2)]);
+    for (int i = 0; i <= omega; ++i)
+      g.yaw[static_cast<std::size_t>(i)] = 0.5 * (guess.yaw[static_cast<std::size_t>(i / 2)] +
+                                                  guess.yaw[static_cast<std::size_t>((i + 1) / 2)]);
+  }
+  // The ends stay exactly the segment's.
+  g.xy.front() = guess.xy.front();
+  g.xy.back() = guess.xy.back();
+  g.yaw.front() = guess.yaw.front();
+  g.yaw.back() = guess.yaw.back();
+  return g;
+}
+
+/// optimize() within `time_limit_s` of CPU time.
+BackendResult optimize_within(const InitialGuess& guess, const mapping::TerrainMap& map,
+                              const config::BackEndOptions& config, double time_limit_s) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (guess.xy_pieces() < 1 || guess.yaw_pieces() < 1 || !(guess.total_time_s > 0.0)) {
+    BackendResult r;
+    r.message = "initial guess has no pieces or no duration";
+    return r;
+  }
+  BackendResult r;
+  int evaluations = 0, outer = 0, retries = 0, refinements = 0;
+  double cost_initial = 0.0;
+  std::vector<BackendResult::OuterIteration> trace;
+  const CpuBudget budget(time_limit_s);
+  InitialGuess current = guess;
+  std::optional<BackendResult> kept;  // the not-converged result a re-solve started from
+  for (int stall = 0;; ++stall) {
+    // A limit can be exceeded between the constraint samples (the terrain varies at the grid's
+    // scale). Then the solve continues from its result with twice the samples: the decision
+    // vector does not depend on the sample count.
+    int samples_per_piece = config.backend.samples_per_piece;
+    std::vector<double> x;
+    for (int round = 0; round <= config.backend.dense_refinements; ++round) {
+      const double left = budget.left_s();
+      if ((round > 0 || stall > 0) && left <= 0.0) break;
+      r = solve(current, map, config, x, samples_per_piece, std::max(1e-3, left), time_limit_s);
+      if (round == 0 && stall == 0) cost_initial = r.cost_initial;
+      evaluations += r.evaluations;
+      outer += r.outer_iterations;
+      retries += r.line_search_retries;
+      trace.insert(trace.end(), r.trace.begin(), r.trace.end());
+      if (r.status != PlanStatus::kInfeasible) break;
+      samples_per_piece = std::min(128, 2 * samples_per_piece);
+    }
+    // A residual that stalls just above the tolerance (side slip on a short stretch at a cusp,
+    // with a curvature limit active) is a lack of freedom, not of iterations: twice the pieces,
+    // from the result, measured to rescue most such segments (results/README.md, issue 33).
+    if (r.status != PlanStatus::kNotConverged || stall >= config.backend.stall_refinements ||
+        budget.left_s() <= 0.0)
+      break;
+    if (log::level() <= log::Level::kDebug) {
+      char line[128];
+      std::snprintf(line, sizeof line,
+                    "not converged (residual %.3g) with %d x-y pieces: again with %d", r.residual,
+                    current.xy_pieces(), 2 * current.xy_pieces());
+      log::debug(line);
+    }
+    current = refined_guess(current, r);
+    ++refinements;
+    kept = r;
+  }
+  // A re-solve that ended worse than not converged (a timeout, a dense violation) gives way to
+  // the result it started from.
+  if (kept && severity(r.status) > severity(kept->status)) r = std::move(*kept);
+  r.evaluations = evaluations;
+  r.cost_initial = cost_initial;
+  r.outer_iterations = outer;
+  r.line_search_retries = retries;
+  r.stall_refinements = refinements;
+  r.stall_rescues = refinements > 0 && r.status == PlanStatus::kOk ? 1 : 0;
+  r.trace = std::move(trace);
+  r.time_ms = elapsed_ms(t0);
+  return r;
+}
+
 }  // namespace
+
+BackendResult optimize(const InitialGuess& guess, const mapping::TerrainMap& map,
+                       const config::BackEndOptions& config) {
+  return optimize_within(guess, map, config, config.backend.time_limit_s);
+}
 
 BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping::TerrainMap& map,
                        const config::BackEndOptions& config) {
@@ -535,6 +606,8 @@ BackendResult optimize(const std::vector<InitialGuess>& segments, const mapping:
     joined.evaluations += r.evaluations;
     joined.outer_iterations += r.outer_iterations;
     joined.line_search_retries += r.line_search_retries;
+    joined.stall_refinements += r.stall_refinements;
+    joined.stall_rescues += r.stall_rescues;
     joined.trace.insert(joined.trace.end(), r.trace.begin(), r.trace.end());
     joined.residual = std::max(joined.residual, r.residual);
     joined.cost_jerk += r.cost_jerk;

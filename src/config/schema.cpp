@@ -489,6 +489,8 @@ const std::vector<Param>& schema() {
                count_at_least(1)),
       make_int("backend.dense_refinements", UNEVEN_FIELD(backend.dense_refinements),
                count_within(0, 3)),
+      make_int("backend.stall_refinements", UNEVEN_FIELD(backend.stall_refinements),
+               count_within(0, 3)),
       make_double("backend.time_limit_s", UNEVEN_FIELD(backend.time_limit_s), positive()),
       make_double("tracking.sim_dt_s", UNEVEN_FIELD(tracking.sim_dt_s), positive()),
       make_int("tracking.sim_substeps", UNEVEN_FIELD(tracking.sim_substeps), count_within(1, 100)),

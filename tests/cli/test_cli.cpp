@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "test_support.hpp"
 #include "uneven/metrics/record.hpp"
@@ -152,6 +153,25 @@ TEST(Cli, PlanWritesTrajectoryAndMetrics) {
   // Explicit poses.
   r = run_uneven("plan " + sc + " --start=-1.5,0,0 --goal=1.5,0.2,0 --out " + t.file("out2"));
   EXPECT_EQ(r.status, 0) << r.out << r.err;
+}
+
+TEST(Cli, AStalledStretchAtACuspIsRescuedWithTwiceThePieces) {
+  // Desert pair 85 with front-end seed 2 (issue 33): its 1.03 m forward stretch between two
+  // reverses stalls at a side-slip residual of 1.4e-3 (tolerance 1e-3) with 3 x-y pieces, from
+  // the fifth outer iteration to the twentieth; re-solved from that result with 6 it converges.
+  UNEVEN_REQUIRE_SHARED(desert, "scenes/desert.pcd");
+  TempDir t;
+  const std::string plan =
+      "plan " + test::source_dir() + "/scenes/desert.yaml --pair 85 --set frontend.seed=2 --out ";
+  const auto stalled = run_uneven(plan + t.file("a") + " --set backend.stall_refinements=0");
+  ASSERT_EQ(stalled.status, 1) << stalled.err;  // a plan that is not ok
+  EXPECT_NE(stalled.out.find("status       not_converged: segment 2/3 (forward): residual"),
+            std::string::npos)
+      << stalled.out;
+  const auto rescued = run_uneven(plan + t.file("b"));
+  ASSERT_EQ(rescued.status, 0) << rescued.err;
+  EXPECT_NE(rescued.out.find("status       ok: converged in 3 segments"), std::string::npos)
+      << rescued.out;
 }
 
 TEST(Cli, EveryMethodWritesTheSameFilesAndRows) {

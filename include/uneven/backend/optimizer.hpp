@@ -43,6 +43,9 @@ struct BackendResult {
   /// PHR: inner solves run again after NLopt's line search gave up (FAILURE), with the first
   /// step sized to the problem's curvature.
   int line_search_retries = 0;
+  /// Re-solves with twice the pieces after a not-converged solve (backend.stall_refinements),
+  /// and of them those that ended ok.
+  int stall_refinements = 0, stall_rescues = 0;
   int evaluations = 0;  ///< objective evaluations
   double time_ms = 0.0;
   double residual = 0.0;  ///< final normalised constraint residual at the samples

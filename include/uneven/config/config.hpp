@@ -162,6 +162,7 @@ struct BackendConfig {
       1e-6;  ///< PHR: L-BFGS stops when the relative change of the objective is below
   int auglag_max_evaluations = 2000;  ///< AUGLAG: total evaluations (PHR's: 20 x 100)
   int dense_refinements = 2;          ///< re-solves with twice the samples after a dense violation
+  int stall_refinements = 1;  ///< re-solves of a not-converged segment with twice the pieces
   double time_limit_s = 2.0;  ///< safety net per query, CPU time, per 20 m of path (at least) [s]
 };
 
