@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -41,6 +42,32 @@ std::vector<Row> read_rows(const std::string& path) {
 }
 
 double num(const Row& r, const std::string& key) { return std::stod(r.at(key)); }
+
+/// A query CSV of `n` poses (x, y, yaw) from `pose(i)`.
+template <class Pose>
+void write_queries(const std::string& path, int n, Pose&& pose) {
+  std::string q = "x,y,yaw\n";
+  char buf[96];
+  for (int i = 0; i < n; ++i) {
+    const std::array<double, 3> p = pose(i);
+    std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f\n", p[0], p[1], p[2]);
+    q += buf;
+  }
+  test::write_text(path, q);
+}
+
+/// `uneven map --query` of `terrain` at the poses of `queries`, with its own cache and output
+/// next to the terrain (`tag` tells runs of one file apart), 8 yaws and `sets`; the run's output
+/// in `run`, the rows returned.
+std::vector<Row> query_map(const std::string& terrain, const std::string& tag,
+                           const std::string& queries, const std::string& sets,
+                           test::RunResult& run) {
+  run = run_uneven("map --terrain " + terrain + " --cache " + terrain + tag + ".map" +
+                   " --set mapping.yaw_cells=8 " + sets + " --query " + queries + " --out " +
+                   terrain + tag + ".csv");
+  EXPECT_EQ(run.status, 0) << run.err;
+  return run.status == 0 ? read_rows(terrain + tag + ".csv") : std::vector<Row>{};
+}
 
 constexpr double kShiftX = 512345.6, kShiftY = 4123456.4, kShiftZ = 87.0;
 const char* const kShift = "512345.6,4123456.4,87";
@@ -367,27 +394,20 @@ TEST(Las, TheMapOfALasCopyIsTheMapOfItsCloudWithinTheQuantum) {
   ASSERT_EQ(run_uneven(gen + t.file("a.pcd")).status, 0);
   const auto g = run_uneven(gen + t.file("a.las"));
   ASSERT_EQ(g.status, 0) << g.err;
-  std::string q = "x,y,yaw\n";
-  char buf[96];
-  for (int i = 0; i < 200; ++i) {
-    std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f\n", kShiftX - 2.4 + 0.024 * i,
-                  kShiftY + 2.4 * std::sin(0.37 * i), -3.0 + 0.03 * i);
-    q += buf;
-  }
-  test::write_text(t.file("q.csv"), q);
+  write_queries(t.file("q.csv"), 200, [](int i) {
+    return std::array<double, 3>{kShiftX - 2.4 + 0.024 * i, kShiftY + 2.4 * std::sin(0.37 * i),
+                                 -3.0 + 0.03 * i};
+  });
   std::vector<Row> values[2];
   for (int k = 0; k < 2; ++k) {
-    const std::string cloud = t.file(k == 0 ? "a.pcd" : "a.las");
-    const auto r = run_uneven("map --terrain " + cloud + " --cache " + cloud + ".map" +
-                              " --set mapping.yaw_cells=8 --set 'mapping.bounds=[512342.6, "
-                              "512348.6, 4123453.4, 4123459.4]' --set 'mapping.origin=[512345, "
-                              "4123456, 80]' --query " +
-                              t.file("q.csv") + " --out " + cloud + ".csv");
-    ASSERT_EQ(r.status, 0) << r.err;
+    test::RunResult r;
+    values[k] = query_map(t.file(k == 0 ? "a.pcd" : "a.las"), "", t.file("q.csv"),
+                          "--set 'mapping.bounds=[512342.6, 512348.6, 4123453.4, 4123459.4]' "
+                          "--set 'mapping.origin=[512345, 4123456, 80]'",
+                          r);
     if (k == 1) {
       EXPECT_NE(r.out.find("las 1.4 (point format 6), 14400 points"), std::string::npos) << r.out;
     }
-    values[k] = read_rows(cloud + ".csv");
   }
   ASSERT_EQ(values[0].size(), 200u);
   ASSERT_EQ(values[1].size(), 200u);
@@ -426,14 +446,10 @@ TEST(Raster, NorthUpAndRotatedGeoTiffsGiveTheMapsOfTheirClouds) {
   // the plane at their centroid, which the two samplings place up to about 2 cm apart: on this
   // slope of 0.15, 3 mm.
   TempDir t;
-  std::string q = "x,y,yaw\n";
-  char buf[96];
-  for (int i = 0; i < 50; ++i) {
-    std::snprintf(buf, sizeof buf, "%.3f,%.3f,%.3f\n", kShiftX - 2.0 + 0.08 * i,
-                  kShiftY + 2.0 * std::cos(0.5 * i), -3.0 + 0.12 * i);
-    q += buf;
-  }
-  test::write_text(t.file("q.csv"), q);
+  write_queries(t.file("q.csv"), 50, [](int i) {
+    return std::array<double, 3>{kShiftX - 2.0 + 0.08 * i, kShiftY + 2.0 * std::cos(0.5 * i),
+                                 -3.0 + 0.12 * i};
+  });
   for (const char* rotate : {"0", "0.7"}) {
     const std::string gen =
         "scene generate --kind plane --tilt 0.15 --size 8 --density 400 "
@@ -443,18 +459,14 @@ TEST(Raster, NorthUpAndRotatedGeoTiffsGiveTheMapsOfTheirClouds) {
     ASSERT_EQ(run_uneven(gen + " --out " + t.file("c.pcd")).status, 0);
     std::vector<Row> values[2];
     for (int k = 0; k < 2; ++k) {
-      const std::string file = t.file(k == 0 ? "d.tif" : "c.pcd");
-      const auto r = run_uneven("map --terrain " + file + " --cache " + file + rotate + ".map" +
-                                " --set mapping.yaw_cells=8 --set 'mapping.bounds=[512342.6, " +
-                                "512348.6, 4123453.4, 4123459.4]' --query " + t.file("q.csv") +
-                                " --out " + file + ".csv");
-      ASSERT_EQ(r.status, 0) << r.err;
+      test::RunResult r;
+      values[k] = query_map(t.file(k == 0 ? "d.tif" : "c.pcd"), rotate, t.file("q.csv"),
+                            "--set 'mapping.bounds=[512342.6, 512348.6, 4123453.4, 4123459.4]'", r);
       if (k == 0) {
         EXPECT_NE(r.out.find("crs          WGS 84 / UTM zone 32N (EPSG:32632), metre"),
                   std::string::npos)
             << r.out;
       }
-      values[k] = read_rows(file + ".csv");
     }
     ASSERT_EQ(values[0].size(), 50u);
     ASSERT_EQ(values[1].size(), 50u);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "terrain/load_error.hpp"
 #include "test_support.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/terrain/cloud.hpp"
@@ -14,14 +15,8 @@ using test::TempDir;
 using test::write_text;
 
 void expect_load_error(const std::string& path, const std::string& fragment) {
-  try {
-    load_cloud(path);
-    FAIL() << "expected InputError for " << path;
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(path), std::string::npos) << msg;
-    EXPECT_NE(msg.find(fragment), std::string::npos) << msg;
-  }
+  const std::string msg = test_detail::load_error(path);
+  EXPECT_NE(msg.find(fragment), std::string::npos) << msg;
 }
 
 Cloud small_cloud() {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "terrain/load_error.hpp"
 #include "test_support.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/terrain/cloud.hpp"
@@ -17,17 +18,7 @@ namespace {
 using test::TempDir;
 using test::write_text;
 
-std::string expect_error(const std::string& path) {
-  try {
-    load_cloud(path);
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(path), std::string::npos) << msg;
-    return msg;
-  }
-  ADD_FAILURE() << "expected InputError for " << path;
-  return "";
-}
+std::string expect_error(const std::string& path) { return test_detail::load_error(path); }
 
 /// x y z intensity as 4-byte floats, the layout of the 3D2M-planner clouds.
 std::string float_records(int n) {

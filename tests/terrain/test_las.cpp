@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../../src/terrain/las_io.hpp"
+#include "terrain/load_error.hpp"
 #include "test_support.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/terrain/cloud.hpp"
@@ -26,17 +27,7 @@ WorldCloud utm_cloud() {
   return c;
 }
 
-std::string load_error(const std::string& path, LoadOptions options = {}) {
-  try {
-    load_cloud(path, nullptr, options);
-  } catch (const InputError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(path), std::string::npos) << msg;
-    return msg;
-  }
-  ADD_FAILURE() << "expected InputError for " << path;
-  return "";
-}
+using test_detail::load_error;
 
 TEST(Las, RoundTripsEveryVersionWithinTheQuantum) {
   TempDir t;

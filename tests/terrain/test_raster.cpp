@@ -6,6 +6,7 @@
 #include <string>
 
 #include "../../src/terrain/raster_io.hpp"
+#include "terrain/load_error.hpp"
 #include "test_support.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/terrain/cloud.hpp"
@@ -65,34 +66,19 @@ TEST(Raster, AllNodataAndGeographicRastersAreRefused) {
   raster::Grid g = plane_grid(0.0);
   for (float& h : g.heights) h = NAN;
   raster::write_geotiff(g, t.file("none.tif"));
-  try {
-    load_cloud(t.file("none.tif"));
-    ADD_FAILURE() << "expected an error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("every one of the raster's 1200 pixels is nodata"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string none = test_detail::load_error(t.file("none.tif"));
+  EXPECT_NE(none.find("every one of the raster's 1200 pixels is nodata"), std::string::npos)
+      << none;
   g = plane_grid(0.0);
   g.epsg = 4326;
   g.geotransform = {9.1, 1e-6, 0.0, 45.4, 0.0, -1e-6};
   raster::write_geotiff(g, t.file("geo.tif"));
-  try {
-    load_cloud(t.file("geo.tif"));
-    ADD_FAILURE() << "expected an error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("degrees, not metres"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("gdalwarp -t_srs EPSG:32632"), std::string::npos)
-        << e.what();
-  }
+  const std::string geo = test_detail::load_error(t.file("geo.tif"));
+  EXPECT_NE(geo.find("degrees, not metres"), std::string::npos) << geo;
+  EXPECT_NE(geo.find("gdalwarp -t_srs EPSG:32632"), std::string::npos) << geo;
   test::write_text(t.file("junk.tif"), "not a raster\n");
-  try {
-    load_cloud(t.file("junk.tif"));
-    ADD_FAILURE() << "expected an error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("GDAL cannot read it as a raster"), std::string::npos)
-        << e.what();
-  }
+  const std::string junk = test_detail::load_error(t.file("junk.tif"));
+  EXPECT_NE(junk.find("GDAL cannot read it as a raster"), std::string::npos) << junk;
 }
 
 TEST(Raster, AnAsciiGridWithoutCrsIsReadAsMetres) {
