@@ -141,6 +141,7 @@ add_library(uneven_frontend
   src/frontend/validity.cpp
   src/frontend/dubins.cpp
   src/frontend/ompl_planner.cpp
+  src/frontend/xy_guide.cpp
   src/frontend/hybrid_astar.cpp
   src/frontend/initial_guess.cpp
   src/frontend/factory.cpp

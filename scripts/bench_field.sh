@@ -3,7 +3,10 @@
 # UTM-like frame, 50 random pairs >= 30 m apart, default configuration) run twice on 2 threads:
 # cold (an empty tile folder) and warm (the tiles the cold run saved). Prints, per run, the wall
 # time, peak RSS, success over the pairs whose endpoints a robot can stand on, and plan times.
-# Usage: scripts/bench_field.sh [OUT_DIR] [UNEVEN_BINARY] [uneven bench options, e.g. --set K=V]
+# Usage: [SCENARIO=scenes/field-mountain.yaml] scripts/bench_field.sh [OUT_DIR] [UNEVEN_BINARY]
+#          [uneven bench options, e.g. --set K=V]
+#   SCENARIO: the field scene (default scenes/field200.yaml; also field200-dem, field-mountain,
+#   field-desert: scripts/make_field_scene.sh writes their terrains).
 #   OUT_DIR defaults to /tmp/uneven-field (it is replaced); the binary to build/uneven (another
 #   build's binary gives a before/after pair measured in one session); further arguments go to
 #   both runs (e.g. --set mapping.tile_cells=4 to compare tile shapes).
@@ -17,7 +20,7 @@ rm -rf "$out"
 mkdir -p "$out"
 for run in cold warm; do
   /usr/bin/time -f "%e %M" -o "$out/$run.time" "$uneven" bench \
-    "$root/scenes/field200.yaml" --out "$out/$run" --jobs 2 \
+    "$root/${SCENARIO:-scenes/field200.yaml}" --out "$out/$run" --jobs 2 \
     --set "mapping.cache_dir=$out/cache" "$@" >"$out/$run.log" 2>&1
   grep -E "^tiles " "$out/$run.log" || true
 done

@@ -107,6 +107,26 @@ int run_scene_generate(const CommonOptions&, const SceneOptions& o) {
   return 0;
 }
 
+int run_scene_tile(const CommonOptions&, const TileOptions& o) {
+  pipeline::TiledScene t;
+  t.terrain = o.terrain;
+  int nx = 0, ny = 0;
+  char extra = 0;
+  if (std::sscanf(o.tiles.c_str(), "%d,%d%c", &nx, &ny, &extra) != 2)
+    throw InputError("--tiles: expected NX,NY (two whole numbers), got '" + o.tiles + "'");
+  t.nx = nx;
+  t.ny = ny;
+  if (!o.origin.empty())
+    t.origin = parse_triple(o.origin, "--origin", "X,Y,Z (three numbers, metres)");
+  t.rotate_rad = o.rotate_rad;
+  t.path = o.out;
+  t.ascii = o.ascii;
+  const std::size_t points = pipeline::write_tiled_scene(t);
+  std::printf("scene        %s tiled %d x %d, rotated %g rad, %zu points -> %s\n",
+              o.terrain.c_str(), nx, ny, o.rotate_rad, points, o.out.c_str());
+  return 0;
+}
+
 int run_plan(const CommonOptions& common, const PlanOptions& o) {
   const bool explicit_pose = !o.start.empty() || !o.goal.empty();
   if (explicit_pose && (o.start.empty() || o.goal.empty()))

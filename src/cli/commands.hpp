@@ -33,6 +33,15 @@ struct SceneOptions {
   bool ascii = false;
 };
 
+struct TileOptions {
+  std::string terrain;
+  std::string tiles = "2,2";  ///< "NX,NY"
+  std::string origin;         ///< "X,Y,Z"
+  double rotate_rad = 0.0;
+  std::string out;
+  bool ascii = false;
+};
+
 struct PlanOptions {
   std::string scenario;
   int pair = -1;
@@ -56,6 +65,7 @@ struct CacheOptions {
 /// InputError / RunError, which main maps to 2 / 1.
 int run_map(const CommonOptions& common, const MapOptions& options);
 int run_scene_generate(const CommonOptions& common, const SceneOptions& options);
+int run_scene_tile(const CommonOptions& common, const TileOptions& options);
 int run_plan(const CommonOptions& common, const PlanOptions& options);
 int run_track(const CommonOptions& common, const TrackOptions& options);
 int run_cache_list(const CommonOptions& common, const CacheOptions& options);

@@ -98,6 +98,20 @@ int main(int argc, char** argv) {
                    "elevation model, pixels of 1/sqrt(density) m)")
       ->required();
   generate->add_flag("--ascii", scene_opt.ascii, "Write ASCII instead of binary");
+  uneven::cli::TileOptions tile_opt;
+  auto* tile = scene->add_subcommand(
+      "tile",
+      "Tile a cloud into a field: mirrored copies that meet at their edges, rotated and "
+      "shifted (doubles written)");
+  add_common(tile, common, verbosity);
+  tile->add_option("--terrain", tile_opt.terrain, "The cloud to tile")->required();
+  tile->add_option("--tiles", tile_opt.tiles, "NX,NY copies along x and y")->capture_default_str();
+  tile->add_option("--rotate", tile_opt.rotate_rad, "Rotate the whole about its centre [rad]")
+      ->capture_default_str();
+  tile->add_option("--origin", tile_opt.origin,
+                   "X,Y,Z added to every point: the whole's centre lands at X, Y [m]");
+  tile->add_option("--out", tile_opt.out, "Output file: .pcd, .ply or .las")->required();
+  tile->add_flag("--ascii", tile_opt.ascii, "Write ASCII instead of binary");
 
   uneven::cli::PlanOptions plan_opt;
   auto* plan = app.add_subcommand("plan", "Plan one start-goal pair: front end, then back end");
@@ -196,6 +210,7 @@ int main(int argc, char** argv) {
     if (cache_list->parsed()) return uneven::cli::run_cache_list(common, cache_opt);
     if (cache_clean->parsed()) return uneven::cli::run_cache_clean(common, cache_opt);
     if (generate->parsed()) return uneven::cli::run_scene_generate(common, scene_opt);
+    if (tile->parsed()) return uneven::cli::run_scene_tile(common, tile_opt);
     if (plan->parsed()) return uneven::cli::run_plan(common, plan_opt);
     if (bench->parsed()) {
       uneven::bench::BenchOptions b;

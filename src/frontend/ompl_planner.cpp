@@ -13,9 +13,12 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <mutex>
 
 #include "ompl_curves.hpp"
@@ -27,6 +30,7 @@
 #include "uneven/core/random.hpp"
 #include "uneven/core/text.hpp"
 #include "xy_grid_nn.hpp"
+#include "xy_guide.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -95,13 +99,13 @@ namespace {
 /// iteration budget (growing with the distance) or the CPU-time safety net. Fills the result's
 /// iterations and first-solution time; on failure also its status and message. `no_path_reason`,
 /// when set, is asked once, when a tenth of the budget (kPocketTestDivisor) has gone
-/// without a solution: a non-empty answer ends the search as no_path.
-std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const char* name,
-                                        const ob::SpaceInformationPtr& si,
-                                        const ob::ProblemDefinitionPtr& pdef, std::uint64_t seed,
-                                        double distance, std::chrono::steady_clock::time_point t0,
-                                        const std::function<std::string()>& no_path_reason,
-                                        FrontEndResult& result) {
+/// without a solution: a non-empty answer ends the search as no_path. `start_guide`, when set,
+/// is called once when `guide_share` of the budget has gone without a solution.
+std::vector<const ob::State*> grow_tree(
+    const config::FrontendConfig& fc, const char* name, const ob::SpaceInformationPtr& si,
+    const ob::ProblemDefinitionPtr& pdef, std::uint64_t seed, double distance,
+    std::chrono::steady_clock::time_point t0, const std::function<std::string()>& no_path_reason,
+    double guide_share, const std::function<void()>& start_guide, FrontEndResult& result) {
   ob::PlannerPtr planner;
   std::function<bool()> has_solution;  // RRT* and BIT* report solutions to pdef only at the end
   const std::uint32_t planner_seed = stream_seed(seed, 2);
@@ -131,6 +135,8 @@ std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const 
   double first_ms = 0.0;
   bool timed_out = false;
   const long long ask_at = std::max<long long>(1, max_iterations / kPocketTestDivisor);
+  const long long guide_at =
+      std::max<long long>(1, std::llround(guide_share * static_cast<double>(max_iterations)));
   std::string reason;
   // CPU time: machine load cannot change a status. Like the iteration budget, the safety net
   // grows with the pair (per 20 m of start-goal distance, never less than time_limit_s).
@@ -144,6 +150,7 @@ std::vector<const ob::State*> grow_tree(const config::FrontendConfig& fc, const 
     }
     if (first_iteration >= 0 && iterations - first_iteration >= fc.refine_iterations) return true;
     if (iterations >= max_iterations) return true;
+    if (iterations == guide_at && first_iteration < 0 && start_guide) start_guide();
     if (iterations == ask_at && first_iteration < 0 && no_path_reason) {
       reason = no_path_reason();
       if (!reason.empty()) return true;
@@ -202,7 +209,36 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   FrontEndResult result = check_endpoints(checker_, start, goal);
   if (result.status != PlanStatus::kOk) return result;
   const auto& fc = config_.frontend;
-  const CurveSpace cs = make_curve_space(fc, map_.spec(), radius_m_, start, goal, seed);
+  CurveSpace cs = make_curve_space(fc, map_.spec(), radius_m_, start, goal, seed);
+  // Far apart on a field, the passages between obstacles can be a small part of the box: when
+  // the tree has not met the goal by a tenth of its budget, a share of the samples follows the xy
+  // shortest path over cells free at some heading from then on (issue 32). Computed only then:
+  // on open ground the tree is quicker than the guide's A* and its tile fits.
+  const double pair_distance = std::hypot(goal.x - start.x, goal.y - start.y);
+  const bool may_guide = fc.guide_bias > 0.0 && pair_distance >= fc.guide_min_distance_m;
+  auto guide_points = std::make_shared<std::vector<std::array<double, 2>>>();
+  if (may_guide) {
+    Corridor corridor;
+    corridor.points = guide_points;
+    corridor.probability = fc.guide_bias;
+    corridor.width_m = fc.guide_width_m;
+    install_sampler(cs, fc, radius_m_, start, goal, seed, corridor);
+  }
+  const auto guide = [&] {
+    const auto t_guide = std::chrono::steady_clock::now();
+    const ob::RealVectorBounds& b = cs.space->getBounds();
+    const std::array<double, 4> box{b.low[0], b.high[0], b.low[1], b.high[1]};
+    XyGuide g =
+        xy_guide(map_, start, goal, box, fc.guide_step_m, std::numeric_limits<long long>::max());
+    log::debug(printf_text("%s: xy guide of %zu points in %lld expansions, %.1f ms", name(),
+                           g.points.size(), g.expansions, elapsed_ms(t_guide)));
+    *guide_points = std::move(g.points);
+    return !guide_points->empty();
+  };
+  bool guided = may_guide && fc.guide_after == 0.0 && guide();
+  const std::function<void()> start_guide = [&] {
+    if (may_guide && fc.guide_after > 0.0) guided = guide();
+  };
   const std::shared_ptr<ob::SE2StateSpace>& space = cs.space;
   auto si = std::make_shared<ob::SpaceInformation>(space);
   const PoseChecker& checker = checker_;
@@ -244,7 +280,9 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     const double distance = std::hypot(goal.x - start.x, goal.y - start.y);
     // A pair that has not met by a tenth of its budget is tested for an endpoint in a closed
     // pocket (on a tiled map, which labels no regions: check_endpoints could not tell).
-    const std::function<std::string()> no_path_reason = [&] {
+    const std::function<std::string()> no_path_reason = [&]() -> std::string {
+      // A guide joins them over the cells the pocket test floods: no pocket to find.
+      if (guided) return {};
       const auto t_ask = std::chrono::steady_clock::now();
       std::string why = closed_pocket_reason(map_, start, goal);
       if (map_.tiles())
@@ -253,7 +291,8 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
                                why.empty() ? "none found" : why.c_str()));
       return why;
     };
-    states = grow_tree(fc, name(), si, pdef, seed, distance, t0, no_path_reason, result);
+    states = grow_tree(fc, name(), si, pdef, seed, distance, t0, no_path_reason, fc.guide_after,
+                       start_guide, result);
     if (states.empty()) {
       result.time_ms = elapsed_ms(t0);
       return result;

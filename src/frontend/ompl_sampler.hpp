@@ -5,8 +5,12 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
 
 #include "uneven/core/types.hpp"
 
@@ -29,16 +33,38 @@ struct EndpointLines {
   double disc_m = 0.0;  ///< radius of the discs around the endpoints also sampled [m]; 0 = none
 };
 
+/// Where else the sampler draws: about a guide polyline (an xy shortest path; issue 32), a point
+/// of it at random, moved across by a normal of `width_m`, headed along the polyline there
+/// (forward: with the opposite heading half the time, Reeds-Shepp trees grew 40-60 m reverses).
+struct Corridor {
+  /// Shared with the query, which may fill it while the tree grows; null or < 2 points: none.
+  std::shared_ptr<const std::vector<std::array<double, 2>>> points;
+  double probability = 0.0;
+  double width_m = 1.0;
+};
+
 class SeededSe2Sampler : public ob::StateSampler {
  public:
-  SeededSe2Sampler(const ob::StateSpace* space, std::uint32_t seed, const EndpointLines& lines = {})
-      : ob::StateSampler(space), lines_(lines) {
+  SeededSe2Sampler(const ob::StateSpace* space, std::uint32_t seed, const EndpointLines& lines = {},
+                   Corridor corridor = {})
+      : ob::StateSampler(space), lines_(lines), corridor_(std::move(corridor)) {
     rng_.setLocalSeed(seed);
     const auto* se2 = space->as<ob::SE2StateSpace>();
     bounds_ = se2->getBounds();
   }
   void sampleUniform(ob::State* state) override {
     auto* s = state->as<ob::SE2StateSpace::StateType>();
+    if (corridor_.points && corridor_.points->size() >= 2 && corridor_.probability > 0.0 &&
+        rng_.uniform01() < corridor_.probability) {
+      const auto& pts = *corridor_.points;
+      const auto k = static_cast<std::size_t>(rng_.uniformInt(0, static_cast<int>(pts.size()) - 2));
+      const double f = rng_.uniform01();
+      const double dx = pts[k + 1][0] - pts[k][0], dy = pts[k + 1][1] - pts[k][1];
+      s->setXY(clampx(pts[k][0] + f * dx + rng_.gaussian(0.0, corridor_.width_m), 0),
+               clampx(pts[k][1] + f * dy + rng_.gaussian(0.0, corridor_.width_m), 1));
+      s->setYaw(wrap_angle(std::atan2(dy, dx) + rng_.gaussian(0.0, 0.3)));
+      return;
+    }
     if (lines_.probability > 0.0 && rng_.uniform01() < lines_.probability) {
       // Start: ahead of it (behind too when reversing); goal: behind it (ahead too).
       const bool at_goal = rng_.uniform01() < 0.5;
@@ -78,6 +104,7 @@ class SeededSe2Sampler : public ob::StateSampler {
 
  private:
   EndpointLines lines_;
+  Corridor corridor_;
   double clampx(double v, int axis) const {
     return std::min(std::max(v, bounds_.low[axis]), bounds_.high[axis]);
   }

@@ -71,6 +71,27 @@ struct CurveSpace {
   const CurveSampler* curves = nullptr;
   const ReedsSheppSpace* reeds_shepp = nullptr;  ///< set for Reeds-Shepp curves
 };
+/// The sampler of the space's queries: uniform in its bounds, with the endpoint lines and discs
+/// and, when given, the corridor about a guide path.
+inline void install_sampler(CurveSpace& cs, const config::FrontendConfig& fc, double radius_m,
+                            const Pose2& start, const Pose2& goal, std::uint64_t seed,
+                            Corridor corridor) {
+  const ob::RealVectorBounds& bounds = cs.space->getBounds();
+  const std::uint32_t sampler_seed = stream_seed(seed, 1);
+  EndpointLines lines{start, goal, fc.endpoint_bias, 3.0 * radius_m, cs.reeds_shepp != nullptr};
+  // Around an endpoint that needs manoeuvres, a box of thousands of m^2 leaves a few uniform
+  // samples per m^2 over the whole budget (field200's pairs 28 and 37 failed after 17 764 and
+  // 33 649 iterations; with the discs their paths took 0.1 and 0.7 s). In a box of a 10 m scene
+  // the disc is a fifth of the box and adds nothing but other paths (measured over three seeds:
+  // 2 and 5 fewer of 600 pairs ok), so it is sampled only where it is a small part of the box.
+  const double disc_m = kEndpointDiscRadii * radius_m;
+  const double box_area = (bounds.high[0] - bounds.low[0]) * (bounds.high[1] - bounds.low[1]);
+  if (kPi * disc_m * disc_m < kEndpointDiscShare * box_area) lines.disc_m = disc_m;
+  cs.space->setStateSamplerAllocator([sampler_seed, lines, corridor](const ob::StateSpace* s) {
+    return std::make_shared<SeededSe2Sampler>(s, sampler_seed, lines, corridor);
+  });
+}
+
 inline CurveSpace make_curve_space(const config::FrontendConfig& fc, const mapping::GridSpec& g,
                                    double radius_m, const Pose2& start, const Pose2& goal,
                                    std::uint64_t seed) {
@@ -93,19 +114,7 @@ inline CurveSpace make_curve_space(const config::FrontendConfig& fc, const mappi
   bounds.setLow(1, std::max(g.y_min, std::min(start.y, goal.y) - margin));
   bounds.setHigh(1, std::min(g.y_max(), std::max(start.y, goal.y) + margin));
   cs.space->setBounds(bounds);
-  const std::uint32_t sampler_seed = stream_seed(seed, 1);
-  EndpointLines lines{start, goal, fc.endpoint_bias, 3.0 * radius_m, cs.reeds_shepp != nullptr};
-  // Around an endpoint that needs manoeuvres, a box of thousands of m^2 leaves a few uniform
-  // samples per m^2 over the whole budget (field200's pairs 28 and 37 failed after 17 764 and
-  // 33 649 iterations; with the discs their paths took 0.1 and 0.7 s). In a box of a 10 m scene
-  // the disc is a fifth of the box and adds nothing but other paths (measured over three seeds:
-  // 2 and 5 fewer of 600 pairs ok), so it is sampled only where it is a small part of the box.
-  const double disc_m = kEndpointDiscRadii * radius_m;
-  const double box_area = (bounds.high[0] - bounds.low[0]) * (bounds.high[1] - bounds.low[1]);
-  if (kPi * disc_m * disc_m < kEndpointDiscShare * box_area) lines.disc_m = disc_m;
-  cs.space->setStateSamplerAllocator([sampler_seed, lines](const ob::StateSpace* s) {
-    return std::make_shared<SeededSe2Sampler>(s, sampler_seed, lines);
-  });
+  install_sampler(cs, fc, radius_m, start, goal, seed, {});
   return cs;
 }
 

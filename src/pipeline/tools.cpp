@@ -108,4 +108,39 @@ std::size_t write_generated_scene(const GeneratedScene& g) {
   return cloud.points.size();
 }
 
+std::size_t write_tiled_scene(const TiledScene& t) {
+  if (t.nx < 1 || t.ny < 1 || static_cast<long long>(t.nx) * t.ny > 10000)
+    throw InputError("--tiles: expected NX,NY between 1 and 10000 tiles in all, got " +
+                     std::to_string(t.nx) + "," + std::to_string(t.ny));
+  if (!std::isfinite(t.rotate_rad)) throw InputError("--rotate: expected a finite angle [rad]");
+  const terrain::WorldCloud in = terrain::load_cloud(t.terrain);
+  double x0 = in.points.front().x, x1 = x0, y0 = in.points.front().y, y1 = y0;
+  for (const auto& p : in.points) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  const double w = x1 - x0, h = y1 - y0;
+  if (!(w > 0.0) || !(h > 0.0))
+    throw InputError(t.terrain + ": the cloud has no xy extent to tile");
+  // Tile (i, j) holds the cloud at [x0 + i w, x0 + (i + 1) w] x [...], mirrored for odd i (j):
+  // the mirror image of an edge is the same edge, so copies join without a step.
+  const double cx = 0.5 * t.nx * w, cy = 0.5 * t.ny * h;
+  const double c = std::cos(t.rotate_rad), s = std::sin(t.rotate_rad);
+  terrain::WorldCloud out;
+  out.points.reserve(in.points.size() * static_cast<std::size_t>(t.nx) *
+                     static_cast<std::size_t>(t.ny));
+  for (int j = 0; j < t.ny; ++j)
+    for (int i = 0; i < t.nx; ++i)
+      for (const auto& p : in.points) {
+        const double u = (i % 2 ? x1 - p.x : p.x - x0) + i * w - cx;
+        const double v = (j % 2 ? y1 - p.y : p.y - y0) + j * h - cy;
+        out.points.push_back(
+            {t.origin[0] + c * u - s * v, t.origin[1] + s * u + c * v, t.origin[2] + p.z});
+      }
+  terrain::save_cloud(out, t.path, t.ascii);
+  return out.points.size();
+}
+
 }  // namespace uneven::pipeline

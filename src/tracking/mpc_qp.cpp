@@ -9,17 +9,17 @@ void condense_qp(const std::vector<PredictionStep>& steps, const MpcWeights& w,
   const int n = static_cast<int>(steps.size());
   h.resize(2 * n, 2 * n);
   g.resize(2 * n);
-  const Eigen::Matrix3d Q = w.q.asDiagonal();
-  Eigen::Matrix3d s = Q;  // S_j = Q + A_{j+1}' S_{j+1} A_{j+1}
+  const Eigen::Matrix3d q_matrix = w.q.asDiagonal();
+  Eigen::Matrix3d s = q_matrix;  // S_j = Q + A_{j+1}' S_{j+1} A_{j+1}
   Eigen::Vector3d lambda = Eigen::Vector3d::Zero();
   for (int j = n - 1; j >= 0; --j) {
     const PredictionStep& sj = steps[static_cast<std::size_t>(j)];
     if (j == n - 1) {
-      lambda = Q * sj.free;
+      lambda = q_matrix * sj.free;
     } else {
       const Eigen::Matrix3d a1 = steps[static_cast<std::size_t>(j) + 1].a();
-      s = Q + a1.transpose() * s * a1;
-      lambda = Q * sj.free + a1.transpose() * lambda;
+      s = q_matrix + a1.transpose() * s * a1;
+      lambda = q_matrix * sj.free + a1.transpose() * lambda;
     }
     g.segment<2>(2 * j) = sj.b.transpose() * lambda;
     // Column block j: H_ij = B_i' V_i with V_j = S_j B_j and V_{i-1} = A_i' V_i.
@@ -65,7 +65,7 @@ void riccati_minimiser(const std::vector<PredictionStep>& steps, const Eigen::Ve
   Mat5 p = Mat5::Zero();
   p.topLeftCorner<3, 3>() = w.q.asDiagonal();
   Vec5 pv = Vec5::Zero();
-  const Eigen::Matrix2d Rd = w.rd.asDiagonal();
+  const Eigen::Matrix2d rd_matrix = w.rd.asDiagonal();
   for (int k = n - 1; k >= 0; --k) {
     const PredictionStep& st = steps[static_cast<std::size_t>(k)];
     Mat5 ab = Mat5::Zero();
@@ -82,7 +82,7 @@ void riccati_minimiser(const std::vector<PredictionStep>& steps, const Eigen::Ve
     Eigen::Matrix2d quu = bp * bb;
     quu.diagonal() += w.r + w.rd;
     Mat25 qux = bp * ab;
-    qux.rightCols<2>() -= Rd;
+    qux.rightCols<2>() -= rd_matrix;
     const Eigen::Vector2d qu = w.rd.cwiseProduct(dk) + bb.transpose() * pc;
     Mat5 qxx = ab.transpose() * p * ab;
     qxx.diagonal().head<3>() += w.q;

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "test_support.hpp"
+#include "uneven/terrain/cloud.hpp"
 
 namespace uneven::test {
 namespace {
@@ -136,6 +138,53 @@ TEST(FieldMap, PlansOnATiledMapAreThoseOfTheWholeMap) {
   EXPECT_EQ(a, b);
   // Not all failures: the comparison covers real trajectories.
   EXPECT_NE(read_text(t.file("whole/runs.csv")).find(",ok,"), std::string::npos);
+}
+
+TEST(SceneTile, MirroredCopiesMeetAtTheirEdgesRotatedAndShifted) {
+  // A 2 m plane tilted along x, tiled 3 x 2: the mirrored middle column runs downhill where its
+  // neighbours run uphill, so the whole is a zigzag in x whose copies share their edge heights;
+  // then a quarter turn and a UTM shift. Every point of the input appears six times.
+  TempDir t;
+  ASSERT_EQ(run_uneven("scene generate --kind plane --tilt 0.2 --size 2 --density 100 --out " +
+                       t.file("p.pcd"))
+                .status,
+            0);
+  const auto r = run_uneven("scene tile --terrain " + t.file("p.pcd") +
+                            " --tiles 3,2 --rotate 1.5707963267948966 --origin 600000,5000000,300 "
+                            "--out " +
+                            t.file("f.pcd"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const terrain::WorldCloud in = terrain::load_cloud(t.file("p.pcd"));
+  const terrain::WorldCloud out = terrain::load_cloud(t.file("f.pcd"));
+  ASSERT_EQ(out.points.size(), 6 * in.points.size());
+  double x0 = 1e300, x1 = -1e300, zmin = 1e300, zmax = -1e300;
+  for (const auto& p : in.points) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    zmin = std::min(zmin, p.z);
+    zmax = std::max(zmax, p.z);
+  }
+  const double w = x1 - x0;
+  // After the quarter turn the tiled x runs along y; the whole (3 w by 2 h) is centred on the
+  // origin. The height at tiled coordinate u is the plane's at the mirrored position: at the
+  // tile edges u = w and 2 w the neighbours agree (zmax at u = w, zmin at u = 2 w here).
+  double worst = 0.0;
+  for (const auto& p : out.points) {
+    const double u = (p.y - 5000000.0) + 1.5 * w;  // tiled x from the whole's start
+    const double v = -(p.x - 600000.0);            // tiled y, centred
+    EXPECT_LT(std::abs(v), 2.0 * w / 2 + 1e-6);
+    const int tile = std::min(2, static_cast<int>(u / w));
+    const double local = u - tile * w;
+    const double xin = tile % 2 ? x1 - local : x0 + local;
+    const double z_expected = zmin + (xin - x0) / w * (zmax - zmin) + 300.0;
+    worst = std::max(worst, std::abs(p.z - z_expected));
+  }
+  EXPECT_LT(worst, 0.02);  // the plane's own jitter and float storage of the input
+  const auto bad = run_uneven("scene tile --terrain " + t.file("p.pcd") + " --tiles 0,2 --out " +
+                              t.file("g.pcd"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--tiles: expected NX,NY between 1 and 10000"), std::string::npos)
+      << bad.err;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "uneven/core/random.hpp"
 #include "uneven/frontend/front_end.hpp"
 #include "uneven/frontend/initial_guess.hpp"
+#include "xy_guide.hpp"
 
 namespace uneven::frontend {
 namespace {
@@ -371,6 +372,95 @@ TEST(FrontEndSampling, EndpointLinesReachAGoalAtTheEndOfACorridorInFewerIteratio
   std::printf("iterations over 6 seeds: uniform %lld, endpoint lines %lld\n", iterations[0],
               iterations[1]);
   EXPECT_LT(iterations[1], iterations[0] / 2);
+}
+
+TEST(FrontEndSampling, AGuidedTreeFindsANarrowPassageFarOffTheLineInAFractionOfTheIterations) {
+  // A rough ridge (blocked at every heading) across a 30 m square, one 1 m passage 13 m off the
+  // line from start to goal: uniform samples rarely fall near it with a heading that crosses.
+  // Samples about the xy shortest path (frontend.guide_bias) cross it in a fraction of the
+  // iterations, on the same seeds (issue 32). Not shown here, and measured: with a second
+  // ridge whose passage is offset the other way (the shortest xy path turns by ~100 degrees in
+  // each passage), guided trees needed 2 074 iterations over 3 seeds against uniform 1 314 —
+  // the guide hugs corners a car must approach straight (results/README.md, issue 32).
+  auto height = [](double x, double y) {
+    const bool ridge = std::abs(x) < 0.3 && std::abs(y - 3.0) > 0.5;
+    return ridge ? 0.05 * std::sin(40.0 * x) * std::sin(40.0 * y) : 0.0;
+  };
+  config::MappingConfig m;
+  m.bounds = {-15.0, 15.0, -15.0, 15.0};
+  m.xy_resolution = 0.1;
+  m.yaw_cells = 16;
+  const mapping::TerrainMap map(
+      mapping::build_pose_map(test::sample_surface(height, 15.2, 0.05), m, 0, false),
+      config::LimitsConfig{}, m.unknown_policy);
+  config::Config cfg;
+  cfg.mapping = m;
+  cfg.frontend.max_iterations = 20000;
+  cfg.frontend.iterations_per_m = 0.0;
+  cfg.frontend.time_limit_s = 300.0;
+  const Pose2 start{-10.0, -10.0, 0.0}, goal{10.0, -10.0, 0.0};  // 20 m: the guide's default
+  // Uniform samples; the guide from the first sample; the default, from 2 % of the budget.
+  long long iterations[3] = {0, 0, 0};
+  int ok[3] = {0, 0, 0};
+  for (int side = 0; side < 3; ++side) {
+    cfg.frontend.guide_bias = side == 0 ? 0.0 : 0.5;
+    cfg.frontend.guide_after = side == 1 ? 0.0 : 0.02;
+    const auto fe = make_front_end(config::front_end_options(cfg), map);
+    const PoseChecker checker(map, cfg.frontend.occupancy, cfg.frontend.require_standstill);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const FrontEndResult r = fe->plan(start, goal, seed);
+      iterations[side] += r.iterations;  // a failure counts its whole budget
+      if (r.status != PlanStatus::kOk) continue;
+      ++ok[side];
+      EXPECT_EQ(first_invalid_pose(checker, r.path, 0.005), -1);
+    }
+  }
+  std::printf(
+      "passage, 3 seeds: uniform %d ok in %lld iterations, guided from the start %d ok "
+      "in %lld, from 2 %% of the budget %d ok in %lld\n",
+      ok[0], iterations[0], ok[1], iterations[1], ok[2], iterations[2]);
+  EXPECT_EQ(ok[1], 3);
+  EXPECT_EQ(ok[2], 3);
+  EXPECT_LT(iterations[1] * 4, iterations[0]);  // measured 261 against 2 098
+}
+
+TEST(XyGuide, TheShortestPathGoesThroughThePassageAndNoneExistsWithout) {
+  for (const bool passage : {true, false}) {
+    auto height = [passage](double x, double y) {
+      const bool ridge = std::abs(x) < 0.3 && (!passage || std::abs(y - 2.0) > 0.5);
+      return ridge ? 0.05 * std::sin(40.0 * x) * std::sin(40.0 * y) : 0.0;
+    };
+    config::MappingConfig m;
+    m.bounds = {-5.0, 5.0, -5.0, 5.0};
+    m.xy_resolution = 0.1;
+    m.yaw_cells = 16;
+    const mapping::TerrainMap map(
+        mapping::build_pose_map(test::sample_surface(height, 5.2, 0.05), m, 0, false),
+        config::LimitsConfig{}, m.unknown_policy);
+    const XyGuide g =
+        xy_guide(map, {-3.0, -3.0, 0.0}, {3.0, -3.0, 0.0}, {-5, 5, -5, 5}, 0.25, 1000000);
+    if (!passage) {
+      EXPECT_TRUE(g.points.empty());
+      EXPECT_GT(g.expansions, 700);  // the left half (about 800 of 1 600 nodes), then none left
+      continue;
+    }
+    ASSERT_GE(g.points.size(), 2u);
+    EXPECT_EQ(g.points.front()[0], -3.0);
+    EXPECT_EQ(g.points.back()[0], 3.0);
+    double length = 0.0;
+    bool through = false;
+    for (std::size_t k = 1; k < g.points.size(); ++k) {
+      length +=
+          std::hypot(g.points[k][0] - g.points[k - 1][0], g.points[k][1] - g.points[k - 1][1]);
+      if ((g.points[k - 1][0] < 0.0) != (g.points[k][0] < 0.0))
+        through = std::abs(g.points[k][1] - 2.0) < 0.6;
+    }
+    EXPECT_TRUE(through);
+    // Via the passage: at least the two straight legs to it, at most a lattice detour more.
+    const double legs = 2.0 * std::hypot(3.0, 5.0);
+    EXPECT_GE(length, legs - 0.3);
+    EXPECT_LE(length, 1.1 * legs);
+  }
 }
 
 TEST(FrontEndSampling, AValidShortestCurveIsThePathWithoutATree) {

@@ -117,9 +117,9 @@ TEST(MpcQp, TheRiccatiMinimiserIsTheCondensedOnesAndTheRolloutIsFlatThere) {
   }
 }
 
-/// 1/2 x' G x + a' x.
-double objective(const Eigen::MatrixXd& G, const Eigen::VectorXd& a, const Eigen::VectorXd& x) {
-  return 0.5 * x.dot(G * x) + a.dot(x);
+/// 1/2 x' hess x + a' x.
+double objective(const Eigen::MatrixXd& hess, const Eigen::VectorXd& a, const Eigen::VectorXd& x) {
+  return 0.5 * x.dot(hess * x) + a.dot(x);
 }
 
 double row_value(const SparseRow& r, const Eigen::VectorXd& x) {
@@ -137,7 +137,7 @@ bool feasible(const std::vector<SparseRow>& rows, const Eigen::VectorXd& x, doub
 /// The exact minimiser by enumeration: every assignment of each row to free, at its lower or at
 /// its upper bound; the equality-constrained minimiser of each (KKT system), kept when feasible;
 /// the best of those.
-Eigen::VectorXd enumerate_minimiser(const Eigen::MatrixXd& G, const Eigen::VectorXd& a,
+Eigen::VectorXd enumerate_minimiser(const Eigen::MatrixXd& hess, const Eigen::VectorXd& a,
                                     const std::vector<SparseRow>& rows) {
   const int n = static_cast<int>(a.size()), m = static_cast<int>(rows.size());
   double best = std::numeric_limits<double>::infinity();
@@ -156,7 +156,7 @@ Eigen::VectorXd enumerate_minimiser(const Eigen::MatrixXd& G, const Eigen::Vecto
     const int k = static_cast<int>(act.size());
     Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + k, n + k);
     Eigen::VectorXd rhs(n + k);
-    kkt.topLeftCorner(n, n) = G;
+    kkt.topLeftCorner(n, n) = hess;
     rhs.head(n) = -a;
     for (int j = 0; j < k; ++j) {
       const SparseRow& r = rows[static_cast<std::size_t>(act[static_cast<std::size_t>(j)])];
@@ -168,7 +168,7 @@ Eigen::VectorXd enumerate_minimiser(const Eigen::MatrixXd& G, const Eigen::Vecto
     if (!lu.isInvertible()) continue;
     const Eigen::VectorXd x = lu.solve(rhs).head(n);
     if (!feasible(rows, x, 1e-9)) continue;
-    const double f = objective(G, a, x);
+    const double f = objective(hess, a, x);
     if (f < best) {
       best = f;
       best_x = x;
@@ -177,16 +177,16 @@ Eigen::VectorXd enumerate_minimiser(const Eigen::MatrixXd& G, const Eigen::Vecto
   return best_x;
 }
 
-/// A random positive definite G and the MPC's kind of rows: a box on each variable and a bound
+/// A random positive definite hess and the MPC's kind of rows: a box on each variable and a bound
 /// on the change x_i - x_{i-2}.
-void random_qp(int n, unsigned seed, Eigen::MatrixXd& G, Eigen::VectorXd& a,
+void random_qp(int n, unsigned seed, Eigen::MatrixXd& hess, Eigen::VectorXd& a,
                std::vector<SparseRow>& rows) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> normal;
   Eigen::MatrixXd m(n, n);
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) m(i, j) = normal(rng);
-  G = m * m.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
+  hess = m * m.transpose() + 0.1 * Eigen::MatrixXd::Identity(n, n);
   a.resize(n);
   for (int i = 0; i < n; ++i) a[i] = 3.0 * normal(rng);
   rows.clear();
@@ -211,16 +211,16 @@ void random_qp(int n, unsigned seed, Eigen::MatrixXd& G, Eigen::VectorXd& a,
 TEST(DenseQp, TheDualActiveSetMinimiserIsTheEnumeratedOne) {
   int constrained = 0;
   for (unsigned seed = 1; seed <= 12; ++seed) {
-    Eigen::MatrixXd G;
+    Eigen::MatrixXd hess;
     Eigen::VectorXd a;
     std::vector<SparseRow> rows;
-    random_qp(4, seed, G, a, rows);  // 4 box rows + 2 change rows: 729 active sets
-    const Eigen::LLT<Eigen::MatrixXd> llt(G);
+    random_qp(4, seed, hess, a, rows);  // 4 box rows + 2 change rows: 729 active sets
+    const Eigen::LLT<Eigen::MatrixXd> llt(hess);
     DenseQp qp;
     Eigen::VectorXd x;
     const DenseQpResult res = qp.solve(llt, a, rows, x, 100);
     ASSERT_TRUE(res.solved) << seed;
-    const Eigen::VectorXd best = enumerate_minimiser(G, a, rows);
+    const Eigen::VectorXd best = enumerate_minimiser(hess, a, rows);
     ASSERT_EQ(best.size(), 4);
     EXPECT_LT((x - best).lpNorm<Eigen::Infinity>(), 1e-8) << seed;
     EXPECT_TRUE(feasible(rows, x, 1e-9)) << seed;
@@ -231,17 +231,17 @@ TEST(DenseQp, TheDualActiveSetMinimiserIsTheEnumeratedOne) {
 
 TEST(DenseQp, OnSixtyVariablesNoFeasibleNeighbourIsLower) {
   // A convex QP's minimiser is below every feasible point: probe random feasible points around it.
-  Eigen::MatrixXd G;
+  Eigen::MatrixXd hess;
   Eigen::VectorXd a;
   std::vector<SparseRow> rows;
-  random_qp(60, 99, G, a, rows);
+  random_qp(60, 99, hess, a, rows);
   DenseQp qp;
   Eigen::VectorXd x;
-  const DenseQpResult res = qp.solve(Eigen::LLT<Eigen::MatrixXd>(G), a, rows, x, 400);
+  const DenseQpResult res = qp.solve(Eigen::LLT<Eigen::MatrixXd>(hess), a, rows, x, 400);
   ASSERT_TRUE(res.solved);
   EXPECT_GT(res.active, 5);
   EXPECT_TRUE(feasible(rows, x, 1e-9));
-  const double f = objective(G, a, x);
+  const double f = objective(hess, a, x);
   // The feasible set is convex: the segment from x to any feasible z stays in it. Random z near
   // the origin (feasible: inside every box, changes within bounds), points along the segment.
   std::mt19937 rng(5);
@@ -254,14 +254,14 @@ TEST(DenseQp, OnSixtyVariablesNoFeasibleNeighbourIsLower) {
     for (const double t : {1e-4, 1e-2, 0.3, 1.0}) {
       const Eigen::VectorXd y = x + t * (z - x);
       ++probed;
-      EXPECT_GE(objective(G, a, y), f - 1e-10 * std::max(1.0, std::abs(f))) << trial << " " << t;
+      EXPECT_GE(objective(hess, a, y), f - 1e-10 * std::max(1.0, std::abs(f))) << trial << " " << t;
     }
   }
   EXPECT_GE(probed, 100);
 }
 
 TEST(DenseQp, ContradictoryRowsAreReportedNotSolved) {
-  Eigen::MatrixXd G = Eigen::MatrixXd::Identity(3, 3);
+  Eigen::MatrixXd hess = Eigen::MatrixXd::Identity(3, 3);
   Eigen::VectorXd a = Eigen::VectorXd::Constant(3, 1.0);
   std::vector<SparseRow> rows(2);
   rows[0].i0 = 0;  // x0 >= 1
@@ -272,7 +272,7 @@ TEST(DenseQp, ContradictoryRowsAreReportedNotSolved) {
   rows[1].upper = 0.0;
   DenseQp qp;
   Eigen::VectorXd x;
-  EXPECT_FALSE(qp.solve(Eigen::LLT<Eigen::MatrixXd>(G), a, rows, x, 50).solved);
+  EXPECT_FALSE(qp.solve(Eigen::LLT<Eigen::MatrixXd>(hess), a, rows, x, 50).solved);
 }
 
 }  // namespace

@@ -114,9 +114,14 @@ struct FrontendConfig {
   bool direct_curve =
       true;  ///< OMPL planners: the shortest curve start-goal, when valid, is the path
   double endpoint_bias =
-      0.2;  ///< RRT*: probability of a sample on the start's or goal's heading line
-  double rewire_factor = 0.1;           ///< RRT*: scales the number of neighbours rewired
-  double check_step_cells = 0.25;       ///< motion check step, in mapping.xy_resolution cells
+      0.2;                  ///< RRT*: probability of a sample on the start's or goal's heading line
+  double guide_bias = 0.5;  ///< RRT*: probability of a sample near the xy shortest path
+  double guide_min_distance_m = 20.0;  ///< RRT*: the guide is used from this start-goal distance
+  double guide_step_m = 0.25;          ///< RRT*: the guide's lattice step [m]
+  double guide_width_m = 1.0;          ///< RRT*: standard deviation of samples about it [m]
+  double guide_after = 0.02;       ///< RRT*: the guide once this share of the budget found nothing
+  double rewire_factor = 0.1;      ///< RRT*: scales the number of neighbours rewired
+  double check_step_cells = 0.25;  ///< motion check step, in mapping.xy_resolution cells
   double turning_radius_factor = 1.2;   ///< front-end turning radius / the vehicle's minimum: room
                                         ///< for a smooth trajectory to follow a Dubins path
   bool simplify = true;                 ///< greedy shortcutting of the path (deterministic)

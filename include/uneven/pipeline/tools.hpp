@@ -49,4 +49,19 @@ struct GeneratedScene {
 /// Throws InputError for an unknown kind or a bad size, density or angle.
 std::size_t write_generated_scene(const GeneratedScene& scene);
 
+/// A field-sized terrain from a small one (`uneven scene tile`): nx x ny copies of the cloud's
+/// xy extent side by side, every other copy mirrored in x and in y so that neighbours meet
+/// along their shared edge (no steps), then rotated about the whole's centre and shifted.
+struct TiledScene {
+  std::string terrain;  ///< the cloud tiled (any format load_cloud reads)
+  int nx = 2, ny = 2;
+  double rotate_rad = 0.0;         ///< about the tiled whole's centre, before the shift
+  std::array<double, 3> origin{};  ///< added to every point (the whole's centre at x, y) [m]
+  std::string path;                ///< .pcd, .ply or .las, written in double precision
+  bool ascii = false;
+};
+/// Writes the tiled scene; returns its point count. Throws InputError for a bad count or angle,
+/// or a terrain that cannot be read (naming it).
+std::size_t write_tiled_scene(const TiledScene& scene);
+
 }  // namespace uneven::pipeline
