@@ -119,7 +119,9 @@ TEST_F(BenchFaults, ResumeAfterAKillOrACutRowLosesAndDuplicatesNothing) {
 }
 
 TEST_F(BenchFaults, SigintFinishesTheRowsInFlightAndPrintsHowToResume) {
-  write_scenario(14);
+  // 120 rows: since the tracker got 5x cheaper (issue 33), 28 rows could all finish within the
+  // second before the signal, which then arrived while the summary was written.
+  write_scenario(60);
   const std::string out = dir("int");
   const int rc =
       shell("timeout --preserve-status -s INT 1 '" + std::string(UNEVEN_BINARY) + "' bench " +
@@ -131,9 +133,9 @@ TEST_F(BenchFaults, SigintFinishesTheRowsInFlightAndPrintsHowToResume) {
   EXPECT_NE(err.find("resume with: uneven bench"), std::string::npos) << err;
   EXPECT_TRUE(std::filesystem::exists(out + "/summary.csv"));
   const auto partial = comparable_rows(out + "/runs.csv");
-  EXPECT_LT(partial.size(), 28u);
+  EXPECT_LT(partial.size(), 120u);
   ASSERT_EQ(bench(out, "--resume").status, 0);
-  EXPECT_EQ(comparable_rows(out + "/runs.csv").size(), 28u);
+  EXPECT_EQ(comparable_rows(out + "/runs.csv").size(), 120u);
 }
 
 }  // namespace
