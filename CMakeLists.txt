@@ -158,6 +158,7 @@ add_library(uneven_backend
   src/backend/problem.cpp
   src/backend/assess.cpp
   src/backend/optimizer.cpp
+  src/backend/drivers.cpp
   src/backend/penalty_minco.cpp
   src/backend/offset_graph.cpp
   src/backend/gpr.cpp
