@@ -374,6 +374,26 @@ TEST(FrontEndSampling, EndpointLinesReachAGoalAtTheEndOfACorridorInFewerIteratio
   EXPECT_LT(iterations[1], iterations[0] / 2);
 }
 
+/// A square of `half` metres at 0.1 m and 16 yaws, level but for a rough ridge (blocked at every
+/// heading) along x = 0 with a 1 m passage centred at y = `passage_y` (none when NaN).
+config::MappingConfig ridge_mapping(double half) {
+  config::MappingConfig m;
+  m.bounds = {-half, half, -half, half};
+  m.xy_resolution = 0.1;
+  m.yaw_cells = 16;
+  return m;
+}
+mapping::TerrainMap ridge_map(double half, double passage_y) {
+  auto height = [passage_y](double x, double y) {
+    const bool ridge = std::abs(x) < 0.3 && !(std::abs(y - passage_y) <= 0.5);
+    return ridge ? 0.05 * std::sin(40.0 * x) * std::sin(40.0 * y) : 0.0;
+  };
+  const config::MappingConfig m = ridge_mapping(half);
+  return mapping::TerrainMap(
+      mapping::build_pose_map(test::sample_surface(height, half + 0.2, 0.05), m, 0, false),
+      config::LimitsConfig{}, m.unknown_policy);
+}
+
 TEST(FrontEndSampling, AGuidedTreeFindsANarrowPassageFarOffTheLineInAFractionOfTheIterations) {
   // A rough ridge (blocked at every heading) across a 30 m square, one 1 m passage 13 m off the
   // line from start to goal: uniform samples rarely fall near it with a heading that crosses.
@@ -382,19 +402,9 @@ TEST(FrontEndSampling, AGuidedTreeFindsANarrowPassageFarOffTheLineInAFractionOfT
   // ridge whose passage is offset the other way (the shortest xy path turns by ~100 degrees in
   // each passage), guided trees needed 2 074 iterations over 3 seeds against uniform 1 314 —
   // the guide hugs corners a car must approach straight (results/README.md, issue 32).
-  auto height = [](double x, double y) {
-    const bool ridge = std::abs(x) < 0.3 && std::abs(y - 3.0) > 0.5;
-    return ridge ? 0.05 * std::sin(40.0 * x) * std::sin(40.0 * y) : 0.0;
-  };
-  config::MappingConfig m;
-  m.bounds = {-15.0, 15.0, -15.0, 15.0};
-  m.xy_resolution = 0.1;
-  m.yaw_cells = 16;
-  const mapping::TerrainMap map(
-      mapping::build_pose_map(test::sample_surface(height, 15.2, 0.05), m, 0, false),
-      config::LimitsConfig{}, m.unknown_policy);
+  const mapping::TerrainMap map = ridge_map(15.0, 3.0);
   config::Config cfg;
-  cfg.mapping = m;
+  cfg.mapping = ridge_mapping(15.0);
   cfg.frontend.max_iterations = 20000;
   cfg.frontend.iterations_per_m = 0.0;
   cfg.frontend.time_limit_s = 300.0;
@@ -426,17 +436,7 @@ TEST(FrontEndSampling, AGuidedTreeFindsANarrowPassageFarOffTheLineInAFractionOfT
 
 TEST(XyGuide, TheShortestPathGoesThroughThePassageAndNoneExistsWithout) {
   for (const bool passage : {true, false}) {
-    auto height = [passage](double x, double y) {
-      const bool ridge = std::abs(x) < 0.3 && (!passage || std::abs(y - 2.0) > 0.5);
-      return ridge ? 0.05 * std::sin(40.0 * x) * std::sin(40.0 * y) : 0.0;
-    };
-    config::MappingConfig m;
-    m.bounds = {-5.0, 5.0, -5.0, 5.0};
-    m.xy_resolution = 0.1;
-    m.yaw_cells = 16;
-    const mapping::TerrainMap map(
-        mapping::build_pose_map(test::sample_surface(height, 5.2, 0.05), m, 0, false),
-        config::LimitsConfig{}, m.unknown_policy);
+    const mapping::TerrainMap map = ridge_map(5.0, passage ? 2.0 : std::nan(""));
     const XyGuide g =
         xy_guide(map, {-3.0, -3.0, 0.0}, {3.0, -3.0, 0.0}, {-5, 5, -5, 5}, 0.25, 1000000);
     if (!passage) {
