@@ -142,6 +142,7 @@ add_library(uneven_frontend
   src/frontend/dubins.cpp
   src/frontend/ompl_planner.cpp
   src/frontend/xy_guide.cpp
+  src/frontend/guide_chain.cpp
   src/frontend/hybrid_astar.cpp
   src/frontend/initial_guess.cpp
   src/frontend/factory.cpp

@@ -61,6 +61,7 @@ frontend:                      # the initial path (DESIGN.md section 3)
   guide_step_m: 0.25           # RRT*: lattice step of the guide's A* [m]
   guide_width_m: 1.0           # RRT*: standard deviation of the guided samples across the path [m]
   guide_after: 0.02            # RRT*: compute the guide once this share of the iteration budget went without a solution (0: before the tree grows) [-]
+  guide_chain: true            # RRT*: from guide_min_distance_m on, first join poses along the guide by valid curves (no tree); the tree only where that finds no way [-]
   rewire_factor: 0.1           # RRT*: scales the neighbours considered for rewiring (OMPL: k = 58 x this x ln n) [-]
   check_step_cells: 0.25       # motion validity step, in grid cells (0.25 x 0.05 m = 1.25 cm) [-]
   turning_radius_factor: 1.2   # front-end turning radius / the minimum L / tan(max steer): room for a smooth trajectory [-]

@@ -433,6 +433,7 @@ const std::vector<Param>& schema() {
       make_double("frontend.guide_width_m", UNEVEN_FIELD(frontend.guide_width_m), positive()),
       make_double("frontend.guide_after", UNEVEN_FIELD(frontend.guide_after),
                   within(0.0, 1.0, "a share of the iteration budget in [0, 1]")),
+      make_bool("frontend.guide_chain", UNEVEN_FIELD(frontend.guide_chain)),
       make_bool("frontend.direct_curve", UNEVEN_FIELD(frontend.direct_curve)),
       make_double("frontend.rewire_factor", UNEVEN_FIELD(frontend.rewire_factor),
                   ValueRange{0.0, 10.0, true, false, "a value in (0, 10]"}),

@@ -1,6 +1,7 @@
 #pragma once
 // Private to the front-end module: the OMPL-backed front end (its header drags in no OMPL).
 #include <string>
+#include <vector>
 
 #include "uneven/frontend/front_end.hpp"
 
@@ -13,6 +14,13 @@ class OmplFrontEnd : public FrontEnd {
   const char* name() const override;
 
  private:
+  /// A tree between two poses of the guide chain (a manoeuvre where curves along the guide do
+  /// not reach): its poses after `from` up to `to`, or empty. Stops are judged as in the pair
+  /// from `pair_start` to `pair_goal`. Adds its iterations to `iterations`.
+  std::vector<Pose2> local_tree(const Pose2& from, const Pose2& to, const Pose2& pair_start,
+                                const Pose2& pair_goal, std::uint64_t seed,
+                                long long& iterations) const;
+
   config::FrontEndOptions config_;
   const mapping::TerrainMap& map_;
   PoseChecker checker_;

@@ -4,6 +4,7 @@
 
 #include "../backend/backend_fixtures.hpp"
 #include "../mapping/map_fixtures.hpp"
+#include "guide_chain.hpp"
 #include "test_support.hpp"
 #include "uneven/core/error.hpp"
 #include "uneven/core/random.hpp"
@@ -412,6 +413,7 @@ TEST(FrontEndSampling, AGuidedTreeFindsANarrowPassageFarOffTheLineInAFractionOfT
   // Uniform samples; the guide from the first sample; the default, from 2 % of the budget.
   long long iterations[3] = {0, 0, 0};
   int ok[3] = {0, 0, 0};
+  cfg.frontend.guide_chain = false;  // the tree's sampling itself (the chain: below)
   for (int side = 0; side < 3; ++side) {
     cfg.frontend.guide_bias = side == 0 ? 0.0 : 0.5;
     cfg.frontend.guide_after = side == 1 ? 0.0 : 0.02;
@@ -432,6 +434,112 @@ TEST(FrontEndSampling, AGuidedTreeFindsANarrowPassageFarOffTheLineInAFractionOfT
   EXPECT_EQ(ok[1], 3);
   EXPECT_EQ(ok[2], 3);
   EXPECT_LT(iterations[1] * 4, iterations[0]);  // measured 261 against 2 098
+}
+
+/// A square of `half` metres at 0.1 m and 16 yaws, level but for four walls (tents 1.5 m high
+/// and 0.8 m wide, rough on top: too steep at every heading) along x = -9, -3, 3 and 9, with
+/// 1.2 m passages at y = +10, -10, +10, -10: a serpentine whose xy shortest path turns by
+/// about 100 degrees in each passage.
+mapping::TerrainMap serpentine_map(double half) {
+  auto height = [](double x, double y) {
+    const auto wall = [](double dx, double dy) {
+      if (std::abs(dy) <= 0.6 || std::abs(dx) >= 0.4) return 0.0;
+      return 3.75 * (0.4 - std::abs(dx)) + 0.05 * std::sin(40.0 * dx) * std::sin(40.0 * dy);
+    };
+    double h = 0.0;
+    for (int w = 0; w < 4; ++w) h += wall(x + 9.0 - 6.0 * w, y - (w % 2 == 0 ? 10.0 : -10.0));
+    return h;
+  };
+  const config::MappingConfig m = ridge_mapping(half);
+  return mapping::TerrainMap(
+      mapping::build_pose_map(test::sample_surface(height, half + 0.2, 0.05), m, 0, false),
+      config::LimitsConfig{}, m.unknown_policy);
+}
+
+TEST(FrontEndSampling, TheGuideChainCrossesASerpentineWithAFractionOfTheBlindTreesSamples) {
+  // Four walls with passages at alternate ends (issue 32): a blind tree must sample both narrow
+  // passages with headings that cross, in turn; the guide chain joins curves along the xy shortest
+  // path and grows small trees only where those curves do not reach (the turns in the passages).
+  const mapping::TerrainMap map = serpentine_map(15.0);
+  config::Config cfg;
+  cfg.mapping = ridge_mapping(15.0);
+  cfg.frontend.max_iterations = 40000;
+  cfg.frontend.iterations_per_m = 0.0;
+  cfg.frontend.time_limit_s = 300.0;
+  const Pose2 start{-12.0, 0.0, 0.0}, goal{12.0, 0.0, 0.0};
+  const double walls[4] = {-9.0, -3.0, 3.0, 9.0}, passages[4] = {10.0, -10.0, 10.0, -10.0};
+  long long samples[2] = {0, 0};
+  int ok[2] = {0, 0};
+  for (int chain = 0; chain < 2; ++chain) {
+    cfg.frontend.guide_bias = chain ? 0.5 : 0.0;  // blind: no guide at all
+    cfg.frontend.guide_after = 0.0;  // the chain first (the default tries the tree for 2 %)
+    const auto fe = make_front_end(config::front_end_options(cfg), map);
+    const PoseChecker checker(map, cfg.frontend.occupancy, cfg.frontend.require_standstill);
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const FrontEndResult r = fe->plan(start, goal, seed);
+      samples[chain] += r.iterations;  // the chain's: its local trees' (a failure: all)
+      if (r.status != PlanStatus::kOk) continue;
+      ++ok[chain];
+      EXPECT_EQ(first_invalid_pose(checker, r.path, 0.005), -1);
+      EXPECT_NEAR(r.path.back().x, goal.x, 1e-9);
+      EXPECT_NEAR(r.path.back().yaw, goal.yaw, 1e-9);
+      // Through every passage.
+      for (int w = 0; w < 4; ++w) {
+        bool through = false;
+        for (const Pose2& p : r.path)
+          through =
+              through || (std::abs(p.x - walls[w]) < 0.05 && std::abs(p.y - passages[w]) < 0.6);
+        EXPECT_TRUE(through) << "wall " << w << ", seed " << seed << ", chain " << chain;
+      }
+    }
+  }
+  std::printf("serpentine, 3 seeds: blind tree %d ok in %lld samples, guide chain %d ok in %lld\n",
+              ok[0], samples[0], ok[1], samples[1]);
+  EXPECT_EQ(ok[1], 3);
+  EXPECT_LT(samples[1] * 10, samples[0]);  // measured 0 (no local tree) against 11 019
+  EXPECT_LE(samples[1], 3000);             // at most a small local tree per seed
+}
+
+TEST(GuideChain, JoinsTheFarthestReachableStationsAndAsksForARepairWhereNoneIs) {
+  // A straight guide along y = 0 from x = 0 to 20: curves join poses at most 3 m apart, and
+  // none ends in 8 < x < 9 (a stretch where only a search finds a way).
+  const std::vector<std::array<double, 2>> guide{{0.0, 0.0}, {20.0, 0.0}};
+  const Pose2 start{0.0, 0.0, 0.0}, goal{20.0, 0.0, 0.0};
+  const auto valid = [](const Pose2& p) { return !(p.x > 8.0 && p.x < 9.0); };
+  const auto joinable = [](const Pose2& p, const Pose2& q) {
+    return q.x > p.x && q.x - p.x <= 3.0 + 1e-9 && !(p.x < 9.0 && q.x > 8.0);
+  };
+  std::vector<std::pair<Pose2, Pose2>> asked;
+  const auto repair = [&](const Pose2& p, const Pose2& q) {
+    asked.emplace_back(p, q);
+    return std::vector<Pose2>{{(p.x + q.x) / 2.0, 0.3, 0.0}, q};
+  };
+  const GuideChain c = chain_along_guide(guide, start, goal, 0.5, 12.0, valid, joinable, repair);
+  ASSERT_GE(c.poses.size(), 2u);
+  EXPECT_EQ(c.poses.front().x, 0.0);
+  EXPECT_EQ(c.poses.back().x, goal.x);
+  EXPECT_EQ(c.poses.back().yaw, goal.yaw);
+  for (std::size_t k = 1; k < c.poses.size(); ++k) {
+    const bool repaired = c.poses[k].y != 0.0 || (c.poses[k - 1].y != 0.0);
+    if (!repaired) {
+      EXPECT_TRUE(joinable(c.poses[k - 1], c.poses[k])) << k;
+    }
+  }
+  // 0 -> 3 -> 6 -> 8 (the last station before the gap), then one repair from 8 to the station
+  // 4 m on.
+  ASSERT_EQ(asked.size(), 1u);
+  EXPECT_EQ(c.repairs, 1);
+  EXPECT_NEAR(asked[0].first.x, 8.0, 1e-9);
+  EXPECT_NEAR(asked[0].second.x, 12.0, 1e-9);
+  EXPECT_NEAR(c.poses[1].x, 3.0, 1e-9);
+
+  // Without a repair the chain gives up there and says where.
+  const GuideChain none =
+      chain_along_guide(guide, start, goal, 0.5, 12.0, valid, joinable,
+                        [](const Pose2&, const Pose2&) { return std::vector<Pose2>{}; });
+  EXPECT_TRUE(none.poses.empty());
+  EXPECT_NEAR(none.stuck_at_m, 8.0, 1e-9);
+  EXPECT_EQ(none.repairs_failed, 4);  // two targets at 4 m and two at 8 m
 }
 
 TEST(XyGuide, TheShortestPathGoesThroughThePassageAndNoneExistsWithout) {
