@@ -120,8 +120,9 @@ struct FrontendConfig {
   double guide_step_m = 0.25;          ///< RRT*: the guide's lattice step [m]
   double guide_width_m = 1.0;          ///< RRT*: standard deviation of samples about it [m]
   double guide_after = 0.02;  ///< RRT*: the guide once this share of the budget found nothing
-  /// RRT*: first try a path of curves between poses along the guide, computed before the tree
-  /// (pairs from guide_min_distance_m on); the tree searches only where that finds no way.
+  /// RRT*: once the guide is computed (guide_after), try a path of curves between poses along
+  /// it, with small local trees where they do not reach; the tree goes on only where that finds
+  /// no way (issue 32).
   bool guide_chain = true;
   double rewire_factor = 0.1;           ///< RRT*: scales the number of neighbours rewired
   double check_step_cells = 0.25;       ///< motion check step, in mapping.xy_resolution cells
