@@ -48,6 +48,15 @@ std::vector<Station> stations_along(const std::vector<std::array<double, 2>>& gu
   return out;
 }
 
+/// A pose near a station: moved across the guide [m] and turned [rad].
+struct Offset {
+  double across, turn;
+};
+Pose2 offset_pose(const Station& s, const Offset& o) {
+  return {s.x - o.across * std::sin(s.yaw), s.y + o.across * std::cos(s.yaw),
+          wrap_angle(s.yaw + o.turn)};
+}
+
 }  // namespace
 
 GuideChain chain_along_guide(
@@ -64,11 +73,8 @@ GuideChain chain_along_guide(
   std::vector<int> ahead;
   const int far = std::max(1, static_cast<int>(std::lround(look_m / station_m)));
   for (int d = far; d >= 1; d = d > 8 ? d * 2 / 3 : d - 1) ahead.push_back(d);
-  // Offsets at a station, nearest the guide first: across it [m] and of heading [rad]. A
-  // shortest path in the plane hugs obstacles, where the pose on it may not be valid.
-  struct Offset {
-    double across, turn;
-  };
+  // Offsets at a station, nearest the guide first. A shortest path in the plane hugs
+  // obstacles, where the pose on it may not be valid.
   std::vector<Offset> offsets;
   for (const double a : {0.0, -0.3, 0.3, -0.6, 0.6})
     for (const double t : {0.0, -0.2, 0.2, -0.4, 0.4}) offsets.push_back({a, t});
@@ -93,10 +99,8 @@ GuideChain chain_along_guide(
         }
         continue;
       }
-      const Station& s = st[static_cast<std::size_t>(j)];
       for (const Offset& o : offsets) {
-        const double yaw = wrap_angle(s.yaw + o.turn);
-        const Pose2 p{s.x - o.across * std::sin(s.yaw), s.y + o.across * std::cos(s.yaw), yaw};
+        const Pose2 p = offset_pose(st[static_cast<std::size_t>(j)], o);
         if (!valid(p)) continue;
         ++out.joins_tried;
         if (joinable(out.poses.back(), p)) {
@@ -115,11 +119,7 @@ GuideChain chain_along_guide(
       int asked = 0;
       for (const Offset& o : offsets) {
         if (asked == kRepairTargets) break;
-        const Station& s = st[static_cast<std::size_t>(j)];
-        const Pose2 p = j == last
-                            ? goal
-                            : Pose2{s.x - o.across * std::sin(s.yaw),
-                                    s.y + o.across * std::cos(s.yaw), wrap_angle(s.yaw + o.turn)};
+        const Pose2 p = j == last ? goal : offset_pose(st[static_cast<std::size_t>(j)], o);
         if (j != last && !valid(p)) continue;
         ++asked;
         std::vector<Pose2> way = repair(out.poses.back(), p);

@@ -286,11 +286,10 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
   const auto& fc = config_.frontend;
   CurveSpace cs = make_curve_space(fc, map_.spec(), radius_m_, start, goal, seed);
   // Far apart on a field, the passages between obstacles can be a small part of the box (issue
-  // 32): the xy shortest path (the guide) knows them. With frontend.guide_chain it is computed
-  // first and curves are joined along it, with small trees only where they do not reach; the
-  // whole-box tree is the fallback. Without, it is computed once the tree has gone
-  // guide_after of its budget without a solution. Either way, the tree then draws a share of
-  // its samples about it.
+  // 32): the xy shortest path (the guide) knows them. It is computed once the tree has gone
+  // guide_after of its budget without a solution (at once with 0). With frontend.guide_chain,
+  // curves are then joined along it, with small trees only where they do not reach; the tree
+  // goes on only where that fails, drawing a share of its samples about the guide.
   const double pair_distance = std::hypot(goal.x - start.x, goal.y - start.y);
   const bool may_guide = fc.guide_bias > 0.0 && pair_distance >= fc.guide_min_distance_m;
   auto guide_points = std::make_shared<std::vector<std::array<double, 2>>>();
