@@ -32,16 +32,27 @@ void BandedLu::factorize() {
 }
 
 void BandedLu::solve(Eigen::MatrixXd& b) const {
+  // Every column per band entry (one pass over the band), on raw column pointers: Eigen's row
+  // expressions of a column-major matrix cost more than the arithmetic here.
+  const int dims = static_cast<int>(b.cols());
+  double* x = b.data();
   for (int j = 0; j < n_; ++j) {
     const int i_max = std::min(j + lower_, n_ - 1);
-    for (int i = j + 1; i <= i_max; ++i)
-      if (at(i, j) != 0.0) b.row(i) -= at(i, j) * b.row(j);
+    for (int i = j + 1; i <= i_max; ++i) {
+      const double a = at(i, j);
+      if (a == 0.0) continue;
+      for (int d = 0; d < dims; ++d) x[d * n_ + i] -= a * x[d * n_ + j];
+    }
   }
   for (int j = n_ - 1; j >= 0; --j) {
-    b.row(j) /= at(j, j);
+    const double pivot = at(j, j);
+    for (int d = 0; d < dims; ++d) x[d * n_ + j] /= pivot;
     const int i_min = std::max(0, j - upper_);
-    for (int i = i_min; i < j; ++i)
-      if (at(i, j) != 0.0) b.row(i) -= at(i, j) * b.row(j);
+    for (int i = i_min; i < j; ++i) {
+      const double a = at(i, j);
+      if (a == 0.0) continue;
+      for (int d = 0; d < dims; ++d) x[d * n_ + i] -= a * x[d * n_ + j];
+    }
   }
 }
 
@@ -62,16 +73,26 @@ void BandedLu::solve_column(double* x, int first) const {
 }
 
 void BandedLu::solve_transposed(Eigen::MatrixXd& b) const {
+  // A^T = U^T L^T: forward with U^T, back with L^T; one pass over the band as in solve().
+  const int dims = static_cast<int>(b.cols());
+  double* x = b.data();
   for (int j = 0; j < n_; ++j) {
-    b.row(j) /= at(j, j);
+    const double pivot = at(j, j);
+    for (int d = 0; d < dims; ++d) x[d * n_ + j] /= pivot;
     const int i_max = std::min(j + upper_, n_ - 1);
-    for (int i = j + 1; i <= i_max; ++i)
-      if (at(j, i) != 0.0) b.row(i) -= at(j, i) * b.row(j);
+    for (int i = j + 1; i <= i_max; ++i) {
+      const double a = at(j, i);
+      if (a == 0.0) continue;
+      for (int d = 0; d < dims; ++d) x[d * n_ + i] -= a * x[d * n_ + j];
+    }
   }
   for (int j = n_ - 1; j >= 0; --j) {
     const int i_min = std::max(0, j - lower_);
-    for (int i = i_min; i < j; ++i)
-      if (at(j, i) != 0.0) b.row(i) -= at(j, i) * b.row(j);
+    for (int i = i_min; i < j; ++i) {
+      const double a = at(j, i);
+      if (a == 0.0) continue;
+      for (int d = 0; d < dims; ++d) x[d * n_ + i] -= a * x[d * n_ + j];
+    }
   }
 }
 
@@ -84,23 +105,27 @@ void Minco::set_conditions(const Eigen::MatrixXd& head, const Eigen::MatrixXd& t
   a_.resize(6 * n_, 6, 6);
   b_.resize(6 * n_, dims_);
   c_.resize(6 * n_, dims_);
+  // Derivative order of each row: head (0, 1, 2), per junction (3, 4, 0, 0, 1, 2), tail (0, 1, 2).
+  row_order_.resize(6 * n_);
+  for (int r = 0; r < 3; ++r) row_order_[r] = row_order_[6 * n_ - 3 + r] = r;
+  for (int i = 0; i < n_ - 1; ++i) {
+    const int orders[6] = {3, 4, 0, 0, 1, 2};
+    for (int k = 0; k < 6; ++k) row_order_[6 * i + 3 + k] = orders[k];
+  }
+  fill_matrix(Eigen::VectorXd::Ones(n_));
+  a_.factorize();
+  unit_ = a_;
 }
 
-void Minco::set_parameters(const Eigen::MatrixXd& inner, const Eigen::VectorXd& durations) {
-  assert(inner.rows() == dims_ && inner.cols() == n_ - 1 && durations.size() == n_);
-  t_ = durations;
+void Minco::fill_matrix(const Eigen::VectorXd& durations) {
   a_.set_zero();
-  b_.setZero();
   // Row order (per junction: jerk, snap, waypoint, position, velocity, acceleration) keeps the
   // matrix within bandwidth 6 and needs no pivoting.
   a_.at(0, 0) = 1.0;
   a_.at(1, 1) = 1.0;
   a_.at(2, 2) = 2.0;
-  b_.row(0) = head_.row(0);
-  b_.row(1) = head_.row(1);
-  b_.row(2) = head_.row(2);
   for (int i = 0; i < n_ - 1; ++i) {
-    const double t1 = t_[i], t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
+    const double t1 = durations[i], t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
     const int r = 6 * i + 3, c = 6 * i;
     a_.at(r, c + 3) = 6.0;
     a_.at(r, c + 4) = 24.0 * t1;
@@ -133,10 +158,9 @@ void Minco::set_parameters(const Eigen::MatrixXd& inner, const Eigen::VectorXd& 
     a_.at(r + 5, c + 4) = 12.0 * t2;
     a_.at(r + 5, c + 5) = 20.0 * t3;
     a_.at(r + 5, c + 8) = -2.0;
-    b_.row(r + 2) = inner.col(i).transpose();
   }
   {
-    const double t1 = t_[n_ - 1], t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
+    const double t1 = durations[n_ - 1], t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
     const int r = 6 * n_ - 3, c = 6 * (n_ - 1);
     a_.at(r, c + 0) = 1.0;
     a_.at(r, c + 1) = t1;
@@ -153,13 +177,61 @@ void Minco::set_parameters(const Eigen::MatrixXd& inner, const Eigen::VectorXd& 
     a_.at(r + 2, c + 3) = 6.0 * t1;
     a_.at(r + 2, c + 4) = 12.0 * t2;
     a_.at(r + 2, c + 5) = 20.0 * t3;
-    b_.row(r) = tail_.row(0);
-    b_.row(r + 1) = tail_.row(1);
-    b_.row(r + 2) = tail_.row(2);
   }
-  a_.factorize();
+}
+
+void Minco::set_parameters(const Eigen::MatrixXd& inner, const Eigen::VectorXd& durations) {
+  assert(inner.rows() == dims_ && inner.cols() == n_ - 1 && durations.size() == n_);
+  t_ = durations;
+  b_.setZero();
+  b_.topRows<3>() = head_;
+  for (int i = 0; i < n_ - 1; ++i) b_.row(6 * i + 5) = inner.col(i).transpose();
+  b_.bottomRows<3>() = tail_;
+  uniform_ = (durations.array() == durations[0]).all();
+  if (uniform_) {
+    set_scales(durations[0]);
+  } else {
+    fill_matrix(durations);
+    a_.factorize();
+  }
   c_ = b_;
-  a_.solve(c_);
+  solve(c_);
+}
+
+void Minco::set_scales(double h) {
+  // Coefficient j of a piece in the time scaled by h is h^j times it in unit time, and a row of
+  // derivative order m carries h^-m: A(h) = R A(1) C^-1 with R = diag(h^-m), C = diag(h^-j). So
+  // A(1), factored once per piece count, serves every uniform duration.
+  double pw[6] = {1.0, h, h * h, 0.0, 0.0, 0.0};
+  for (int k = 3; k < 6; ++k) pw[k] = pw[k - 1] * h;
+  row_scale_.resize(6 * n_);  // R^-1
+  col_scale_.resize(6 * n_);  // C
+  for (int r = 0; r < 6 * n_; ++r) {
+    row_scale_[r] = pw[row_order_[r]];
+    col_scale_[r] = 1.0 / pw[r % 6];
+  }
+}
+
+void Minco::solve(Eigen::MatrixXd& b) const {
+  if (!uniform_) {
+    a_.solve(b);
+    return;
+  }
+  // A(h)^-1 = C A(1)^-1 R^-1.
+  b = row_scale_.asDiagonal() * b;
+  unit_.solve(b);
+  b = col_scale_.asDiagonal() * b;
+}
+
+void Minco::solve_transposed(Eigen::MatrixXd& b) const {
+  if (!uniform_) {
+    a_.solve_transposed(b);
+    return;
+  }
+  // A(h)^-T = R^-1 A(1)^-T C.
+  b = col_scale_.asDiagonal() * b;
+  unit_.solve_transposed(b);
+  b = row_scale_.asDiagonal() * b;
 }
 
 double Minco::jerk_energy(double w, Eigen::MatrixXd& gd_c, Eigen::VectorXd& gd_t) const {
@@ -198,7 +270,7 @@ void Minco::propagate(Eigen::MatrixXd& gd_c, Eigen::VectorXd& gd_t,
                       Eigen::MatrixXd& gd_inner) const {
   // Adjoint: A^T lambda = dJ/dc; then dJ/db = lambda and dJ/dT_i -= lambda^T (dA/dT_i) c, where
   // d(row)/dT_i of a row that evaluates derivative m of piece i at T_i is derivative m + 1.
-  a_.solve_transposed(gd_c);
+  solve_transposed(gd_c);
   const Eigen::MatrixXd& lambda = gd_c;
   derivs_.resize(6, dims_);
   gd_inner.resize(dims_, n_ - 1);
@@ -220,8 +292,9 @@ void Minco::waypoint_sensitivities(Eigen::MatrixXd& out) const {
   out.setZero(6 * n_, std::max(0, n_ - 1));
   for (int i = 0; i + 1 < n_; ++i) {
     double* col = out.col(i).data();
-    col[6 * i + 5] = 1.0;  // the waypoint row of junction i
-    a_.solve_column(col, 6 * i + 5);
+    col[6 * i + 5] = 1.0;  // the waypoint row of junction i (order 0: R^-1 leaves it)
+    (uniform_ ? unit_ : a_).solve_column(col, 6 * i + 5);
+    if (uniform_) out.col(i) = col_scale_.asDiagonal() * out.col(i);
   }
 }
 
@@ -244,7 +317,7 @@ Eigen::MatrixXd Minco::uniform_time_sensitivity() const {
   v.row(6 * n_ - 2) = d.row(2);
   v.row(6 * n_ - 1) = d.row(3);
   v /= n_;
-  a_.solve(v);
+  solve(v);
   return -v;
 }
 

@@ -347,7 +347,7 @@ void terrain_factors(double ct, double st, TerrainSample& s) {
     d_c2.setZero();
   }
   s.c = std::sqrt(c2);
-  s.d_c = d_c2 / (2.0 * s.c);
+  s.d_c = d_c2 * (0.5 / s.c);
   // t = a cos(yaw) + b sin(yaw), s' = a sin(yaw) - b cos(yaw); both depend on yaw explicitly.
   const double t = s.a * ct + s.b * st;
   const double sv = s.a * st - s.b * ct;
@@ -355,18 +355,18 @@ void terrain_factors(double ct, double st, TerrainSample& s) {
   const Eigen::Vector3d d_sv = s.d_a * st - s.d_b * ct + Eigen::Vector3d(0.0, 0.0, t);
   // 1 - t^2 = c^2 + s'^2 >= c^2 > 0.
   const double q2 = std::max(1.0 - t * t, kMinC2);
-  const Eigen::Vector3d d_q2 =
-      (1.0 - t * t) > kMinC2 ? Eigen::Vector3d(-2.0 * t * d_t) : Eigen::Vector3d::Zero();
-  const double q = std::sqrt(q2);
-  const Eigen::Vector3d d_q = d_q2 / (2.0 * q);
+  const double q = std::sqrt(q2), inv_q = 1.0 / q, inv_q2 = inv_q * inv_q;
+  // d q = d(q^2) / (2 q) = -t d_t / q where 1 - t^2 is above the floor.
+  const Eigen::Vector3d d_q =
+      (1.0 - t * t) > kMinC2 ? Eigen::Vector3d(-t * inv_q * d_t) : Eigen::Vector3d::Zero();
   s.cos_phi_x = q;
   s.d_cos_phi_x = d_q;
-  s.cos_phi_y = s.c / q;
-  s.d_cos_phi_y = (s.d_c * q - s.c * d_q) / q2;
-  s.sin_vphi_x = -t * s.c / q;
-  s.d_sin_vphi_x = -((d_t * s.c + t * s.d_c) * q - t * s.c * d_q) / q2;
-  s.sin_vphi_y = sv / q;
-  s.d_sin_vphi_y = (d_sv * q - sv * d_q) / q2;
+  s.cos_phi_y = s.c * inv_q;
+  s.d_cos_phi_y = (s.d_c * q - s.c * d_q) * inv_q2;
+  s.sin_vphi_x = -t * s.c * inv_q;
+  s.d_sin_vphi_x = -((d_t * s.c + t * s.d_c) * q - t * s.c * d_q) * inv_q2;
+  s.sin_vphi_y = sv * inv_q;
+  s.d_sin_vphi_y = (d_sv * q - sv * d_q) * inv_q2;
   s.cos_xi = s.c;
   s.d_cos_xi = s.d_c;
 }

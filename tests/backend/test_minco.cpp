@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "test_support.hpp"
 #include "uneven/backend/minco.hpp"
 #include "uneven/core/random.hpp"
@@ -129,6 +131,38 @@ TEST(Minco, SensitivitiesMatchFiniteDifferences) {
   p.set_parameters(s.inner, Eigen::VectorXd::Constant(5, (4.0 + h) / 5));
   m.set_parameters(s.inner, Eigen::VectorXd::Constant(5, (4.0 - h) / 5));
   EXPECT_LT(((p.coeffs() - m.coeffs()) / (2 * h) - st).norm(), 1e-4 * std::max(1.0, st.norm()));
+}
+
+TEST(Minco, UniformDurationsSolvedFromTheUnitMatrixAgreeWithTheirOwnFactorisation) {
+  // Uniform durations use A(1), factored once, scaled by h; one duration one ulp longer takes
+  // the general path (its own matrix factored). Coefficients, the waypoint and duration gradient
+  // of a cost and both sensitivities agree to rounding, for pieces of 0.05 s to 3 s.
+  for (const double h : {0.05, 0.37, 3.0}) {
+    MincoCase s = make_setup(9, 2, 11);
+    const Eigen::VectorXd uniform = Eigen::VectorXd::Constant(9, h);
+    Eigen::VectorXd general = uniform;
+    general[4] = std::nextafter(h, 1e9);
+    Minco a = s.minco, b = s.minco;
+    a.set_parameters(s.inner, uniform);
+    b.set_parameters(s.inner, general);
+    const double scale = b.coeffs().cwiseAbs().maxCoeff();
+    EXPECT_LT((a.coeffs() - b.coeffs()).cwiseAbs().maxCoeff(), 1e-9 * scale) << "h " << h;
+    Rng rng(5);
+    Eigen::MatrixXd w(a.coeffs().rows(), 2);
+    for (int i = 0; i < w.rows(); ++i)
+      for (int d = 0; d < 2; ++d) w(i, d) = rng.uniform(-1, 1);
+    Eigen::MatrixXd gq_a, gq_b;
+    Eigen::VectorXd gt_a, gt_b;
+    const double fa = cost(s, s.inner, uniform, w, &gq_a, &gt_a);
+    const double fb = cost(s, s.inner, general, w, &gq_b, &gt_b);
+    EXPECT_NEAR(fa, fb, 1e-9 * std::abs(fb)) << "h " << h;
+    EXPECT_LT((gq_a - gq_b).norm(), 1e-8 * std::max(1.0, gq_b.norm())) << "h " << h;
+    EXPECT_LT((gt_a - gt_b).norm(), 1e-8 * std::max(1.0, gt_b.norm())) << "h " << h;
+    Eigen::MatrixXd sens_a, sens_b;
+    a.waypoint_sensitivities(sens_a);
+    b.waypoint_sensitivities(sens_b);
+    EXPECT_LT((sens_a - sens_b).norm(), 1e-9 * std::max(1.0, sens_b.norm())) << "h " << h;
+  }
 }
 
 TEST(Minco, StraightLineHasZeroJerkOnlyWhenConsistent) {

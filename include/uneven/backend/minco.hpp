@@ -60,12 +60,20 @@ class Minco {
   Eigen::MatrixXd uniform_time_sensitivity() const;
 
  private:
+  void fill_matrix(const Eigen::VectorXd& durations);
+  void set_scales(double h);
+  void solve(Eigen::MatrixXd& b) const;             // A x = b for the current durations
+  void solve_transposed(Eigen::MatrixXd& b) const;  // A^T x = b
   int n_ = 0, dims_ = 0;
   Eigen::MatrixXd head_, tail_;
   Eigen::VectorXd t_;
   Eigen::MatrixXd b_, c_;
-  BandedLu a_;
-  mutable Eigen::MatrixXd derivs_;  // 6 x D scratch for propagate (no allocation per call)
+  BandedLu a_;     // the matrix of the current durations, factored (non-uniform durations)
+  BandedLu unit_;  // the matrix of unit durations, factored once per piece count
+  bool uniform_ = false;
+  std::vector<int> row_order_;             // derivative order of each row
+  Eigen::VectorXd row_scale_, col_scale_;  // R^-1 and C of the current uniform duration
+  mutable Eigen::MatrixXd derivs_;         // 6 x D scratch for propagate (no allocation per call)
 };
 
 }  // namespace uneven::backend
