@@ -53,61 +53,63 @@ void riccati_minimiser(const std::vector<PredictionStep>& steps, const Eigen::Ve
   // State x_k = (e_k, u_{k-1}), x_{k+1} = Ab x_k + Bb u_k + cb: Ab = diag(A_k, 0), Bb = (B_k; I),
   // cb = (c_k; 0). Stage k: x' Qx x + u' Ru u + 2 u' S x + 2 qx' x + 2 ru' u with Qx = diag(Q,
   // Rd) (e_k's weight: constant at k = 0), Ru = R + Rd, S = (0, -Rd), qx = (0, -Rd d_k), ru = Rd
-  // d_k; terminal weight diag(Q, 0). V_k(x) = x' P x + 2 p' x + const.
-  using Mat5 = Eigen::Matrix<double, 5, 5>;
-  using Vec5 = Eigen::Matrix<double, 5, 1>;
+  // d_k; terminal weight diag(Q, 0). V_k(x) = x' P x + 2 p' x + const, P = [P11 P12; P12' P22]
+  // in the blocks (e, u_{k-1}). The zero blocks of Ab and the identity of Bb are used directly:
+  // 3 x 3 and 2 x 3 products instead of 5 x 5 ones.
+  using Mat23 = Eigen::Matrix<double, 2, 3>;
   using Mat25 = Eigen::Matrix<double, 2, 5>;
   const int n = static_cast<int>(steps.size());
   thread_local std::vector<Mat25> gains;
   thread_local std::vector<Eigen::Vector2d> feeds;
   gains.resize(static_cast<std::size_t>(n));
   feeds.resize(static_cast<std::size_t>(n));
-  Mat5 p = Mat5::Zero();
-  p.topLeftCorner<3, 3>() = w.q.asDiagonal();
-  Vec5 pv = Vec5::Zero();
+  Eigen::Matrix3d p11 = w.q.asDiagonal();
+  Eigen::Matrix<double, 3, 2> p12 = Eigen::Matrix<double, 3, 2>::Zero();
+  Eigen::Matrix2d p22 = Eigen::Matrix2d::Zero();
+  Eigen::Vector3d p1 = Eigen::Vector3d::Zero();
+  Eigen::Vector2d p2 = Eigen::Vector2d::Zero();
   const Eigen::Matrix2d rd_matrix = w.rd.asDiagonal();
   for (int k = n - 1; k >= 0; --k) {
     const PredictionStep& st = steps[static_cast<std::size_t>(k)];
-    Mat5 ab = Mat5::Zero();
-    ab.topLeftCorner<3, 3>() = st.a();
-    Eigen::Matrix<double, 5, 2> bb;
-    bb.topRows<3>() = st.b;
-    bb.bottomRows<2>().setIdentity();
-    Vec5 cb = Vec5::Zero();
-    cb.head<3>() = st.c;
+    const Eigen::Matrix3d a = st.a();
     const Eigen::Vector2d dk = d.segment<2>(2 * k);
-
-    const Eigen::Matrix<double, 2, 5> bp = bb.transpose() * p;
-    const Vec5 pc = p * cb + pv;
-    Eigen::Matrix2d quu = bp * bb;
+    // P cb + p, and Bb' P = (M1, M2).
+    const Eigen::Vector3d pc1 = p11 * st.c + p1;
+    const Eigen::Vector2d pc2 = p12.transpose() * st.c + p2;
+    const Mat23 m1 = st.b.transpose() * p11 + p12.transpose();
+    const Eigen::Matrix2d m2 = st.b.transpose() * p12 + p22;
+    Eigen::Matrix2d quu = m1 * st.b + m2;
     quu.diagonal() += w.r + w.rd;
-    Mat25 qux = bp * ab;
-    qux.rightCols<2>() -= rd_matrix;
-    const Eigen::Vector2d qu = w.rd.cwiseProduct(dk) + bb.transpose() * pc;
-    Mat5 qxx = ab.transpose() * p * ab;
-    qxx.diagonal().head<3>() += w.q;
-    qxx.diagonal().tail<2>() += w.rd;
-    Vec5 qx = ab.transpose() * pc;
-    qx.tail<2>() -= w.rd.cwiseProduct(dk);
+    const Mat23 qux1 = m1 * a;  // Qux = (M1 A, -Rd)
+    const Eigen::Vector2d qu = w.rd.cwiseProduct(dk) + st.b.transpose() * pc1 + pc2;
 
     const Eigen::LLT<Eigen::Matrix2d> quu_llt(quu);
+    const Mat23 k1 = -quu_llt.solve(qux1);
+    const Eigen::Matrix2d k2 = quu_llt.solve(rd_matrix);
+    const Eigen::Vector2d kf = -quu_llt.solve(qu);
     Mat25& kk = gains[static_cast<std::size_t>(k)];
-    Eigen::Vector2d& kf = feeds[static_cast<std::size_t>(k)];
-    kk = -quu_llt.solve(qux);
-    kf = -quu_llt.solve(qu);
-    p = qxx + qux.transpose() * kk;
-    p = 0.5 * (p + p.transpose()).eval();  // symmetric against rounding
-    pv = qx + qux.transpose() * kf;
+    kk.leftCols<3>() = k1;
+    kk.rightCols<2>() = k2;
+    feeds[static_cast<std::size_t>(k)] = kf;
+    // P <- Qxx + Qux' K with Qxx = diag(A' P11 A + Q, Rd); p <- qx + Qux' kf.
+    p11 = a.transpose() * p11 * a + qux1.transpose() * k1;
+    p11.diagonal() += w.q;
+    p11 = 0.5 * (p11 + p11.transpose()).eval();  // symmetric against rounding
+    p12 = qux1.transpose() * k2;
+    p22 = rd_matrix - rd_matrix * k2;
+    p22 = 0.5 * (p22 + p22.transpose()).eval();
+    p1 = a.transpose() * pc1 + qux1.transpose() * kf;
+    p2 = -w.rd.cwiseProduct(dk) - rd_matrix * kf;
   }
   u.resize(2 * n);
-  Vec5 x = Vec5::Zero();
+  Eigen::Matrix<double, 5, 1> x = Eigen::Matrix<double, 5, 1>::Zero();
   x.head<3>() = e0;
   for (int k = 0; k < n; ++k) {
     const PredictionStep& st = steps[static_cast<std::size_t>(k)];
     const Eigen::Vector2d uk =
         gains[static_cast<std::size_t>(k)] * x + feeds[static_cast<std::size_t>(k)];
     u.segment<2>(2 * k) = uk;
-    Vec5 next;
+    Eigen::Matrix<double, 5, 1> next;
     next.head<3>() = st.a() * x.head<3>() + st.b * uk + st.c;
     next.tail<2>() = uk;
     x = next;
