@@ -32,8 +32,8 @@ void BandedLu::factorize() {
 }
 
 void BandedLu::solve(Eigen::MatrixXd& b) const {
-  // Every column per band entry (one pass over the band), on raw column pointers: Eigen's row
-  // expressions of a column-major matrix cost more than the arithmetic here.
+  // Every column per band entry (one pass over the band), on raw column pointers rather than
+  // Eigen row expressions of the column-major matrix.
   const int dims = static_cast<int>(b.cols());
   double* x = b.data();
   for (int j = 0; j < n_; ++j) {
@@ -213,25 +213,27 @@ void Minco::set_scales(double h) {
 }
 
 void Minco::solve(Eigen::MatrixXd& b) const {
-  if (!uniform_) {
+  if (uniform_)
+    solve_uniform(b, false);
+  else
     a_.solve(b);
-    return;
-  }
-  // A(h)^-1 = C A(1)^-1 R^-1.
-  b = row_scale_.asDiagonal() * b;
-  unit_.solve(b);
-  b = col_scale_.asDiagonal() * b;
 }
 
 void Minco::solve_transposed(Eigen::MatrixXd& b) const {
-  if (!uniform_) {
+  if (uniform_)
+    solve_uniform(b, true);
+  else
     a_.solve_transposed(b);
-    return;
-  }
-  // A(h)^-T = R^-1 A(1)^-T C.
-  b = col_scale_.asDiagonal() * b;
-  unit_.solve_transposed(b);
-  b = row_scale_.asDiagonal() * b;
+}
+
+void Minco::solve_uniform(Eigen::MatrixXd& b, bool transposed) const {
+  // A(h)^-1 = C A(1)^-1 R^-1 and A(h)^-T = R^-1 A(1)^-T C: scale the rows, solve, scale again.
+  b.array().colwise() *= (transposed ? col_scale_ : row_scale_).array();
+  if (transposed)
+    unit_.solve_transposed(b);
+  else
+    unit_.solve(b);
+  b.array().colwise() *= (transposed ? row_scale_ : col_scale_).array();
 }
 
 double Minco::jerk_energy(double w, Eigen::MatrixXd& gd_c, Eigen::VectorXd& gd_t) const {
@@ -294,7 +296,7 @@ void Minco::waypoint_sensitivities(Eigen::MatrixXd& out) const {
     double* col = out.col(i).data();
     col[6 * i + 5] = 1.0;  // the waypoint row of junction i (order 0: R^-1 leaves it)
     (uniform_ ? unit_ : a_).solve_column(col, 6 * i + 5);
-    if (uniform_) out.col(i) = col_scale_.asDiagonal() * out.col(i);
+    if (uniform_) out.col(i).array() *= col_scale_.array();
   }
 }
 

@@ -64,6 +64,7 @@ class Minco {
   void set_scales(double h);
   void solve(Eigen::MatrixXd& b) const;             // A x = b for the current durations
   void solve_transposed(Eigen::MatrixXd& b) const;  // A^T x = b
+  void solve_uniform(Eigen::MatrixXd& b, bool transposed) const;  // both, from A(1)
   int n_ = 0, dims_ = 0;
   Eigen::MatrixXd head_, tail_;
   Eigen::VectorXd t_;
