@@ -68,7 +68,7 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
       for (unsigned i = 0; i < n; ++i) grad[i] *= ctx.objective_factor;
     const bool test_here = ctx.early_tolerance > 0.0 &&
                            (!ctx.early_at_outer_ends || (!grad && ctx.value_only_evaluations > 1));
-    if (test_here && residual(*ctx.problem, ctx.penalty) < ctx.early_tolerance) {
+    if (test_here && ctx.problem->last_residual() < ctx.early_tolerance) {
       ctx.early = true;
       ctx.early_x.assign(x, x + n);
       ctx.opt->force_stop();

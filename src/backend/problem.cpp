@@ -249,9 +249,16 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
   const Eigen::MatrixXd& cxy = xy_.coeffs();
   const Eigen::MatrixXd& cyaw = yaw_.coeffs();
   SampleCache cache;  // forward() sets every field: one for all samples, not one each
+  double res = 0.0;   // the PHR residual, as last_residual() states it
   for (int i = 0; i < m_; ++i) {
     for (int j = 0; j <= k_; ++j) {
+      // A junction of two pieces is one point of the trajectory (MINCO makes it C^4 there) and
+      // two samples, the last of piece i - 1 and the first of piece i, each with its own
+      // multipliers. It is evaluated once, as piece i's first sample, where the total
+      // derivative is the same (there the sample time depends on T_s not at all).
+      if (j == k_ && i + 1 < m_) continue;
       const int s = i * (k_ + 1) + j;
+      const int twins = j == 0 && i > 0 ? 2 : 1;  // samples s and s - 1 at a junction
       int yk;
       double frac;
       yaw_location(i, j, yk, frac);
@@ -262,28 +269,32 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
       const auto& th = sp.th;
       const SampleIn in{p[0][0], p[0][1], p[1][0], p[1][1], p[2][0], p[2][1], th[0], th[1]};
       SampleOut out;
-      const double trap = (j == 0 || j == k_) ? 0.5 : 1.0;
+      const double trap = j == 0 || j == k_ ? 0.5 * twins : 1.0;
       // Multiplier-weighted constraint gradient (PHR): w = rho c + multiplier, clipped for
-      // inequalities.
-      double w_h = 0.0, w_g[kIneqCount];
+      // inequalities, summed over the twins.
+      double w_h = 0.0, w_g[kIneqCount] = {0, 0, 0, 0, 0, 0, 0};
       forward(in, out, cache);
-      h_[static_cast<std::size_t>(s)] = out.h;
-      for (int q = 0; q < kIneqCount; ++q)
-        g_[static_cast<std::size_t>(s) * kIneqCount + q] = out.g[q];
+      res = std::max(res, std::abs(out.h));
       const double phi = squared ? out.sigma * out.sigma : out.sigma;
       terms_.roughness += trap * h_step * phi;
-      if (pen) {
-        const double lam = pen->lambda[static_cast<std::size_t>(s)];
-        penalty += 0.5 * pen->rho * (out.h + lam / pen->rho) * (out.h + lam / pen->rho);
-        w_h = pen->rho * out.h + lam;
-        for (int q = 0; q < kIneqCount; ++q) {
-          const double mu = pen->mu[static_cast<std::size_t>(s) * kIneqCount + q];
-          const double v = std::max(0.0, out.g[q] + mu / pen->rho);
-          penalty += 0.5 * pen->rho * v * v;
-          w_g[q] = pen->rho * v;
+      for (int twin = 0; twin < twins; ++twin) {
+        const auto st = static_cast<std::size_t>(s - twin);
+        h_[st] = out.h;
+        for (int q = 0; q < kIneqCount; ++q) g_[st * kIneqCount + q] = out.g[q];
+        if (!pen) {
+          for (double g : out.g) res = std::max(res, std::max(g, 0.0));
+          continue;
         }
-      } else {
-        for (double& w : w_g) w = 0.0;
+        const double lam = pen->lambda[st];
+        penalty += 0.5 * pen->rho * (out.h + lam / pen->rho) * (out.h + lam / pen->rho);
+        w_h += pen->rho * out.h + lam;
+        for (int q = 0; q < kIneqCount; ++q) {
+          const double mu_rho = pen->mu[st * kIneqCount + q] / pen->rho;
+          const double v = std::max(0.0, out.g[q] + mu_rho);
+          penalty += 0.5 * pen->rho * v * v;
+          w_g[q] += pen->rho * v;
+          res = std::max(res, std::abs(std::max(out.g[q], -mu_rho)));
+        }
       }
       if (!grad) continue;
       SampleGrad gr;
@@ -303,6 +314,7 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
       gd_ts += w_rough * trap * phi / (m_ * k_);  // the quadrature weight grows with T_s
     }
   }
+  residual_ = res;
   const double f = w_jerk * terms_.jerk + w_rough * terms_.roughness + w_time * ts_;
   if (grad) {
     xy_.propagate(gd_c_xy_, gd_t_xy_, gd_q_xy_);

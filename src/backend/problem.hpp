@@ -57,6 +57,9 @@ class TrajectoryProblem {
   /// Constraint values recorded by the last evaluate: h[s], g[s * kIneqCount + k].
   const std::vector<double>& equality_values() const { return h_; }
   const std::vector<double>& inequality_values() const { return g_; }
+  /// The PHR convergence measure at the last evaluate, max(|h|_inf, |max(g, -mu / rho)|_inf)
+  /// with its penalty's multipliers (no penalty: the plain violation, mu = 0).
+  double last_residual() const { return residual_; }
   /// Unscaled cost terms of the last evaluate.
   const CostTerms& cost_terms() const { return terms_; }
   /// The unscaled objective of the last evaluate: weighted jerk, roughness and time, no penalty.
@@ -119,7 +122,7 @@ class TrajectoryProblem {
   Eigen::MatrixXd s_xy_, s_yaw_;  // waypoint sensitivities (aggregate_constraints)
   Eigen::VectorXd t_xy_, t_yaw_, gd_t_xy_, gd_t_yaw_;
   std::vector<double> h_, g_;
-  double ts_ = 0.0;
+  double ts_ = 0.0, residual_ = 0.0;
   CostTerms terms_;
 };
 

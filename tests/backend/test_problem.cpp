@@ -168,5 +168,51 @@ TEST_F(ProblemTest, AggregatedConstraintsBoundEachPieceAndMatchFiniteDifferences
   }
 }
 
+TEST_F(ProblemTest, EachJunctionIsOnePointWhoseTwoSamplesKeepTheirMultipliers) {
+  // A junction of two x-y pieces is evaluated once for the last sample of one piece and the
+  // first of the next: both record the trajectory's side slip there, the penalty counts both
+  // with their own multipliers, and the residual is the one the recorded values give.
+  config::Config cfg;
+  cfg.backend.samples_per_piece = 6;
+  cfg.limits.v_max_mps = 0.15;  // active inequalities
+  const InitialGuess guess = frontend::make_initial_guess(test::s_path(), cfg.backend);
+  const config::BackEndOptions options = config::back_end_options(cfg);
+  TrajectoryProblem p(guess, *map_, options);
+  ASSERT_GE(p.pieces(), 3);
+  Rng rng(13);
+  const auto x = perturbed(p, rng, 0.02);
+  Penalty pen = random_penalty(p, rng);
+  for (auto& m : pen.mu) m = rng.uniform(0, 2);
+  const double value = p.evaluate(x.data(), nullptr, &pen);
+  const auto h = p.equality_values();
+  const auto g = p.inequality_values();
+  double penalty = 0.0, residual = 0.0;
+  for (std::size_t s = 0; s < h.size(); ++s) {
+    const double e = h[s] + pen.lambda[s] / pen.rho;
+    penalty += 0.5 * pen.rho * e * e;
+    residual = std::max(residual, std::abs(h[s]));
+    for (std::size_t q = 0; q < kIneqCount; ++q) {
+      const double mu = pen.mu[s * kIneqCount + q], v = g[s * kIneqCount + q];
+      const double shifted = std::max(0.0, v + mu / pen.rho);
+      penalty += 0.5 * pen.rho * shifted * shifted;
+      residual = std::max(residual, std::abs(std::max(v, -mu / pen.rho)));
+    }
+  }
+  EXPECT_NEAR(value - p.cost(), penalty, 1e-12 * std::max(1.0, penalty));
+  EXPECT_EQ(p.last_residual(), residual);
+  // The side slip at each junction, from the trajectory itself.
+  const Trajectory traj = p.trajectory(x.data());
+  const int ns = p.samples_per_piece();
+  double t = 0.0;
+  for (int i = 0; i + 1 < p.pieces(); ++i) {
+    t += traj.xy.durations[i];
+    const Eigen::VectorXd v = traj.xy.eval(t, 1);
+    const double yaw = traj.yaw.eval(t, 0)[0];
+    const double slip = v.x() * std::sin(yaw) - v.y() * std::cos(yaw);
+    for (const int s : {(i + 1) * ns - 1, (i + 1) * ns})
+      EXPECT_NEAR(h[static_cast<std::size_t>(s)], slip, 1e-9) << "junction " << i;
+  }
+}
+
 }  // namespace
 }  // namespace uneven::backend
