@@ -16,13 +16,20 @@ namespace {
 
 /// Reads the text header of a PCD or PLY file (up to `end_key`), at most 64 KiB.
 /// Returns false when no such line is found; `data_offset` is the byte after that line.
+/// `blank_start` (when given) gets the 1-based number of the first line that begins with a
+/// space, a tab or a carriage return, 0 if none.
 bool read_header_lines(const std::string& path, const std::string& end_key,
-                       std::vector<std::string>& lines, std::uintmax_t& data_offset) {
+                       std::vector<std::string>& lines, std::uintmax_t& data_offset,
+                       std::size_t* blank_start = nullptr) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   std::uintmax_t offset = 0;
+  if (blank_start) *blank_start = 0;
   while (offset < 65536 && std::getline(in, line)) {
     offset += line.size() + 1;
+    if (blank_start && *blank_start == 0 && !line.empty() &&
+        (line[0] == ' ' || line[0] == '\t' || line[0] == '\r'))
+      *blank_start = lines.size() + 1;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     lines.push_back(line);
     if (line.rfind(end_key, 0) == 0) {
@@ -63,13 +70,26 @@ std::uintmax_t body_bytes(const std::string& path, std::uintmax_t data_offset) {
 }
 
 /// Lines of an ASCII body that hold something (blank lines are not records).
-unsigned long long count_data_lines(const std::string& path, std::uintmax_t data_offset) {
+/// The number of data lines of an ascii body (PLY: lines not blank; PCD, `values` > 0: lines
+/// not empty) and with `values` > 0, throws when one of them does not hold exactly that many
+/// values (PCL would read a short point, or run the next line's values into it).
+unsigned long long count_data_lines(const std::string& path, std::uintmax_t data_offset,
+                                    unsigned long long values = 0) {
   std::ifstream in(path, std::ios::binary);
   in.seekg(static_cast<std::streamoff>(data_offset));
   unsigned long long n = 0;
   std::string line;
-  while (std::getline(in, line))
-    if (line.find_first_not_of(" \t\r") != std::string::npos) ++n;
+  while (std::getline(in, line)) {
+    // PCL skips an empty line but reads one of blanks (or a lone carriage return) as a point.
+    if (line.empty()) continue;
+    const std::size_t k = words(line).size();
+    if (k == 0 && values == 0) continue;
+    ++n;
+    if (values > 0 && k != values)
+      throw InputError(path + ": data line " + std::to_string(n) + " of the ascii PCD body has " +
+                       std::to_string(k) + " values; the header declares " +
+                       std::to_string(values) + " per point");
+  }
   return n;
 }
 
@@ -82,8 +102,15 @@ PcdHeader check_pcd_header(const std::string& path) {
   auto bad = [&](const std::string& why) {
     return InputError(path + ": not a valid PCD file (" + why + ")");
   };
-  if (!read_header_lines(path, "DATA", h.lines, h.data_offset))
+  std::size_t blank_start = 0;
+  if (!read_header_lines(path, "DATA", h.lines, h.data_offset, &blank_start))
     throw bad("no 'DATA ascii|binary|binary_compressed' line in the header");
+  // PCL's header parser crashes on a line that is only blanks, and drops a line that begins with
+  // one (a field list PCL never sees).
+  if (blank_start > 0)
+    throw bad("header line " + std::to_string(blank_start) +
+              " begins with a space, tab or carriage return; header lines begin with their "
+              "keyword");
   std::vector<std::string> fields, sizes, types, counts;
   unsigned long long width = 0, height = 1, points = 0;
   bool have_points = false, have_width = false;
@@ -179,11 +206,11 @@ PcdHeader check_pcd_header(const std::string& path) {
     throw InputError(path + ": truncated PCD file: the ascii body has " + n_text(body) +
                      " bytes, too few for the " + declared + " of " + n_text(values) +
                      " values the header declares");
-  if (h.data == "ascii" && h.unorganised_assumed) {
-    const unsigned long long lines = count_data_lines(path, h.data_offset);
+  if (h.data == "ascii") {
+    const unsigned long long lines = count_data_lines(path, h.data_offset, values);
     if (lines != n)
       throw InputError(path + ": the PCD header declares " + declared + " but the ascii body " +
-                       "has " + n_text(lines) + " data lines; expected exactly POINTS lines");
+                       "has " + n_text(lines) + " data lines; expected exactly one per point");
   }
   return h;
 }

@@ -55,6 +55,37 @@ TEST(CloudLayout, PcdWithWidthAndHeightZeroReadsPointsRecords) {
   EXPECT_EQ(a.points[1].z, 6.0);
 }
 
+TEST(CloudLayout, AsciiPcdLinesPclWouldMisreadAreRefused) {
+  // Found by fuzz_cloud: a header line of blanks crashed PCL's parser (SIGSEGV); a body line of
+  // blanks, or with too few or too many values, PCL read as a wrong point or skipped.
+  TempDir t;
+  const std::string size = "WIDTH 2\nHEIGHT 1\nPOINTS 2\n";
+  const std::string body = "1 2 3 0\n4 5 6 0\n";
+  for (const std::string lead : {" \n", "\t\n", "\r\n", " FIELDS x\n"}) {
+    write_text(t.file("lead.pcd"), lead + pcd_header(size, "ascii") + body);
+    EXPECT_NE(expect_error(t.file("lead.pcd")).find("header line 1 begins with a space"),
+              std::string::npos)
+        << lead;
+  }
+  write_text(t.file("blank.pcd"), pcd_header(size, "ascii") + "1 2 3 0\n \n4 5 6 0\n");
+  EXPECT_NE(
+      expect_error(t.file("blank.pcd")).find("data line 2 of the ascii PCD body has 0 values"),
+      std::string::npos);
+  write_text(t.file("short.pcd"), pcd_header(size, "ascii") + "1 2 3 0\n4 5\n6 0\n");
+  EXPECT_NE(expect_error(t.file("short.pcd"))
+                .find("data line 2 of the ascii PCD body has 2 values; "
+                      "the header declares 4 per point"),
+            std::string::npos);
+  write_text(t.file("extra.pcd"), pcd_header(size, "ascii") + body + "7 8 9 0\n");
+  EXPECT_NE(expect_error(t.file("extra.pcd")).find("has 3 data lines"), std::string::npos);
+  // Empty lines and CRLF endings are read as PCL reads them.
+  write_text(t.file("crlf.pcd"), pcd_header(size, "ascii") + "1 2 3 0\r\n\n4 5 6 0\r\n");
+  const WorldCloud c = load_cloud(t.file("crlf.pcd"));
+  ASSERT_EQ(c.points.size(), 2u);
+  EXPECT_EQ(c.points[1].x, 4.0);
+  EXPECT_EQ(c.points[1].z, 6.0);
+}
+
 TEST(CloudLayout, PcdCountMismatchesStayErrors) {
   TempDir t;
   const std::string zero = "WIDTH 0\nHEIGHT 0\nPOINTS 5\n";
