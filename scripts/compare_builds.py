@@ -11,9 +11,11 @@ with the median time they took (first run), and how many rows differ in a non-ti
 between the two sides.
 
 Usage: compare_builds.py BIN_A BIN_B [--runs 3] [--pairs 200] [--scenes mountain,desert]
-                         [--seeds 1] [--set-a K=V ...] [--set-b K=V ...] [--set K=V ...]
+                         [--seeds 1] [--pool] [--set-a K=V ...] [--set-b K=V ...] [--set K=V ...]
   BIN_B may equal BIN_A (then --set-a / --set-b make the difference). Seeds: a list like 1,2,3
-  (frontend.seed); the timings come from the first seed, the statuses from all of them.
+  (frontend.seed); the timings come from the first seed, the statuses from all of them. With
+  --pool every run covers every seed and the timings are over the ok rows of all seeds at once
+  (seeds x pairs rows per run: a steadier mean and p95 than one seed's, at seeds times the time).
   Run from the repository root (the scenes are scenes/SCENE.yaml)."""
 import argparse
 import csv
@@ -83,6 +85,8 @@ def main():
     ap.add_argument("--pairs", type=int, default=200)
     ap.add_argument("--scenes", default="mountain,desert")
     ap.add_argument("--seeds", default="1")
+    ap.add_argument("--pool", action="store_true",
+                    help="timings over every seed's ok rows (each run covers every seed)")
     ap.add_argument("--set", dest="common", action="append", default=[])
     ap.add_argument("--set-a", action="append", default=[])
     ap.add_argument("--set-b", action="append", default=[])
@@ -93,20 +97,24 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         first = {}   # (side, scene, seed) -> rows of the first run
         times = {}   # (side, scene) -> per-run timings of the first seed
+        timed = seeds if args.pool else seeds[:1]
         for r in range(args.runs):
             for side, (binary, sets) in sides.items():
                 for scene in scenes:
-                    for seed in (seeds if r == 0 else seeds[:1]):
+                    pooled = []
+                    for seed in (seeds if r == 0 else timed):
                         rows = run(binary, scene, args.pairs, seed, sets,
                                    os.path.join(tmp, f"{side}-{scene}-{seed}-{r}.csv"))
                         if r == 0:
                             first[(side, scene, seed)] = rows
-                        if seed == seeds[0]:
-                            times.setdefault((side, scene), []).append(timings(rows))
+                        if seed in timed:
+                            pooled += rows
+                    times.setdefault((side, scene), []).append(timings(pooled))
                 print(f"run {r + 1}/{args.runs} of side {side} done", file=sys.stderr)
     print(f"A: {args.bin_a} {' '.join(sides['A'][1])}\nB: {args.bin_b} {' '.join(sides['B'][1])}")
+    which = f"seeds {args.seeds} pooled" if args.pool else f"seed {seeds[0]}"
     print(f"{args.pairs} pairs, seeds {args.seeds} (statuses), timings: medians over {args.runs} "
-          f"interleaved runs of seed {seeds[0]}, ok pairs\n")
+          f"interleaved runs of {which}, ok pairs\n")
     print("| scene | side | ok / standable | plan ms mean / median / p95 | front / back ms | "
           "front / back | front ms, all seeds | evaluations | kappa | duration s | "
           "no_path (median) | rows differing from A |")
