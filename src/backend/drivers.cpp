@@ -22,18 +22,6 @@ bool all_finite(const double* v, std::size_t n) {
   return true;
 }
 
-/// max(|h|_inf, |max(g, -mu / rho)|_inf): the PHR convergence measure (mu = 0: plain violation).
-double residual(const TrajectoryProblem& p, const Penalty* pen) {
-  double r = 0.0;
-  for (double h : p.equality_values()) r = std::max(r, std::abs(h));
-  const auto& g = p.inequality_values();
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    const double floor = pen ? -pen->mu[i] / pen->rho : 0.0;
-    r = std::max(r, std::abs(std::max(g[i], floor)));
-  }
-  return r;
-}
-
 /// The residual per constraint type at the last evaluate, for the debug log.
 std::string describe_residuals(const TrajectoryProblem& problem, const Penalty* pen) {
   double hmax = 0.0, gmax[kIneqCount] = {0, 0, 0, 0, 0, 0, 0};
@@ -46,7 +34,7 @@ std::string describe_residuals(const TrajectoryProblem& problem, const Penalty* 
   std::snprintf(line, sizeof line,
                 ", residual %.3g (h %.2g; g speed %.2g lon %.2g lat %.2g curv %.2g att %.2g rough "
                 "%.2g map %.2g), T %.3f s",
-                residual(problem, pen), hmax, gmax[0], gmax[1], gmax[2], gmax[3], gmax[4], gmax[5],
+                problem.last_residual(), hmax, gmax[0], gmax[1], gmax[2], gmax[3], gmax[4], gmax[5],
                 gmax[6], problem.cost_terms().time);
   return line;
 }
@@ -232,7 +220,7 @@ DriverOutcome solve_phr(TrajectoryProblem& problem, const config::BackendConfig&
     }
     if (ctx.early) x = ctx.early_x;
     problem.evaluate(x.data(), nullptr, &pen);
-    out.residual = residual(problem, &pen);
+    out.residual = problem.last_residual();
     result.trace.push_back({pen.rho, out.residual, ctx.evaluations, problem.cost_terms().time});
     if (log::level() <= log::Level::kDebug) {
       char head[96];
@@ -315,7 +303,7 @@ DriverOutcome solve_auglag(TrajectoryProblem& problem, const config::BackendConf
     result.outer_iterations = std::max(1, ctx.value_only_evaluations - 1);
     if (ran) {
       problem.evaluate(x.data(), nullptr, nullptr);
-      out.residual = residual(problem, nullptr);
+      out.residual = problem.last_residual();
       out.converged = out.residual < be.constraint_tolerance;
       if (log::level() <= log::Level::kDebug)
         log::debug("auglag: " + result.solver_result + ", outer iterations " +

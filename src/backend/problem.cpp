@@ -277,14 +277,13 @@ double TrajectoryProblem::evaluate(const double* x, double* grad, const Penalty*
       res = std::max(res, std::abs(out.h));
       const double phi = squared ? out.sigma * out.sigma : out.sigma;
       terms_.roughness += trap * h_step * phi;
+      if (!pen)
+        for (double g : out.g) res = std::max(res, std::max(g, 0.0));
       for (int twin = 0; twin < twins; ++twin) {
         const auto st = static_cast<std::size_t>(s - twin);
         h_[st] = out.h;
         for (int q = 0; q < kIneqCount; ++q) g_[st * kIneqCount + q] = out.g[q];
-        if (!pen) {
-          for (double g : out.g) res = std::max(res, std::max(g, 0.0));
-          continue;
-        }
+        if (!pen) continue;
         const double lam = pen->lambda[st];
         penalty += 0.5 * pen->rho * (out.h + lam / pen->rho) * (out.h + lam / pen->rho);
         w_h += pen->rho * out.h + lam;

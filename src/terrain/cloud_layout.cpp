@@ -69,7 +69,6 @@ std::uintmax_t body_bytes(const std::string& path, std::uintmax_t data_offset) {
   return file_size > data_offset ? file_size - data_offset : 0;
 }
 
-/// Lines of an ASCII body that hold something (blank lines are not records).
 /// The number of data lines of an ascii body (PLY: lines not blank; PCD, `values` > 0: lines
 /// not empty) and with `values` > 0, throws when one of them does not hold exactly that many
 /// values (PCL would read a short point, or run the next line's values into it).
