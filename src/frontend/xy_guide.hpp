@@ -19,7 +19,7 @@ struct XyGuide {
 /// Which poses a node of the guide's lattice admits.
 enum class GuideRule {
   kSomeYaw,      ///< its map column is traversable at some yaw (a guide exists wherever a path may)
-  kAlongMotion,  ///< a valid pose (`pose_valid`) at the heading of the move into it, forward
+  kAlongMotion,  ///< a pose `pose_valid` admits at the heading of the move into it, forward
                  ///< or reversing: a car can drive the guide's moves, so poses on it are valid
 };
 

@@ -17,22 +17,37 @@ PlaneFitter::PlaneFitter(const PointIndex& index, const config::MappingConfig& m
 }
 
 void PlaneFitter::gather_column(double x, double y, FitWorkspace& ws) const {
-  ws.dx.clear();
-  ws.dy.clear();
-  ws.dz.clear();
   ws.cx = x;
   ws.cy = y;
   const double r2 = column_radius_ * column_radius_;
   const auto& pts = index_.points();
-  index_.for_each_near(x, y, column_radius_, [&](std::size_t i) {
-    const double dx = pts[i].x - x, dy = pts[i].y - y;
-    if (dx * dx + dy * dy > r2) return;
-    ws.dx.push_back(static_cast<float>(dx));
-    ws.dy.push_back(static_cast<float>(dy));
-    ws.dz.push_back(pts[i].z);
+  // Every point of the buckets' runs is written, and kept when it lies in the disc: about half
+  // of the square's points do not, a branch no predictor learns. Behind that branch, push_back
+  // made this loop 16 % of a cold field-mountain bench; now 8.5 % (perf, --jobs 1).
+  std::size_t bound = 0;
+  index_.for_each_run_near(x, y, column_radius_,
+                           [&](std::size_t first, std::size_t last) { bound += last - first; });
+  if (ws.dx.size() < bound) {
+    ws.dx.resize(bound);
+    ws.dy.resize(bound);
+    ws.dz.resize(bound);
+    ws.mask.resize(bound);
+    ws.inside.resize(bound);
+  }
+  float* __restrict dxs = ws.dx.data();
+  float* __restrict dys = ws.dy.data();
+  float* __restrict dzs = ws.dz.data();
+  std::size_t n = 0;
+  index_.for_each_run_near(x, y, column_radius_, [&](std::size_t first, std::size_t last) {
+    for (std::size_t i = first; i < last; ++i) {
+      const double dx = pts[i].x - x, dy = pts[i].y - y;
+      dxs[n] = static_cast<float>(dx);
+      dys[n] = static_cast<float>(dy);
+      dzs[n] = pts[i].z;
+      n += dx * dx + dy * dy > r2 ? 0 : 1;
+    }
   });
-  ws.mask.resize(ws.dx.size());
-  ws.inside.resize(ws.dx.size());
+  ws.count = n;
 }
 
 namespace {
@@ -86,7 +101,7 @@ double PlaneFitter::start_height(double px, double py, const FitWorkspace& ws) c
   const double qx = px - ws.cx, qy = py - ws.cy;
   const bool lowest = m_.surface == config::SurfaceChoice::kLowest;
   double best = lowest ? INFINITY : -INFINITY;
-  for (std::size_t j = 0; j < ws.dx.size(); ++j) {
+  for (std::size_t j = 0; j < ws.count; ++j) {
     const double dx = ws.dx[j] - qx, dy = ws.dy[j] - qy;
     if (dx * dx + dy * dy > r * r) continue;
     best = lowest ? std::min(best, static_cast<double>(ws.dz[j]))
@@ -96,7 +111,7 @@ double PlaneFitter::start_height(double px, double py, const FitWorkspace& ws) c
 }
 
 PlaneFit PlaneFitter::fit(double x, double y, double yaw, FitWorkspace& ws) const {
-  const std::size_t n_cand = ws.dx.size();
+  const std::size_t n_cand = ws.count;
   const float inv_ex = static_cast<float>(1.0 / m_.ellipsoid[0]);
   const float inv_ey = static_cast<float>(1.0 / m_.ellipsoid[1]);
   const float inv_ez = static_cast<float>(1.0 / m_.ellipsoid[2]);

@@ -170,6 +170,19 @@ bool TerrainMap::traversable(double x, double y, double yaw) const {
   return cell_traversable(ix, iy, g.yaw_cell(yaw));
 }
 
+bool TerrainMap::cell_valid(double x, double y, double yaw, bool standstill) const {
+  const GridSpec& g = spec_;
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
+    return false;
+  const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
+  const int iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
+  const int k = g.yaw_cell(yaw);
+  if (!cell_traversable(ix, iy, k)) return false;
+  if (!standstill) return true;
+  const CellValue& v = cell(ix, iy, k);
+  return gravity_along_body(v.a, v.b, yaw) <= limits_.a_lon_mps2;
+}
+
 bool TerrainMap::traversable_any_yaw(double x, double y) const {
   const GridSpec& g = spec_;
   if (!std::isfinite(x) || !std::isfinite(y) || !g.contains(x, y)) return false;

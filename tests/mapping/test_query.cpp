@@ -202,6 +202,39 @@ TEST(Traversability, SteepAndRoughCellsAreBlocked) {
   for (auto col : comp) EXPECT_GT(map.spec().x_center(static_cast<int>(col / map.spec().ny)), -0.2);
 }
 
+TEST(Traversability, CellValidIsTheCellRuleWithStandstillOnThatCellsPlane) {
+  // A 30 degree plane rising along x: traversable (c_min 0.8 is 36.9 degrees), and gravity along
+  // the body is g sin 30 = 4.9 m/s^2 heading up or down it, 0 heading across it.
+  const double slope = std::tan(30.0 * kPi / 180.0);
+  const auto pts = test::sample_surface([slope](double x, double) { return slope * x; }, 1.5, 0.02);
+  auto m = test::small_grid();
+  config::LimitsConfig limits;
+  limits.a_lon_mps2 = 3.0;
+  const TerrainMap map(build_pose_map(pts, m, 0, false), limits, m.unknown_policy);
+  EXPECT_TRUE(map.cell_valid(0.1, 0.2, 0.0, false));
+  EXPECT_FALSE(map.cell_valid(0.1, 0.2, 0.0, true));
+  EXPECT_FALSE(map.cell_valid(0.1, 0.2, kPi, true));
+  EXPECT_TRUE(map.cell_valid(0.1, 0.2, kPi / 2, true));
+  EXPECT_FALSE(map.cell_valid(5.0, 0.0, kPi / 2, false));  // off the map
+  EXPECT_FALSE(map.cell_valid(0.1, NAN, 0.0, false));
+  // Everywhere the cell rule is traversable() itself, and standstill is the rule on the pose's
+  // own cell: the interpolated can_stand agrees wherever the eight corners do not straddle it.
+  Rng rng(7);
+  int differ = 0, both = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const double x = rng.uniform(-0.7, 0.7), y = rng.uniform(-0.7, 0.7);
+    const double yaw = rng.uniform(-kPi, kPi);
+    EXPECT_EQ(map.cell_valid(x, y, yaw, false), map.traversable(x, y, yaw));
+    double along = 0.0;
+    map.can_stand(x, y, yaw, &along);
+    if (std::abs(along - limits.a_lon_mps2) < 0.2) continue;  // near the bound
+    ++both;
+    differ += map.cell_valid(x, y, yaw, true) != (map.traversable(x, y, yaw) && along <= 3.0);
+  }
+  EXPECT_GT(both, 1500);
+  EXPECT_EQ(differ, 0);
+}
+
 TEST(Traversability, UnknownPolicy) {
   // Points only on the right half: the left half is unknown ground.
   auto pts = test::sample_surface([](double, double) { return 0.0; }, 1.2, 0.02);

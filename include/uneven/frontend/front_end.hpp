@@ -48,6 +48,12 @@ class PoseChecker {
       return map_.traversable_any_yaw(x, y) && (!standstill_ || map_.can_stand(x, y, yaw));
     return map_.traversable(x, y, yaw) && map_.interpolated_traversable(x, y, yaw, standstill_);
   }
+  /// valid() on the values of the pose's own cell alone (TerrainMap::cell_valid): an eighth of
+  /// the cells a cold tiled map fits for valid(), for tests of many scattered poses.
+  bool cell_valid(double x, double y, double yaw) const {
+    if (rule_ == config::OccupancyRule::kAnyYaw) return valid(x, y, yaw);
+    return map_.cell_valid(x, y, yaw, standstill_);
+  }
   /// valid() without the standstill rule.
   bool traversable(double x, double y, double yaw) const {
     if (rule_ == config::OccupancyRule::kAnyYaw) return map_.traversable_any_yaw(x, y);

@@ -20,10 +20,13 @@ struct PlaneFit {
 };
 
 /// Reusable scratch space, one per thread, so fitting allocates nothing per cell.
+/// The buffers only grow (their sizes are capacities; `count` entries are the column's), so a
+/// gather neither reallocates nor clears memory it then overwrites.
 struct FitWorkspace {
   std::vector<float> dx, dy, dz;      ///< candidate points relative to the column centre
   std::vector<std::int32_t> mask;     ///< 1 where a candidate lies inside the ellipsoid
   std::vector<std::uint32_t> inside;  ///< the candidates inside the ellipsoid
+  std::size_t count = 0;              ///< candidates gathered
   double cx = 0.0, cy = 0.0;          ///< column centre the candidates are relative to
 };
 

@@ -21,16 +21,26 @@ class PointIndex {
   /// cloud has at least one point.
   std::uint32_t nearest_xy(double x, double y) const;
 
-  /// Calls f(i) for every point whose bucket overlaps the square [x +- r] x [y +- r]
-  /// (a superset of the points within r of (x, y)).
+  /// Calls f(first, last) for each run [first, last) of consecutive indices into points() whose
+  /// buckets overlap the square [x +- r] x [y +- r] (one run per bucket row); together they are a
+  /// superset of the points within r of (x, y).
   template <typename F>
-  void for_each_near(double x, double y, double r, F&& f) const {
+  void for_each_run_near(double x, double y, double r, F&& f) const {
     const int bx0 = bucket_x(x - r), bx1 = bucket_x(x + r);
     const int by0 = bucket_y(y - r), by1 = bucket_y(y + r);
     for (int bx = bx0; bx <= bx1; ++bx) {
       const std::size_t row = static_cast<std::size_t>(bx) * nby_;
-      for (std::size_t k = start_[row + by0]; k < start_[row + by1 + 1]; ++k) f(k);
+      f(static_cast<std::size_t>(start_[row + by0]),
+        static_cast<std::size_t>(start_[row + by1 + 1]));
     }
+  }
+  /// Calls f(i) for every point whose bucket overlaps the square [x +- r] x [y +- r]
+  /// (a superset of the points within r of (x, y)).
+  template <typename F>
+  void for_each_near(double x, double y, double r, F&& f) const {
+    for_each_run_near(x, y, r, [&](std::size_t first, std::size_t last) {
+      for (std::size_t k = first; k < last; ++k) f(k);
+    });
   }
 
   /// Points sorted by bucket.

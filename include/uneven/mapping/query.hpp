@@ -92,6 +92,10 @@ class TerrainMap {
   /// Traversability of the cell containing the pose (yaw-aware): c >= c_min, sigma <= sigma_max,
   /// and known ground unless mapping.unknown_policy is free. False off the map.
   bool traversable(double x, double y, double yaw) const;
+  /// traversable(), and with `standstill` the robot can stand still on that cell's plane
+  /// (gravity along the body within limits.a_lon_mps2): the pose rule on one cell's values,
+  /// without the interpolation over eight (for the front end's guide, which tests many poses).
+  bool cell_valid(double x, double y, double yaw, bool standstill) const;
   /// The 8-connected region of xy cells traversable at some yaw that contains (x, y), or -1
   /// (off the map, or blocked at every yaw). Poses in different regions have no path between
   /// them at any heading; the same region does not promise one. A tiled map does not label its
