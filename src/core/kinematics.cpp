@@ -12,11 +12,13 @@ std::vector<KinematicSample> sample_kinematics(const Trajectory& tr, double dt) 
   const int n = std::max(1, static_cast<int>(std::ceil(total / dt - 1e-9)));
   std::vector<KinematicSample> out;
   out.reserve(static_cast<std::size_t>(n) + 1);
+  QuinticCursor xy(tr.xy), yaw(tr.yaw);
   for (int i = 0; i <= n; ++i) {
     const double t = std::min(total, i * dt);
-    const Eigen::VectorXd p = tr.xy.eval(t, 0), v = tr.xy.eval(t, 1), acc = tr.xy.eval(t, 2);
-    out.push_back(
-        {t, p[0], p[1], tr.yaw.eval(t, 0)[0], v[0], v[1], acc[0], acc[1], tr.yaw.eval(t, 1)[0]});
+    xy.seek(t);
+    yaw.seek(t);
+    out.push_back({t, xy.value(0, 0), xy.value(0, 1), yaw.value(0, 0), xy.value(1, 0),
+                   xy.value(1, 1), xy.value(2, 0), xy.value(2, 1), yaw.value(1, 0)});
   }
   return out;
 }

@@ -25,6 +25,32 @@ Eigen::VectorXd PiecewiseQuintic::eval(double t, int order) const {
   return out;
 }
 
+void QuinticCursor::seek(double t) {
+  const int n = q_.pieces();
+  t = std::max(0.0, t);
+  if (t < start_) {  // backwards: from the first piece again
+    i_ = 0;
+    start_ = 0.0;
+  }
+  while (i_ < n - 1 && t - start_ > q_.durations[i_]) {
+    start_ += q_.durations[i_];
+    ++i_;
+  }
+  tau_ = std::min(t - start_, q_.durations[i_]);
+}
+
+double QuinticCursor::value(int order, int c) const {
+  double out = 0.0;
+  for (int k = order; k < 6; ++k) {
+    double f = 1.0;
+    for (int m = 0; m < order; ++m) f *= (k - m);
+    double p = 1.0;
+    for (int m = 0; m < k - order; ++m) p *= tau_;
+    out += f * p * q_.coeffs(6 * i_ + k, c);
+  }
+  return out;
+}
+
 void PiecewiseQuintic::append(const PiecewiseQuintic& next) {
   if (pieces() == 0) {
     *this = next;

@@ -44,9 +44,13 @@ std::vector<KinematicSample> kinematics_along_velocity(const PiecewiseQuintic& x
   std::vector<KinematicSample> out;
   const double total = xyz.total_duration();
   double yaw = start_yaw;
+  QuinticCursor cursor(xyz);
   for (long long i = 0;; ++i) {
     const double t = std::min(total, static_cast<double>(i) * dt);
-    const Eigen::VectorXd p = xyz.eval(t, 0), v = xyz.eval(t, 1), a = xyz.eval(t, 2);
+    cursor.seek(t);
+    const Eigen::Vector2d p(cursor.value(0, 0), cursor.value(0, 1));
+    const Eigen::Vector2d v(cursor.value(1, 0), cursor.value(1, 1));
+    const Eigen::Vector2d a(cursor.value(2, 0), cursor.value(2, 1));
     const double speed2 = v(0) * v(0) + v(1) * v(1);
     double rate = 0.0;
     if (speed2 > 1e-6) {

@@ -60,6 +60,32 @@ TEST(Minco, InterpolatesWithC4JoinsAndBoundaryConditions) {
   }
 }
 
+TEST(QuinticCursor, AgreesWithEvalForwardBackwardAndAtTheJoins) {
+  const MincoCase s = make_setup(40, 2, 3);
+  const PiecewiseQuintic p = as_poly(s.minco);
+  const double total = p.total_duration();
+  QuinticCursor cursor(p);
+  // Orders 0-4 are continuous (C^4 joins); the fifth derivative jumps at a join, whose time
+  // either piece may claim by rounding.
+  const auto check = [&](double t, int max_order = 5) {
+    cursor.seek(t);
+    for (int order = 0; order <= max_order; ++order) {
+      const Eigen::VectorXd e = p.eval(t, order);
+      for (int c = 0; c < p.channels(); ++c)
+        EXPECT_NEAR(cursor.value(order, c), e[c], 1e-9 * (1.0 + std::abs(e[c])))
+            << "t " << t << " order " << order << " channel " << c;
+    }
+  };
+  for (int i = 0; i <= 2000; ++i) check(total * i / 2000.0);  // forward, as resampling does
+  Rng rng(4);
+  for (int i = 0; i < 300; ++i) check(rng.uniform(-1.0, total + 1.0));  // any order, clamped
+  double join = 0.0;
+  for (int i = 0; i < p.pieces(); ++i) {
+    join += p.durations[i];
+    check(join, 4);
+  }
+}
+
 /// A cost on the coefficients with a known gradient: jerk energy plus sum of w . c.
 double cost(const MincoCase& base, const Eigen::MatrixXd& inner, const Eigen::VectorXd& t,
             const Eigen::MatrixXd& w, Eigen::MatrixXd* gd_inner, Eigen::VectorXd* gd_t) {

@@ -20,6 +20,25 @@ struct PiecewiseQuintic {
   void append(const PiecewiseQuintic& next);
 };
 
+/// Evaluates a PiecewiseQuintic at times that mostly increase, in O(1) per time instead of
+/// eval's scan from the first piece (which made a dense resampling quadratic in the length:
+/// 11 % of a field200 bench). The piece's start is the running sum of the durations before it,
+/// so a value can differ from eval's (which subtracts them one by one from t) by rounding.
+class QuinticCursor {
+ public:
+  explicit QuinticCursor(const PiecewiseQuintic& q) : q_(q) {}
+  /// Moves to the piece of t (clamped to [0, total], a piece's end belonging to it, as in eval).
+  void seek(double t);
+  /// Derivative `order` (0..5) of channel c at the time last sought.
+  double value(int order, int c) const;
+
+ private:
+  const PiecewiseQuintic& q_;
+  int i_ = 0;           // current piece
+  double start_ = 0.0;  // its start time
+  double tau_ = 0.0;    // time since its start
+};
+
 /// A time-stamped planar pose: a trajectory given as samples (CSV input, other planners).
 struct TimedPose {
   double t = 0.0, x = 0.0, y = 0.0, yaw = 0.0;  ///< [s, m, m, rad]
