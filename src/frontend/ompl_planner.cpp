@@ -307,7 +307,7 @@ FrontEndResult OmplFrontEnd::plan(const Pose2& start, const Pose2& goal, std::ui
     // Over cells free along the move first: poses on that guide are mostly valid, which the
     // chain needs and the corridor likes; where none exists, over cells free at some heading.
     // A node is tested on its own cell's values (cell_valid), not interpolated over eight: on a
-    // cold tiled map that fits an eighth of the cells. field-mountain: 25 % less plan time, the
+    // cold tiled map that fits an eighth of the cells. field-mountain: a fifth less plan time, the
     // same success; the chain checks every pose it keeps with valid() anyway.
     const long long unlimited = std::numeric_limits<long long>::max();
     XyGuide g =
