@@ -56,7 +56,7 @@ frontend:                      # the initial path (DESIGN.md section 3)
   goal_bias: 0.2               # sampling planners: probability of sampling the goal [-]
   direct_curve: true           # OMPL planners: when the shortest curve from start to goal is valid, it is the path (no tree) [-]
   endpoint_bias: 0.2           # RRT*: probability of sampling a pose on the start's or goal's heading line (3 turning radii) [-]
-  guide_bias: 0.5              # RRT*: probability of sampling near the xy guide (an A* over poses valid along each move, kept off walls; else over cells free at some heading), once it is computed [-]
+  guide_bias: 0.5              # RRT*: probability of sampling near the xy guide (an A* over poses valid on their own cell along each move, kept off walls; else over cells free at some heading), once it is computed [-]
   guide_min_distance_m: 20     # RRT*: the guide is computed from this start-goal distance on [m]
   guide_step_m: 0.25           # RRT*: lattice step of the guide's A* [m]
   guide_width_m: 1.0           # RRT*: standard deviation of the guided samples across the path [m]
