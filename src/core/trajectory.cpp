@@ -4,6 +4,21 @@
 
 namespace uneven {
 
+namespace {
+/// d^order/dt^order of channel c of piece i at tau: k! / (k - order)! tau^(k - order) per power k.
+double derivative_at(const Eigen::MatrixXd& coeffs, int i, double tau, int order, int c) {
+  double out = 0.0;
+  for (int k = order; k < 6; ++k) {
+    double f = 1.0;
+    for (int m = 0; m < order; ++m) f *= (k - m);
+    double p = 1.0;
+    for (int m = 0; m < k - order; ++m) p *= tau;
+    out += f * p * coeffs(6 * i + k, c);
+  }
+  return out;
+}
+}  // namespace
+
 Eigen::VectorXd PiecewiseQuintic::eval(double t, int order) const {
   const int n = pieces();
   int i = 0;
@@ -13,15 +28,8 @@ Eigen::VectorXd PiecewiseQuintic::eval(double t, int order) const {
     ++i;
   }
   tau = std::min(tau, durations[i]);
-  // d^order/dt^order of t^k = k! / (k - order)! t^(k - order).
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(coeffs.cols());
-  for (int k = order; k < 6; ++k) {
-    double f = 1.0;
-    for (int m = 0; m < order; ++m) f *= (k - m);
-    double p = 1.0;
-    for (int m = 0; m < k - order; ++m) p *= tau;
-    out += f * p * coeffs.row(6 * i + k).transpose();
-  }
+  Eigen::VectorXd out(coeffs.cols());
+  for (int c = 0; c < coeffs.cols(); ++c) out[c] = derivative_at(coeffs, i, tau, order, c);
   return out;
 }
 
@@ -40,15 +48,7 @@ void QuinticCursor::seek(double t) {
 }
 
 double QuinticCursor::value(int order, int c) const {
-  double out = 0.0;
-  for (int k = order; k < 6; ++k) {
-    double f = 1.0;
-    for (int m = 0; m < order; ++m) f *= (k - m);
-    double p = 1.0;
-    for (int m = 0; m < k - order; ++m) p *= tau_;
-    out += f * p * q_.coeffs(6 * i_ + k, c);
-  }
-  return out;
+  return derivative_at(q_.coeffs, i_, tau_, order, c);
 }
 
 void PiecewiseQuintic::append(const PiecewiseQuintic& next) {

@@ -161,34 +161,43 @@ TerrainMap::Fractions TerrainMap::fractions() const {
   return f;
 }
 
-bool TerrainMap::traversable(double x, double y, double yaw) const {
+bool TerrainMap::xy_cell(double x, double y, int& ix, int& iy) const {
   const GridSpec& g = spec_;
-  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
-    return false;
-  const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
-  const int iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
-  return cell_traversable(ix, iy, g.yaw_cell(yaw));
+  if (!std::isfinite(x) || !std::isfinite(y) || !g.contains(x, y)) return false;
+  ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
+  iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
+  return true;
+}
+
+bool TerrainMap::traversable(double x, double y, double yaw) const {
+  int ix = 0, iy = 0;
+  return std::isfinite(yaw) && xy_cell(x, y, ix, iy) &&
+         cell_traversable(ix, iy, spec_.yaw_cell(yaw));
 }
 
 bool TerrainMap::cell_valid(double x, double y, double yaw, bool standstill) const {
-  const GridSpec& g = spec_;
-  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(yaw) || !g.contains(x, y))
-    return false;
-  const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
-  const int iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
-  const int k = g.yaw_cell(yaw);
-  if (!cell_traversable(ix, iy, k)) return false;
-  if (!standstill) return true;
-  const CellValue& v = cell(ix, iy, k);
-  return gravity_along_body(v.a, v.b, yaw) <= limits_.a_lon_mps2;
+  int ix = 0, iy = 0;
+  if (!std::isfinite(yaw) || !xy_cell(x, y, ix, iy)) return false;
+  const int k = spec_.yaw_cell(yaw);
+  // One lookup for the occupancy and the values (a tiled map's cell_at fits it once).
+  const CellValue* v = nullptr;
+  bool blocked = false;
+  if (tiles_) {
+    std::size_t i = 0;
+    const Tile& t = tiles_->cell_at(ix, iy, k, i);
+    blocked = t.occupancy[i] != 0;
+    v = &t.cells[i];
+  } else {
+    blocked = occupancy_[static_cast<std::size_t>(spec_.index(ix, iy, k))] != 0;
+    v = &map_.at(ix, iy, k);
+  }
+  if (blocked) return false;
+  return !standstill || gravity_along_body(v->a, v->b, yaw) <= limits_.a_lon_mps2;
 }
 
 bool TerrainMap::traversable_any_yaw(double x, double y) const {
-  const GridSpec& g = spec_;
-  if (!std::isfinite(x) || !std::isfinite(y) || !g.contains(x, y)) return false;
-  const int ix = std::min(g.nx - 1, static_cast<int>((x - g.x_min) / g.xy_resolution));
-  const int iy = std::min(g.ny - 1, static_cast<int>((y - g.y_min) / g.xy_resolution));
-  return column_traversable(ix, iy);
+  int ix = 0, iy = 0;
+  return xy_cell(x, y, ix, iy) && column_traversable(ix, iy);
 }
 
 namespace {

@@ -149,6 +149,9 @@ class TerrainMap {
   static bool blocked(const CellValue& v, std::uint8_t flag, const config::LimitsConfig& limits,
                       config::UnknownPolicy unknown);
 
+  /// The xy cell of (x, y); false when it is not finite or off the map.
+  bool xy_cell(double x, double y, int& ix, int& iy) const;
+
   GridSpec spec_;
   PoseMap map_;
   std::shared_ptr<const TileStore> tiles_;
